@@ -1,0 +1,55 @@
+//! # nearimpact-solver
+//!
+//! R. D. Grober's model of the golf club near impact ("Forces and Torques Near to Impact in
+//! the Golf Swing", 2020): the club is the outer arm of a double pendulum whose head runs
+//! straight down the target line at its peak speed, on a path of chosen curvature. From that
+//! constraint the crate derives, in closed form, the angular speeds and accelerations, the
+//! couples the golfer must apply at the hub (`Kθ`) and at the hands (`Kα`, MacKenzie's
+//! *negative couple*), the force on the club at the hands and its moment; it simulates the
+//! motion near impact under constant couples and recovers the forces by inverse dynamics; and
+//! it fits the model to measured force, moment and couple.
+//!
+//! Pure Rust: no I/O, no async. SI units throughout; every name carries its unit.
+//!
+//! ```
+//! use nearimpact_solver::{impact, Model, Swing, SwingParams};
+//! let state = impact(&Model::paper(), &Swing::new(SwingParams::default())?)?;
+//! assert!(state.k_alpha_n_m < 0.0); // the negative couple
+//! # Ok::<(), nearimpact_solver::SolverError>(())
+//! ```
+//!
+//! ## Layout
+//!
+//! * [`model`] — parameters and the derived constants `A`, `B`, `C`.
+//! * [`geometry`] — the target line and the pose of the arms on it (§1).
+//! * [`dynamics`] — the Lagrangian: couples, equations of motion, energy, force (§3–4).
+//! * [`impact`] — swings and the impact state (§2–4).
+//! * [`simulate`] — constant-couple simulation and inverse dynamics (§5).
+//! * [`fit`] — fitting to measured force and torques (§6).
+//! * [`hands`] — the section IX estimates (§7).
+//! * [`error`] — the one error type.
+//!
+//! Section numbers refer to the project's `model.md`; equation numbers to the paper.
+
+pub mod dynamics;
+pub mod error;
+pub mod fit;
+pub mod geometry;
+pub mod hands;
+pub mod impact;
+pub mod model;
+pub mod simulate;
+
+pub use dynamics::{
+    accelerations, club_force, couples_for, energy_j, moment_of_force_n_m, AngularMotion, Couples,
+    Force,
+};
+pub use error::{Result, SolverError};
+pub use fit::{fit, ErrorGrid, Fit, FitResult, FitSearch, Measured, Range, DEFAULT_MAX_FIT_CELLS};
+pub use geometry::{Geometry, Pose, MIN_SIN_ALPHA};
+pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};
+pub use impact::{impact, ImpactState, LinePosition, Swing, SwingParams};
+pub use model::{Model, ModelParams};
+pub use simulate::{
+    simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,
+};
