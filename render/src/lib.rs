@@ -1,0 +1,1 @@
+//! CSV tables and SVG/PNG figures of the near-impact model's results.
