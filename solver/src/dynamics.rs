@@ -41,7 +41,9 @@ pub struct Force {
 impl Force {
     /// `|F|`, N.
     pub fn magnitude_n(&self) -> f64 {
-        self.x_n.hypot(self.y_n)
+        // Plain sqrt rather than `hypot`, which costs several times as much: this overflows
+        // only past 1e154 N, and `impact` reports any non-finite result as an error.
+        (self.x_n * self.x_n + self.y_n * self.y_n).sqrt()
     }
 }
 

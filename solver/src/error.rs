@@ -42,6 +42,12 @@ pub enum SolverError {
         /// What the request asked for.
         requested: usize,
     },
+    /// The inputs are valid numbers but so extreme that a result overflows to infinity.
+    #[error("{reason}")]
+    Overflow {
+        /// What overflowed, naming the inputs.
+        reason: String,
+    },
     /// A fit panel has no cell that meets the search's conditions (e.g. `realizable_only`).
     #[error("no feasible cell for delta = {delta_m} m: {reason}")]
     NoFeasibleCell {
@@ -77,6 +83,7 @@ impl SolverError {
             SolverError::LimitExceeded { what, .. } => what,
             SolverError::Integration { .. } => "t_end_s",
             SolverError::NoFeasibleCell { .. } => "search",
+            SolverError::Overflow { .. } => "club_speed_m_s",
         }
     }
 }

@@ -178,7 +178,8 @@ const REALIZABLE_TOL: f64 = 1e-9;
 /// # Errors
 /// * [`SolverError::InvalidParameter`] on `delta_m` when `δ ≥ 2 R1` or the line is out of reach;
 /// * [`SolverError::OffTargetLine`] when `y_m > y_max`;
-/// * [`SolverError::Singular`] when `sin α ≈ 0`.
+/// * [`SolverError::Singular`] when `sin α ≈ 0`;
+/// * [`SolverError::Overflow`] when the inputs are so extreme that a result is not finite.
 ///
 /// # Example
 /// ```
@@ -194,12 +195,48 @@ pub fn impact(model: &Model, swing: &Swing) -> Result<ImpactState> {
         LinePosition::Fraction(f) => f * geometry.y_max_m(),
     };
     let pose = geometry.pose(y_m)?;
-    Ok(impact_at(model, &geometry, &pose, p.club_speed_m_s, p.xi))
+    let state = impact_at(model, &geometry, &pose, p.club_speed_m_s, p.xi);
+    // The inputs are finite, but extreme ones (v = 1e200 m/s, ξ = 1e-300) overflow. Every
+    // output is a finite combination of these, so one sum catches any infinity or NaN.
+    let check = state.k_theta_n_m
+        + state.k_alpha_n_m
+        + state.force_x_n
+        + state.force_y_n
+        + state.force_n
+        + state.moment_of_force_n_m
+        + state.centrifugal_torque_n_m
+        + state.euler_torque_n_m
+        + state.squaring_torque_n_m;
+    if !check.is_finite() {
+        return Err(SolverError::Overflow {
+            reason: format!(
+                "the impact state overflows for club_speed_m_s = {}, xi = {}: \
+                 use physical values",
+                p.club_speed_m_s, p.xi
+            ),
+        });
+    }
+    Ok(state)
 }
 
 /// The kinematics at impact (§2) for a head moving at `v` along the line on a path of
 /// curvature radius `ξ x_L`: `ẋ = 0`, `ẏ = v`, `ÿ = 0`, `ẍ = −v² / (ξ x_L)`.
-pub(crate) fn impact_motion(
+///
+/// This is the closed-form core of [`impact`], for callers that evaluate many speeds or
+/// curvatures at one pose: no trigonometric function is called. `(v, xi)` must be finite and
+/// positive (as [`Swing::new`] ensures); the result is then finite unless the inputs are
+/// extreme enough to overflow, which [`impact`] reports as an error.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::{impact_kinematics, Geometry, Model};
+/// let model = Model::paper();
+/// let g = Geometry::new(&model, 0.0784).unwrap();
+/// let m = impact_kinematics(&model, &g, &g.pose(0.0).unwrap(), (44.704, 1.0));
+/// // y = 0, ξ = 1: a rigid rotation about the hub at v / x_L.
+/// assert!((m.theta_dot_rad_s - 44.704 / g.hub_to_line_m()).abs() < 1e-9);
+/// ```
+pub fn impact_kinematics(
     model: &Model,
     geometry: &Geometry,
     pose: &Pose,
@@ -237,7 +274,7 @@ pub(crate) fn impact_at(
     xi: f64,
 ) -> ImpactState {
     let p = model.params();
-    let m = impact_motion(model, geometry, pose, (club_speed_m_s, xi));
+    let m = impact_kinematics(model, geometry, pose, (club_speed_m_s, xi));
     let k = couples_for(model, pose, &m);
     let f = club_force(model, pose, &m);
     let moment = moment_of_force_n_m(model, (pose.sin_phi, pose.cos_phi), &f);

@@ -48,7 +48,7 @@ pub use error::{Result, SolverError};
 pub use fit::{fit, ErrorGrid, Fit, FitResult, FitSearch, Measured, Range, DEFAULT_MAX_FIT_CELLS};
 pub use geometry::{Geometry, Pose, MIN_SIN_ALPHA};
 pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};
-pub use impact::{impact, ImpactState, LinePosition, Swing, SwingParams};
+pub use impact::{impact, impact_kinematics, ImpactState, LinePosition, Swing, SwingParams};
 pub use model::{Model, ModelParams};
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,

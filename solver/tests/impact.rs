@@ -393,7 +393,7 @@ proptest! {
         params in prop::array::uniform7(any::<f64>()),
         swing in prop::array::uniform4(any::<f64>()),
         in_metres in any::<bool>(),
-        use_defaults in prop::array::uniform11(any::<bool>()),
+        use_defaults in prop::array::uniform11(prop::bool::weighted(0.85)),
     ) {
         // Mix arbitrary bit patterns (NaN, ±inf, subnormals, huge values) with defaults so that
         // both the validation and the arithmetic behind it are reached.
