@@ -16,8 +16,8 @@
 //!
 //! The work is bounded whatever the input: the window and the number of samples are capped
 //! ([`SimOptions::max_window_s`], [`SimOptions::max_samples`]), checked before anything is
-//! allocated, and the integrator gives up after [`MAX_INTEGRATION_STEPS`] steps in each
-//! direction (caller-supplied couples can make the motion arbitrarily fast).
+//! allocated, and the integrator gives up after [`MAX_INTEGRATION_STEPS`] steps in all
+//! (caller-supplied couples can make the motion arbitrarily fast).
 //!
 //! ```
 //! use nearimpact_solver::{simulate, Model, SimOptions, Swing, SwingParams};
@@ -86,11 +86,13 @@ pub const MAX_TOLERANCE: f64 = 1e-3;
 /// Fewest samples a simulation needs: the one-sided second difference at each end of the
 /// window uses four samples.
 pub const MIN_SAMPLES: usize = 4;
-/// Most steps the integrator may take in each direction from impact: `50_000`.
+/// Most steps (accepted and rejected) the integrator may take in one simulation, backwards
+/// and forwards together: `50_000`.
 ///
-/// The paper's swing needs about 15 steps for ±10 ms at tolerance `1e-10` and a few hundred for
-/// a full second; the cap only stops motions that caller-supplied couples have made violently
-/// fast, and keeps such a request to some tens of milliseconds of work.
+/// The paper's swing needs 5 steps each way for ±10 ms at tolerance `1e-10`, and about 250
+/// (650 at tolerance `1e-14`) for a 1 s window; constant couples of 1000 N m held for 1 s
+/// need about 17,500. The cap only stops motions that caller-supplied couples have made
+/// violently fast, and keeps such a request to some tens of milliseconds of work.
 pub const MAX_INTEGRATION_STEPS: u32 = 50_000;
 
 impl Default for SimOptions {
@@ -204,7 +206,7 @@ pub struct Simulation {
 ///   microseconds) or would hold more than `max_samples` samples. Both are checked before
 ///   anything is allocated.
 /// * [`SolverError::Integration`] when the integrator fails: more than
-///   [`MAX_INTEGRATION_STEPS`] steps in one direction, a step size underflow, or a state that
+///   [`MAX_INTEGRATION_STEPS`] steps in all, a step size underflow, or a state that
 ///   is no longer finite (all of which only very large caller-supplied couples can cause).
 ///
 /// # Example
@@ -242,8 +244,21 @@ pub fn simulate(model: &Model, swing: &Swing, opts: &SimOptions) -> Result<Simul
         impact.phi_dot_rad_s,
     );
     let h = window.interval_s;
-    let backward = integrate(model, &couples, (y0, -h), window.before, opts.tolerance)?;
-    let forward = integrate(model, &couples, (y0, h), window.after, opts.tolerance)?;
+    let steps = MAX_INTEGRATION_STEPS;
+    let (backward, used) = integrate(
+        model,
+        &couples,
+        (y0, -h),
+        window.before,
+        (opts.tolerance, steps),
+    )?;
+    let (forward, _) = integrate(
+        model,
+        &couples,
+        (y0, h),
+        window.after,
+        (opts.tolerance, steps - used),
+    )?;
     let (backward, forward) = (dense_states(&backward), dense_states(&forward));
 
     let sampler = Sampler {
@@ -416,18 +431,19 @@ const OVERSHOOT_SAMPLES: f64 = 1.0 / 1024.0;
 /// The integrator after a successful run; `None` when there was nothing to integrate.
 type Integrated<'a> = Option<Dop853<f64, State, Motion<'a>>>;
 
-/// Integrates from `y0` over `samples` sample intervals of signed length `dt_s`. The
-/// integrator's dense output then holds the state at each of the `samples + 1` sample times,
-/// starting with `y0` itself.
+/// Integrates from `y0` over `samples` sample intervals of signed length `dt_s`, under
+/// `tolerance` in at most `max_steps` steps. The integrator's dense output then holds the
+/// state at each of the `samples + 1` sample times, starting with `y0` itself. Also returns
+/// the number of steps taken.
 fn integrate<'a>(
     model: &'a Model,
     couples: &Couples,
     (y0, dt_s): (State, f64),
     samples: usize,
-    tolerance: f64,
-) -> Result<Integrated<'a>> {
+    (tolerance, max_steps): (f64, u32),
+) -> Result<(Integrated<'a>, u32)> {
     if samples == 0 {
-        return Ok(None);
+        return Ok((None, 0));
     }
     let motion = Motion {
         model,
@@ -449,11 +465,11 @@ fn integrate<'a>(
         6.0,     // largest step-size ratio
         tau_end, // largest step: the whole range
         0.0,     // initial step: chosen by the integrator
-        MAX_INTEGRATION_STEPS,
+        max_steps,
         1000, // stiffness test every 1000 steps
         OutputType::Dense,
     );
-    stepper.integrate().map_err(|e| {
+    let stats = stepper.integrate().map_err(|e| {
         let tau = match e {
             IntegrationError::MaxNumStepReached { x, .. }
             | IntegrationError::StepSizeUnderflow { x }
@@ -476,7 +492,8 @@ fn integrate<'a>(
             ),
         });
     }
-    Ok(Some(stepper))
+    let used = stats.accepted_steps + stats.rejected_steps;
+    Ok((Some(stepper), used.min(max_steps)))
 }
 
 /// The states at the sample times of one direction, `[y0, y(±h), y(±2h), ...]`.
@@ -601,7 +618,7 @@ impl Sampler<'_> {
 /// second-order one-sided `2f(0) − 5f(1) + 4f(2) − f(3)` (and its mirror image) at the ends.
 ///
 /// Working from differences lets an angle be differentiated through its ±π wrap: each
-/// difference is wrapped on its own, which is what unwrapping the series would do.
+/// difference is taken in `(−π, π]` on its own, which is what unwrapping the series does.
 fn second_derivative(i: usize, n: usize, h: f64, d: impl Fn(usize) -> f64) -> f64 {
     let numerator = if i == 0 {
         -2.0 * d(0) + 3.0 * d(1) - d(2)
@@ -611,16 +628,6 @@ fn second_derivative(i: usize, n: usize, h: f64, d: impl Fn(usize) -> f64) -> f6
         d(i) - d(i - 1)
     };
     numerator / (h * h)
-}
-
-/// `x` wrapped into `[−π, π]`.
-fn wrap_angle(x: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    if (-PI..=PI).contains(&x) {
-        x
-    } else {
-        x - TAU * (x / TAU).round()
-    }
 }
 
 /// Fills the `inv_*` fields from the sampled positions alone (§5): `F = M2 r̈_cm`, `φ` from
@@ -639,9 +646,19 @@ fn inverse_dynamics(model: &Model, samples: &mut [Sample], h: f64) {
         let s = &*samples;
         let ax = second_derivative(i, n, h, |j| s[j + 1].cm_x_m - s[j].cm_x_m);
         let ay = second_derivative(i, n, h, |j| s[j + 1].cm_y_m - s[j].cm_y_m);
-        let shaft =
-            |j: usize| (s[j].head_y_m - s[j].hands_y_m).atan2(s[j].head_x_m - s[j].hands_x_m);
-        let phi_ddot = second_derivative(i, n, h, |j| wrap_angle(shaft(j + 1) - shaft(j)));
+        let shaft = |j: usize| {
+            (
+                s[j].head_x_m - s[j].hands_x_m,
+                s[j].head_y_m - s[j].hands_y_m,
+            )
+        };
+        // The turn of the hands→head direction from sample j to j+1, in (−π, π]: the
+        // difference of the unwrapped angles, from one atan2 of the cross and dot products.
+        let turn = |j: usize| {
+            let (u, w) = (shaft(j), shaft(j + 1));
+            (u.0 * w.1 - u.1 * w.0).atan2(u.0 * w.0 + u.1 * w.1)
+        };
+        let phi_ddot = second_derivative(i, n, h, turn);
         let (fx, fy) = (p.club_mass_kg * ax, p.club_mass_kg * ay);
         let (rx, ry) = (s[i].hands_x_m - s[i].cm_x_m, s[i].hands_y_m - s[i].cm_y_m);
         let moment = rx * fy - ry * fx;

@@ -141,10 +141,10 @@ fn samples_fall_on_whole_multiples_of_the_interval() {
 
 #[test]
 fn energy_is_conserved_to_the_integrators_tolerance() {
-    // The integrator keeps the local error per step below `tolerance` relative to the state;
-    // over the few dozen steps of these windows the energy, relative to the kinetic energy
-    // that sets its scale, may drift by a small multiple of that.
-    const DRIFT_PER_TOLERANCE: f64 = 100.0;
+    // The integrator keeps the error of each step below `tolerance` relative to the state,
+    // so the energy, relative to the kinetic energy that sets its scale, may drift by a small
+    // multiple of it over the steps of a window (about 3× over ±0.1 s).
+    const DRIFT_PER_TOLERANCE: f64 = 10.0;
     for is in [0.0, 0.05, 0.1] {
         let model = model_with_squaring(is);
         for (window_s, tolerance) in [(0.01, 1e-10), (0.1, 1e-10), (0.1, 1e-7)] {
