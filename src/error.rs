@@ -1,0 +1,338 @@
+//! The one error type of the service, rendered as RFC 9457 problem details.
+//!
+//! Every failure a client can see — a body that is not JSON, a field out of range, a request
+//! over a limit, an unknown route — becomes an [`ApiError`], and every [`ApiError`] becomes the
+//! same `application/problem+json` document, so that clients parse one shape.
+
+use std::time::Duration;
+
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use nearimpact_solver::SolverError;
+use serde::Serialize;
+use utoipa::ToSchema;
+
+/// The media type of every error response.
+pub const PROBLEM_JSON: &str = "application/problem+json";
+
+/// One offending input.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, ToSchema)]
+#[schema(example = json!({"field": "swing.xi", "message": "xi = -1: must be greater than 0"}))]
+pub struct FieldError {
+    /// Path of the offending input in the request: `swing.xi`, `model.club_length_m`,
+    /// `swings[3].y_frac`, `search.xi.steps`; a bare name for a query parameter (`xi`).
+    pub field: String,
+    /// What is wrong with it, in words.
+    pub message: String,
+}
+
+impl FieldError {
+    /// An error about `field`.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        FieldError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// An RFC 9457 problem details document, the body of every error response.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({
+    "type": "urn:nearimpact:problem:invalid-input",
+    "title": "Invalid input",
+    "status": 422,
+    "detail": "1 input is invalid or physically infeasible",
+    "errors": [{"field": "swing.xi", "message": "xi = -1: must be greater than 0"}]
+}))]
+pub struct Problem {
+    /// URI naming the kind of problem: `urn:nearimpact:problem:` followed by
+    /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input`,
+    /// `limit-exceeded`, `not-found`, `method-not-allowed`, `timeout` or `internal`.
+    #[serde(rename = "type")]
+    pub type_uri: String,
+    /// Short summary of the kind of problem; the same for every occurrence of a `type`.
+    pub title: String,
+    /// The HTTP status code.
+    pub status: u16,
+    /// What went wrong with this request, in words.
+    pub detail: String,
+    /// Each offending input (empty when the problem is not about a field).
+    pub errors: Vec<FieldError>,
+}
+
+/// Everything that can go wrong with a request.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ApiError {
+    /// 400: the body is not well-formed JSON.
+    MalformedJson {
+        /// Where and how the JSON broke (line and column).
+        detail: String,
+    },
+    /// 415: the body is not declared as `application/json`.
+    UnsupportedMediaType {
+        /// The `Content-Type` the request declared, if any.
+        found: Option<String>,
+    },
+    /// 413: the body is larger than the limit.
+    PayloadTooLarge {
+        /// The limit, bytes.
+        limit_bytes: usize,
+    },
+    /// 422: well-formed but invalid or physically infeasible input.
+    InvalidInput {
+        /// Each offending input.
+        errors: Vec<FieldError>,
+    },
+    /// 422: the request asks for more work than a configured limit allows.
+    LimitExceeded {
+        /// The input that sets the amount of work.
+        field: String,
+        /// The limit's name (its command-line option) and value, e.g. `max_batch = 10000`.
+        limit: String,
+        /// What was asked for, in words.
+        requested: String,
+    },
+    /// 404: no such route.
+    NotFound {
+        /// The path asked for.
+        path: String,
+    },
+    /// 405: the route exists but not with this method.
+    MethodNotAllowed {
+        /// The method used.
+        method: String,
+        /// The path asked for.
+        path: String,
+        /// The methods the route has, as in the `Allow` header.
+        allowed: Option<String>,
+    },
+    /// 503: the request took longer than the configured timeout.
+    Timeout {
+        /// The timeout.
+        after: Duration,
+    },
+    /// 500: a bug. Its cause is logged where it happened and never sent to the client.
+    Internal,
+}
+
+impl ApiError {
+    /// A 422 about one field.
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        ApiError::InvalidInput {
+            errors: vec![FieldError::new(field, message)],
+        }
+    }
+
+    /// A solver error about the input at `field` (already in the request's naming).
+    pub fn from_solver(err: &SolverError, field: impl Into<String>) -> Self {
+        ApiError::invalid(field, err.to_string())
+    }
+
+    /// The same error with every field path placed under `prefix` (`swing`, `swings[3]`,
+    /// `model`): the conversions of nested objects name fields relative to themselves.
+    #[must_use]
+    pub fn within(self, prefix: &str) -> Self {
+        match self {
+            ApiError::InvalidInput { errors } => ApiError::InvalidInput {
+                errors: errors
+                    .into_iter()
+                    .map(|e| FieldError::new(join_path(prefix, &e.field), e.message))
+                    .collect(),
+            },
+            ApiError::LimitExceeded {
+                field,
+                limit,
+                requested,
+            } => ApiError::LimitExceeded {
+                field: join_path(prefix, &field),
+                limit,
+                requested,
+            },
+            other => other,
+        }
+    }
+
+    /// The HTTP status of this error.
+    pub fn status(&self) -> StatusCode {
+        match self {
+            ApiError::MalformedJson { .. } => StatusCode::BAD_REQUEST,
+            ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
+            ApiError::InvalidInput { .. } | ApiError::LimitExceeded { .. } => {
+                StatusCode::UNPROCESSABLE_ENTITY
+            }
+            ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
+            ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
+            ApiError::Timeout { .. } => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Internal => StatusCode::INTERNAL_SERVER_ERROR,
+        }
+    }
+
+    /// The problem details document of this error.
+    pub fn problem(&self) -> Problem {
+        let (slug, title, detail, errors) = match self {
+            ApiError::MalformedJson { detail } => (
+                "malformed-json",
+                "Malformed JSON",
+                format!("the body is not well-formed JSON: {detail}"),
+                Vec::new(),
+            ),
+            ApiError::UnsupportedMediaType { found } => (
+                "unsupported-media-type",
+                "Unsupported media type",
+                match found {
+                    Some(found) => {
+                        format!("the body is declared as `{found}`; send it as `application/json`")
+                    }
+                    None => "the request has no Content-Type; send the body as \
+                             `application/json`"
+                        .to_string(),
+                },
+                Vec::new(),
+            ),
+            ApiError::PayloadTooLarge { limit_bytes } => (
+                "payload-too-large",
+                "Payload too large",
+                format!("the body is larger than the limit of {limit_bytes} bytes"),
+                Vec::new(),
+            ),
+            ApiError::InvalidInput { errors } => (
+                "invalid-input",
+                "Invalid input",
+                match errors.len() {
+                    1 => "1 input is invalid or physically infeasible".to_string(),
+                    n => format!("{n} inputs are invalid or physically infeasible"),
+                },
+                errors.clone(),
+            ),
+            ApiError::LimitExceeded {
+                field,
+                limit,
+                requested,
+            } => (
+                "limit-exceeded",
+                "Limit exceeded",
+                format!("the request asks for more work than the limit {limit} allows"),
+                vec![FieldError::new(
+                    field.clone(),
+                    format!("{requested}: over the limit {limit}"),
+                )],
+            ),
+            ApiError::NotFound { path } => (
+                "not-found",
+                "Not found",
+                format!("there is no route {path}; GET /docs lists them"),
+                Vec::new(),
+            ),
+            ApiError::MethodNotAllowed {
+                method,
+                path,
+                allowed,
+            } => (
+                "method-not-allowed",
+                "Method not allowed",
+                match allowed {
+                    Some(allowed) => format!("{path} does not take {method}; it takes {allowed}"),
+                    None => format!("{path} does not take {method}"),
+                },
+                Vec::new(),
+            ),
+            ApiError::Timeout { after } => (
+                "timeout",
+                "Timeout",
+                format!(
+                    "the request took longer than {} s; ask for less work",
+                    after.as_secs_f64()
+                ),
+                Vec::new(),
+            ),
+            ApiError::Internal => (
+                "internal",
+                "Internal error",
+                "the service failed to answer; the cause has been logged".to_string(),
+                Vec::new(),
+            ),
+        };
+        Problem {
+            type_uri: format!("urn:nearimpact:problem:{slug}"),
+            title: title.to_string(),
+            status: self.status().as_u16(),
+            detail,
+            errors,
+        }
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let body = match serde_json::to_vec(&self.problem()) {
+            Ok(body) => body,
+            // A struct of strings and an integer always serialises; keep a body regardless.
+            Err(_) => br#"{"type":"urn:nearimpact:problem:internal","title":"Internal error","status":500,"detail":"","errors":[]}"#.to_vec(),
+        };
+        let mut response = (self.status(), body).into_response();
+        response
+            .headers_mut()
+            .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
+        if let ApiError::MethodNotAllowed {
+            allowed: Some(allowed),
+            ..
+        } = &self
+        {
+            if let Ok(value) = HeaderValue::from_str(allowed) {
+                response.headers_mut().insert(header::ALLOW, value);
+            }
+        }
+        response
+    }
+}
+
+/// `prefix.field`, or `prefix[3]` style when `field` is an index, or `prefix` alone.
+fn join_path(prefix: &str, field: &str) -> String {
+    match (prefix.is_empty(), field.is_empty()) {
+        (true, _) => field.to_string(),
+        (false, true) => prefix.to_string(),
+        (false, false) if field.starts_with('[') => format!("{prefix}{field}"),
+        (false, false) => format!("{prefix}.{field}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nested_errors_are_placed_under_their_prefix() {
+        let err = ApiError::invalid("xi", "bad")
+            .within("swings[3]")
+            .within("");
+        assert_eq!(
+            err,
+            ApiError::InvalidInput {
+                errors: vec![FieldError::new("swings[3].xi", "bad")]
+            }
+        );
+        assert_eq!(join_path("swings", "[3]"), "swings[3]");
+        assert_eq!(join_path("swing", ""), "swing");
+    }
+
+    #[test]
+    fn every_error_renders_its_own_status_in_the_body() {
+        let all = [
+            ApiError::MalformedJson { detail: "x".into() },
+            ApiError::UnsupportedMediaType { found: None },
+            ApiError::PayloadTooLarge { limit_bytes: 1 },
+            ApiError::invalid("a", "b"),
+            ApiError::NotFound { path: "/x".into() },
+            ApiError::Internal,
+        ];
+        for err in all {
+            assert_eq!(err.problem().status, err.status().as_u16());
+            assert!(err
+                .problem()
+                .type_uri
+                .starts_with("urn:nearimpact:problem:"));
+        }
+    }
+}

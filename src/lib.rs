@@ -1,0 +1,317 @@
+//! # nearimpact
+//!
+//! An HTTP service for the forces and torques on a golf club near impact, from R. D. Grober's
+//! double-pendulum model ("Forces and Torques Near to Impact in the Golf Swing", 2020), backed
+//! by the `nearimpact-solver` crate. It is stateless: every answer depends on the request alone.
+//!
+//! * `GET /couples`, `POST /couples` — the impact state of one swing or of a batch: the couples
+//!   at the hub and at the hands, the force at the hands and its moment, the torques.
+//! * `POST /simulate` — the motion near impact under constant couples, with the forces
+//!   recovered from the motion by inverse dynamics.
+//! * `POST /fit` — the impact state that best matches a measured force, moment and couple.
+//! * `GET /model`, `GET /healthz`, `GET /openapi.json`, `GET /docs`.
+//!
+//! ```no_run
+//! # async fn serve() -> std::io::Result<()> {
+//! let listener = tokio::net::TcpListener::bind("127.0.0.1:8080").await?;
+//! nearimpact::run(listener, nearimpact::Config::default(), std::future::pending()).await
+//! # }
+//! ```
+//!
+//! ## Layout
+//!
+//! * [`config`] — the configuration and the binary's command line.
+//! * [`routes`] — one file per endpoint: its request and response types and its handler.
+//! * [`schema`] — the types several routes share: `model`, `swing`, `ImpactState`.
+//! * [`error`] — the one error type, rendered as RFC 9457 problem details.
+//! * [`extract`] — JSON and query extractors whose rejections are that error type.
+//! * this file — the router, the middleware stack, the OpenAPI document, and [`run`].
+
+pub mod config;
+pub mod error;
+pub mod extract;
+mod respond;
+pub mod routes;
+pub mod schema;
+
+use std::any::Any;
+use std::future::Future;
+use std::sync::Arc;
+
+use axum::body::{Body, Bytes};
+use axum::extract::{DefaultBodyLimit, Request, State};
+use axum::http::{header, HeaderValue, Method, StatusCode, Uri};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::serve::ListenerExt;
+use axum::Router;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::compression::CompressionLayer;
+use tower_http::cors::{AllowOrigin, CorsLayer};
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::{DefaultOnResponse, TraceLayer};
+use tower_http::LatencyUnit;
+use utoipa::OpenApi;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_swagger_ui::SwaggerUi;
+
+pub use config::{Cli, Config, LogFormat};
+pub use error::ApiError;
+
+/// What every handler can see: the configuration and the rendered OpenAPI document.
+#[derive(Debug)]
+pub struct AppState {
+    /// The configuration the service was built with.
+    pub config: Config,
+    /// `GET /openapi.json`'s body.
+    openapi_json: Bytes,
+}
+
+/// The parts of the OpenAPI document that are not a route: its description and tags.
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "nearimpact",
+        description = "Forces and torques on a golf club near impact, from R. D. Grober's \
+            double-pendulum model (\"Forces and Torques Near to Impact in the Golf Swing\", 2020).\n\n\
+            SI units inside; every dimensional field names its unit as a suffix (`_m`, `_m_s`, \
+            `_rad_s2`, `_n_m`, ...). Golfers' units are accepted on input: `club_speed_mph`, \
+            `delta_in`, `y_in`, `y_frac`. Errors are RFC 9457 `application/problem+json` \
+            documents naming each offending field.\n\n\
+            Coordinates: the hub (mid-sternum) is the origin; x points from the hub \
+            perpendicular to the target line, y along it in the direction the club head moves. \
+            `θ` is the arms' angle and `φ` the club's, both from the x axis; `α = θ − φ`. \
+            `Kθ` (at the hub) increases `θ`; `Kα` (at the hands) increases `φ` relative to `θ`."
+    ),
+    tags(
+        (name = "couples", description = "The state of the club at impact"),
+        (name = "simulate", description = "The motion near impact"),
+        (name = "fit", description = "Fitting the model to measured forces and torques"),
+        (name = "model", description = "The model's parameters"),
+        (name = "service", description = "Health and this document"),
+    ),
+    components(schemas(error::Problem, error::FieldError))
+)]
+struct ApiDoc;
+
+/// The router and the document, from one registration.
+fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
+    OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .merge(routes::router())
+        .split_for_parts()
+}
+
+/// The service's OpenAPI 3.1 document.
+///
+/// # Example
+/// ```
+/// let doc = nearimpact::openapi();
+/// assert!(doc.paths.paths.contains_key("/couples"));
+/// ```
+pub fn openapi() -> utoipa::openapi::OpenApi {
+    documented().1
+}
+
+/// The OpenAPI document as served by `GET /openapi.json` and committed as
+/// `openapi/openapi.json`: pretty-printed, with a trailing newline.
+///
+/// # Example
+/// ```
+/// let json = nearimpact::openapi_json();
+/// assert!(json.starts_with("{\n") && json.ends_with("}\n"));
+/// ```
+pub fn openapi_json() -> String {
+    render_openapi(&openapi())
+}
+
+fn render_openapi(doc: &utoipa::openapi::OpenApi) -> String {
+    // Serialising a document of strings, maps and numbers cannot fail.
+    let mut json = serde_json::to_string_pretty(doc).unwrap_or_default();
+    json.push('\n');
+    json
+}
+
+/// The whole service: every route, `/docs`, the fallbacks and the middleware stack.
+///
+/// # Example
+/// ```
+/// let app = nearimpact::app(&nearimpact::Config::default());
+/// # let _ = app;
+/// ```
+pub fn app(config: &Config) -> Router {
+    let (router, doc) = documented();
+    let state = Arc::new(AppState {
+        config: config.clone(),
+        openapi_json: Bytes::from(render_openapi(&doc)),
+    });
+    // The document is served by our own route, so the UI is only pointed at it; the
+    // validator would send the document to an outside service.
+    let docs = SwaggerUi::new("/docs")
+        .config(utoipa_swagger_ui::Config::new(["/openapi.json"]).validator_url("none"));
+    let router = router
+        .merge(docs)
+        .fallback(not_found)
+        .layer(DefaultBodyLimit::max(config.body_limit_bytes))
+        .with_state(state);
+    with_service_layers(router, config)
+}
+
+/// Wraps `router` in the middleware every response goes through, outermost first: one log
+/// line per request, gzip, CORS, problem details for errors produced outside the handlers,
+/// the request timeout, and a catch for panics. [`app`] uses it; it is public so that a
+/// comparison server can be measured on exactly the same stack.
+///
+/// # Example
+/// ```
+/// use axum::{routing::get, Router};
+/// let config = nearimpact::Config::default();
+/// let bare = Router::new().route("/ping", get(|| async { "pong" }));
+/// let app = nearimpact::with_service_layers(bare, &config);
+/// # let _ = app;
+/// ```
+pub fn with_service_layers(router: Router, config: &Config) -> Router {
+    let trace = TraceLayer::new_for_http()
+        .make_span_with(|req: &Request<Body>| {
+            tracing::info_span!("request", method = %req.method(), path = %req.uri().path())
+        })
+        .on_request(())
+        .on_response(
+            DefaultOnResponse::new()
+                .level(tracing::Level::INFO)
+                .latency_unit(LatencyUnit::Micros),
+        )
+        .on_failure(());
+    // Layers on a `Router` wrap each route; nesting the whole router as one service lets
+    // them see its final answers too, such as the 405 with its `Allow` header.
+    Router::new()
+        .fallback_service(router)
+        .layer(CatchPanicLayer::custom(panic_response))
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::SERVICE_UNAVAILABLE,
+            config.request_timeout,
+        ))
+        .layer(middleware::from_fn_with_state(
+            Arc::new(config.clone()),
+            problem_for_bare_errors,
+        ))
+        .layer(cors(&config.cors_origins))
+        .layer(CompressionLayer::new())
+        .layer(trace)
+}
+
+/// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.
+fn cors(origins: &[String]) -> CorsLayer {
+    let layer = CorsLayer::new()
+        .allow_methods([Method::GET, Method::POST])
+        .allow_headers([header::CONTENT_TYPE, header::ACCEPT]);
+    if origins.iter().any(|o| o == "*") {
+        layer.allow_origin(AllowOrigin::any())
+    } else {
+        // The command line checks that each origin is a valid header value.
+        let list: Vec<HeaderValue> = origins
+            .iter()
+            .filter_map(|o| HeaderValue::from_str(o).ok())
+            .collect();
+        layer.allow_origin(AllowOrigin::list(list))
+    }
+}
+
+/// 404 for every path no route matches.
+async fn not_found(uri: Uri) -> ApiError {
+    ApiError::NotFound {
+        path: uri.path().to_string(),
+    }
+}
+
+/// Errors answered by axum or by middleware (405 from the method router, 503 from the
+/// timeout, a 404 inside `/docs`) come with an empty or plain-text body; this gives them the
+/// same problem details as the handlers' errors.
+async fn problem_for_bare_errors(
+    State(config): State<Arc<Config>>,
+    req: Request,
+    next: Next,
+) -> Response {
+    let method = req.method().clone();
+    let uri = req.uri().clone();
+    let response = next.run(req).await;
+    let status = response.status();
+    if !(status.is_client_error() || status.is_server_error()) {
+        return response;
+    }
+    let is_problem = response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes() == error::PROBLEM_JSON.as_bytes());
+    if is_problem {
+        return response;
+    }
+    let err = match status {
+        StatusCode::NOT_FOUND => ApiError::NotFound {
+            path: uri.path().to_string(),
+        },
+        StatusCode::METHOD_NOT_ALLOWED => ApiError::MethodNotAllowed {
+            method: method.to_string(),
+            path: uri.path().to_string(),
+            allowed: response
+                .headers()
+                .get(header::ALLOW)
+                .and_then(|v| v.to_str().ok())
+                .map(str::to_string),
+        },
+        StatusCode::PAYLOAD_TOO_LARGE => ApiError::PayloadTooLarge {
+            limit_bytes: config.body_limit_bytes,
+        },
+        StatusCode::UNSUPPORTED_MEDIA_TYPE => ApiError::UnsupportedMediaType { found: None },
+        StatusCode::REQUEST_TIMEOUT | StatusCode::SERVICE_UNAVAILABLE => ApiError::Timeout {
+            after: config.request_timeout,
+        },
+        StatusCode::INTERNAL_SERVER_ERROR => ApiError::Internal,
+        _ => return response,
+    };
+    err.into_response()
+}
+
+/// The answer to a request whose handler panicked. There should be none: this logs the
+/// panic, which is a bug, and answers 500 without sending its details to the client.
+fn panic_response(panic: Box<dyn Any + Send + 'static>) -> Response<Body> {
+    let message = panic
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .or_else(|| panic.downcast_ref::<&str>().copied())
+        .unwrap_or("(no message)");
+    tracing::error!(panic = message, "a request handler panicked");
+    ApiError::Internal.into_response()
+}
+
+/// Serves [`app`] on `listener` until `shutdown` completes, then lets the requests in flight
+/// finish and returns.
+///
+/// # Errors
+/// The listener's I/O error, if accepting connections fails for good.
+///
+/// # Example
+/// ```no_run
+/// # async fn serve() -> std::io::Result<()> {
+/// let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await?;
+/// let stop = async { let _ = tokio::signal::ctrl_c().await; };
+/// nearimpact::run(listener, nearimpact::Config::default(), stop).await
+/// # }
+/// ```
+pub async fn run<F>(
+    listener: tokio::net::TcpListener,
+    config: Config,
+    shutdown: F,
+) -> std::io::Result<()>
+where
+    F: Future<Output = ()> + Send + 'static,
+{
+    // Responses are written whole; waiting to coalesce small packets only adds latency.
+    let listener = listener.tap_io(|tcp| {
+        if let Err(err) = tcp.set_nodelay(true) {
+            tracing::warn!(error = %err, "could not set TCP_NODELAY");
+        }
+    });
+    axum::serve(listener, app(&config))
+        .with_graceful_shutdown(shutdown)
+        .await
+}

@@ -1,0 +1,185 @@
+//! `GET /couples` and `POST /couples`: the impact state of one swing or of a batch.
+
+use std::sync::Arc;
+
+use axum::extract::State;
+use axum::response::Response;
+use nearimpact_solver::Model;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::error::{ApiError, FieldError, Problem};
+use crate::extract::{Json, Query};
+use crate::respond::respond;
+use crate::routes::run_blocking;
+use crate::schema::impact::impact_state;
+use crate::schema::model::model_from;
+use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::AppState;
+
+/// One swing (`swing`) or a batch of swings (`swings`) under one model. Give exactly one of
+/// `swing` and `swings`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(examples(
+    json!({"swing": {"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5}}),
+    json!({
+        "model": {"club_length_m": 1.092},
+        "swings": [
+            {"club_speed_mph": 100.0, "xi": 1.0, "y_frac": 0.5},
+            {"club_speed_m_s": 52.08, "delta_in": 3.0, "xi": 0.9, "y_frac": 0.25},
+            {"club_speed_mph": 100.0, "y_frac": 1.5}
+        ]
+    })
+))]
+pub struct CouplesRequest {
+    /// The model; omitted parameters take the paper's defaults.
+    pub model: Option<ModelSpec>,
+    /// One swing: the answer is one `ImpactState`.
+    pub swing: Option<SwingSpec>,
+    /// A batch of swings (at most `--max-batch`, default 10000): the answer has one entry per
+    /// swing, in order.
+    pub swings: Option<Vec<SwingSpec>>,
+}
+
+/// The answer to `POST /couples`: an `ImpactState` for `swing`, a `CouplesBatch` for `swings`.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(untagged)]
+// Built once per request and serialised at once: boxing would only add an allocation.
+#[allow(clippy::large_enum_variant)]
+pub enum CouplesResponse {
+    /// The impact state of `swing`.
+    Single(ImpactState),
+    /// The results of `swings`.
+    Batch(CouplesBatch),
+}
+
+/// The results of a batch, one per swing in the order given.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct CouplesBatch {
+    /// One entry per swing: its impact state, or the error that made it infeasible.
+    pub results: Vec<BatchEntry>,
+}
+
+/// The impact state of one swing of a batch, or why there is none.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(untagged)]
+// Most entries of a batch are states: boxing them would allocate once per swing.
+#[allow(clippy::large_enum_variant)]
+pub enum BatchEntry {
+    /// The swing's impact state.
+    State(ImpactState),
+    /// The swing is invalid or infeasible.
+    Error(BatchError),
+}
+
+/// Why one swing of a batch has no impact state.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"error": {"field": "swings[2].y_frac", "message": "y_frac = 1.5: must be between 0 and 1 (y / y_max)"}}))]
+pub struct BatchError {
+    /// The offending input, with its path in the request (`swings[3].y_frac`).
+    pub error: FieldError,
+}
+
+/// The impact state of one swing, from query parameters, under the default model.
+#[utoipa::path(
+    get,
+    path = "/couples",
+    tag = "couples",
+    params(SwingSpec),
+    responses(
+        (status = 200, description = "The impact state", body = ImpactState),
+        (status = 422, description = "Invalid or infeasible swing; each offending parameter is named",
+         content_type = "application/problem+json", body = Problem),
+    )
+)]
+pub(crate) async fn get_couples(Query(spec): Query<SwingSpec>) -> Result<Response, ApiError> {
+    let swing = SwingInput::try_from(&spec)?;
+    let state = impact_state(&Model::paper(), &swing, "")?;
+    Ok(respond(&state))
+}
+
+/// The impact state of one swing, or of each swing of a batch, under one model: the couples
+/// `Kθ` and `Kα`, the force at the hands and its moment, the torques, the angles and rates.
+#[utoipa::path(
+    post,
+    path = "/couples",
+    tag = "couples",
+    request_body = CouplesRequest,
+    responses(
+        (status = 200, description = "An `ImpactState` for `swing`; `{\"results\": [...]}` for `swings`",
+         body = CouplesResponse),
+        (status = 400, description = "The body is not JSON", content_type = "application/problem+json", body = Problem),
+        (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
+        (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
+        (status = 422, description = "Invalid or infeasible input, or a batch over `--max-batch`; each offending field is named. \
+            In a batch, a swing that is invalid or infeasible gets an error entry instead.",
+         content_type = "application/problem+json", body = Problem),
+    )
+)]
+pub(crate) async fn post_couples(
+    State(state): State<Arc<AppState>>,
+    Json(request): Json<CouplesRequest>,
+) -> Result<Response, ApiError> {
+    let model = model_from(request.model.as_ref())?;
+    match (request.swing, request.swings) {
+        (Some(spec), None) => {
+            let swing = SwingInput::try_from(&spec).map_err(|e| e.within("swing"))?;
+            let single = impact_state(&model, &swing, "swing")?;
+            Ok(respond(&CouplesResponse::Single(single)))
+        }
+        (None, Some(specs)) => {
+            let max_batch = state.config.max_batch;
+            if specs.len() > max_batch {
+                return Err(ApiError::LimitExceeded {
+                    field: "swings".into(),
+                    limit: format!("max_batch = {max_batch}"),
+                    requested: format!("{} swings", specs.len()),
+                });
+            }
+            let results = run_blocking(move || batch(&model, &specs)).await?;
+            Ok(respond(&CouplesResponse::Batch(CouplesBatch { results })))
+        }
+        (Some(_), Some(_)) => Err(ApiError::InvalidInput {
+            errors: ["swing", "swings"]
+                .into_iter()
+                .map(|field| FieldError::new(field, "give either `swing` or `swings`, not both"))
+                .collect(),
+        }),
+        (None, None) => Err(ApiError::invalid(
+            "swing",
+            "required: give one swing as `swing` or a batch as `swings`",
+        )),
+    }
+}
+
+/// Each swing's impact state or error, so that one bad shot does not sink a session of shots.
+fn batch(model: &Model, specs: &[SwingSpec]) -> Vec<BatchEntry> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, spec)| {
+            let path = format!("swings[{i}]");
+            let state = SwingInput::try_from(spec)
+                .map_err(|e| e.within(&path))
+                .and_then(|swing| impact_state(model, &swing, &path));
+            match state {
+                Ok(state) => BatchEntry::State(state),
+                Err(err) => BatchEntry::Error(BatchError {
+                    error: first_field_error(err, &path),
+                }),
+            }
+        })
+        .collect()
+}
+
+/// The first offending field of `err` (for two fields of one unit group, whose messages
+/// each name both, the first says it all).
+fn first_field_error(err: ApiError, path: &str) -> FieldError {
+    let problem = err.problem();
+    problem
+        .errors
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| FieldError::new(path, problem.detail))
+}

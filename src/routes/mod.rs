@@ -1,0 +1,41 @@
+//! The routes, one file each, registered through utoipa-axum so that the router and the
+//! OpenAPI document come from one registration and cannot drift.
+
+pub mod couples;
+pub mod fit;
+pub mod meta;
+pub mod simulate;
+
+use std::sync::Arc;
+
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+use crate::error::ApiError;
+use crate::AppState;
+
+/// Every documented route.
+pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
+    OpenApiRouter::new()
+        .routes(routes!(meta::healthz))
+        .routes(routes!(meta::openapi_json))
+        .routes(routes!(meta::model))
+        .routes(routes!(couples::get_couples, couples::post_couples))
+        .routes(routes!(simulate::simulate))
+        .routes(routes!(fit::fit))
+}
+
+/// Runs CPU-heavy work on tokio's blocking pool, off the threads that serve requests.
+///
+/// # Errors
+/// [`ApiError::Internal`] if the work panicked (a bug; the panic is logged).
+pub(crate) async fn run_blocking<T, F>(work: F) -> Result<T, ApiError>
+where
+    F: FnOnce() -> T + Send + 'static,
+    T: Send + 'static,
+{
+    tokio::task::spawn_blocking(work).await.map_err(|err| {
+        tracing::error!(error = %err, "a blocking computation failed");
+        ApiError::Internal
+    })
+}

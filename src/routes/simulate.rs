@@ -1,0 +1,330 @@
+//! `POST /simulate`: the motion near impact under constant couples, with the forces recovered
+//! from the sampled motion by inverse dynamics.
+
+use std::sync::Arc;
+
+use axum::extract::State;
+use axum::response::Response;
+use nearimpact_solver::{self as solver, Couples, SimOptions, SolverError};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::error::{ApiError, Problem};
+use crate::extract::Json;
+use crate::respond::respond;
+use crate::routes::run_blocking;
+use crate::schema::impact::{first_non_finite, impact_state, locate};
+use crate::schema::model::model_from;
+use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::AppState;
+
+/// A simulation: a swing, a window of time around impact, and optionally the couples.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({
+    "swing": {"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5},
+    "t_start_s": -0.01,
+    "t_end_s": 0.01,
+    "sample_interval_s": 0.0005
+}))]
+pub struct SimulateRequest {
+    /// The model; omitted parameters take the paper's defaults.
+    pub model: Option<ModelSpec>,
+    /// The swing whose impact state the motion passes through at `t = 0`.
+    pub swing: SwingSpec,
+    /// Start of the window, s, ≤ 0 (default: -0.01).
+    #[schema(example = -0.01)]
+    pub t_start_s: Option<f64>,
+    /// End of the window, s, ≥ 0; the window `t_end_s − t_start_s` is at most 1 s
+    /// (default: 0.01).
+    #[schema(example = 0.01)]
+    pub t_end_s: Option<f64>,
+    /// Interval between samples, s, > 0. Samples fall on whole multiples of it, so `t = 0`
+    /// is always one; the window holds at most `--max-samples` (default 200000) and at least
+    /// the few the inverse dynamics need (default: 0.0005).
+    #[schema(example = 0.0005)]
+    pub sample_interval_s: Option<f64>,
+    /// Constant couples to use instead of those required at impact (each omitted one keeps
+    /// its impact value).
+    pub couples: Option<CouplesOverride>,
+}
+
+/// Couples that override those required at impact.
+#[derive(Debug, Clone, Copy, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"k_alpha_n_m": 0.0}))]
+pub struct CouplesOverride {
+    /// `Kθ`, the constant couple at the hub, N m (default: the value required at impact).
+    pub k_theta_n_m: Option<f64>,
+    /// `Kα`, the constant couple at the hands, N m (default: the value required at impact).
+    pub k_alpha_n_m: Option<f64>,
+}
+
+/// A simulated motion.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SimulateResponse {
+    /// The impact state the motion passes through at `t = 0`.
+    pub impact: ImpactState,
+    /// `Kθ` used throughout, N m.
+    pub k_theta_n_m: f64,
+    /// `Kα` used throughout, N m.
+    pub k_alpha_n_m: f64,
+    /// The samples, in time order; the one at `t_s` = 0 is the impact state.
+    pub samples: Vec<Sample>,
+}
+
+/// The club at one instant of a simulation: the theory's values, and the inverse-dynamics
+/// recovery (`inv_*`) computed from the sampled motion alone, as from motion capture.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct Sample {
+    /// Time from impact, s.
+    pub t_s: f64,
+    /// `θ`, the proximal arm's angle from the x axis, rad.
+    pub theta_rad: f64,
+    /// `φ`, the club's angle from the x axis, rad.
+    pub phi_rad: f64,
+    /// `α = θ − φ`, the release angle, rad.
+    pub alpha_rad: f64,
+    /// `θ̇`, rad/s.
+    pub theta_dot_rad_s: f64,
+    /// `φ̇`, rad/s.
+    pub phi_dot_rad_s: f64,
+    /// `θ̈` from the equations of motion, rad/s².
+    pub theta_ddot_rad_s2: f64,
+    /// `φ̈` from the equations of motion, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// The hands, x, m.
+    pub hands_x_m: f64,
+    /// The hands, y, m.
+    pub hands_y_m: f64,
+    /// The club head, x, m.
+    pub head_x_m: f64,
+    /// The club head, y, m.
+    pub head_y_m: f64,
+    /// The club's centre of mass, x, m.
+    pub cm_x_m: f64,
+    /// The club's centre of mass, y, m.
+    pub cm_y_m: f64,
+    /// The club head's speed, m/s.
+    pub head_speed_m_s: f64,
+    /// `head_x_m − hub_to_line_m`: how far the head is off the target line, m (negative =
+    /// on the hub's side).
+    pub head_offset_m: f64,
+    /// Theory (eqs. 52–55): the force on the club at the hands, x, N.
+    pub force_x_n: f64,
+    /// Theory: the force at the hands, y, N.
+    pub force_y_n: f64,
+    /// Theory: `|F|`, N.
+    pub force_n: f64,
+    /// Theory: `Mα`, the moment of the force about the club's centre of mass, N m.
+    pub moment_of_force_n_m: f64,
+    /// Theory: `Tα = I2,cm φ̈`, the club's total torque about its centre of mass, N m.
+    pub club_torque_n_m: f64,
+    /// The conserved energy `KE − Kθ θ + Kα α`, J: constant along an exact motion.
+    pub energy_j: f64,
+    /// Inverse dynamics: `M2 r̈_cm`, x, from finite differences of the sampled centre of
+    /// mass, N.
+    pub inv_force_x_n: f64,
+    /// Inverse dynamics: the force, y, N.
+    pub inv_force_y_n: f64,
+    /// Inverse dynamics: `Mα` from the recovered force and the sampled shaft, N m.
+    pub inv_moment_of_force_n_m: f64,
+    /// Inverse dynamics: `Tα = I2,cm φ̈` with `φ̈` from finite differences, N m.
+    pub inv_club_torque_n_m: f64,
+    /// Inverse dynamics: `Kα = Tα − Mα`, N m.
+    pub inv_k_alpha_n_m: f64,
+}
+
+impl From<&solver::Sample> for Sample {
+    fn from(s: &solver::Sample) -> Self {
+        Sample {
+            t_s: s.t_s,
+            theta_rad: s.theta_rad,
+            phi_rad: s.phi_rad,
+            alpha_rad: s.alpha_rad,
+            theta_dot_rad_s: s.theta_dot_rad_s,
+            phi_dot_rad_s: s.phi_dot_rad_s,
+            theta_ddot_rad_s2: s.theta_ddot_rad_s2,
+            phi_ddot_rad_s2: s.phi_ddot_rad_s2,
+            hands_x_m: s.hands_x_m,
+            hands_y_m: s.hands_y_m,
+            head_x_m: s.head_x_m,
+            head_y_m: s.head_y_m,
+            cm_x_m: s.cm_x_m,
+            cm_y_m: s.cm_y_m,
+            head_speed_m_s: s.head_speed_m_s,
+            head_offset_m: s.head_offset_m,
+            force_x_n: s.force_x_n,
+            force_y_n: s.force_y_n,
+            force_n: s.force_n,
+            moment_of_force_n_m: s.moment_of_force_n_m,
+            club_torque_n_m: s.club_torque_n_m,
+            energy_j: s.energy_j,
+            inv_force_x_n: s.inv_force_x_n,
+            inv_force_y_n: s.inv_force_y_n,
+            inv_moment_of_force_n_m: s.inv_moment_of_force_n_m,
+            inv_club_torque_n_m: s.inv_club_torque_n_m,
+            inv_k_alpha_n_m: s.inv_k_alpha_n_m,
+        }
+    }
+}
+
+impl Sample {
+    /// The first field that is not a finite number.
+    fn non_finite_field(&self) -> Option<&'static str> {
+        first_non_finite([
+            ("t_s", self.t_s),
+            ("theta_rad", self.theta_rad),
+            ("phi_rad", self.phi_rad),
+            ("alpha_rad", self.alpha_rad),
+            ("theta_dot_rad_s", self.theta_dot_rad_s),
+            ("phi_dot_rad_s", self.phi_dot_rad_s),
+            ("theta_ddot_rad_s2", self.theta_ddot_rad_s2),
+            ("phi_ddot_rad_s2", self.phi_ddot_rad_s2),
+            ("hands_x_m", self.hands_x_m),
+            ("hands_y_m", self.hands_y_m),
+            ("head_x_m", self.head_x_m),
+            ("head_y_m", self.head_y_m),
+            ("cm_x_m", self.cm_x_m),
+            ("cm_y_m", self.cm_y_m),
+            ("head_speed_m_s", self.head_speed_m_s),
+            ("head_offset_m", self.head_offset_m),
+            ("force_x_n", self.force_x_n),
+            ("force_y_n", self.force_y_n),
+            ("force_n", self.force_n),
+            ("moment_of_force_n_m", self.moment_of_force_n_m),
+            ("club_torque_n_m", self.club_torque_n_m),
+            ("energy_j", self.energy_j),
+            ("inv_force_x_n", self.inv_force_x_n),
+            ("inv_force_y_n", self.inv_force_y_n),
+            ("inv_moment_of_force_n_m", self.inv_moment_of_force_n_m),
+            ("inv_club_torque_n_m", self.inv_club_torque_n_m),
+            ("inv_k_alpha_n_m", self.inv_k_alpha_n_m),
+        ])
+    }
+}
+
+/// The simulation's own inputs, as the solver names them in its errors.
+const OPTION_FIELDS: [&str; 5] = [
+    "t_start_s",
+    "t_end_s",
+    "sample_interval_s",
+    "couples.k_theta_n_m",
+    "couples.k_alpha_n_m",
+];
+
+/// Integrates the equations of motion backwards and forwards from the impact state under
+/// constant couples (the ones required at impact unless overridden), samples the motion, and
+/// recovers force, moment and couple from the samples alone by inverse dynamics.
+#[utoipa::path(
+    post,
+    path = "/simulate",
+    tag = "simulate",
+    request_body = SimulateRequest,
+    responses(
+        (status = 200, description = "The sampled motion", body = SimulateResponse),
+        (status = 400, description = "The body is not JSON", content_type = "application/problem+json", body = Problem),
+        (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
+        (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
+        (status = 422, description = "Invalid or infeasible input, a window over 1 s or more samples than `--max-samples`; \
+            each offending field is named", content_type = "application/problem+json", body = Problem),
+    )
+)]
+pub(crate) async fn simulate(
+    State(state): State<Arc<AppState>>,
+    Json(request): Json<SimulateRequest>,
+) -> Result<Response, ApiError> {
+    let model = model_from(request.model.as_ref())?;
+    let swing = SwingInput::try_from(&request.swing).map_err(|e| e.within("swing"))?;
+    let defaults = SimOptions::default();
+    let couples = match request.couples {
+        None => None,
+        Some(CouplesOverride {
+            k_theta_n_m: Some(k_theta_n_m),
+            k_alpha_n_m: Some(k_alpha_n_m),
+        }) => Some(Couples {
+            k_theta_n_m,
+            k_alpha_n_m,
+        }),
+        Some(partial) => {
+            // One couple given: the other keeps the value required at impact.
+            let at_impact = impact_state(&model, &swing, "swing")?;
+            Some(Couples {
+                k_theta_n_m: partial.k_theta_n_m.unwrap_or(at_impact.k_theta_n_m),
+                k_alpha_n_m: partial.k_alpha_n_m.unwrap_or(at_impact.k_alpha_n_m),
+            })
+        }
+    };
+    let options = SimOptions {
+        t_start_s: request.t_start_s.unwrap_or(defaults.t_start_s),
+        t_end_s: request.t_end_s.unwrap_or(defaults.t_end_s),
+        sample_interval_s: request
+            .sample_interval_s
+            .unwrap_or(defaults.sample_interval_s),
+        couples,
+        max_samples: state.config.max_samples,
+        ..defaults
+    };
+    let simulation = run_blocking(move || solver::simulate(&model, &swing.swing, &options))
+        .await?
+        .map_err(|err| locate_simulation_error(&err, &swing, &options))?;
+
+    let impact = ImpactState::from(&simulation.impact);
+    let samples: Vec<Sample> = simulation.samples.iter().map(Sample::from).collect();
+    let non_finite = impact.non_finite_field().or_else(|| {
+        samples
+            .iter()
+            .find_map(Sample::non_finite_field)
+            .or_else(|| {
+                first_non_finite([
+                    ("k_theta_n_m", simulation.couples.k_theta_n_m),
+                    ("k_alpha_n_m", simulation.couples.k_alpha_n_m),
+                ])
+            })
+    });
+    if let Some(field) = non_finite {
+        return Err(ApiError::invalid(
+            "swing",
+            format!(
+                "the simulated {field} is not a finite number: the swing, model or couples are \
+                 too large for double precision"
+            ),
+        ));
+    }
+    Ok(respond(&SimulateResponse {
+        impact,
+        k_theta_n_m: simulation.couples.k_theta_n_m,
+        k_alpha_n_m: simulation.couples.k_alpha_n_m,
+        samples,
+    }))
+}
+
+/// A solver error of a simulation, located in the request.
+fn locate_simulation_error(
+    err: &SolverError,
+    swing: &SwingInput,
+    options: &SimOptions,
+) -> ApiError {
+    match err {
+        SolverError::LimitExceeded {
+            what, requested, ..
+        } if what.contains("sample") => ApiError::LimitExceeded {
+            field: "sample_interval_s".into(),
+            limit: format!("max_samples = {}", options.max_samples),
+            requested: format!(
+                "the window from t_start_s = {} s to t_end_s = {} s every {} s holds {requested} samples",
+                options.t_start_s, options.t_end_s, options.sample_interval_s
+            ),
+        },
+        SolverError::LimitExceeded { .. } => ApiError::LimitExceeded {
+            field: "t_end_s".into(),
+            limit: format!("max_window_s = {} s", options.max_window_s),
+            requested: format!(
+                "the window t_end_s - t_start_s = {} s",
+                options.t_end_s - options.t_start_s
+            ),
+        },
+        _ if OPTION_FIELDS.contains(&err.field()) => ApiError::from_solver(err, err.field()),
+        _ => locate(err, swing, "swing"),
+    }
+}

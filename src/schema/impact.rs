@@ -1,0 +1,224 @@
+//! The `ImpactState` record: everything the model says about the club at impact.
+
+use nearimpact_solver as solver;
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use crate::error::{ApiError, FieldError};
+use crate::schema::model::MODEL_FIELDS;
+use crate::schema::swing::SwingInput;
+
+/// Everything the model says about the club at impact, as one flat record (flat so that it
+/// is also a CSV row). SI units; angles from the x axis, which points from the hub
+/// perpendicular to the target line; y points along the line, in the direction the head moves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct ImpactState {
+    /// `v`, club-head speed at impact, m/s.
+    pub club_speed_m_s: f64,
+    /// `δ`, how far inside full extension the target line lies, m.
+    pub delta_m: f64,
+    /// `ξ = R_c / x_L`, the path's radius of curvature in units of `x_L`; dimensionless.
+    pub xi: f64,
+    /// `y`, the head's position along the target line, m.
+    pub y_m: f64,
+    /// `y / y_max`, dimensionless.
+    pub y_frac: f64,
+    /// `y_max = sqrt(2 R1 δ − δ²)`, the end of the accessible target line, m.
+    pub y_max_m: f64,
+    /// `x_L = R1 + R2 − δ`, the distance from the hub to the target line, m.
+    pub hub_to_line_m: f64,
+    /// `R_c = ξ x_L`, the radius of curvature of the head's path at impact, m.
+    pub radius_of_curvature_m: f64,
+    /// `θ`, the proximal arm's angle from the x axis, rad (positive at impact).
+    pub theta_rad: f64,
+    /// `φ`, the club's angle from the x axis, rad (negative before the end of the line).
+    pub phi_rad: f64,
+    /// `α = θ − φ`, the release angle, rad (positive while the hands lead the head).
+    pub alpha_rad: f64,
+    /// `θ̇`, the proximal arm's angular speed, rad/s.
+    pub theta_dot_rad_s: f64,
+    /// `φ̇`, the club's angular speed, rad/s.
+    pub phi_dot_rad_s: f64,
+    /// `θ̈`, the proximal arm's angular acceleration, rad/s² (≤ 0 when realizable).
+    pub theta_ddot_rad_s2: f64,
+    /// `φ̈`, the club's angular acceleration, rad/s² (≥ 0 when realizable).
+    pub phi_ddot_rad_s2: f64,
+    /// `Kθ`, the constant couple at the hub that increases `θ`, N m.
+    pub k_theta_n_m: f64,
+    /// `Kα`, the constant couple at the hands that increases `φ` relative to `θ`
+    /// (MacKenzie's couple; negative across the realizable region), N m.
+    pub k_alpha_n_m: f64,
+    /// `F_x`, the force the golfer applies to the club at the hands, x component, N.
+    pub force_x_n: f64,
+    /// `F_y`, the force at the hands, y component, N.
+    pub force_y_n: f64,
+    /// `|F|`, the magnitude of the force at the hands, N.
+    pub force_n: f64,
+    /// `Mα`, the moment of the force at the hands about the club's centre of mass
+    /// (MacKenzie's moment of force), N m.
+    pub moment_of_force_n_m: f64,
+    /// `Tα = I2,cm φ̈`, the club's total torque about its centre of mass
+    /// (= `moment_of_force_n_m + k_alpha_n_m`), N m.
+    pub club_torque_n_m: f64,
+    /// `−C cos α θ̈`, the Euler torque in the frame of the hands (eq. 51), N m.
+    pub euler_torque_n_m: f64,
+    /// `C sin α θ̇²`, the centrifugal torque in the frame of the hands (eq. 51), N m.
+    pub centrifugal_torque_n_m: f64,
+    /// `−Is (φ̈ − θ̈)`, the face-squaring torque of section IX.C (0 when `Is` = 0), N m.
+    pub squaring_torque_n_m: f64,
+    /// The hands (the hinge), x, m.
+    pub hands_x_m: f64,
+    /// The hands, y, m.
+    pub hands_y_m: f64,
+    /// The club head, x, m (equals `hub_to_line_m`).
+    pub head_x_m: f64,
+    /// The club head, y, m (equals `y_m`).
+    pub head_y_m: f64,
+    /// The club's centre of mass, x, m.
+    pub cm_x_m: f64,
+    /// The club's centre of mass, y, m.
+    pub cm_y_m: f64,
+    /// `θ̈ ≤ 0` and `φ̈ ≥ 0`: the arms slow while the club speeds up, as golfers can do.
+    pub realizable: bool,
+}
+
+impl From<&solver::ImpactState> for ImpactState {
+    fn from(s: &solver::ImpactState) -> Self {
+        ImpactState {
+            club_speed_m_s: s.club_speed_m_s,
+            delta_m: s.delta_m,
+            xi: s.xi,
+            y_m: s.y_m,
+            y_frac: s.y_frac,
+            y_max_m: s.y_max_m,
+            hub_to_line_m: s.hub_to_line_m,
+            radius_of_curvature_m: s.radius_of_curvature_m,
+            theta_rad: s.theta_rad,
+            phi_rad: s.phi_rad,
+            alpha_rad: s.alpha_rad,
+            theta_dot_rad_s: s.theta_dot_rad_s,
+            phi_dot_rad_s: s.phi_dot_rad_s,
+            theta_ddot_rad_s2: s.theta_ddot_rad_s2,
+            phi_ddot_rad_s2: s.phi_ddot_rad_s2,
+            k_theta_n_m: s.k_theta_n_m,
+            k_alpha_n_m: s.k_alpha_n_m,
+            force_x_n: s.force_x_n,
+            force_y_n: s.force_y_n,
+            force_n: s.force_n,
+            moment_of_force_n_m: s.moment_of_force_n_m,
+            club_torque_n_m: s.club_torque_n_m,
+            euler_torque_n_m: s.euler_torque_n_m,
+            centrifugal_torque_n_m: s.centrifugal_torque_n_m,
+            squaring_torque_n_m: s.squaring_torque_n_m,
+            hands_x_m: s.hands_x_m,
+            hands_y_m: s.hands_y_m,
+            head_x_m: s.head_x_m,
+            head_y_m: s.head_y_m,
+            cm_x_m: s.cm_x_m,
+            cm_y_m: s.cm_y_m,
+            realizable: s.realizable,
+        }
+    }
+}
+
+/// The name of the first of `values` that is NaN or infinite.
+pub(crate) fn first_non_finite<const N: usize>(
+    values: [(&'static str, f64); N],
+) -> Option<&'static str> {
+    values
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(name, _)| name)
+}
+
+impl ImpactState {
+    /// The first field that is not a finite number. Valid inputs of absurd size (a club
+    /// 10¹⁵⁰ m long) overflow `f64`; the service answers those with an error, never with
+    /// a `null` where a number belongs.
+    pub(crate) fn non_finite_field(&self) -> Option<&'static str> {
+        first_non_finite([
+            ("club_speed_m_s", self.club_speed_m_s),
+            ("delta_m", self.delta_m),
+            ("xi", self.xi),
+            ("y_m", self.y_m),
+            ("y_frac", self.y_frac),
+            ("y_max_m", self.y_max_m),
+            ("hub_to_line_m", self.hub_to_line_m),
+            ("radius_of_curvature_m", self.radius_of_curvature_m),
+            ("theta_rad", self.theta_rad),
+            ("phi_rad", self.phi_rad),
+            ("alpha_rad", self.alpha_rad),
+            ("theta_dot_rad_s", self.theta_dot_rad_s),
+            ("phi_dot_rad_s", self.phi_dot_rad_s),
+            ("theta_ddot_rad_s2", self.theta_ddot_rad_s2),
+            ("phi_ddot_rad_s2", self.phi_ddot_rad_s2),
+            ("k_theta_n_m", self.k_theta_n_m),
+            ("k_alpha_n_m", self.k_alpha_n_m),
+            ("force_x_n", self.force_x_n),
+            ("force_y_n", self.force_y_n),
+            ("force_n", self.force_n),
+            ("moment_of_force_n_m", self.moment_of_force_n_m),
+            ("club_torque_n_m", self.club_torque_n_m),
+            ("euler_torque_n_m", self.euler_torque_n_m),
+            ("centrifugal_torque_n_m", self.centrifugal_torque_n_m),
+            ("squaring_torque_n_m", self.squaring_torque_n_m),
+            ("hands_x_m", self.hands_x_m),
+            ("hands_y_m", self.hands_y_m),
+            ("head_x_m", self.head_x_m),
+            ("head_y_m", self.head_y_m),
+            ("cm_x_m", self.cm_x_m),
+            ("cm_y_m", self.cm_y_m),
+        ])
+    }
+}
+
+/// The error for a result that overflowed. No single input is out of its range, so it names
+/// the object (`swing`, `swings[3]`); the query form has no object, and there the culprits can
+/// only be the speed and `ξ` (the accelerations scale as `v² / (ξ x_L)`).
+pub(crate) fn overflow_error(output_field: &str, swing: &SwingInput, swing_path: &str) -> ApiError {
+    let message = format!(
+        "the model's {output_field} is not a finite number for these inputs: the swing or \
+         model parameters are too large or too small for double precision"
+    );
+    let fields = if swing_path.is_empty() {
+        vec![
+            swing.name_of("club_speed_m_s").unwrap_or("club_speed_m_s"),
+            "xi",
+        ]
+    } else {
+        vec![swing_path]
+    };
+    ApiError::InvalidInput {
+        errors: fields
+            .into_iter()
+            .map(|field| FieldError::new(field, message.clone()))
+            .collect(),
+    }
+}
+
+/// A solver error on this swing and model, placed under `swing_path` (`swing`, `swings[3]`,
+/// or empty for a query string) or under `model`.
+pub(crate) fn locate(err: &solver::SolverError, swing: &SwingInput, swing_path: &str) -> ApiError {
+    if MODEL_FIELDS.contains(&err.field()) {
+        ApiError::from_solver(err, err.field()).within("model")
+    } else {
+        swing.error(err).within(swing_path)
+    }
+}
+
+/// The impact state of a validated swing, as the API reports it.
+///
+/// # Errors
+/// The solver's, located in the request; a non-finite result.
+pub(crate) fn impact_state(
+    model: &solver::Model,
+    swing: &SwingInput,
+    swing_path: &str,
+) -> Result<ImpactState, ApiError> {
+    let state = solver::impact(model, &swing.swing).map_err(|e| locate(&e, swing, swing_path))?;
+    let state = ImpactState::from(&state);
+    match state.non_finite_field() {
+        Some(field) => Err(overflow_error(field, swing, swing_path)),
+        None => Ok(state),
+    }
+}

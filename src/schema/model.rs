@@ -1,0 +1,125 @@
+//! The `model` object: the physical parameters of the double pendulum.
+
+use nearimpact_solver::{Model, ModelParams};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::error::ApiError;
+
+/// The model's physical parameters. Every field is optional and defaults to the paper's
+/// Appendix A value (club from Nesbit).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"club_length_m": 1.092, "club_mass_kg": 0.382}))]
+pub struct ModelSpec {
+    /// `R2`, club length from the hands to the middle of the face, m (default: 1.092).
+    #[schema(example = 1.092)]
+    pub club_length_m: Option<f64>,
+    /// `M2`, club mass, kg (default: 0.382).
+    #[schema(example = 0.382)]
+    pub club_mass_kg: Option<f64>,
+    /// `⟨R2⟩`, distance from the hands to the club's centre of mass, m; less than
+    /// `club_length_m` (default: 0.661).
+    #[schema(example = 0.661)]
+    pub club_cm_distance_m: Option<f64>,
+    /// `I2,cm`, the club's moment of inertia about its centre of mass, kg m² (default: 0.071).
+    #[schema(example = 0.071)]
+    pub club_inertia_cm_kg_m2: Option<f64>,
+    /// `R1`, proximal arm length from the hub (mid-sternum) to the hands, m (default: 0.7644,
+    /// 0.7 times the default club length; it does not follow a `club_length_m` you give).
+    #[schema(example = 0.7644)]
+    pub arm_length_m: Option<f64>,
+    /// `I1`, the proximal arm's moment of inertia about the hub, kg m² (default: 0.213,
+    /// 3 times the default `I2,cm`).
+    #[schema(example = 0.213)]
+    pub arm_inertia_kg_m2: Option<f64>,
+    /// `Is`, face-squaring inertia of the paper's section IX.C extension, kg m²; 0 switches
+    /// the extension off (default: 0).
+    #[schema(example = 0.0)]
+    pub squaring_inertia_kg_m2: Option<f64>,
+}
+
+/// The names of the model's fields, as the solver reports them in its errors.
+pub(crate) const MODEL_FIELDS: [&str; 7] = [
+    "club_length_m",
+    "club_mass_kg",
+    "club_cm_distance_m",
+    "club_inertia_cm_kg_m2",
+    "arm_length_m",
+    "arm_inertia_kg_m2",
+    "squaring_inertia_kg_m2",
+];
+
+impl TryFrom<&ModelSpec> for Model {
+    type Error = ApiError;
+
+    /// Fills in the defaults and validates (field paths relative to the `model` object).
+    fn try_from(spec: &ModelSpec) -> Result<Model, ApiError> {
+        let d = ModelParams::PAPER;
+        let params = ModelParams {
+            club_length_m: spec.club_length_m.unwrap_or(d.club_length_m),
+            club_mass_kg: spec.club_mass_kg.unwrap_or(d.club_mass_kg),
+            club_cm_distance_m: spec.club_cm_distance_m.unwrap_or(d.club_cm_distance_m),
+            club_inertia_cm_kg_m2: spec
+                .club_inertia_cm_kg_m2
+                .unwrap_or(d.club_inertia_cm_kg_m2),
+            arm_length_m: spec.arm_length_m.unwrap_or(d.arm_length_m),
+            arm_inertia_kg_m2: spec.arm_inertia_kg_m2.unwrap_or(d.arm_inertia_kg_m2),
+            squaring_inertia_kg_m2: spec
+                .squaring_inertia_kg_m2
+                .unwrap_or(d.squaring_inertia_kg_m2),
+        };
+        Model::new(params).map_err(|err| ApiError::from_solver(&err, err.field()))
+    }
+}
+
+/// The model of an optional `model` object, with errors placed under `model`.
+pub(crate) fn model_from(spec: Option<&ModelSpec>) -> Result<Model, ApiError> {
+    match spec {
+        Some(spec) => Model::try_from(spec).map_err(|e| e.within("model")),
+        None => Ok(Model::paper()),
+    }
+}
+
+/// The default model: its parameters and the derived inertial constants.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct ModelDefaults {
+    /// `R2`, club length from the hands to the middle of the face, m.
+    pub club_length_m: f64,
+    /// `M2`, club mass, kg.
+    pub club_mass_kg: f64,
+    /// `⟨R2⟩`, distance from the hands to the club's centre of mass, m.
+    pub club_cm_distance_m: f64,
+    /// `I2,cm`, the club's moment of inertia about its centre of mass, kg m².
+    pub club_inertia_cm_kg_m2: f64,
+    /// `R1`, proximal arm length from the hub to the hands, m.
+    pub arm_length_m: f64,
+    /// `I1`, the proximal arm's moment of inertia about the hub, kg m².
+    pub arm_inertia_kg_m2: f64,
+    /// `Is`, face-squaring inertia (section IX.C extension), kg m².
+    pub squaring_inertia_kg_m2: f64,
+    /// `A = I1 + M2 R1²`, kg m².
+    pub a_kg_m2: f64,
+    /// `B = I2,cm + M2 ⟨R2⟩²`, the club's moment of inertia about the hands, kg m².
+    pub b_kg_m2: f64,
+    /// `C = M2 R1 ⟨R2⟩`, the coupling inertia of the two arms, kg m².
+    pub c_kg_m2: f64,
+}
+
+impl From<&Model> for ModelDefaults {
+    fn from(model: &Model) -> Self {
+        let p = model.params();
+        ModelDefaults {
+            club_length_m: p.club_length_m,
+            club_mass_kg: p.club_mass_kg,
+            club_cm_distance_m: p.club_cm_distance_m,
+            club_inertia_cm_kg_m2: p.club_inertia_cm_kg_m2,
+            arm_length_m: p.arm_length_m,
+            arm_inertia_kg_m2: p.arm_inertia_kg_m2,
+            squaring_inertia_kg_m2: p.squaring_inertia_kg_m2,
+            a_kg_m2: model.a_kg_m2(),
+            b_kg_m2: model.b_kg_m2(),
+            c_kg_m2: model.c_kg_m2(),
+        }
+    }
+}

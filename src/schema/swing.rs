@@ -1,0 +1,203 @@
+//! The `swing` object, in golfers' units or SI, and its conversion to a solver [`Swing`].
+
+use nearimpact_solver::{LinePosition, SolverError, Swing, SwingParams};
+use serde::Deserialize;
+use utoipa::{IntoParams, ToSchema};
+
+use crate::error::{ApiError, FieldError};
+
+/// Metres per second in one mile per hour (exact: 1609.344 m / 3600 s).
+pub const M_S_PER_MPH: f64 = 0.44704;
+/// Metres in one inch (exact).
+pub const M_PER_IN: f64 = 0.0254;
+
+/// The swing at impact. Give the club-head speed in exactly one unit; give `δ` in at most one
+/// unit and the position on the target line in at most one form. Two fields of one group are
+/// an error. Omitted fields default to the paper's section VII case.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+#[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5}))]
+pub struct SwingSpec {
+    /// `v`, club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
+    #[schema(example = 44.704)]
+    #[param(example = 44.704)]
+    pub club_speed_m_s: Option<f64>,
+    /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0. This or
+    /// `club_speed_m_s` is required.
+    #[schema(example = 100.0)]
+    #[param(example = 100.0)]
+    pub club_speed_mph: Option<f64>,
+    /// `δ`, how far inside full extension (`R1 + R2`) the target line lies, m, > 0
+    /// (default: 0.0784, about 3.09 in).
+    #[schema(example = 0.0784)]
+    #[param(example = 0.0784)]
+    pub delta_m: Option<f64>,
+    /// `δ` in inches (1 in = 0.0254 m exactly), instead of `delta_m`.
+    #[schema(example = 3.0)]
+    #[param(example = 3.0)]
+    pub delta_in: Option<f64>,
+    /// `ξ = R_c / x_L`, the head path's radius of curvature at impact in units of the
+    /// hub-to-line distance; 1 is a circle about the hub; dimensionless, > 0 (default: 1).
+    #[schema(example = 1.0)]
+    #[param(example = 1.0)]
+    pub xi: Option<f64>,
+    /// `y`, where the head meets the ball along the target line, m, from 0 (the start of the
+    /// accessible line) to `y_max`. At most one of `y_m`, `y_in`, `y_frac`.
+    #[schema(example = 0.1686)]
+    #[param(example = 0.1686)]
+    pub y_m: Option<f64>,
+    /// `y` in inches, instead of `y_m`.
+    #[schema(example = 6.64)]
+    #[param(example = 6.64)]
+    pub y_in: Option<f64>,
+    /// `y / y_max`, dimensionless, from 0 to 1 (default: 0.5).
+    #[schema(example = 0.5)]
+    #[param(example = 0.5)]
+    pub y_frac: Option<f64>,
+}
+
+/// A validated swing, with the names the request used for its inputs, so that errors the
+/// solver reports later (`y_m` off the line, `delta_m` too large) name the field the client
+/// actually sent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingInput {
+    /// The solver's swing.
+    pub swing: Swing,
+    names: SwingNames,
+}
+
+/// Which unit of each group the request used.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SwingNames {
+    speed: &'static str,
+    delta: &'static str,
+    position: &'static str,
+}
+
+impl SwingInput {
+    /// The request's name for the solver's field `solver_field`, if it is a swing field.
+    pub fn name_of(&self, solver_field: &str) -> Option<&'static str> {
+        self.names.name_of(solver_field)
+    }
+
+    /// A solver error about this swing as an [`ApiError`], its field path relative to the
+    /// swing (the caller places it under `swing` or `swings[i]`). Errors about other inputs
+    /// keep the solver's name.
+    pub fn error(&self, err: &SolverError) -> ApiError {
+        self.names.error(err)
+    }
+}
+
+impl SwingNames {
+    fn name_of(&self, solver_field: &str) -> Option<&'static str> {
+        match solver_field {
+            "club_speed_m_s" => Some(self.speed),
+            "delta_m" => Some(self.delta),
+            "y_m" | "y_frac" => Some(self.position),
+            "xi" => Some("xi"),
+            _ => None,
+        }
+    }
+
+    fn error(&self, err: &SolverError) -> ApiError {
+        let field = err.field();
+        match self.name_of(field) {
+            Some(name) if name != field => {
+                ApiError::invalid(name, format!("{err} (after conversion to {field})"))
+            }
+            Some(name) => ApiError::from_solver(err, name),
+            None => ApiError::from_solver(err, field),
+        }
+    }
+}
+
+/// The one value given of a unit group, converted to SI by `scale`, with its field name.
+///
+/// # Errors
+/// Every field of the group, when more than one is given.
+pub(crate) fn one_of(
+    group: &[(&'static str, Option<f64>, f64)],
+    errors: &mut Vec<FieldError>,
+) -> Option<(&'static str, f64)> {
+    let given: Vec<_> = group.iter().filter(|(_, v, _)| v.is_some()).collect();
+    if given.len() > 1 {
+        let names: Vec<_> = given
+            .iter()
+            .map(|(name, _, _)| format!("`{name}`"))
+            .collect();
+        let names = names.join(", ");
+        for (name, _, _) in &given {
+            errors.push(FieldError::new(
+                *name,
+                format!("give only one of {names}: they are the same quantity in other units"),
+            ));
+        }
+        return None;
+    }
+    given
+        .first()
+        .and_then(|(name, value, scale)| value.map(|v| (*name, v * scale)))
+}
+
+impl TryFrom<&SwingSpec> for SwingInput {
+    type Error = ApiError;
+
+    /// Converts golfers' units to SI, fills in the defaults and validates (field paths
+    /// relative to the swing object).
+    fn try_from(spec: &SwingSpec) -> Result<SwingInput, ApiError> {
+        let defaults = SwingParams::default();
+        let mut errors = Vec::new();
+        let speed = one_of(
+            &[
+                ("club_speed_m_s", spec.club_speed_m_s, 1.0),
+                ("club_speed_mph", spec.club_speed_mph, M_S_PER_MPH),
+            ],
+            &mut errors,
+        );
+        let delta = one_of(
+            &[
+                ("delta_m", spec.delta_m, 1.0),
+                ("delta_in", spec.delta_in, M_PER_IN),
+            ],
+            &mut errors,
+        );
+        let position = one_of(
+            &[
+                ("y_m", spec.y_m, 1.0),
+                ("y_in", spec.y_in, M_PER_IN),
+                ("y_frac", spec.y_frac, 1.0),
+            ],
+            &mut errors,
+        );
+        let speed_given = spec.club_speed_m_s.is_some() || spec.club_speed_mph.is_some();
+        if !speed_given {
+            errors.push(FieldError::new(
+                "club_speed_m_s",
+                "required: give the club-head speed as `club_speed_m_s` or `club_speed_mph`",
+            ));
+        }
+        let (Some((speed_name, club_speed_m_s)), true) = (speed, errors.is_empty()) else {
+            return Err(ApiError::InvalidInput { errors });
+        };
+        let (delta_name, delta_m) = delta.unwrap_or(("delta_m", defaults.delta_m));
+        let (position_name, position) = match position {
+            Some(("y_frac", f)) => ("y_frac", LinePosition::Fraction(f)),
+            Some((name, y)) => (name, LinePosition::Metres(y)),
+            None => ("y_frac", defaults.position),
+        };
+        let names = SwingNames {
+            speed: speed_name,
+            delta: delta_name,
+            position: position_name,
+        };
+        let params = SwingParams {
+            club_speed_m_s,
+            delta_m,
+            xi: spec.xi.unwrap_or(defaults.xi),
+            position,
+        };
+        let swing = Swing::new(params).map_err(|err| names.error(&err))?;
+        Ok(SwingInput { swing, names })
+    }
+}
