@@ -81,6 +81,8 @@ impl SolverError {
             SolverError::OffTargetLine { .. } => "y_m",
             SolverError::Singular { .. } => "delta_m",
             SolverError::LimitExceeded { what, .. } => what,
+            // The run that failed: backwards towards t_start_s or forwards towards t_end_s.
+            SolverError::Integration { t_s, .. } if *t_s < 0.0 => "t_start_s",
             SolverError::Integration { .. } => "t_end_s",
             SolverError::NoFeasibleCell { .. } => "search",
             SolverError::Overflow { .. } => "club_speed_m_s",

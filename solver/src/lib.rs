@@ -52,4 +52,5 @@ pub use impact::{impact, impact_kinematics, ImpactState, LinePosition, Swing, Sw
 pub use model::{Model, ModelParams};
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,
+    MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,
 };
