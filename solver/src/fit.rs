@@ -90,8 +90,8 @@ impl Measured {
     /// * a value is NaN or infinite;
     /// * `force_n ≤ 0` or `club_speed_m_s ≤ 0`;
     /// * `moment_of_force_n_m` or `k_alpha_n_m` is 0;
-    /// * a value is so small that dividing by it overflows (`F0`, `K0`, or the ratio
-    ///   `m0 = M0 / F0`, reported on `moment_of_force_n_m`).
+    /// * a value is so small that dividing by it overflows (`F0`, `K0`), or the ratio
+    ///   `m0 = M0 / F0` or its reciprocal overflows (reported on `moment_of_force_n_m`).
     ///
     /// # Example
     /// ```
@@ -116,11 +116,12 @@ impl Measured {
                     value,
                     reason: "must not be 0: the fit divides by it".into(),
                 })
-            } else if !(1.0 / divisor).is_finite() {
+            } else if !divisor.is_finite() || !(1.0 / divisor).is_finite() {
                 Err(SolverError::InvalidParameter {
                     field,
                     value,
-                    reason: "too small for the fractional error to be formed (1/x overflows)"
+                    reason: "too far from the other values for the fractional error to be \
+                             formed (a ratio or reciprocal overflows)"
                         .into(),
                 })
             } else {
@@ -483,6 +484,9 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
                 Err(e) => Err(e),
             }
         })
+        .collect::<Vec<_>>()
+        .into_iter()
+        // Sequentially, so that the error reported is the first in order, not the first found.
         .collect::<Result<Vec<_>>>()?;
 
     let scan = Scan::new(model, measured, &inv_xi, search.realizable_only);
@@ -512,30 +516,35 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
         (bests, None)
     };
 
-    let panel_results = geometries
-        .par_iter()
+    let panel = |g| Panel {
+        model,
+        geometry: g,
+        target,
+        club_speed_m_s: v,
+        search,
+    };
+    // In δ order, so that an infeasible panel is reported as the first one, whatever the
+    // threads did; this is cheap next to the scan.
+    let grid_bests = geometries
+        .iter()
         .enumerate()
         .map(|(d, g)| {
-            let panel = Panel {
-                model,
-                geometry: g,
-                target,
-                club_speed_m_s: v,
-                search,
-            };
-            let bests = &column_bests[d * ny..][..ny];
-            let grid_best = panel.best_cell(bests, (&xi, &y_frac))?;
-            let grid_best = match grid_best {
-                Some(f) => f,
-                None => return Err(panel.infeasible(&columns[d * ny..][..ny])),
-            };
-            Ok(if search.refine {
-                panel.refine(grid_best)
-            } else {
-                (grid_best, 0)
-            })
+            let panel = panel(g);
+            let cells = &column_bests[d * ny..][..ny];
+            panel
+                .best_cell(cells, (&xi, &y_frac))?
+                .ok_or_else(|| panel.infeasible(&columns[d * ny..][..ny]))
         })
         .collect::<Result<Vec<_>>>()?;
+    let panel_results: Vec<(Fit, usize)> = if search.refine {
+        grid_bests
+            .into_par_iter()
+            .zip(geometries.par_iter())
+            .map(|(grid_best, g)| panel(g).refine(grid_best))
+            .collect()
+    } else {
+        grid_bests.into_iter().map(|f| (f, 0)).collect()
+    };
 
     let refine_evaluations = panel_results.iter().map(|r| r.1).sum();
     let per_delta: Vec<Fit> = panel_results.into_iter().map(|r| r.0).collect();

@@ -466,6 +466,15 @@ fn invalid_inputs_name_their_field() {
             },
             "moment_of_force_n_m",
         ),
+        // m0 = M0 / F0 overflows.
+        (
+            Measured {
+                force_n: 1e-300,
+                moment_of_force_n_m: 1e300,
+                ..m
+            },
+            "moment_of_force_n_m",
+        ),
         (
             Measured {
                 k_alpha_n_m: 0.0,
