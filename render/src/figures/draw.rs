@@ -1,0 +1,529 @@
+//! What every figure shares: sizes that scale with the image, the header, a legend column
+//! beside the plot, line panels, equal-aspect panels and tick labels.
+
+use std::ops::Range;
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::FONT_FAMILY;
+use crate::error::RenderError;
+
+/// A chart with `f64` axes.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Ten colours that stay apart from each other in print and for most colour-blind readers
+/// (Tableau 10).
+pub(crate) const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The paper's colours for the named terms of Figs. 9, 13 and 14.
+pub(crate) const PAPER_RED: RGBColor = RGBColor(214, 39, 40);
+pub(crate) const PAPER_GREEN: RGBColor = RGBColor(44, 160, 44);
+pub(crate) const PAPER_BLUE: RGBColor = RGBColor(31, 119, 180);
+pub(crate) const GREY: RGBColor = RGBColor(150, 150, 150);
+
+/// Sizes for one image: everything is designed at 1000 × 700 px and scaled with the image, so
+/// a larger image is the same picture at a higher resolution.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Theme {
+    scale: f64,
+}
+
+impl Theme {
+    pub(crate) fn new<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>) -> Theme {
+        let (w, h) = root.dim_in_pixel();
+        let scale = (f64::from(w) / 1000.0).min(f64::from(h) / 700.0);
+        Theme {
+            scale: scale.clamp(0.25, 4.0),
+        }
+    }
+
+    /// A length of `base` px at the design size, at least 1 px.
+    pub(crate) fn px(&self, base: f64) -> i32 {
+        ((base * self.scale).round() as i32).max(1)
+    }
+
+    /// Text of `base` px at the design size (never below 7 px, the smallest that stays legible).
+    pub(crate) fn text(&self, base: f64) -> TextStyle<'static> {
+        (FONT_FAMILY, (base * self.scale).max(7.0))
+            .into_font()
+            .color(&BLACK)
+    }
+
+    pub(crate) fn title(&self) -> TextStyle<'static> {
+        self.text(22.0)
+    }
+    pub(crate) fn subtitle(&self) -> TextStyle<'static> {
+        self.text(15.0)
+    }
+    pub(crate) fn label(&self) -> TextStyle<'static> {
+        self.text(16.0)
+    }
+    pub(crate) fn tick(&self) -> TextStyle<'static> {
+        self.text(13.0)
+    }
+    pub(crate) fn legend(&self) -> TextStyle<'static> {
+        self.text(14.0)
+    }
+    pub(crate) fn line(&self) -> u32 {
+        self.px(2.0) as u32
+    }
+}
+
+/// Clears the image, writes the title and the line of inputs under it, and returns the rest.
+pub(crate) fn header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    theme: &Theme,
+    title: &str,
+    subtitle: &str,
+) -> Result<DrawingArea<DB, Shift>, RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (w, _) = root.dim_in_pixel();
+    let centre = Pos::new(HPos::Center, VPos::Top);
+    let gap = theme.px(8.0);
+    let title_style = theme.title().pos(centre);
+    let sub_style = theme.subtitle().pos(centre);
+    let title_h = text_height(root, title, &title_style)?;
+    let sub_h = text_height(root, subtitle, &sub_style)?;
+    root.draw_text(title, &title_style, (w as i32 / 2, gap))?;
+    root.draw_text(subtitle, &sub_style, (w as i32 / 2, 2 * gap + title_h))?;
+    let (_, rest) = root.split_vertically(3 * gap + title_h + sub_h + gap);
+    Ok(rest)
+}
+
+fn text_height<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    style: &TextStyle<'_>,
+) -> Result<i32, RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    Ok(area.estimate_text_size(text, style)?.1 as i32)
+}
+
+/// What a legend entry shows next to its label.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Glyph {
+    Line(RGBColor),
+    Dashed(RGBColor),
+    Thick(RGBColor),
+    Circle(RGBColor),
+    Dot(RGBColor),
+    Arrow(RGBColor),
+}
+
+/// One line of a legend.
+#[derive(Debug, Clone)]
+pub(crate) struct LegendEntry {
+    pub glyph: Glyph,
+    pub label: String,
+}
+
+impl LegendEntry {
+    pub(crate) fn new(glyph: Glyph, label: impl Into<String>) -> LegendEntry {
+        LegendEntry {
+            glyph,
+            label: label.into(),
+        }
+    }
+}
+
+/// Splits `area` into the plot (left) and a legend column (right) wide enough for `entries`,
+/// but never more than 40 % of the width, and draws the legend in it. Legends live beside
+/// the curves so that they can never hide them.
+pub(crate) fn with_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    theme: &Theme,
+    entries: &[LegendEntry],
+) -> Result<DrawingArea<DB, Shift>, RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let style = theme.legend();
+    let glyph_w = theme.px(34.0);
+    let pad = theme.px(10.0);
+    let mut text_w = 0;
+    for e in entries {
+        text_w = text_w.max(area.estimate_text_size(&e.label, &style)?.0 as i32);
+    }
+    let (w, _) = area.dim_in_pixel();
+    let legend_w = (glyph_w + 4 * pad + text_w).min((w as f64 * 0.4) as i32);
+    let (plot, legend) = area.split_horizontally(w as i32 - legend_w);
+    let row_h = theme.px(24.0);
+    let top = theme.px(18.0);
+    let stroke = theme.line();
+    for (i, e) in entries.iter().enumerate() {
+        let y = top + row_h * i as i32;
+        let (x0, x1) = (pad, pad + glyph_w);
+        let xm = (x0 + x1) / 2;
+        match e.glyph {
+            Glyph::Line(c) => legend.draw(&PathElement::new(
+                vec![(x0, y), (x1, y)],
+                c.stroke_width(stroke),
+            ))?,
+            Glyph::Thick(c) => legend.draw(&PathElement::new(
+                vec![(x0, y), (x1, y)],
+                c.stroke_width(3 * stroke),
+            ))?,
+            Glyph::Dashed(c) => {
+                let dash = theme.px(6.0);
+                let mut x = x0;
+                while x < x1 {
+                    let end = (x + dash).min(x1);
+                    legend.draw(&PathElement::new(
+                        vec![(x, y), (end, y)],
+                        c.stroke_width(stroke),
+                    ))?;
+                    x += dash + theme.px(4.0);
+                }
+            }
+            Glyph::Circle(c) => legend.draw(&Circle::new(
+                (xm, y),
+                theme.px(5.0),
+                ShapeStyle::from(c).stroke_width(stroke),
+            ))?,
+            Glyph::Dot(c) => legend.draw(&Circle::new((xm, y), theme.px(5.0), c.filled()))?,
+            Glyph::Arrow(c) => {
+                let head = theme.px(7.0);
+                let style = c.stroke_width(stroke);
+                legend.draw(&PathElement::new(vec![(x0, y), (x1, y)], style))?;
+                legend.draw(&PathElement::new(
+                    vec![
+                        (x1 - head, y - head / 2),
+                        (x1, y),
+                        (x1 - head, y + head / 2),
+                    ],
+                    style,
+                ))?;
+            }
+        }
+        legend.draw_text(
+            &e.label,
+            &style.pos(Pos::new(HPos::Left, VPos::Center)),
+            (x1 + pad, y),
+        )?;
+    }
+    Ok(plot)
+}
+
+/// Most open circles drawn for one curve; a longer curve shows every n-th point.
+const MAX_CIRCLES: usize = 41;
+
+/// A curve of a line panel.
+#[derive(Debug, Clone)]
+pub(crate) struct Curve {
+    pub color: RGBColor,
+    pub points: Vec<(f64, f64)>,
+    pub style: CurveStyle,
+}
+
+/// How a curve is drawn.
+#[derive(Debug, Clone)]
+pub(crate) enum CurveStyle {
+    Solid,
+    /// Open circles, for values recovered independently of the line they should lie on.
+    Circles,
+    /// Solid between two points both flagged `true`, dashed elsewhere: the paper's way of
+    /// showing the unrealizable part of a curve (one flag per point).
+    SolidWhere(Vec<bool>),
+}
+
+/// The axes of a panel.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axes<'a> {
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+}
+
+/// The smallest and largest finite value of `values`, or `None`.
+pub(crate) fn finite_span(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+}
+
+/// `lo..hi` widened by `frac` of its span on each side; a zero span gets a width of its own
+/// so that the axis still has ticks.
+pub(crate) fn padded((lo, hi): (f64, f64), frac: f64) -> Range<f64> {
+    let span = hi - lo;
+    if span > 0.0 {
+        (lo - frac * span)..(hi + frac * span)
+    } else {
+        let half = if lo != 0.0 { 0.1 * lo.abs() } else { 1.0 };
+        (lo - half)..(hi + half)
+    }
+}
+
+/// A tick label with as many decimals as the axis span needs, trailing zeros trimmed.
+pub(crate) fn tick_label(v: f64, span: f64) -> String {
+    let decimals = if span > 0.0 && span.is_finite() {
+        (3.0 - span.log10().floor()).clamp(0.0, 10.0) as usize
+    } else {
+        3
+    };
+    trim_number(format!("{v:.decimals$}"))
+}
+
+/// `v` with `decimals` decimals, trailing zeros trimmed (`1.50` → `1.5`, `-0.00` → `0`).
+pub(crate) fn trim_number(mut s: String) -> String {
+    if s.contains('.') {
+        while s.ends_with('0') {
+            s.pop();
+        }
+        if s.ends_with('.') {
+            s.pop();
+        }
+    }
+    if s == "-0" {
+        s = "0".into();
+    }
+    s
+}
+
+/// `v` to `decimals` decimals, trimmed.
+pub(crate) fn num(v: f64, decimals: usize) -> String {
+    trim_number(format!("{v:.decimals$}"))
+}
+
+/// Builds a chart on `area` with labelled, ticked axes. With `equal_aspect` the ranges are
+/// widened (about their centres) until one metre is as long on both axes.
+pub(crate) fn chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    theme: &Theme,
+    axes: Axes<'_>,
+    (mut x, mut y): (Range<f64>, Range<f64>),
+    equal_aspect: bool,
+) -> Result<Chart<'a, DB>, RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let tick = theme.tick();
+    let label = theme.label();
+    let (w, h) = area.dim_in_pixel();
+    let label_h = area.estimate_text_size("Ag", &label)?.1 as i32;
+    let tick_h = area.estimate_text_size("0", &tick)?.1 as i32;
+    let margin = theme.px(14.0);
+    let margin_right = theme.px(26.0);
+    let x_area = tick_h + label_h + theme.px(22.0);
+    // Tick labels of the widest kind this range can produce, widened for the equal-aspect
+    // case, where the range may grow.
+    let widest = [y.start, y.end, -(y.end - y.start).abs() * 2.0 - y.end.abs()]
+        .iter()
+        .map(|v| tick_label(*v, y.end - y.start))
+        .map(|s| area.estimate_text_size(&s, &tick).map(|d| d.0 as i32))
+        .try_fold(0, |acc, d| d.map(|d| acc.max(d)))?;
+    let y_area = widest + label_h + theme.px(22.0);
+    if equal_aspect {
+        let plot_w = (w as i32 - margin - margin_right - y_area).max(1) as f64;
+        let plot_h = (h as i32 - 2 * margin - x_area).max(1) as f64;
+        let (xs, ys) = (x.end - x.start, y.end - y.start);
+        let metres_per_px = (xs / plot_w).max(ys / plot_h);
+        let (xc, yc) = ((x.start + x.end) / 2.0, (y.start + y.end) / 2.0);
+        let (hx, hy) = (metres_per_px * plot_w / 2.0, metres_per_px * plot_h / 2.0);
+        x = (xc - hx)..(xc + hx);
+        y = (yc - hy)..(yc + hy);
+    }
+    let (x_span, y_span) = (x.end - x.start, y.end - y.start);
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(margin)
+        .margin_bottom(margin)
+        .margin_left(margin)
+        .margin_right(margin_right)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x, y)?;
+    let x_fmt = move |v: &f64| tick_label(*v, x_span);
+    let y_fmt = move |v: &f64| tick_label(*v, y_span);
+    let n_x = (w as f64 / theme.px(90.0) as f64).clamp(4.0, 12.0) as usize;
+    let n_y = (h as f64 / theme.px(45.0) as f64).clamp(4.0, 12.0) as usize;
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_label)
+        .y_desc(axes.y_label)
+        .axis_desc_style(label)
+        .label_style(tick)
+        .x_labels(n_x)
+        .y_labels(n_y)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .light_line_style(RGBColor(245, 245, 245))
+        .axis_style(BLACK.stroke_width(1))
+        .draw()?;
+    Ok(chart)
+}
+
+/// A panel of curves against a common abscissa. Non-finite points are left out (a line
+/// breaks there); with no finite point at all there is nothing to draw.
+pub(crate) fn line_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    theme: &Theme,
+    axes: Axes<'_>,
+    curves: &[Curve],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let xs = finite_span(
+        curves
+            .iter()
+            .flat_map(|c| c.points.iter().filter(finite).map(|p| p.0)),
+    );
+    let ys = finite_span(
+        curves
+            .iter()
+            .flat_map(|c| c.points.iter().filter(finite).map(|p| p.1)),
+    );
+    let (Some(xs), Some(ys)) = (xs, ys) else {
+        return Err(RenderError::NoData {
+            what: format!("no finite values of {}", axes.y_label),
+        });
+    };
+    let mut chart = chart(
+        area,
+        theme,
+        axes,
+        (padded(xs, 0.0), padded(ys, 0.06)),
+        false,
+    )?;
+    for c in curves {
+        draw_curve(&mut chart, theme, c)?;
+    }
+    Ok(())
+}
+
+/// Draws one curve on a chart.
+pub(crate) fn draw_curve<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    theme: &Theme,
+    curve: &Curve,
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let stroke = curve.color.stroke_width(theme.line());
+    let ok = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    match &curve.style {
+        CurveStyle::Solid => {
+            for run in runs(&curve.points, |i| {
+                ok(&curve.points[i]) && ok(&curve.points[i + 1])
+            }) {
+                chart.draw_series(LineSeries::new(run, stroke))?;
+            }
+        }
+        CurveStyle::Circles => {
+            // Circles at every one of hundreds of points would merge into a band.
+            let stride = curve.points.len().div_ceil(MAX_CIRCLES).max(1);
+            let style = ShapeStyle::from(curve.color).stroke_width(theme.line().max(1));
+            chart.draw_series(
+                curve
+                    .points
+                    .iter()
+                    .step_by(stride)
+                    .filter(|p| ok(p))
+                    .map(|p| Circle::new(*p, theme.px(4.5), style)),
+            )?;
+        }
+        CurveStyle::SolidWhere(flags) => {
+            let flag = |i: usize| flags.get(i).copied().unwrap_or(false);
+            let both_ok = |i: usize| ok(&curve.points[i]) && ok(&curve.points[i + 1]);
+            let solid = runs(&curve.points, |i| both_ok(i) && flag(i) && flag(i + 1));
+            let dashed = runs(&curve.points, |i| both_ok(i) && !(flag(i) && flag(i + 1)));
+            for run in solid {
+                chart.draw_series(LineSeries::new(run, stroke))?;
+            }
+            for run in dashed {
+                chart.draw_series(DashedLineSeries::new(
+                    run,
+                    theme.px(7.0),
+                    theme.px(5.0),
+                    stroke,
+                ))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The maximal runs of consecutive segments `i → i + 1` for which `keep(i)` holds, as polylines.
+fn runs(points: &[(f64, f64)], keep: impl Fn(usize) -> bool) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for i in 0..points.len().saturating_sub(1) {
+        if keep(i) {
+            if current.is_empty() {
+                current.push(points[i]);
+            }
+            current.push(points[i + 1]);
+        } else if !current.is_empty() {
+            out.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
+}
+
+/// The colour of curve `i` of `n`: the categorical palette while it lasts, then evenly spaced
+/// hues of a perceptual map, so that many curves still read in order.
+pub(crate) fn curve_color(i: usize, n: usize) -> RGBColor {
+    if n <= PALETTE.len() {
+        PALETTE[i]
+    } else {
+        let t = i as f64 / (n - 1).max(1) as f64;
+        ViridisRGB::get_color(0.9 * t)
+    }
+}
+
+/// Draws an arrow from `from` to `to` (chart coordinates; the chart must have equal aspect for
+/// the head to look right).
+pub(crate) fn arrow<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    (from, to): ((f64, f64), (f64, f64)),
+    style: ShapeStyle,
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let len = dx.hypot(dy);
+    if !(len > 0.0 && len.is_finite()) {
+        return Ok(());
+    }
+    let head = 0.2 * len;
+    let (ux, uy) = (dx / len, dy / len);
+    let (c, s) = (0.42_f64.cos(), 0.42_f64.sin()); // 24° barbs
+    let barb = |sign: f64| {
+        let (bx, by) = (-ux * c - sign * -uy * s, -uy * c - sign * ux * s);
+        (to.0 + head * bx, to.1 + head * by)
+    };
+    chart.draw_series(std::iter::once(PathElement::new(vec![from, to], style)))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![barb(1.0), to, barb(-1.0)],
+        style,
+    )))?;
+    Ok(())
+}

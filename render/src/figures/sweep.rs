@@ -1,0 +1,470 @@
+//! Figures drawn from a sweep of impact states over `y / y_max` (Figs. 3–9).
+//!
+//! A sweep holds rows at one speed and one `δ`, for one or more `ξ`, in any order; the rows
+//! are grouped into one curve per `ξ` (in order of first appearance) and sorted by `y / y_max`.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use nearimpact_solver::{ImpactState, Model};
+
+use super::draw::{
+    chart, curve_color, finite_span, header, line_panel, num, padded, with_legend, Axes, Curve,
+    CurveStyle, Glyph, LegendEntry, Theme, GREY, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
+};
+use crate::error::RenderError;
+
+/// Metres per inch.
+const M_PER_IN: f64 = 0.0254;
+/// Metres per second per mile per hour.
+const M_S_PER_MPH: f64 = 0.44704;
+/// Two rows belong to one sweep when their speeds and `δ` agree to this relative tolerance.
+const SAME_SWEEP_REL: f64 = 1e-9;
+/// Most curves named one by one in a legend; beyond it the legend names the first and last.
+const MAX_LEGEND_CURVES: usize = 12;
+/// Poses drawn in Fig. 3.
+const GEOMETRY_POSES: usize = 7;
+
+/// The label of the abscissa of Figs. 4–9.
+pub(crate) const Y_FRAC_LABEL: &str = "y / y_max (position along the accessible target line)";
+
+/// The rows of one `ξ`, sorted by `y / y_max`.
+struct XiCurve<'a> {
+    xi: f64,
+    rows: Vec<&'a ImpactState>,
+}
+
+/// A validated sweep.
+struct Sweep<'a> {
+    curves: Vec<XiCurve<'a>>,
+    first: &'a ImpactState,
+}
+
+impl<'a> Sweep<'a> {
+    fn new(rows: &'a [ImpactState]) -> Result<Sweep<'a>, RenderError> {
+        let Some(first) = rows.first() else {
+            return Err(RenderError::NoData {
+                what: "the sweep has no rows".into(),
+            });
+        };
+        for (field, v) in [
+            ("club_speed_m_s", first.club_speed_m_s),
+            ("delta_m", first.delta_m),
+        ] {
+            if !v.is_finite() {
+                return Err(RenderError::NoData {
+                    what: format!("the sweep's {field} is not finite"),
+                });
+            }
+        }
+        for r in rows {
+            for (field, a, b) in [
+                ("club_speed_m_s", first.club_speed_m_s, r.club_speed_m_s),
+                ("delta_m", first.delta_m, r.delta_m),
+            ] {
+                let same = (a - b).abs() <= SAME_SWEEP_REL * a.abs().max(b.abs());
+                // NaN compares false, so a NaN speed or δ is a mixed sweep too.
+                if !same {
+                    return Err(RenderError::MixedSweep {
+                        field,
+                        first: a,
+                        other: b,
+                    });
+                }
+            }
+        }
+        let mut curves: Vec<XiCurve<'a>> = Vec::new();
+        for r in rows {
+            match curves.iter_mut().find(|c| c.xi.to_bits() == r.xi.to_bits()) {
+                Some(c) => c.rows.push(r),
+                None => curves.push(XiCurve {
+                    xi: r.xi,
+                    rows: vec![r],
+                }),
+            }
+        }
+        for c in &mut curves {
+            c.rows.sort_by(|a, b| a.y_frac.total_cmp(&b.y_frac));
+        }
+        Ok(Sweep { curves, first })
+    }
+
+    /// The line of inputs under the title.
+    fn inputs(&self) -> String {
+        let s = self.first;
+        format!(
+            "v = {} m/s ({} mph), δ = {} m ({} in), x_L = {} m, y_max = {} m",
+            num(s.club_speed_m_s, 2),
+            num(s.club_speed_m_s / M_S_PER_MPH, 1),
+            num(s.delta_m, 4),
+            num(s.delta_m / M_PER_IN, 2),
+            num(s.hub_to_line_m, 3),
+            num(s.y_max_m, 3),
+        )
+    }
+
+    /// The curve whose `ξ` is closest to 1, the paper's circular path.
+    fn nearest_circle(&self) -> &XiCurve<'a> {
+        self.curves
+            .iter()
+            .min_by(|a, b| (a.xi - 1.0).abs().total_cmp(&(b.xi - 1.0).abs()))
+            .unwrap_or(&self.curves[0])
+    }
+
+    /// One curve of `value` per `ξ`, dashed where the state is unrealizable.
+    fn per_xi(&self, value: impl Fn(&ImpactState) -> f64) -> Vec<Curve> {
+        let n = self.curves.len();
+        self.curves
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Curve {
+                color: curve_color(i, n),
+                points: c.rows.iter().map(|r| (r.y_frac, value(r))).collect(),
+                style: CurveStyle::SolidWhere(c.rows.iter().map(|r| r.realizable).collect()),
+            })
+            .collect()
+    }
+
+    /// The legend of [`Sweep::per_xi`] curves.
+    fn xi_legend(&self) -> Vec<LegendEntry> {
+        let n = self.curves.len();
+        let mut entries: Vec<LegendEntry> = self
+            .curves
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| n <= MAX_LEGEND_CURVES || *i == 0 || *i == n - 1)
+            .map(|(i, c)| {
+                LegendEntry::new(
+                    Glyph::Line(curve_color(i, n)),
+                    format!("ξ = {}", xi_label(c.xi)),
+                )
+            })
+            .collect();
+        if n > MAX_LEGEND_CURVES {
+            entries.insert(
+                1,
+                LegendEntry::new(Glyph::Dot(GREY), format!("… {} curves in all", n)),
+            );
+        }
+        entries.push(LegendEntry::new(
+            Glyph::Dashed(BLACK),
+            "dashed: unrealizable",
+        ));
+        entries.push(LegendEntry::new(Glyph::Dashed(WHITE), "(θ̈ > 0 or φ̈ < 0)"));
+        entries
+    }
+}
+
+/// `ξ` with at least one decimal, as the paper prints it (`1.0`, `1.05`).
+fn xi_label(xi: f64) -> String {
+    let s = num(xi, 3);
+    if s.contains('.') {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// Fig. 3: the poses of the double pendulum with the head on the target line, hands ahead of
+/// the head. Drawn as the paper does, looking down on the swing plane with the target line
+/// running left to right: `y` across, `x` up, one metre as long on both axes.
+pub(crate) fn geometry<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    _model: &Model,
+    rows: &[ImpactState],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let sweep = Sweep::new(rows)?;
+    let theme = Theme::new(root);
+    // The pose does not depend on ξ or the speed: any one curve has every position.
+    let curve = &sweep.curves[0].rows;
+    let k = GEOMETRY_POSES.min(curve.len());
+    let mut picks: Vec<&ImpactState> = (0..k)
+        .map(|i| {
+            curve[if k > 1 {
+                i * (curve.len() - 1) / (k - 1)
+            } else {
+                0
+            }]
+        })
+        .collect();
+    picks.dedup_by(|a, b| std::ptr::eq(*a, *b));
+    let s = sweep.first;
+    let area = header(
+        root,
+        &theme,
+        "Where the club head can meet the target line (Fig. 3)",
+        &format!(
+            "{} — hands (red) always ahead of the head (blue)",
+            sweep.inputs()
+        ),
+    )?;
+    let entries = [
+        LegendEntry::new(Glyph::Dot(PAPER_GREEN), "hub (fixed pivot)"),
+        LegendEntry::new(Glyph::Line(GREY), "arms: hub → hands"),
+        LegendEntry::new(Glyph::Line(BLACK), "club: hands → head"),
+        LegendEntry::new(Glyph::Dot(PAPER_RED), "hands"),
+        LegendEntry::new(Glyph::Dot(PAPER_BLUE), "club head"),
+        LegendEntry::new(Glyph::Dashed(PAPER_RED), "path of the hands"),
+        LegendEntry::new(Glyph::Line(GREY), "target line x = x_L"),
+        LegendEntry::new(Glyph::Thick(PAPER_BLUE), "accessible: 0 ≤ y ≤ y_max"),
+    ];
+    let plot = with_legend(&area, &theme, &entries)?;
+    let across = finite_span(
+        curve
+            .iter()
+            .flat_map(|r| [r.hands_y_m, r.head_y_m])
+            .chain([0.0, s.y_max_m]),
+    );
+    let up = finite_span(
+        curve
+            .iter()
+            .map(|r| r.hands_x_m)
+            .chain([0.0, s.hub_to_line_m]),
+    );
+    let (Some(across), Some(up)) = (across, up) else {
+        return Err(RenderError::NoData {
+            what: "no finite positions in the sweep".into(),
+        });
+    };
+    let mut chart = chart(
+        &plot,
+        &theme,
+        Axes {
+            x_label: "y, along the target line (m)",
+            y_label: "x, from the hub towards the ball (m)",
+        },
+        (padded(across, 0.08), padded(up, 0.05)),
+        true,
+    )?;
+    let line = theme.line();
+    let (x0, x1) = {
+        let r = chart.x_range();
+        (r.start, r.end)
+    };
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(x0, s.hub_to_line_m), (x1, s.hub_to_line_m)],
+        GREY.stroke_width(line),
+    )))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, s.hub_to_line_m), (s.y_max_m, s.hub_to_line_m)],
+        PAPER_BLUE.mix(0.5).stroke_width(3 * line),
+    )))?;
+    for r in &picks {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), (r.hands_y_m, r.hands_x_m)],
+            GREY.stroke_width(line),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(r.hands_y_m, r.hands_x_m), (r.head_y_m, r.head_x_m)],
+            BLACK.stroke_width(line),
+        )))?;
+    }
+    chart.draw_series(DashedLineSeries::new(
+        curve.iter().map(|r| (r.hands_y_m, r.hands_x_m)),
+        theme.px(6.0),
+        theme.px(4.0),
+        PAPER_RED.stroke_width(line),
+    ))?;
+    let dot = theme.px(5.0);
+    chart.draw_series(
+        picks
+            .iter()
+            .map(|r| Circle::new((r.hands_y_m, r.hands_x_m), dot, PAPER_RED.filled())),
+    )?;
+    chart.draw_series(
+        picks
+            .iter()
+            .map(|r| Circle::new((r.head_y_m, r.head_x_m), dot, PAPER_BLUE.filled())),
+    )?;
+    chart.draw_series(std::iter::once(Circle::new(
+        (0.0, 0.0),
+        theme.px(7.0),
+        PAPER_GREEN.filled(),
+    )))?;
+    Ok(())
+}
+
+/// Fig. 4: `θ̇` and `φ̇` against `y / y_max`. At impact they depend on the speed and the pose
+/// only (eq. 15), not on `ξ`, so one curve of the sweep draws them.
+pub(crate) fn angular_speeds<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    _model: &Model,
+    rows: &[ImpactState],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let sweep = Sweep::new(rows)?;
+    let theme = Theme::new(root);
+    let area = header(
+        root,
+        &theme,
+        "Angular speeds at impact (Fig. 4)",
+        &format!("{} — independent of ξ", sweep.inputs()),
+    )?;
+    let entries = [
+        LegendEntry::new(Glyph::Line(PAPER_BLUE), "φ̇, the club"),
+        LegendEntry::new(Glyph::Line(PAPER_RED), "θ̇, the arms"),
+    ];
+    let plot = with_legend(&area, &theme, &entries)?;
+    let rows = &sweep.curves[0].rows;
+    let curve = |color, value: fn(&ImpactState) -> f64| Curve {
+        color,
+        points: rows.iter().map(|r| (r.y_frac, value(r))).collect(),
+        style: CurveStyle::Solid,
+    };
+    line_panel(
+        &plot,
+        &theme,
+        Axes {
+            x_label: Y_FRAC_LABEL,
+            y_label: "angular speed (rad/s)",
+        },
+        &[
+            curve(PAPER_BLUE, |r| r.phi_dot_rad_s),
+            curve(PAPER_RED, |r| r.theta_dot_rad_s),
+        ],
+    )
+}
+
+/// Two stacked panels of per-`ξ` curves with a shared legend.
+fn two_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (title, rows): (&str, &[ImpactState]),
+    top: (&str, fn(&ImpactState) -> f64),
+    bottom: (&str, fn(&ImpactState) -> f64),
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let sweep = Sweep::new(rows)?;
+    let theme = Theme::new(root);
+    let area = header(root, &theme, title, &sweep.inputs())?;
+    let plot = with_legend(&area, &theme, &sweep.xi_legend())?;
+    let (_, h) = plot.dim_in_pixel();
+    let (upper, lower) = plot.split_vertically(h / 2);
+    for (panel, (y_label, value)) in [(&upper, top), (&lower, bottom)] {
+        line_panel(
+            panel,
+            &theme,
+            Axes {
+                x_label: Y_FRAC_LABEL,
+                y_label,
+            },
+            &sweep.per_xi(value),
+        )?;
+    }
+    Ok(())
+}
+
+/// Figs. 5–6: `φ̈` (top) and `θ̈` (bottom) per `ξ`, dashed where unrealizable.
+pub(crate) fn angular_accelerations<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    _model: &Model,
+    rows: &[ImpactState],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    two_panels(
+        root,
+        ("Angular accelerations at impact (Figs. 5–6)", rows),
+        ("φ̈, the club (rad/s²)", |r| r.phi_ddot_rad_s2),
+        ("θ̈, the arms (rad/s²)", |r| r.theta_ddot_rad_s2),
+    )
+}
+
+/// Figs. 7–8: `Kα` (top) and `Kθ` (bottom) per `ξ`, dashed where unrealizable.
+pub(crate) fn couples<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    _model: &Model,
+    rows: &[ImpactState],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    two_panels(
+        root,
+        ("Couples required at impact (Figs. 7–8)", rows),
+        ("Kα, at the hands (N m)", |r| r.k_alpha_n_m),
+        ("Kθ, at the hub (N m)", |r| r.k_theta_n_m),
+    )
+}
+
+/// Fig. 9: the terms of eq. 51 at the sweep's `ξ` closest to 1 — `B φ̈` (line, from the model's
+/// `B`) against the sum of the Euler and centrifugal torques and `Kα` (open circles).
+pub(crate) fn handle_torques<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    model: &Model,
+    rows: &[ImpactState],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let sweep = Sweep::new(rows)?;
+    let theme = Theme::new(root);
+    let curve = sweep.nearest_circle();
+    let rows = &curve.rows;
+    let area = header(
+        root,
+        &theme,
+        "Torques on the club in the frame of the hands, eq. 51 (Fig. 9)",
+        &format!("{}, ξ = {}", sweep.inputs(), xi_label(curve.xi)),
+    )?;
+    let squaring = rows.iter().any(|r| r.squaring_torque_n_m != 0.0);
+    let mut entries = vec![
+        LegendEntry::new(Glyph::Line(BLACK), "B φ̈, total"),
+        LegendEntry::new(Glyph::Line(PAPER_RED), "Euler: −C θ̈ cos α"),
+        LegendEntry::new(Glyph::Line(PAPER_GREEN), "centrifugal: C θ̇² sin α"),
+        LegendEntry::new(Glyph::Line(PAPER_BLUE), "couple Kα"),
+    ];
+    if squaring {
+        entries.push(LegendEntry::new(
+            Glyph::Line(PALETTE_PURPLE),
+            "squaring: −Is (φ̈ − θ̈)",
+        ));
+    }
+    entries.push(LegendEntry::new(Glyph::Circle(BLACK), "sum of the terms"));
+    let plot = with_legend(&area, &theme, &entries)?;
+    let b = model.b_kg_m2();
+    let points = |value: &dyn Fn(&ImpactState) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.y_frac, value(r))).collect()
+    };
+    let line = |color, value: &dyn Fn(&ImpactState) -> f64| Curve {
+        color,
+        points: points(value),
+        style: CurveStyle::Solid,
+    };
+    let mut curves = vec![
+        line(BLACK, &|r| b * r.phi_ddot_rad_s2),
+        line(PAPER_RED, &|r| r.euler_torque_n_m),
+        line(PAPER_GREEN, &|r| r.centrifugal_torque_n_m),
+        line(PAPER_BLUE, &|r| r.k_alpha_n_m),
+    ];
+    if squaring {
+        curves.push(line(PALETTE_PURPLE, &|r| r.squaring_torque_n_m));
+    }
+    curves.push(Curve {
+        color: BLACK,
+        // eq. 51 (with the section IX.C term): B φ̈ = −C cos α θ̈ + C sin α θ̇² + Kα − Is (φ̈ − θ̈)
+        points: points(&|r| {
+            r.euler_torque_n_m + r.centrifugal_torque_n_m + r.k_alpha_n_m + r.squaring_torque_n_m
+        }),
+        style: CurveStyle::Circles,
+    });
+    line_panel(
+        &plot,
+        &theme,
+        Axes {
+            x_label: Y_FRAC_LABEL,
+            y_label: "torque about the hands (N m)",
+        },
+        &curves,
+    )
+}
+
+/// The colour of the face-squaring term, apart from the paper's four.
+const PALETTE_PURPLE: RGBColor = RGBColor(148, 103, 189);
