@@ -81,7 +81,7 @@ fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
 ///
 /// # Example
 /// ```
-/// #[derive(serde::Deserialize)]
+/// #[derive(Debug, serde::Deserialize)]
 /// #[serde(deny_unknown_fields)]
 /// struct Swing { xi: f64 }
 /// let err = nearimpact::extract::from_json_slice::<Swing>(br#"{"xi": "one"}"#).unwrap_err();
@@ -165,7 +165,7 @@ where
 ///
 /// # Example
 /// ```
-/// #[derive(serde::Deserialize)]
+/// #[derive(Debug, serde::Deserialize)]
 /// #[serde(deny_unknown_fields)]
 /// struct Swing { xi: Option<f64> }
 /// let err = nearimpact::extract::from_query_str::<Swing>("xi=one").unwrap_err();

@@ -1,0 +1,99 @@
+//! The compiled binary: it binds, says where, serves, logs each request, and exits 0 on
+//! SIGTERM.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::sync::mpsc;
+use std::thread;
+use std::time::Duration;
+
+/// How long the binary may take to start and to stop.
+const PATIENCE: Duration = Duration::from_secs(30);
+
+#[tokio::test]
+async fn the_binary_serves_until_sigterm_and_then_exits_0() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
+        .args(["--bind", "127.0.0.1:0", "--log-format", "text"])
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start the binary");
+
+    // Read the log on a thread, so that a silent binary fails the test instead of hanging it.
+    let stderr = child.stderr.take().unwrap();
+    let (lines_tx, lines) = mpsc::channel::<String>();
+    thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if lines_tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let listening = lines
+        .recv_timeout(PATIENCE)
+        .expect("the binary logs a line at start");
+    let addr = listening
+        .split("listening on http://")
+        .nth(1)
+        .unwrap_or_else(|| panic!("the first line says where it listens: {listening}"))
+        .trim()
+        .to_string();
+
+    let client = reqwest::Client::new();
+    let health = client
+        .get(format!("http://{addr}/healthz"))
+        .send()
+        .await
+        .expect("the binary answers");
+    assert_eq!(health.status(), 200);
+    assert_eq!(health.text().await.unwrap(), r#"{"status":"ok"}"#);
+
+    let request_log = lines
+        .recv_timeout(PATIENCE)
+        .expect("a log line for the request");
+    for part in ["GET", "/healthz", "200"] {
+        assert!(request_log.contains(part), "{request_log}");
+    }
+
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("run kill");
+    assert!(kill.success());
+    let (done_tx, done) = mpsc::channel();
+    thread::spawn(move || {
+        let _ = done_tx.send(child.wait());
+    });
+    let status = done
+        .recv_timeout(PATIENCE)
+        .expect("the binary stops after SIGTERM")
+        .expect("wait for the binary");
+    assert_eq!(status.code(), Some(0), "exit status after SIGTERM");
+}
+
+#[test]
+fn the_healthcheck_mode_fails_when_nothing_listens() {
+    // Port 9 (discard) on loopback: nothing of ours listens there.
+    let status = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
+        .args(["--healthcheck", "--bind", "127.0.0.1:9"])
+        .stderr(Stdio::null())
+        .status()
+        .expect("run the binary");
+    assert_eq!(status.code(), Some(1));
+}
+
+#[tokio::test]
+async fn the_healthcheck_mode_succeeds_against_a_live_server() {
+    let app = crate::common::spawn_app().await;
+    let port = app.base.rsplit(':').next().unwrap().to_string();
+    let status = tokio::task::spawn_blocking(move || {
+        Command::new(env!("CARGO_BIN_EXE_nearimpact"))
+            .args(["--healthcheck", "--bind", &format!("0.0.0.0:{port}")])
+            .status()
+            .expect("run the binary")
+    })
+    .await
+    .unwrap();
+    assert_eq!(status.code(), Some(0));
+}

@@ -1,0 +1,16 @@
+//! Integration tests: each starts the real service on `127.0.0.1:0` and calls it over HTTP.
+//!
+//! Expected numbers come from the paper (as restated in the project's model.md), from
+//! identities that hold whatever the inputs, or from independent calculations in the tests.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod binary;
+mod couples;
+mod docs;
+mod errors;
+mod fit;
+mod openapi;
+mod service;
+mod simulate;
