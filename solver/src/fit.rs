@@ -491,17 +491,25 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
 
     let scan = Scan::new(model, measured, &inv_xi, search.realizable_only);
     let (column_bests, grid): (Vec<Option<(f64, usize)>>, _) = if search.include_grid {
-        // Column-major scratch of E² (NaN = excluded): each thread writes whole columns.
-        let mut e2 = vec![f64::NAN; cells];
-        let bests = e2
+        // Column-major scratch (NaN = excluded): each thread writes whole columns, finds the
+        // column's best on E², then turns the column into log10 E while it is in cache.
+        let mut logged = vec![f64::NAN; cells];
+        let bests = logged
             .par_chunks_mut(nx)
             .zip(columns.par_iter())
-            .map(|(out, column)| scan.fill(column.as_ref(), out))
+            .map(|(out, column)| {
+                let best = scan.fill(column.as_ref(), out);
+                out.iter_mut().for_each(|x| *x = log10_of_square(*x));
+                best
+            })
             .collect();
         let grid = geometries
             .par_iter()
             .enumerate()
-            .map(|(d, g)| error_grid(g.delta_m(), (&xi, &y_frac), &e2[d * ny * nx..][..ny * nx]))
+            .map(|(d, g)| {
+                let block = &logged[d * ny * nx..][..ny * nx];
+                error_grid(g.delta_m(), (&xi, &y_frac), block)
+            })
             .collect();
         (bests, Some(grid))
     } else {
@@ -548,10 +556,19 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
 
     let refine_evaluations = panel_results.iter().map(|r| r.1).sum();
     let per_delta: Vec<Fit> = panel_results.into_iter().map(|r| r.0).collect();
-    let best = *per_delta
+    // The first panel wins a tie.
+    let best = per_delta
         .iter()
-        .reduce(|a, b| if b.error < a.error { b } else { a })
-        .expect("the δ list was checked to be non-empty");
+        .copied()
+        .reduce(|a, b| if b.error < a.error { b } else { a });
+    let Some(best) = best else {
+        // Unreachable: `check_box` rejected an empty δ list. Answer as it would.
+        return Err(SolverError::InvalidParameter {
+            field: "delta_m",
+            value: 0.0,
+            reason: "at least one δ value is needed (the list is empty)".into(),
+        });
+    };
     Ok(FitResult {
         best,
         per_delta,
@@ -579,8 +596,9 @@ struct Target {
 }
 
 impl Target {
-    /// The three signed fractional errors of §6, `[(F−F0)/F0, (m−m0)/m0, (K−K0)/K0]`. Both
-    /// the grid and the reported fits go through here, so they agree to rounding.
+    /// The three signed fractional errors of §6, `[(F−F0)/F0, (m−m0)/m0, (K−K0)/K0]`, of a
+    /// full impact state: the reported fits and the refinement use this. The grid's
+    /// [`Scan::cell`] is the same formula at unit speed; a unit test holds the two to 1e-12.
     #[inline(always)]
     fn fractional_errors(&self, force_n: f64, moment_n_m: f64, k_alpha_n_m: f64) -> [f64; 3] {
         [
@@ -785,19 +803,32 @@ fn smallest(values: &[f64]) -> Option<(f64, usize)> {
     (best.1 != usize::MAX).then_some(best)
 }
 
-/// One panel's error surface from its column-major `E²` block.
-fn error_grid(delta_m: f64, (xi, y_frac): (&[f64], &[f64]), e2: &[f64]) -> ErrorGrid {
-    let nx = xi.len();
-    let floor = MIN_LOGGED_ERROR * MIN_LOGGED_ERROR;
-    let mut log10_error = vec![None; xi.len() * y_frac.len()];
-    for (j, column) in e2.chunks_exact(nx).enumerate() {
-        for (i, &e2) in column.iter().enumerate() {
-            if !e2.is_nan() {
-                // log10 E = ½ log10 E²
-                log10_error[i * y_frac.len() + j] = Some(0.5 * e2.max(floor).log10());
-            }
-        }
+/// `log10 E` from `E²`, floored at [`MIN_LOGGED_ERROR`]; NaN (an excluded cell) stays NaN.
+#[inline]
+fn log10_of_square(e2: f64) -> f64 {
+    // ½ log10(e) ln E²: `ln` is several times cheaper than `log10` in the C library, and the
+    // extra rounding is far below anything a surface shows.
+    if e2.is_nan() {
+        // `max` would turn NaN into the floor.
+        return e2;
     }
+    0.5 * std::f64::consts::LOG10_E * e2.max(MIN_LOGGED_ERROR * MIN_LOGGED_ERROR).ln()
+}
+
+/// One panel's error surface from its column-major block of `log10 E` (NaN = excluded),
+/// transposed to the row-major (ξ × y) layout of [`ErrorGrid`], a row per task.
+fn error_grid(delta_m: f64, (xi, y_frac): (&[f64], &[f64]), logged: &[f64]) -> ErrorGrid {
+    let (nx, ny) = (xi.len(), y_frac.len());
+    let mut log10_error = vec![None; nx * ny];
+    log10_error
+        .par_chunks_mut(ny)
+        .enumerate()
+        .for_each(|(i, row)| {
+            for (j, cell) in row.iter_mut().enumerate() {
+                let x = logged[j * nx + i];
+                *cell = (!x.is_nan()).then_some(x);
+            }
+        });
     ErrorGrid {
         delta_m,
         xi: xi.to_vec(),
@@ -1164,6 +1195,14 @@ mod tests {
         assert_eq!(checked, 2 * 6 * 21 * 28);
         // Both kinds of cell occur, so the flag comparison was not vacuous.
         assert!(realizable > 0 && realizable < checked);
+    }
+
+    #[test]
+    fn the_logged_surface_keeps_exclusions_and_floors_exact_matches() {
+        assert!(log10_of_square(f64::NAN).is_nan());
+        approx::assert_relative_eq!(log10_of_square(1e-4), -2.0, max_relative = 1e-15);
+        // E = 0 (a measurement the model reproduces exactly) is logged at the floor, finite.
+        approx::assert_relative_eq!(log10_of_square(0.0), -16.0, max_relative = 1e-15);
     }
 
     #[test]
