@@ -473,34 +473,35 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
     let (nx, ny) = (xi.len(), y_frac.len());
     let v = measured.club_speed_m_s;
 
-    // One (δ, y) column per entry, panel-major; `None` where the pose is singular.
-    let columns = (0..geometries.len() * ny)
-        .into_par_iter()
-        .map(|c| {
-            let g = &geometries[c / ny];
-            match g.pose(y_frac[c % ny] * g.y_max_m()) {
-                Ok(pose) => Ok(Some(Column::at_unit_speed(model, g, &pose))),
-                Err(SolverError::Singular { .. }) => Ok(None),
-                Err(e) => Err(e),
-            }
-        })
-        .collect::<Vec<_>>()
-        .into_iter()
-        // Sequentially, so that the error reported is the first in order, not the first found.
-        .collect::<Result<Vec<_>>>()?;
-
     let scan = Scan::new(model, measured, &inv_xi, search.realizable_only);
-    let (column_bests, grid): (Vec<Option<(f64, usize)>>, _) = if search.include_grid {
-        // Column-major scratch (NaN = excluded): each thread writes whole columns, finds the
-        // column's best on E², then turns the column into log10 E while it is in cache.
+    // Column `c` (panel-major: δ index c / ny, y index c % ny) into `out`: `None` where the
+    // pose is singular, else the column's best cell, if any is admitted.
+    let scan_column = |c: usize, out: &mut [f64]| -> Result<ColumnOutcome> {
+        let g = &geometries[c / ny];
+        match g.pose(y_frac[c % ny] * g.y_max_m()) {
+            Ok(pose) => {
+                let column = Column::at_unit_speed(model, g, &pose);
+                Ok(Some(scan.fill(&column, out)))
+            }
+            Err(SolverError::Singular { .. }) => {
+                out.fill(f64::NAN);
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    };
+    let n_columns = geometries.len() * ny;
+    let (columns, grid) = if search.include_grid {
+        // Column-major scratch (NaN = excluded): each task writes one whole column, finds its
+        // best on E², then turns it into log10 E while it is in cache.
         let mut logged = vec![f64::NAN; cells];
-        let bests = logged
+        let columns: Vec<_> = logged
             .par_chunks_mut(nx)
-            .zip(columns.par_iter())
-            .map(|(out, column)| {
-                let best = scan.fill(column.as_ref(), out);
+            .enumerate()
+            .map(|(c, out)| {
+                let outcome = scan_column(c, out);
                 out.iter_mut().for_each(|x| *x = log10_of_square(*x));
-                best
+                outcome
             })
             .collect();
         let grid = geometries
@@ -511,18 +512,17 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
                 error_grid(g.delta_m(), (&xi, &y_frac), block)
             })
             .collect();
-        (bests, Some(grid))
+        (columns, Some(grid))
     } else {
         // One column-length buffer per worker, reused across its columns.
-        let bests = columns
-            .par_iter()
-            .map_init(
-                || vec![f64::NAN; nx],
-                |buffer, column| scan.fill(column.as_ref(), buffer),
-            )
+        let columns = (0..n_columns)
+            .into_par_iter()
+            .map_init(|| vec![f64::NAN; nx], |buffer, c| scan_column(c, buffer))
             .collect();
-        (bests, None)
+        (columns, None)
     };
+    // Sequentially, so that the error reported is the first in order, not the first found.
+    let columns = columns.into_iter().collect::<Result<Vec<_>>>()?;
 
     let panel = |g| Panel {
         model,
@@ -538,10 +538,10 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
         .enumerate()
         .map(|(d, g)| {
             let panel = panel(g);
-            let cells = &column_bests[d * ny..][..ny];
+            let panel_columns = &columns[d * ny..][..ny];
             panel
-                .best_cell(cells, (&xi, &y_frac))?
-                .ok_or_else(|| panel.infeasible(&columns[d * ny..][..ny]))
+                .best_cell(panel_columns, (&xi, &y_frac))?
+                .ok_or_else(|| panel.infeasible(panel_columns))
         })
         .collect::<Result<Vec<_>>>()?;
     let panel_results: Vec<(Fit, usize)> = if search.refine {
@@ -720,6 +720,10 @@ impl Column {
     }
 }
 
+/// What the scan of one `(δ, y)` column found: `None` when its pose is singular, else its
+/// smallest `E²` and that cell's `ξ` index (`None` when no cell is admitted).
+type ColumnOutcome = Option<Option<(f64, usize)>>;
+
 /// The per-cell evaluation, shared by all columns.
 #[derive(Debug, Clone, Copy)]
 struct Scan<'a> {
@@ -778,12 +782,8 @@ impl<'a> Scan<'a> {
     }
 
     /// Writes every cell's `E²` (NaN when excluded) into `out` and returns the column's
-    /// smallest with its `ξ` index; `None` (and `out` all NaN) for a singular column.
-    fn fill(&self, column: Option<&Column>, out: &mut [f64]) -> Option<(f64, usize)> {
-        let Some(column) = column else {
-            out.fill(f64::NAN);
-            return None;
-        };
+    /// smallest with its `ξ` index, `None` if no cell is admitted.
+    fn fill(&self, column: &Column, out: &mut [f64]) -> Option<(f64, usize)> {
         for (slot, &u) in out.iter_mut().zip(self.inv_xi) {
             *slot = self.cell(column, u);
         }
@@ -911,13 +911,13 @@ impl Panel<'_> {
     /// The panel's best grid cell, recomputed along the full path.
     fn best_cell(
         &self,
-        column_bests: &[Option<(f64, usize)>],
+        columns: &[ColumnOutcome],
         (xi, y_frac): (&[f64], &[f64]),
     ) -> Result<Option<Fit>> {
-        let best = column_bests
+        let best = columns
             .iter()
             .enumerate()
-            .filter_map(|(j, b)| b.map(|(e2, i)| (e2, i, j)))
+            .filter_map(|(j, b)| b.flatten().map(|(e2, i)| (e2, i, j)))
             // Ties go to the first cell in row-major (ξ, y) order, whatever the threads did.
             .min_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
         let Some((_, i, j)) = best else {
@@ -939,7 +939,7 @@ impl Panel<'_> {
     }
 
     /// Why no cell of the panel was admissible.
-    fn infeasible(&self, columns: &[Option<Column>]) -> SolverError {
+    fn infeasible(&self, columns: &[ColumnOutcome]) -> SolverError {
         let delta_m = self.geometry.delta_m();
         if columns.iter().all(Option::is_none) {
             SolverError::NoFeasibleCell {
