@@ -18,6 +18,8 @@ const M_S_PER_MPH: f64 = 0.44704;
 /// resolution, each block coloured by the smallest error among its cells (so the minimum
 /// never disappears), which keeps an SVG of a 4-million-cell fit small.
 const MAX_BLOCKS_PER_AXIS: usize = 300;
+/// Decades of `E` the colour scale spans at most.
+const MAX_DECADES: f64 = 4.0;
 /// Colour of cells excluded from the search (unrealizable under `realizable_only`, singular).
 const EXCLUDED: RGBColor = RGBColor(225, 225, 225);
 
@@ -101,7 +103,7 @@ where
             });
         }
     }
-    let scale = finite_span(
+    let (lo, hi) = finite_span(
         grids
             .iter()
             .flat_map(|g| g.log10_error.iter().flatten().copied()),
@@ -109,6 +111,9 @@ where
     .ok_or_else(|| RenderError::NoData {
         what: "no admissible cell in the error surface".into(),
     })?;
+    // An exact match logs as −16 and would squeeze every other cell into the top of the
+    // scale; cells more than MAX_DECADES below the worst one all take the darkest colour.
+    let scale = (lo.max(hi - MAX_DECADES), hi);
     let theme = Theme::new(root);
     let best = &result.best;
     let area = header(
@@ -170,16 +175,14 @@ where
     )?;
     if let Some(f) = fit {
         caption.draw_text(
-            &format!("E min = {} %", num(100.0 * f.error, 2)),
+            &format!("E min = {:.2} %", 100.0 * f.error),
             &style.pos(Pos::new(HPos::Right, VPos::Top)),
             (pw as i32 - theme.px(26.0), theme.px(6.0)),
         )?;
         caption.draw_text(
             &format!(
-                "at min: F = {} N, M = {} N m, K = {} N m",
-                num(f.state.force_n, 1),
-                num(f.state.moment_of_force_n_m, 1),
-                num(f.state.k_alpha_n_m, 1)
+                "at min: F = {:.1} N, M = {:.1} N m, K = {:.1} N m",
+                f.state.force_n, f.state.moment_of_force_n_m, f.state.k_alpha_n_m
             ),
             &style.pos(Pos::new(HPos::Left, VPos::Top)),
             (left, theme.px(6.0) + line_h),

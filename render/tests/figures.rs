@@ -1,0 +1,731 @@
+//! Figures: every name renders, SVG is well-formed XML with the labels a reader needs, PNG
+//! decodes at the asked size, the same request gives the same bytes, and bad requests are
+//! typed errors.
+
+mod common;
+
+use std::sync::OnceLock;
+
+use common::{paper_fit, paper_simulation, state, sweep, PAPER_XI};
+use nearimpact_render::{
+    render, Endpoint, Figure, FigureData, ImageFormat, ImageSize, RenderError, MAX_SIDE_PX,
+    MIN_SIDE_PX,
+};
+use nearimpact_solver::{ErrorGrid, FitResult, ImpactState, Measured, Model, Simulation};
+
+/// Real results for the paper's cases, computed once for all tests.
+struct Inputs {
+    model: Model,
+    sweep: Vec<ImpactState>,
+    simulation: Simulation,
+    fit: FitResult,
+}
+
+fn inputs() -> &'static Inputs {
+    static INPUTS: OnceLock<Inputs> = OnceLock::new();
+    INPUTS.get_or_init(|| {
+        let model = Model::paper();
+        Inputs {
+            sweep: sweep(&model, &PAPER_XI, 41),
+            simulation: paper_simulation(&model),
+            fit: paper_fit(&model),
+            model,
+        }
+    })
+}
+
+fn data(endpoint: Endpoint) -> FigureData<'static> {
+    let i = inputs();
+    match endpoint {
+        Endpoint::Sweep => FigureData::Sweep {
+            model: &i.model,
+            rows: &i.sweep,
+        },
+        Endpoint::Simulate => FigureData::Simulation(&i.simulation),
+        Endpoint::Fit => FigureData::Fit {
+            measured: &Measured::MACKENZIE,
+            result: &i.fit,
+        },
+    }
+}
+
+const ENDPOINTS: [Endpoint; 3] = [Endpoint::Sweep, Endpoint::Simulate, Endpoint::Fit];
+
+fn all_figures() -> impl Iterator<Item = Figure> {
+    ENDPOINTS.iter().flat_map(|e| e.figures().iter().copied())
+}
+
+fn svg(figure: Figure, size: ImageSize) -> String {
+    let bytes = render(figure, data(figure.endpoint()), ImageFormat::Svg, size).unwrap();
+    String::from_utf8(bytes).expect("SVG is UTF-8")
+}
+
+/// A `<text>` element: its anchor point, its anchor kind, and its content.
+struct Text {
+    x: f64,
+    y: f64,
+    anchor: String,
+    content: String,
+}
+
+/// Parses the SVG as XML (panicking if it is not well-formed) and returns its texts.
+fn texts(svg: &str) -> Vec<Text> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| Text {
+            x: n.attribute("x").unwrap().parse().unwrap(),
+            y: n.attribute("y").unwrap().parse().unwrap(),
+            anchor: n.attribute("text-anchor").unwrap_or("start").to_owned(),
+            content: n.text().unwrap_or("").trim().to_owned(),
+        })
+        .collect()
+}
+
+/// Decodes a PNG fully, returning its size and 8-bit RGB pixels.
+fn decode_png(bytes: &[u8]) -> ((u32, u32), Vec<u8>) {
+    let decoder = png::Decoder::new(bytes);
+    let mut reader = decoder.read_info().expect("a PNG header");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("PNG image data");
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    buf.truncate(info.buffer_size());
+    ((info.width, info.height), buf)
+}
+
+#[test]
+fn every_figure_of_every_endpoint_renders_as_svg_and_png() {
+    for endpoint in ENDPOINTS {
+        for name in endpoint.figure_names() {
+            let figure = Figure::parse(name, endpoint).unwrap();
+            let svg = svg(figure, ImageSize::default());
+            assert!(texts(&svg).len() > 10, "{name}: too little text");
+
+            let png = render(
+                figure,
+                data(endpoint),
+                ImageFormat::Png,
+                ImageSize::default(),
+            )
+            .unwrap();
+            let ((w, h), rgb) = decode_png(&png);
+            assert_eq!((w, h), (1000, 700), "{name}");
+            // Something was drawn, and in colour: more than text and axes in black.
+            let ink = rgb.chunks(3).filter(|p| p != &[255, 255, 255]).count();
+            let colour = rgb
+                .chunks(3)
+                .filter(|p| p.iter().max().unwrap() - p.iter().min().unwrap() > 60)
+                .count();
+            assert!(ink > 5_000, "{name}: {ink} inked pixels");
+            assert!(colour > 500, "{name}: {colour} coloured pixels");
+        }
+    }
+}
+
+#[test]
+fn the_default_figures_are_those_of_the_api() {
+    assert_eq!(Endpoint::Sweep.default_figure(), Figure::Couples);
+    assert_eq!(Endpoint::Simulate.default_figure(), Figure::Path);
+    assert_eq!(Endpoint::Fit.default_figure(), Figure::ErrorMap);
+    let names: Vec<&str> = ENDPOINTS
+        .iter()
+        .flat_map(|e| e.figure_names().iter().copied())
+        .collect();
+    // api.md, "Tables and pictures".
+    for name in [
+        "geometry",
+        "angular_speeds",
+        "angular_accelerations",
+        "couples",
+        "handle_torques",
+        "path",
+        "forces",
+        "torques",
+        "error_map",
+    ] {
+        assert!(names.contains(&name), "{name}");
+    }
+    assert_eq!(names.len(), 9);
+    for figure in all_figures() {
+        assert_eq!(
+            Figure::parse(figure.name(), figure.endpoint()).unwrap(),
+            figure
+        );
+    }
+}
+
+#[test]
+fn svg_figures_carry_axis_labels_with_units_legends_and_the_inputs() {
+    let y_frac = "y / y_max (position along the accessible target line)";
+    let xi_legend: Vec<String> = PAPER_XI.iter().map(|x| format!("ξ = {x:.1}")).collect();
+    let xi_legend: Vec<&str> = xi_legend.iter().map(String::as_str).collect();
+    let sweep_inputs = ["100 mph", "δ = 0.0784 m (3.09 in)"];
+    let sim_inputs = ["100 mph", "ξ = 1", "y/y_max = 0.5", "Kα = -43.4 N m"];
+    let cases: Vec<(Figure, Vec<&str>)> = vec![
+        (
+            Figure::Geometry,
+            vec![
+                "y, along the target line (m)",
+                "x, from the hub towards the ball (m)",
+                "hands",
+                "club head",
+                "target line x = x_L",
+            ],
+        ),
+        (
+            Figure::AngularSpeeds,
+            vec![
+                y_frac,
+                "angular speed (rad/s)",
+                "φ̇, the club",
+                "θ̇, the arms",
+            ],
+        ),
+        (
+            Figure::AngularAccelerations,
+            [
+                vec![y_frac, "φ̈, the club (rad/s²)", "θ̈, the arms (rad/s²)"],
+                xi_legend.clone(),
+                vec!["dashed: unrealizable"],
+            ]
+            .concat(),
+        ),
+        (
+            Figure::Couples,
+            [
+                vec![y_frac, "Kα, at the hands (N m)", "Kθ, at the hub (N m)"],
+                xi_legend.clone(),
+            ]
+            .concat(),
+        ),
+        (
+            Figure::HandleTorques,
+            vec![
+                y_frac,
+                "torque about the hands (N m)",
+                "B φ̈, total",
+                "Euler: −C θ̈ cos α",
+                "centrifugal: C θ̇² sin α",
+                "couple Kα",
+                "sum of the terms",
+            ],
+        ),
+        (
+            Figure::Path,
+            vec![
+                "y, along the target line (m)",
+                "x, from the hub towards the ball (m)",
+                "path of the club head",
+                "target line x = x_L",
+                "club: hands → head",
+            ],
+        ),
+        (
+            Figure::Forces,
+            vec![
+                "t, time from impact (ms)",
+                "force on the club (N)",
+                "F_x theory",
+                "F_x inverse dynamics",
+                "F_y theory",
+                "F_y inverse dynamics",
+            ],
+        ),
+        (
+            Figure::Torques,
+            vec![
+                "t, time from impact (ms)",
+                "torque about the centre of mass (N m)",
+                "Mα, moment of force",
+                "Kα, couple",
+                "Tα = I2,cm φ̈, total",
+                "Mα + Kα (inverse dynamics)",
+            ],
+        ),
+        (
+            Figure::ErrorMap,
+            vec![
+                "y / y_max",
+                "ξ = R_c / x_L",
+                "log₁₀ E",
+                "F0 = 456 N",
+                "116.5 mph",
+            ],
+        ),
+    ];
+    for (figure, expected) in cases {
+        let texts = texts(&svg(figure, ImageSize::default()));
+        let has = |s: &str| texts.iter().any(|t| t.content == s);
+        let contains = |s: &str| texts.iter().any(|t| t.content.contains(s));
+        for s in expected {
+            assert!(has(s) || contains(s), "{figure}: no text {s:?}");
+        }
+        let inputs: &[&str] = match figure.endpoint() {
+            Endpoint::Sweep => &sweep_inputs,
+            Endpoint::Simulate => &sim_inputs,
+            Endpoint::Fit => &[],
+        };
+        for s in inputs {
+            assert!(contains(s), "{figure}: the title states no {s:?}");
+        }
+        // The title names the paper's figure.
+        assert!(contains("(Fig"), "{figure}: no figure number in the title");
+    }
+}
+
+#[test]
+fn png_has_the_requested_size_within_the_bounds() {
+    assert!(ImageSize::default().width_px >= 1000 && ImageSize::default().height_px >= 700);
+    for (w, h) in [
+        (1234, 567),
+        (MIN_SIDE_PX, MIN_SIDE_PX),
+        (MAX_SIDE_PX, MIN_SIDE_PX),
+        (MIN_SIDE_PX, MAX_SIDE_PX),
+    ] {
+        for figure in [Figure::Couples, Figure::Path, Figure::ErrorMap] {
+            let size = ImageSize::new(w, h).unwrap();
+            let png = render(figure, data(figure.endpoint()), ImageFormat::Png, size).unwrap();
+            assert_eq!(decode_png(&png).0, (w, h), "{figure} at {w} × {h}");
+            let svg = svg(figure, size);
+            let doc = roxmltree::Document::parse(&svg).unwrap();
+            let root = doc.root_element();
+            assert_eq!(root.attribute("width"), Some(w.to_string().as_str()));
+            assert_eq!(root.attribute("height"), Some(h.to_string().as_str()));
+        }
+    }
+}
+
+#[test]
+fn sizes_out_of_bounds_are_typed_errors() {
+    for (w, h, field, value) in [
+        (0, 700, "width", 0),
+        (MIN_SIDE_PX - 1, 700, "width", MIN_SIDE_PX - 1),
+        (MAX_SIDE_PX + 1, 700, "width", MAX_SIDE_PX + 1),
+        (1000, u32::MAX, "height", u32::MAX),
+        (1000, MIN_SIDE_PX - 1, "height", MIN_SIDE_PX - 1),
+    ] {
+        let expected = RenderError::SizeOutOfBounds {
+            field,
+            value,
+            min: MIN_SIDE_PX,
+            max: MAX_SIDE_PX,
+        };
+        assert_eq!(ImageSize::new(w, h).unwrap_err(), expected);
+        // A size built by hand is checked by `render` too.
+        let size = ImageSize {
+            width_px: w,
+            height_px: h,
+        };
+        for format in [ImageFormat::Svg, ImageFormat::Png] {
+            let err = render(Figure::Couples, data(Endpoint::Sweep), format, size).unwrap_err();
+            assert_eq!(err, expected);
+        }
+    }
+}
+
+#[test]
+fn unknown_figure_names_are_typed_errors_listing_the_valid_ones() {
+    for (name, endpoint) in [
+        ("Couples", Endpoint::Sweep),
+        ("", Endpoint::Sweep),
+        ("couples ", Endpoint::Sweep),
+        ("path", Endpoint::Sweep),
+        ("couples", Endpoint::Simulate),
+        ("error-map", Endpoint::Fit),
+    ] {
+        match Figure::parse(name, endpoint) {
+            Err(err @ RenderError::UnknownFigure { .. }) => {
+                let RenderError::UnknownFigure {
+                    name: given,
+                    endpoint: e,
+                    valid,
+                } = &err
+                else {
+                    unreachable!()
+                };
+                assert_eq!((given.as_str(), *e), (name, endpoint));
+                assert_eq!(*valid, endpoint.figure_names());
+                let message = err.to_string();
+                for v in *valid {
+                    assert!(message.contains(v), "{message}");
+                }
+                assert!(message.contains(endpoint.path()), "{message}");
+            }
+            other => panic!("{name:?} for {endpoint}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_figure_of_another_endpoint_is_a_typed_error() {
+    for figure in all_figures() {
+        for endpoint in ENDPOINTS.into_iter().filter(|e| *e != figure.endpoint()) {
+            let err = render(
+                figure,
+                data(endpoint),
+                ImageFormat::Svg,
+                ImageSize::default(),
+            )
+            .unwrap_err();
+            assert_eq!(
+                err,
+                RenderError::WrongData {
+                    figure: figure.name(),
+                    expected: figure.endpoint(),
+                    found: endpoint,
+                }
+            );
+        }
+    }
+}
+
+#[test]
+fn rendering_twice_gives_the_same_bytes() {
+    for figure in all_figures() {
+        for format in [ImageFormat::Svg, ImageFormat::Png] {
+            let size = ImageSize::default();
+            let first = render(figure, data(figure.endpoint()), format, size).unwrap();
+            let second = render(figure, data(figure.endpoint()), format, size).unwrap();
+            assert!(
+                first == second,
+                "{figure} as {format:?} differs between two renders"
+            );
+        }
+    }
+}
+
+/// The number of `<polyline>`s stroked in `colour`.
+fn polylines(svg: &str, colour: &str) -> usize {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") == Some(colour))
+        .count()
+}
+
+#[test]
+fn the_unrealizable_part_of_a_curve_is_dashed() {
+    let model = Model::paper();
+    // The first curve's colour (the palette's blue).
+    let first = "#1F77B4";
+    let ys: Vec<f64> = (0..=20).map(|i| 0.3 + 0.7 * f64::from(i) / 20.0).collect();
+    // ξ = 1.4 over y/y_max ≥ 0.3: every state realizable (θ̈ < 0 < φ̈, Figs. 5 and 7)...
+    let realizable: Vec<ImpactState> = ys.iter().map(|&y| state(&model, 1.4, y)).collect();
+    assert!(realizable.iter().all(|s| s.realizable));
+    // ...and ξ = 0.6 below y/y_max = 0.7: none (φ̈ < 0, Fig. 6).
+    let unrealizable: Vec<ImpactState> = ys
+        .iter()
+        .filter(|&&y| y < 0.7)
+        .map(|&y| state(&model, 0.6, y))
+        .collect();
+    assert!(unrealizable.iter().all(|s| !s.realizable));
+
+    for figure in [Figure::Couples, Figure::AngularAccelerations] {
+        let draw = |rows: &[ImpactState]| {
+            let bytes = render(
+                figure,
+                FigureData::Sweep {
+                    model: &model,
+                    rows,
+                },
+                ImageFormat::Svg,
+                ImageSize::default(),
+            )
+            .unwrap();
+            String::from_utf8(bytes).unwrap()
+        };
+        // Solid: one polyline per panel, and the legend's sample line.
+        assert_eq!(polylines(&draw(&realizable), first), 3, "{figure}");
+        // Dashed: many short dashes per panel.
+        assert!(polylines(&draw(&unrealizable), first) > 20, "{figure}");
+    }
+}
+
+/// Pixels per unit along x and along y, from the first and last numeric tick labels.
+fn pixels_per_unit(texts: &[Text]) -> (f64, f64) {
+    let ticks = |anchor: &str| -> Vec<(f64, f64, f64)> {
+        texts
+            .iter()
+            .filter(|t| t.anchor == anchor)
+            .filter_map(|t| t.content.parse::<f64>().ok().map(|v| (v, t.x, t.y)))
+            .collect()
+    };
+    // x ticks are centred under the axis; y ticks end left of it.
+    let xs = ticks("middle");
+    let ys = ticks("end");
+    let (xa, xb) = (xs.first().unwrap(), xs.last().unwrap());
+    let (ya, yb) = (ys.first().unwrap(), ys.last().unwrap());
+    (
+        ((xb.1 - xa.1) / (xb.0 - xa.0)).abs(),
+        ((yb.2 - ya.2) / (yb.0 - ya.0)).abs(),
+    )
+}
+
+#[test]
+fn geometric_figures_are_drawn_to_equal_scales() {
+    for figure in [Figure::Geometry, Figure::Path] {
+        for (w, h) in [(1000, 700), (1600, 500), (600, 1200)] {
+            let texts = texts(&svg(figure, ImageSize::new(w, h).unwrap()));
+            let (px_x, px_y) = pixels_per_unit(&texts);
+            // Tick positions are whole pixels: allow two pixels over the axis length.
+            let tolerance = 2.0 / f64::from(w.min(h)) * 4.0;
+            assert!(
+                (px_x / px_y - 1.0).abs() < tolerance,
+                "{figure} at {w} × {h}: {px_x} px/m across, {px_y} px/m up"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_error_map_writes_each_panels_best_fit_and_marks_it() {
+    let fit = &inputs().fit;
+    let svg = svg(Figure::ErrorMap, ImageSize::default());
+    let texts = texts(&svg);
+    let has = |s: &str| texts.iter().any(|t| t.content.contains(s));
+    assert_eq!(fit.per_delta.len(), 4);
+    for (f, inches) in fit.per_delta.iter().zip(["2", "3", "4", "5"]) {
+        assert!(has(&format!("δ = {inches} in")), "panel δ = {inches} in");
+        assert!(has(&format!("E min = {:.2} %", 100.0 * f.error)));
+        assert!(has(&format!(
+            "F = {:.1} N, M = {:.1} N m, K = {:.1} N m",
+            f.state.force_n, f.state.moment_of_force_n_m, f.state.k_alpha_n_m
+        )));
+        // model.md §6: a correct search matches or beats every panel the paper printed
+        // (at most 5.4 %).
+        assert!(f.error <= 0.054);
+    }
+    // One marker per panel.
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let markers = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("stroke") == Some("#FF0000"))
+        .count();
+    assert_eq!(markers, 4);
+}
+
+fn fit_with_grid(grid: Option<Vec<ErrorGrid>>) -> FitResult {
+    FitResult {
+        grid,
+        ..inputs().fit.clone()
+    }
+}
+
+fn render_fit(result: &FitResult, format: ImageFormat) -> Result<Vec<u8>, RenderError> {
+    render(
+        Figure::ErrorMap,
+        FigureData::Fit {
+            measured: &Measured::MACKENZIE,
+            result,
+        },
+        format,
+        ImageSize::default(),
+    )
+}
+
+#[test]
+fn an_error_map_needs_a_usable_error_surface() {
+    assert_eq!(
+        render_fit(&fit_with_grid(None), ImageFormat::Png).unwrap_err(),
+        RenderError::MissingGrid
+    );
+    let malformed = ErrorGrid {
+        delta_m: 0.0508,
+        xi: vec![1.0, 1.1],
+        y_frac: vec![0.0, 0.5, 1.0],
+        log10_error: vec![Some(-1.0); 5],
+    };
+    assert!(matches!(
+        render_fit(&fit_with_grid(Some(vec![malformed])), ImageFormat::Svg),
+        Err(RenderError::MalformedGrid {
+            expected: 6,
+            found: 5,
+            ..
+        })
+    ));
+    let excluded = ErrorGrid {
+        delta_m: 0.0508,
+        xi: vec![1.0, 1.1],
+        y_frac: vec![0.0, 1.0],
+        log10_error: vec![None; 4],
+    };
+    assert!(matches!(
+        render_fit(&fit_with_grid(Some(vec![excluded])), ImageFormat::Png),
+        Err(RenderError::NoData { .. })
+    ));
+    assert!(matches!(
+        render_fit(&fit_with_grid(Some(vec![])), ImageFormat::Png),
+        Err(RenderError::NoData { .. })
+    ));
+}
+
+#[test]
+fn a_million_cell_error_surface_still_gives_a_small_svg() {
+    // A bowl log10 E = (y − 0.4)² + (ξ − 1)² − 2 on 1000 × 1000 cells, some excluded.
+    let n = 1000;
+    let axis: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+    let xi: Vec<f64> = axis.iter().map(|a| 0.6 + 0.8 * a).collect();
+    let mut log10_error = Vec::with_capacity(n * n);
+    for x in &xi {
+        for y in &axis {
+            let excluded = *y > 0.9 && *x < 0.7;
+            log10_error.push((!excluded).then(|| (y - 0.4).powi(2) + (x - 1.0).powi(2) - 2.0));
+        }
+    }
+    let grid = ErrorGrid {
+        delta_m: 0.0508,
+        xi,
+        y_frac: axis,
+        log10_error,
+    };
+    let result = fit_with_grid(Some(vec![grid]));
+    let svg = render_fit(&result, ImageFormat::Svg).unwrap();
+    assert!(svg.len() < 2_000_000, "{} bytes", svg.len());
+    roxmltree::Document::parse(std::str::from_utf8(&svg).unwrap()).unwrap();
+    let png = render_fit(&result, ImageFormat::Png).unwrap();
+    assert_eq!(decode_png(&png).0, (1000, 700));
+}
+
+#[test]
+fn sweeps_without_rows_or_mixing_speeds_are_typed_errors() {
+    let model = Model::paper();
+    let draw = |rows: &[ImpactState], figure| {
+        render(
+            figure,
+            FigureData::Sweep {
+                model: &model,
+                rows,
+            },
+            ImageFormat::Png,
+            ImageSize::default(),
+        )
+    };
+    for figure in Endpoint::Sweep.figures() {
+        assert!(matches!(
+            draw(&[], *figure),
+            Err(RenderError::NoData { .. })
+        ));
+    }
+    let mut mixed = sweep(&model, &[1.0], 5);
+    mixed[3].club_speed_m_s *= 1.1;
+    assert!(matches!(
+        draw(&mixed, Figure::Couples),
+        Err(RenderError::MixedSweep {
+            field: "club_speed_m_s",
+            ..
+        })
+    ));
+    let mut mixed = sweep(&model, &[1.0], 5);
+    mixed[4].delta_m = 0.0508;
+    assert!(matches!(
+        draw(&mixed, Figure::Geometry),
+        Err(RenderError::MixedSweep {
+            field: "delta_m",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn a_simulation_without_samples_is_a_typed_error() {
+    let empty = Simulation {
+        samples: Vec::new(),
+        ..inputs().simulation.clone()
+    };
+    for figure in Endpoint::Simulate.figures() {
+        let err = render(
+            *figure,
+            FigureData::Simulation(&empty),
+            ImageFormat::Svg,
+            ImageSize::default(),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, RenderError::NoData { .. }),
+            "{figure}: {err:?}"
+        );
+    }
+}
+
+#[test]
+fn non_finite_values_are_left_out_or_reported_never_a_panic() {
+    let model = Model::paper();
+    let mut rows = sweep(&model, &PAPER_XI, 11);
+    for r in rows.iter_mut().step_by(3) {
+        r.k_alpha_n_m = f64::NAN;
+        r.phi_ddot_rad_s2 = f64::INFINITY;
+        r.hands_x_m = f64::NEG_INFINITY;
+    }
+    for figure in Endpoint::Sweep.figures() {
+        for format in [ImageFormat::Svg, ImageFormat::Png] {
+            let out = render(
+                *figure,
+                FigureData::Sweep {
+                    model: &model,
+                    rows: &rows,
+                },
+                format,
+                ImageSize::default(),
+            );
+            assert!(out.is_ok(), "{figure}: {out:?}");
+        }
+    }
+    // Nothing finite at all: an error, not an empty picture.
+    let mut rows = sweep(&model, &[1.0], 5);
+    for r in &mut rows {
+        r.k_alpha_n_m = f64::NAN;
+        r.k_theta_n_m = f64::NAN;
+    }
+    let out = render(
+        Figure::Couples,
+        FigureData::Sweep {
+            model: &model,
+            rows: &rows,
+        },
+        ImageFormat::Png,
+        ImageSize::default(),
+    );
+    assert!(matches!(out, Err(RenderError::NoData { .. })), "{out:?}");
+
+    let mut sim = inputs().simulation.clone();
+    for s in sim.samples.iter_mut().step_by(4) {
+        s.inv_force_x_n = f64::NAN;
+        s.inv_moment_of_force_n_m = f64::INFINITY;
+        s.head_x_m = f64::NAN;
+    }
+    for figure in Endpoint::Simulate.figures() {
+        let out = render(
+            *figure,
+            FigureData::Simulation(&sim),
+            ImageFormat::Png,
+            ImageSize::default(),
+        );
+        assert!(out.is_ok(), "{figure}: {out:?}");
+    }
+}
+
+#[test]
+fn many_curves_keep_a_legend_that_fits() {
+    let model = Model::paper();
+    let xis: Vec<f64> = (0..30).map(|i| 0.6 + 0.8 * f64::from(i) / 29.0).collect();
+    let rows = sweep(&model, &xis, 11);
+    let bytes = render(
+        Figure::Couples,
+        FigureData::Sweep {
+            model: &model,
+            rows: &rows,
+        },
+        ImageFormat::Svg,
+        ImageSize::default(),
+    )
+    .unwrap();
+    let texts = texts(std::str::from_utf8(&bytes).unwrap());
+    let has = |s: &str| texts.iter().any(|t| t.content == s);
+    assert!(has("ξ = 0.6") && has("ξ = 1.4"));
+    assert!(has("… 30 curves in all"));
+    assert!(
+        !has("ξ = 1.0"),
+        "the legend names only the first and last of 30 curves"
+    );
+}
