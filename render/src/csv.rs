@@ -3,7 +3,9 @@
 //! Rows are taken as anything that implements [`serde::Serialize`] and serializes to a flat
 //! JSON object — the very types the service serializes to JSON — and written field by field
 //! in the order serde produces them. The header is therefore the JSON names by construction
-//! and cannot drift from them.
+//! and cannot drift from them. The order comes from serde_json's `preserve_order` feature,
+//! which this crate enables (cargo unifies it across the workspace: every `serde_json::Map`
+//! in the build keeps insertion order).
 //!
 //! Values: numbers in full precision (Rust's `{}` for `f64`, which round-trips), booleans as
 //! `true`/`false`, strings quoted per RFC 4180 when they need it, `null` (an absent `Option`)

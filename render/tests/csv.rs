@@ -38,6 +38,16 @@ fn impact_state_csv_header_is_the_json_field_names_and_numbers_round_trip() {
             // Full precision: the very same double, not a rounded one.
             assert_eq!(parsed.to_bits(), value.to_bits(), "{text} != {value:e}");
         }
+        // And the same numbers a JSON client reads from the same record.
+        let json = serde_json::to_value(row).unwrap();
+        for (name, text) in IMPACT_STATE_FIELDS[..31].iter().zip(record) {
+            let from_json = json[name].as_f64().unwrap();
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                from_json.to_bits(),
+                "{name}"
+            );
+        }
         assert_eq!(record[31], if row.realizable { "true" } else { "false" });
         assert_eq!(record[32], "", "an absent note is an empty field");
     }
