@@ -25,8 +25,10 @@
 //! At one `δ` and one `y` the pose and the angular speeds (eq. 15) do not depend on `ξ`; `ξ`
 //! enters only through `ẍ = −v² / (ξ x_L)`, and linearly (§2). So `θ̈`, `φ̈`, the force
 //! components (eqs. 52–55), `Mα` and `Kα` are all affine in `u = 1/ξ`. Each `(δ, y)` column is
-//! reduced once to a dozen coefficients, after which a cell costs a few multiply-adds, one
-//! square root and one division. Columns are shared among threads with rayon.
+//! reduced once to a dozen coefficients (at unit speed: at a fixed pose the accelerations,
+//! force and couples all scale as `v²`), after which a cell costs a few multiply-adds, one
+//! square root and one division, and the loop vectorises. Columns are shared among threads
+//! with rayon.
 //!
 //! The best cell of each panel is then recomputed along the same path as
 //! [`crate::impact()`], so the state reported is exactly the one a caller gets for that swing.
@@ -366,6 +368,16 @@ impl FitSearch {
 }
 
 /// One fitted state and how far it is from the measurement.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::{fit, FitSearch, Measured, Model};
+/// let best = fit(&Model::paper(), &Measured::MACKENZIE, &FitSearch::default())?.best;
+/// // E is the root mean square of the three fractional errors.
+/// let (f, m, k) = (best.force_error, best.moment_ratio_error, best.couple_error);
+/// assert!((best.error - ((f * f + m * m + k * k) / 3.0).sqrt()).abs() < 1e-12);
+/// # Ok::<(), nearimpact_solver::SolverError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fit {
     /// The model's impact state at the fitted `δ`, `ξ`, `y`.
@@ -381,6 +393,19 @@ pub struct Fit {
 }
 
 /// The error surface of one `δ` panel.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::{fit, FitSearch, Measured, Model};
+/// let search = FitSearch { include_grid: true, refine: false, ..FitSearch::default() };
+/// let result = fit(&Model::paper(), &Measured::MACKENZIE, &search)?;
+/// let panel = &result.grid.unwrap()[0];
+/// // The cell at ξ = xi[i], y_frac = y_frac[j]:
+/// let (i, j) = (40, 20);
+/// let cell = panel.log10_error[i * panel.y_frac.len() + j];
+/// assert!(cell.unwrap() >= result.per_delta[0].error.log10() - 1e-12);
+/// # Ok::<(), nearimpact_solver::SolverError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct ErrorGrid {
     /// The panel's `δ`, m.
@@ -401,6 +426,15 @@ pub struct ErrorGrid {
 pub const MIN_LOGGED_ERROR: f64 = 1e-16;
 
 /// The result of [`fit`].
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::{fit, FitSearch, Measured, Model};
+/// let r = fit(&Model::paper(), &Measured::MACKENZIE, &FitSearch::default())?;
+/// assert!(r.per_delta.iter().all(|panel| r.best.error <= panel.error));
+/// assert_eq!(r.cells_evaluated, 4 * 81 * 101);
+/// # Ok::<(), nearimpact_solver::SolverError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitResult {
     /// The best fit over all panels.
