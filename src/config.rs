@@ -71,6 +71,7 @@ pub enum LogFormat {
 /// let cli = nearimpact::Cli::try_parse_from(["nearimpact", "--bind", "127.0.0.1:0"]).unwrap();
 /// assert_eq!(cli.bind.port(), 0);
 /// assert_eq!(cli.config().max_fit_cells, 4_000_000);
+/// assert!(nearimpact::Cli::try_parse_from(["nearimpact", "--cors-origin", "example/"]).is_err());
 /// ```
 #[derive(Debug, Clone, Parser)]
 #[command(
@@ -94,7 +95,8 @@ pub struct Cli {
     #[arg(
         long = "cors-origin",
         env = "NEARIMPACT_CORS_ORIGINS",
-        value_delimiter = ','
+        value_delimiter = ',',
+        value_parser = parse_origin
     )]
     pub cors_origins: Vec<String>,
     /// Most swings in one batch POST /couples.
@@ -114,6 +116,22 @@ pub struct Cli {
     /// 200 (for container health checks, where no HTTP client is installed).
     #[arg(long)]
     pub healthcheck: bool,
+}
+
+/// An origin as a browser sends it (`https://dashboard.example:8443`), or `*`.
+fn parse_origin(origin: &str) -> Result<String, String> {
+    let is_origin = origin == "*"
+        || ((origin.starts_with("http://") || origin.starts_with("https://"))
+            && !origin.ends_with('/')
+            && axum::http::HeaderValue::from_str(origin).is_ok());
+    if is_origin {
+        Ok(origin.to_string())
+    } else {
+        Err(format!(
+            "`{origin}` is not an origin: give scheme, host and optional port, such as \
+             `https://dashboard.example`, with no path, or `*` for any"
+        ))
+    }
 }
 
 impl Cli {

@@ -88,6 +88,11 @@ fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
 /// assert_eq!(err.status(), 422);
 /// ```
 pub fn from_json_slice<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
+    // Tracking the path costs an allocation per key, so it is paid only when there is an
+    // error to locate: the document is parsed a second time, with tracking, to find it.
+    if let Ok(value) = serde_json::from_slice(bytes) {
+        return Ok(value);
+    }
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|err| {
         let path = err.path().to_string();
@@ -172,6 +177,10 @@ where
 /// assert_eq!(err.problem().errors[0].field, "xi");
 /// ```
 pub fn from_query_str<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
+    // As for JSON: the path is tracked only on a second pass, when there is an error.
+    if let Ok(value) = serde_urlencoded::from_str(query) {
+        return Ok(value);
+    }
     let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(query.as_bytes()));
     serde_path_to_error::deserialize(de).map_err(|err| {
         let path = err.path().to_string();

@@ -183,7 +183,7 @@ pub fn with_service_layers(router: Router, config: &Config) -> Router {
         .on_failure(());
     // Layers on a `Router` wrap each route; nesting the whole router as one service lets
     // them see its final answers too, such as the 405 with its `Allow` header.
-    Router::new()
+    let inner = Router::new()
         .fallback_service(router)
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(TimeoutLayer::with_status_code(
@@ -193,10 +193,15 @@ pub fn with_service_layers(router: Router, config: &Config) -> Router {
         .layer(middleware::from_fn_with_state(
             Arc::new(config.clone()),
             problem_for_bare_errors,
-        ))
-        .layer(cors(&config.cors_origins))
-        .layer(CompressionLayer::new())
-        .layer(trace)
+        ));
+    // Without configured origins there is nothing for CORS to say; the layer, which is
+    // cloned for every request, is then left out.
+    let inner = if config.cors_origins.is_empty() {
+        inner
+    } else {
+        inner.layer(cors(&config.cors_origins))
+    };
+    inner.layer(CompressionLayer::new()).layer(trace)
 }
 
 /// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.

@@ -12,8 +12,10 @@ use crate::error::ApiError;
 
 /// The response for `value`: today, its JSON serialisation as `application/json`.
 pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
-    match serde_json::to_vec(value) {
-        Ok(body) => {
+    // An impact state is about 1 kB: start there rather than grow through eight reallocations.
+    let mut body = Vec::with_capacity(1024);
+    match serde_json::to_writer(&mut body, value) {
+        Ok(()) => {
             let mut response = body.into_response();
             response.headers_mut().insert(
                 header::CONTENT_TYPE,

@@ -97,3 +97,37 @@ async fn the_healthcheck_mode_succeeds_against_a_live_server() {
     .unwrap();
     assert_eq!(status.code(), Some(0));
 }
+
+#[test]
+fn the_binary_logs_json_lines_when_asked() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
+        .args(["--bind", "127.0.0.1:0", "--log-format", "json"])
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start the binary");
+    let stderr = child.stderr.take().unwrap();
+    let (tx, lines) = mpsc::channel::<String>();
+    thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let first = lines.recv_timeout(PATIENCE).expect("a line at start");
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("run kill");
+    assert!(kill.success());
+    let status = child.wait().expect("wait for the binary");
+    let record: serde_json::Value = serde_json::from_str(&first).expect("a JSON log line");
+    let message = record["fields"]["message"].as_str().unwrap_or_default();
+    assert!(
+        message.starts_with("listening on http://127.0.0.1:"),
+        "{first}"
+    );
+    assert_eq!(status.code(), Some(0));
+}
