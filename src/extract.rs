@@ -95,7 +95,7 @@ pub fn from_json_slice<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError>
     }
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|err| {
-        let path = err.path().to_string();
+        let path = known_path(&err.path().to_string());
         let inner = err.into_inner();
         json_error(&path, &inner)
     })?;
@@ -118,6 +118,19 @@ fn json_error(path: &str, err: &serde_json::Error) -> ApiError {
             };
             ApiError::MalformedJson { detail }
         }
+    }
+}
+
+/// The path without the `?` segments serde_path_to_error writes where the parser broke off
+/// before it knew the next key (`swing.?` → `swing`).
+fn known_path(path: &str) -> String {
+    let known: Vec<&str> = path
+        .split('.')
+        .take_while(|segment| !segment.starts_with('?'))
+        .collect();
+    match known.join(".").as_str() {
+        "" => ".".to_string(),
+        joined => joined.to_string(),
     }
 }
 
@@ -240,7 +253,9 @@ mod tests {
     fn broken_json_is_a_400_with_its_position() {
         let err = from_json_slice::<Outer>(b"{\"swing\": {\"xi\": 1,\n}}").unwrap_err();
         assert_eq!(err.status(), StatusCode::BAD_REQUEST);
-        assert!(err.problem().detail.contains("line 2 column 1"), "{err:?}");
+        let detail = err.problem().detail;
+        assert!(detail.contains("line 2 column 1"), "{detail}");
+        assert!(detail.ends_with("(in `swing`)"), "{detail}");
         let trailing = from_json_slice::<Outer>(br#"{"swing": {"xi": 1}} x"#).unwrap_err();
         assert_eq!(trailing.status(), StatusCode::BAD_REQUEST);
     }

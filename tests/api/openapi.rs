@@ -26,7 +26,12 @@ async fn get_openapi_json_serves_the_committed_bytes() {
     let response = app.openapi_json().await;
     assert_eq!(response.status(), 200);
     let served = response.bytes().await.expect("a body");
-    let committed = std::fs::read(COMMITTED).expect("openapi/openapi.json exists");
+    // While the file is being rewritten by the test above, compare with what it will hold.
+    let committed = if std::env::var_os("UPDATE_OPENAPI").is_some() {
+        nearimpact::openapi_json().into_bytes()
+    } else {
+        std::fs::read(COMMITTED).expect("openapi/openapi.json exists")
+    };
     assert!(
         served == committed,
         "GET /openapi.json differs from the committed file"
