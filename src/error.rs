@@ -48,7 +48,8 @@ impl FieldError {
 pub struct Problem {
     /// URI naming the kind of problem: `urn:nearimpact:problem:` followed by
     /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input`,
-    /// `limit-exceeded`, `not-found`, `method-not-allowed`, `timeout` or `internal`.
+    /// `limit-exceeded`, `not-acceptable`, `not-found`, `method-not-allowed`, `timeout` or
+    /// `internal`.
     #[serde(rename = "type")]
     pub type_uri: String,
     /// Short summary of the kind of problem; the same for every occurrence of a `type`.
@@ -92,6 +93,13 @@ pub enum ApiError {
         limit: String,
         /// What was asked for, in words.
         requested: String,
+    },
+    /// 406: the `Accept` header admits none of the media types the route can answer in.
+    NotAcceptable {
+        /// The `Accept` header as sent.
+        accept: String,
+        /// The media types the route can answer in, its default first.
+        available: Vec<&'static str>,
     },
     /// 404: no such route.
     NotFound {
@@ -162,6 +170,7 @@ impl ApiError {
             ApiError::InvalidInput { .. } | ApiError::LimitExceeded { .. } => {
                 StatusCode::UNPROCESSABLE_ENTITY
             }
+            ApiError::NotAcceptable { .. } => StatusCode::NOT_ACCEPTABLE,
             ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::Timeout { .. } => StatusCode::SERVICE_UNAVAILABLE,
@@ -219,6 +228,21 @@ impl ApiError {
                     format!("{requested}: over the limit {limit}"),
                 )],
             ),
+            ApiError::NotAcceptable { accept, available } => {
+                let available = available.join(", ");
+                (
+                    "not-acceptable",
+                    "Not acceptable",
+                    format!(
+                        "this route answers in {available}; the Accept header `{accept}` admits \
+                         none of them"
+                    ),
+                    vec![FieldError::new(
+                        "Accept",
+                        format!("`{accept}`: ask for one of {available}"),
+                    )],
+                )
+            }
             ApiError::NotFound { path } => (
                 "not-found",
                 "Not found",
@@ -324,6 +348,10 @@ mod tests {
             ApiError::UnsupportedMediaType { found: None },
             ApiError::PayloadTooLarge { limit_bytes: 1 },
             ApiError::invalid("a", "b"),
+            ApiError::NotAcceptable {
+                accept: "text/html".into(),
+                available: vec!["application/json"],
+            },
             ApiError::NotFound { path: "/x".into() },
             ApiError::Internal,
         ];

@@ -6,6 +6,8 @@
 //!
 //! * `GET /couples`, `POST /couples` — the impact state of one swing or of a batch: the couples
 //!   at the hub and at the hands, the force at the hands and its moment, the torques.
+//! * `POST /couples/sweep` — the impact state along the target line for several `ξ`: the
+//!   curves of the paper's Figs. 4–9.
 //! * `POST /simulate` — the motion near impact under constant couples, with the forces
 //!   recovered from the motion by inverse dynamics.
 //! * `POST /fit` — the impact state that best matches a measured force, moment and couple.
@@ -25,11 +27,13 @@
 //! * [`schema`] — the types several routes share: `model`, `swing`, `ImpactState`.
 //! * [`error`] — the one error type, rendered as RFC 9457 problem details.
 //! * [`extract`] — JSON and query extractors whose rejections are that error type.
+//! * `negotiate` — the `Accept` header and `?figure=`: JSON, CSV tables, SVG and PNG figures.
 //! * this file — the router, the middleware stack, the OpenAPI document, and [`run`].
 
 pub mod config;
 pub mod error;
 pub mod extract;
+mod negotiate;
 mod respond;
 pub mod routes;
 pub mod schema;

@@ -1,16 +1,20 @@
-//! `GET /couples` and `POST /couples`: the impact state of one swing or of a batch.
+//! `GET /couples` and `POST /couples`: the impact state of one swing or of a batch, as JSON
+//! or as a CSV table (one row per swing).
 
 use std::sync::Arc;
 
-use axum::extract::State;
+use axum::extract::{RawQuery, State};
+use axum::http::HeaderMap;
 use axum::response::Response;
+use nearimpact_render::{csv, RenderError};
 use nearimpact_solver::Model;
 use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::{Json, Query};
-use crate::respond::respond;
+use crate::negotiate::{header_only, impact_csv, impact_state_fields, negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::impact_state;
 use crate::schema::model::model_from;
@@ -81,52 +85,84 @@ pub struct BatchError {
     pub error: FieldError,
 }
 
+/// The CSV example of the OpenAPI document: the header and the start of a row.
+const CSV_EXAMPLE: &str =
+    "club_speed_m_s,delta_m,xi,y_m,y_frac,...\r\n44.704,0.0784,1,0.0843,0.5,...\r\n";
+
 /// The impact state of one swing, from query parameters, under the default model.
+/// `Accept: text/csv` gives it as a one-row table.
 #[utoipa::path(
     get,
     path = "/couples",
     tag = "couples",
     params(SwingSpec),
     responses(
-        (status = 200, description = "The impact state", body = ImpactState),
+        (status = 200, description = "The impact state, by `Accept`: JSON (the default) or a one-row CSV \
+            table with the JSON field names as header",
+         content(
+            (ImpactState = "application/json"),
+            (String = "text/csv", example = json!(CSV_EXAMPLE)),
+         )),
+        (status = 406, description = "`Accept` admits neither JSON nor CSV", content_type = "application/problem+json", body = Problem),
         (status = 422, description = "Invalid or infeasible swing; each offending parameter is named",
          content_type = "application/problem+json", body = Problem),
     )
 )]
-pub(crate) async fn get_couples(Query(spec): Query<SwingSpec>) -> Result<Response, ApiError> {
+pub(crate) async fn get_couples(
+    headers: HeaderMap,
+    Query(spec): Query<SwingSpec>,
+) -> Result<Response, ApiError> {
+    // The query string is the swing: there are no picture parameters to read from it.
+    let choice = negotiate(&headers, None, Offer::Table)?;
     let swing = SwingInput::try_from(&spec)?;
     let state = impact_state(&Model::paper(), &swing, "")?;
-    Ok(respond(&state))
+    choice.answer_table(&state, || impact_csv(std::slice::from_ref(&state)))
 }
 
 /// The impact state of one swing, or of each swing of a batch, under one model: the couples
 /// `Kθ` and `Kα`, the force at the hands and its moment, the torques, the angles and rates.
+///
+/// `Accept: text/csv` gives a table with one row per swing: the `ImpactState` fields, then
+/// `error_field` and `error_message`, empty for a swing with a state; a swing of a batch that
+/// is invalid or infeasible has its error there and the state's fields empty.
 #[utoipa::path(
     post,
     path = "/couples",
     tag = "couples",
     request_body = CouplesRequest,
     responses(
-        (status = 200, description = "An `ImpactState` for `swing`; `{\"results\": [...]}` for `swings`",
-         body = CouplesResponse),
+        (status = 200, description = "By `Accept`: JSON (the default), an `ImpactState` for `swing`, \
+            `{\"results\": [...]}` for `swings`; or a CSV table, one row per swing, header = the JSON \
+            field names of `ImpactState` then `error_field`, `error_message`",
+         content(
+            (CouplesResponse = "application/json"),
+            (String = "text/csv", example = json!(CSV_EXAMPLE)),
+         )),
         (status = 400, description = "The body is not JSON", content_type = "application/problem+json", body = Problem),
+        (status = 406, description = "`Accept` admits neither JSON nor CSV", content_type = "application/problem+json", body = Problem),
         (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
         (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
-        (status = 422, description = "Invalid or infeasible input, or a batch over `--max-batch`; each offending field is named. \
+        (status = 422, description = "Invalid or infeasible input, a batch over `--max-batch`, or a query parameter \
+            (this route takes none); each offending field is named. \
             In a batch, a swing that is invalid or infeasible gets an error entry instead.",
          content_type = "application/problem+json", body = Problem),
     )
 )]
 pub(crate) async fn post_couples(
     State(state): State<Arc<AppState>>,
+    headers: HeaderMap,
+    RawQuery(query): RawQuery,
     Json(request): Json<CouplesRequest>,
 ) -> Result<Response, ApiError> {
+    let choice = negotiate(&headers, query.as_deref(), Offer::Table)?;
     let model = model_from(request.model.as_ref())?;
     match (request.swing, request.swings) {
         (Some(spec), None) => {
             let swing = SwingInput::try_from(&spec).map_err(|e| e.within("swing"))?;
             let single = impact_state(&model, &swing, "swing")?;
-            Ok(respond(&CouplesResponse::Single(single)))
+            choice.answer_table(&CouplesResponse::Single(single), || {
+                impact_csv(std::slice::from_ref(&single))
+            })
         }
         (None, Some(specs)) => {
             let max_batch = state.config.max_batch;
@@ -137,8 +173,14 @@ pub(crate) async fn post_couples(
                     requested: format!("{} swings", specs.len()),
                 });
             }
-            let results = run_blocking(move || batch(&model, &specs)).await?;
-            Ok(respond(&CouplesResponse::Batch(CouplesBatch { results })))
+            run_blocking(move || {
+                let response = CouplesBatch {
+                    results: batch(&model, &specs),
+                };
+                // A batch serialises as `CouplesResponse::Batch` does: that enum is untagged.
+                choice.answer_table(&response, || batch_csv(&response.results))
+            })
+            .await?
         }
         (Some(_), Some(_)) => Err(ApiError::InvalidInput {
             errors: ["swing", "swings"]
@@ -182,4 +224,45 @@ fn first_field_error(err: ApiError, path: &str) -> FieldError {
         .into_iter()
         .next()
         .unwrap_or_else(|| FieldError::new(path, problem.detail))
+}
+
+/// The batch as a CSV table, one row per swing in order: the `ImpactState` fields, then
+/// `error_field` and `error_message`; a swing's state or its error leaves the other empty.
+fn batch_csv(results: &[BatchEntry]) -> Result<String, RenderError> {
+    const ERROR_FIELDS: [&str; 2] = ["error_field", "error_message"];
+    let state_fields = impact_state_fields();
+    if results.is_empty() {
+        let mut header: Vec<String> = state_fields.to_vec();
+        header.extend(ERROR_FIELDS.map(String::from));
+        return Ok(header_only(&header));
+    }
+    let rows = results.iter().enumerate().map(|(row, entry)| {
+        let mut record = Map::new();
+        match entry {
+            BatchEntry::State(state) => {
+                match serde_json::to_value(state) {
+                    Ok(Value::Object(fields)) => record = fields,
+                    // An ImpactState is a struct of numbers and a boolean; this is a bug.
+                    Ok(_) | Err(_) => {
+                        return Err(RenderError::Serialize {
+                            row,
+                            reason: "an impact state did not serialise to an object".into(),
+                        })
+                    }
+                }
+                for name in ERROR_FIELDS {
+                    record.insert(name.into(), Value::Null);
+                }
+            }
+            BatchEntry::Error(BatchError { error }) => {
+                for name in state_fields {
+                    record.insert(name.clone(), Value::Null);
+                }
+                record.insert(ERROR_FIELDS[0].into(), Value::String(error.field.clone()));
+                record.insert(ERROR_FIELDS[1].into(), Value::String(error.message.clone()));
+            }
+        }
+        Ok(Value::Object(record))
+    });
+    csv::to_csv(rows.collect::<Result<Vec<_>, _>>()?)
 }

@@ -2,15 +2,17 @@
 
 use std::sync::Arc;
 
-use axum::extract::State;
+use axum::extract::{RawQuery, State};
+use axum::http::HeaderMap;
 use axum::response::Response;
+use nearimpact_render::{csv, render, Endpoint, FigureData};
 use nearimpact_solver::{self as solver, FitSearch, Geometry, Measured, Range, SolverError};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
-use crate::respond::respond;
+use crate::negotiate::{negotiate, FitFigure, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::first_non_finite;
 use crate::schema::model::{model_from, MODEL_FIELDS};
@@ -225,24 +227,49 @@ struct FitNames {
 /// Searches the box for the impact state whose force, moment of force and couple best match
 /// the measurement, by the root-mean-square fractional error `E` of the paper's section VIII
 /// (model.md §6), and reports the best cell of each `δ` panel.
+///
+/// `Accept: text/csv` gives the error surface as a table, `delta_m,xi,y_frac,log10_error`,
+/// one row per grid cell (panel by panel, `ξ` rows of `y` cells; `log10_error` empty where a
+/// cell is excluded); `image/svg+xml` or `image/png` draws the error map. Both need the
+/// surface, so it is computed for them whatever `include_grid` says (it only shapes the JSON).
 #[utoipa::path(
     post,
     path = "/fit",
     tag = "fit",
     request_body = FitRequest,
+    params(
+        ("figure" = inline(Option<FitFigure>), Query,
+         description = "The figure drawn for `Accept: image/svg+xml` or `image/png` (default: `error_map`)"),
+        ("width" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image width, px, 200–4000 (default: 1000)"),
+        ("height" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image height, px, 200–4000 (default: 700)"),
+    ),
     responses(
-        (status = 200, description = "The best fits", body = FitResponse),
+        (status = 200, description = "The best fits, by `Accept`: JSON (the default), a CSV table of the grid \
+            cells, or the error map",
+         content(
+            (FitResponse = "application/json"),
+            (String = "text/csv", example = "delta_m,xi,y_frac,log10_error\r\n0.0508,0.6,0,-0.41\r\n"),
+            (String = "image/svg+xml"),
+            ("image/png"),
+         )),
         (status = 400, description = "The body is not JSON", content_type = "application/problem+json", body = Problem),
+        (status = 406, description = "`Accept` admits none of JSON, CSV, SVG, PNG", content_type = "application/problem+json", body = Problem),
         (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
         (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
-        (status = 422, description = "Invalid input, a panel with no admissible cell, or more grid cells than \
-            `--max-fit-cells`; each offending field is named", content_type = "application/problem+json", body = Problem),
+        (status = 422, description = "Invalid input, a panel with no admissible cell, more grid cells than \
+            `--max-fit-cells`, an unknown figure or a size out of bounds; each offending field is named",
+         content_type = "application/problem+json", body = Problem),
     )
 )]
 pub(crate) async fn fit(
     State(state): State<Arc<AppState>>,
+    headers: HeaderMap,
+    RawQuery(query): RawQuery,
     Json(request): Json<FitRequest>,
 ) -> Result<Response, ApiError> {
+    let choice = negotiate(&headers, query.as_deref(), Offer::Figures(Endpoint::Fit))?;
     let model = model_from(request.model.as_ref())?;
     let (measured, speed) = measured_from(&request.measured).map_err(|e| e.within("measured"))?;
     let spec = request.search.unwrap_or_default();
@@ -278,26 +305,45 @@ pub(crate) async fn fit(
         y_frac: spec.y_frac.map_or(defaults.y_frac, Range::from),
         refine: request.refine,
         realizable_only: request.realizable_only,
-        include_grid: request.include_grid,
+        include_grid: request.include_grid || !choice.is_json(),
         max_cells: state.config.max_fit_cells,
     };
+    let include_grid = request.include_grid;
     let names = FitNames {
         speed,
         delta: delta_name,
     };
-    let result = run_blocking({
-        let search = search.clone();
-        move || solver::fit(&model, &measured, &search)
+    run_blocking(move || {
+        let result = solver::fit(&model, &measured, &search)
+            .map_err(|err| locate_fit_error(&err, &names, &search))?;
+        // Only JSON shows the surface as nested lists; the table and the map read the
+        // solver's own.
+        let response = fit_response(&result, include_grid && choice.is_json())?;
+        choice.answer(
+            &response,
+            || csv::grid_csv(result.grid.as_deref().unwrap_or_default()),
+            |figure, format, size| {
+                let data = FigureData::Fit {
+                    measured: &measured,
+                    result: &result,
+                };
+                render(figure, data, format, size)
+            },
+        )
     })
     .await?
-    .map_err(|err| locate_fit_error(&err, &names, &search))?;
+}
 
+/// The response of a fit, with its error surface if `with_grid`, or an error if a number of
+/// it is not finite.
+fn fit_response(result: &solver::FitResult, with_grid: bool) -> Result<FitResponse, ApiError> {
     let response = FitResponse {
         best: Fit::from(&result.best),
         per_delta: result.per_delta.iter().map(Fit::from).collect(),
         grid: result
             .grid
             .as_ref()
+            .filter(|_| with_grid)
             .map(|panels| panels.iter().map(ErrorGrid::from).collect()),
         cells_evaluated: result.cells_evaluated,
         refine_evaluations: result.refine_evaluations,
@@ -312,7 +358,7 @@ pub(crate) async fn fit(
             ),
         ));
     }
-    Ok(respond(&response))
+    Ok(response)
 }
 
 /// The solver's measurement, and the name of the speed field the request used.

@@ -5,6 +5,7 @@ pub mod couples;
 pub mod fit;
 pub mod meta;
 pub mod simulate;
+pub mod sweep;
 
 use std::sync::Arc;
 
@@ -21,6 +22,7 @@ pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(meta::openapi_json))
         .routes(routes!(meta::model))
         .routes(routes!(couples::get_couples, couples::post_couples))
+        .routes(routes!(sweep::sweep))
         .routes(routes!(simulate::simulate))
         .routes(routes!(fit::fit))
 }

@@ -3,15 +3,17 @@
 
 use std::sync::Arc;
 
-use axum::extract::State;
+use axum::extract::{RawQuery, State};
+use axum::http::HeaderMap;
 use axum::response::Response;
+use nearimpact_render::{csv, render, Endpoint, FigureData};
 use nearimpact_solver::{self as solver, Couples, SimOptions, SolverError};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
 use crate::extract::Json;
-use crate::respond::respond;
+use crate::negotiate::{negotiate, Offer, SimulateFigure};
 use crate::routes::run_blocking;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_from;
@@ -216,24 +218,50 @@ const OPTION_FIELDS: [&str; 5] = [
 /// Integrates the equations of motion backwards and forwards from the impact state under
 /// constant couples (the ones required at impact unless overridden), samples the motion, and
 /// recovers force, moment and couple from the samples alone by inverse dynamics.
+/// `Accept: text/csv` gives the samples as a table; `image/svg+xml` or `image/png` draws the
+/// figure `?figure=` names.
 #[utoipa::path(
     post,
     path = "/simulate",
     tag = "simulate",
     request_body = SimulateRequest,
+    params(
+        ("figure" = inline(Option<SimulateFigure>), Query,
+         description = "The figure drawn for `Accept: image/svg+xml` or `image/png` (default: `path`)"),
+        ("width" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image width, px, 200–4000 (default: 1000)"),
+        ("height" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image height, px, 200–4000 (default: 700)"),
+    ),
     responses(
-        (status = 200, description = "The sampled motion", body = SimulateResponse),
+        (status = 200, description = "The sampled motion, by `Accept`: JSON (the default), a CSV table of the \
+            samples with the JSON field names of `Sample` as header, or the figure",
+         content(
+            (SimulateResponse = "application/json"),
+            (String = "text/csv", example = "t_s,theta_rad,phi_rad,...\r\n-0.01,...\r\n"),
+            (String = "image/svg+xml"),
+            ("image/png"),
+         )),
         (status = 400, description = "The body is not JSON", content_type = "application/problem+json", body = Problem),
+        (status = 406, description = "`Accept` admits none of JSON, CSV, SVG, PNG", content_type = "application/problem+json", body = Problem),
         (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
         (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
-        (status = 422, description = "Invalid or infeasible input, a window over 1 s or more samples than `--max-samples`; \
-            each offending field is named", content_type = "application/problem+json", body = Problem),
+        (status = 422, description = "Invalid or infeasible input, a window over 1 s, more samples than `--max-samples`, \
+            an unknown figure or a size out of bounds; each offending field is named",
+         content_type = "application/problem+json", body = Problem),
     )
 )]
 pub(crate) async fn simulate(
     State(state): State<Arc<AppState>>,
+    headers: HeaderMap,
+    RawQuery(query): RawQuery,
     Json(request): Json<SimulateRequest>,
 ) -> Result<Response, ApiError> {
+    let choice = negotiate(
+        &headers,
+        query.as_deref(),
+        Offer::Figures(Endpoint::Simulate),
+    )?;
     let model = model_from(request.model.as_ref())?;
     let swing = SwingInput::try_from(&request.swing).map_err(|e| e.within("swing"))?;
     let defaults = SimOptions::default();
@@ -265,10 +293,23 @@ pub(crate) async fn simulate(
         max_samples: state.config.max_samples,
         ..defaults
     };
-    let simulation = run_blocking(move || solver::simulate(&model, &swing.swing, &options))
-        .await?
-        .map_err(|err| locate_simulation_error(&err, &swing, &options))?;
+    run_blocking(move || {
+        let simulation = solver::simulate(&model, &swing.swing, &options)
+            .map_err(|err| locate_simulation_error(&err, &swing, &options))?;
+        let response = simulate_response(&simulation)?;
+        choice.answer(
+            &response,
+            || csv::to_csv(&response.samples),
+            |figure, format, size| {
+                render(figure, FigureData::Simulation(&simulation), format, size)
+            },
+        )
+    })
+    .await?
+}
 
+/// The response of a simulation, or an error if a number of it is not finite.
+fn simulate_response(simulation: &solver::Simulation) -> Result<SimulateResponse, ApiError> {
     let impact = ImpactState::from(&simulation.impact);
     let samples: Vec<Sample> = simulation.samples.iter().map(Sample::from).collect();
     let non_finite = impact.non_finite_field().or_else(|| {
@@ -291,12 +332,12 @@ pub(crate) async fn simulate(
             ),
         ));
     }
-    Ok(respond(&SimulateResponse {
+    Ok(SimulateResponse {
         impact,
         k_theta_n_m: simulation.couples.k_theta_n_m,
         k_alpha_n_m: simulation.couples.k_alpha_n_m,
         samples,
-    }))
+    })
 }
 
 /// A solver error of a simulation, located in the request.

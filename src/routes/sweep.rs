@@ -1,0 +1,289 @@
+//! `POST /couples/sweep`: the impact state along the target line for several `ξ`, the curves
+//! of the paper's Figs. 4–9, as JSON rows, a CSV table or one of those figures.
+
+use std::sync::Arc;
+
+use axum::extract::{RawQuery, State};
+use axum::http::HeaderMap;
+use axum::response::Response;
+use nearimpact_render::{render, Endpoint, FigureData};
+use nearimpact_solver::{self as solver, Geometry, LinePosition, Model, Range, Swing, SwingParams};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::error::{ApiError, FieldError, Problem};
+use crate::extract::Json;
+use crate::negotiate::{impact_csv, negotiate, Offer, SweepFigure};
+use crate::routes::fit::RangeSpec;
+use crate::routes::run_blocking;
+use crate::schema::impact::locate;
+use crate::schema::model::model_from;
+use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::AppState;
+
+/// A sweep: one speed and one `δ`, a list of `ξ`, and the points along the target line.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({
+    "swing": {"club_speed_mph": 100.0, "delta_m": 0.0784},
+    "xi": [0.8, 1.0, 1.2],
+    "y_frac": {"min": 0.0, "max": 1.0, "steps": 51}
+}))]
+pub struct SweepRequest {
+    /// The model; omitted parameters take the paper's defaults.
+    pub model: Option<ModelSpec>,
+    /// The speed and `δ` shared by every point.
+    pub swing: SweepSwingSpec,
+    /// The `ξ` of each curve, dimensionless, each > 0; at least one.
+    #[schema(example = json!([0.8, 1.0, 1.2]), min_items = 1)]
+    pub xi: Vec<f64>,
+    /// The points along the accessible line, `y / y_max` within [0, 1] (default: 0 to 1 in
+    /// 101 steps). `xi` values × `steps` is at most `--max-batch` (default 10000).
+    pub y_frac: Option<RangeSpec>,
+}
+
+/// The speed and `δ` of a sweep, in the units of `swing` elsewhere; `ξ` and `y` are the
+/// sweep's own axes.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784}))]
+pub struct SweepSwingSpec {
+    /// `v`, club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
+    #[schema(example = 44.704)]
+    pub club_speed_m_s: Option<f64>,
+    /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0.
+    #[schema(example = 100.0)]
+    pub club_speed_mph: Option<f64>,
+    /// `δ`, how far inside full extension the target line lies, m, > 0 (default: 0.0784).
+    #[schema(example = 0.0784)]
+    pub delta_m: Option<f64>,
+    /// `δ` in inches (1 in = 0.0254 m exactly), instead of `delta_m`.
+    #[schema(example = 3.0)]
+    pub delta_in: Option<f64>,
+}
+
+impl From<&SweepSwingSpec> for SwingSpec {
+    fn from(s: &SweepSwingSpec) -> Self {
+        SwingSpec {
+            club_speed_m_s: s.club_speed_m_s,
+            club_speed_mph: s.club_speed_mph,
+            delta_m: s.delta_m,
+            delta_in: s.delta_in,
+            ..SwingSpec::default()
+        }
+    }
+}
+
+/// The rows of a sweep.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SweepResponse {
+    /// One impact state per (`ξ`, `y`) point, `ξ` in the order given, `y` increasing.
+    pub rows: Vec<ImpactState>,
+    /// The points that have no impact state (the arms aligned, `sin α ≈ 0`, where the
+    /// kinematics are singular; or a result too large for double precision), in the same
+    /// order. They are left out of `rows`, of the CSV table and of the figures, so that one
+    /// singular point leaves a gap in its curve instead of sinking the sweep.
+    pub skipped: Vec<SkippedPoint>,
+}
+
+/// A point of a sweep with no impact state.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"xi": 1.0, "y_frac": 0.0, "message": "the arms are aligned (sin α = 0e0): the impact kinematics are singular"}))]
+pub struct SkippedPoint {
+    /// The point's `ξ`, dimensionless.
+    pub xi: f64,
+    /// The point's `y / y_max`, dimensionless.
+    pub y_frac: f64,
+    /// Why it has no impact state.
+    pub message: String,
+}
+
+/// The default points along the line: 0 to 1 in 101 steps, as the fit's default search.
+const DEFAULT_Y_FRAC: Range = Range {
+    min: 0.0,
+    max: 1.0,
+    steps: 101,
+};
+
+/// The impact state at each point of a grid of `ξ` and `y / y_max` at one speed and `δ`: the
+/// curves of the paper's Figs. 4–9. `Accept: text/csv` gives the rows as a table;
+/// `image/svg+xml` or `image/png` draws the figure `?figure=` names.
+#[utoipa::path(
+    post,
+    path = "/couples/sweep",
+    tag = "couples",
+    request_body = SweepRequest,
+    params(
+        ("figure" = inline(Option<SweepFigure>), Query,
+         description = "The figure drawn for `Accept: image/svg+xml` or `image/png` (default: `couples`)"),
+        ("width" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image width, px, 200–4000 (default: 1000)"),
+        ("height" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image height, px, 200–4000 (default: 700)"),
+    ),
+    responses(
+        (status = 200, description = "The rows, by `Accept`: JSON (the default), a CSV table of the \
+            rows with the JSON field names as header, or the figure",
+         content(
+            (SweepResponse = "application/json"),
+            (String = "text/csv", example = "club_speed_m_s,delta_m,xi,y_m,...\r\n44.704,0.0784,1,0,...\r\n"),
+            (String = "image/svg+xml"),
+            ("image/png"),
+         )),
+        (status = 400, description = "The body is not JSON", content_type = "application/problem+json", body = Problem),
+        (status = 406, description = "`Accept` admits none of JSON, CSV, SVG, PNG", content_type = "application/problem+json", body = Problem),
+        (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
+        (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
+        (status = 422, description = "Invalid input, more rows than `--max-batch`, an unknown figure or a size out of \
+            bounds; each offending field is named", content_type = "application/problem+json", body = Problem),
+    )
+)]
+pub(crate) async fn sweep(
+    State(state): State<Arc<AppState>>,
+    headers: HeaderMap,
+    RawQuery(query): RawQuery,
+    Json(request): Json<SweepRequest>,
+) -> Result<Response, ApiError> {
+    let choice = negotiate(&headers, query.as_deref(), Offer::Figures(Endpoint::Sweep))?;
+    let model = model_from(request.model.as_ref())?;
+    let swing =
+        SwingInput::try_from(&SwingSpec::from(&request.swing)).map_err(|e| e.within("swing"))?;
+    let y_frac = request.y_frac.map_or(DEFAULT_Y_FRAC, Range::from);
+    check_y_frac(&y_frac)?;
+    let max_rows = state.config.max_batch;
+    let rows = request.xi.len().checked_mul(y_frac.steps);
+    if rows.is_none_or(|rows| rows > max_rows) {
+        return Err(ApiError::LimitExceeded {
+            field: "y_frac.steps".into(),
+            limit: format!("max_batch = {max_rows}"),
+            requested: format!(
+                "{} ξ values × {} y steps = {} rows",
+                request.xi.len(),
+                y_frac.steps,
+                rows.map_or_else(|| "too many".to_string(), |r| r.to_string())
+            ),
+        });
+    }
+    let base = *swing.swing.params();
+    let curves = check_xi(&request.xi, &base)?;
+    // The line itself depends on the model and δ alone: a δ the model cannot reach is an
+    // error of the request, not a gap in every curve.
+    Geometry::new(&model, base.delta_m).map_err(|err| locate(&err, &swing, "swing"))?;
+
+    run_blocking(move || {
+        let (states, skipped) = compute(&model, &curves, &y_frac.values());
+        let rows: Vec<ImpactState> = states.iter().map(ImpactState::from).collect();
+        let response = SweepResponse { rows, skipped };
+        choice.answer(
+            &response,
+            || impact_csv(&response.rows),
+            |figure, format, size| {
+                let data = FigureData::Sweep {
+                    model: &model,
+                    rows: &states,
+                };
+                render(figure, data, format, size)
+            },
+        )
+    })
+    .await?
+}
+
+/// Checks the points along the line: finite, `0 ≤ min ≤ max ≤ 1`, at least one step, and a
+/// single step only for a single value.
+fn check_y_frac(range: &Range) -> Result<(), ApiError> {
+    let mut errors = Vec::new();
+    for (name, value) in [("y_frac.min", range.min), ("y_frac.max", range.max)] {
+        if !(0.0..=1.0).contains(&value) {
+            errors.push(FieldError::new(
+                name,
+                format!("{name} = {value}: must be between 0 and 1 (y / y_max)"),
+            ));
+        }
+    }
+    if errors.is_empty() && range.min > range.max {
+        errors.push(FieldError::new(
+            "y_frac.max",
+            format!(
+                "y_frac.max = {} is below y_frac.min = {}: give min ≤ max",
+                range.max, range.min
+            ),
+        ));
+    }
+    match range.steps {
+        0 => errors.push(FieldError::new(
+            "y_frac.steps",
+            "y_frac.steps = 0: must be 1 or more",
+        )),
+        1 if range.min != range.max => errors.push(FieldError::new(
+            "y_frac.steps",
+            "y_frac.steps = 1 gives one point: give min = max, or 2 steps or more",
+        )),
+        _ => {}
+    }
+    match errors.is_empty() {
+        true => Ok(()),
+        false => Err(ApiError::InvalidInput { errors }),
+    }
+}
+
+/// The swing of each curve, checked by the solver's constructor at the start of the line.
+fn check_xi(xi: &[f64], base: &SwingParams) -> Result<Vec<SwingParams>, ApiError> {
+    if xi.is_empty() {
+        return Err(ApiError::invalid(
+            "xi",
+            "give at least one ξ: each one is a curve",
+        ));
+    }
+    let mut errors = Vec::new();
+    let mut curves = Vec::with_capacity(xi.len());
+    for (i, &xi) in xi.iter().enumerate() {
+        let params = SwingParams { xi, ..*base };
+        match Swing::new(params) {
+            Ok(_) => curves.push(params),
+            Err(err) => errors.push(FieldError::new(format!("xi[{i}]"), err.to_string())),
+        }
+    }
+    match errors.is_empty() {
+        true => Ok(curves),
+        false => Err(ApiError::InvalidInput { errors }),
+    }
+}
+
+/// The impact state at each point, ξ outer, y inner; the points without one, with why.
+fn compute(
+    model: &Model,
+    curves: &[SwingParams],
+    y_fracs: &[f64],
+) -> (Vec<solver::ImpactState>, Vec<SkippedPoint>) {
+    let mut states = Vec::with_capacity(curves.len() * y_fracs.len());
+    let mut skipped = Vec::new();
+    for curve in curves {
+        for &y_frac in y_fracs {
+            let params = SwingParams {
+                position: LinePosition::Fraction(y_frac),
+                ..*curve
+            };
+            let state = Swing::new(params).and_then(|swing| solver::impact(model, &swing));
+            let outcome = match state {
+                Ok(state) => match ImpactState::from(&state).non_finite_field() {
+                    None => Ok(state),
+                    Some(field) => Err(format!(
+                        "the model's {field} is not a finite number at this point: the \
+                         inputs are too large or too small for double precision"
+                    )),
+                },
+                Err(err) => Err(err.to_string()),
+            };
+            match outcome {
+                Ok(state) => states.push(state),
+                Err(message) => skipped.push(SkippedPoint {
+                    xi: curve.xi,
+                    y_frac,
+                    message,
+                }),
+            }
+        }
+    }
+    (states, skipped)
+}
