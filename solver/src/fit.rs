@@ -49,7 +49,7 @@ use rayon::prelude::*;
 use crate::dynamics::{club_force, couples_for, moment_of_force_n_m, AngularMotion};
 use crate::error::{finite, positive, Result, SolverError};
 use crate::geometry::{Geometry, Pose};
-use crate::impact::{impact_at, impact_kinematics, ImpactState};
+use crate::impact::{impact_at, impact_kinematics, ImpactState, REALIZABLE_TOL};
 use crate::model::Model;
 
 /// What was measured at impact.
@@ -611,11 +611,6 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
         refine_evaluations,
     })
 }
-
-/// The same realizable rule as [`ImpactState::realizable`]: `θ̈ ≤ ε v² / R1`,
-/// `φ̈ ≥ −ε v² / R2`. The value must match the one in `impact.rs`; a unit test below
-/// compares the two flags cell by cell.
-const REALIZABLE_TOL: f64 = 1e-9;
 
 /// The measurement, ready for the error of §6.
 #[derive(Debug, Clone, Copy)]

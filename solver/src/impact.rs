@@ -170,8 +170,9 @@ pub struct ImpactState {
 }
 
 /// Relative tolerance on the realizable test, so that `θ̈ = 0` at `y = 0` computed as
-/// `±1e-13` does not flip the flag: `θ̈ ≤ ε v² / R1` and `φ̈ ≥ −ε v² / R2`.
-const REALIZABLE_TOL: f64 = 1e-9;
+/// `±1e-13` does not flip the flag: `θ̈ ≤ ε v² / R1` and `φ̈ ≥ −ε v² / R2`. The fit's fast
+/// per-cell test uses the same constant.
+pub(crate) const REALIZABLE_TOL: f64 = 1e-9;
 
 /// The impact state of `swing` under `model`.
 ///
