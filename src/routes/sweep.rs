@@ -82,13 +82,14 @@ pub struct SweepResponse {
     /// The points that have no impact state (the arms aligned, `sin α ≈ 0`, where the
     /// kinematics are singular; or a result too large for double precision), in the same
     /// order. They are left out of `rows`, of the CSV table and of the figures, so that one
-    /// singular point leaves a gap in its curve instead of sinking the sweep.
+    /// singular point leaves a gap in its curve instead of sinking the sweep; a sweep with
+    /// no point left is a 422.
     pub skipped: Vec<SkippedPoint>,
 }
 
 /// A point of a sweep with no impact state.
 #[derive(Debug, Clone, Serialize, ToSchema)]
-#[schema(example = json!({"xi": 1.0, "y_frac": 0.0, "message": "the arms are aligned (sin α = 0e0): the impact kinematics are singular"}))]
+#[schema(example = json!({"xi": 1.0, "y_frac": 0.5, "message": "the arms are aligned (sin α = 4e-7): the impact kinematics are singular"}))]
 pub struct SkippedPoint {
     /// The point's `ξ`, dimensionless.
     pub xi: f64,
@@ -172,6 +173,15 @@ pub(crate) async fn sweep(
 
     run_blocking(move || {
         let (states, skipped) = compute(&model, &curves, &y_frac.values());
+        if let (true, Some(first)) = (states.is_empty(), skipped.first()) {
+            return Err(ApiError::invalid(
+                "swing",
+                format!(
+                    "no point of the sweep has an impact state: {}",
+                    first.message
+                ),
+            ));
+        }
         let rows: Vec<ImpactState> = states.iter().map(ImpactState::from).collect();
         let response = SweepResponse { rows, skipped };
         choice.answer(

@@ -1,0 +1,132 @@
+//! The figures shown in the project's README, drawn from the paper's cases.
+//!
+//! `cargo run -p nearimpact-render --example figures` writes them under `docs/figures/`; a test
+//! checks that the committed files are byte for byte what [`readme_figures`] draws, so the
+//! pictures in the README cannot drift from the code.
+
+use nearimpact_solver::{
+    fit, impact, simulate, FitSearch, LinePosition, Measured, Model, SimOptions, SolverError,
+    Swing, SwingParams,
+};
+use thiserror::Error;
+
+use crate::{render, Figure, FigureData, ImageFormat, ImageSize, RenderError};
+
+/// The ξ values of the sweep figures: 0.6 to 1.4 in steps of 0.1, the range of the paper's
+/// Figs. 5–8 and of its fit.
+pub const SWEEP_XI: [f64; 9] = [0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4];
+/// Points along the accessible line per curve of the sweep figures.
+pub const SWEEP_Y_STEPS: usize = 101;
+
+/// Why a README figure could not be drawn.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GalleryError {
+    /// The solver rejected one of the paper's cases (a bug: they are all valid).
+    #[error("the solver failed: {0}")]
+    Solver(#[from] SolverError),
+    /// Drawing failed.
+    #[error("rendering failed: {0}")]
+    Render(#[from] RenderError),
+}
+
+/// One README figure: its file name under `docs/figures/` and its PNG bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GalleryFigure {
+    /// The file name, e.g. `couples.png`.
+    pub file_name: &'static str,
+    /// The PNG image, at the default size.
+    pub png: Vec<u8>,
+}
+
+/// Draws the README's figures, all at the default 1000 × 700 px, from the paper's cases:
+///
+/// * `geometry.png` — Fig. 3: the poses with the head on the target line, 100 mph,
+///   δ = 7.84 cm, ξ = 1;
+/// * `couples.png` — Figs. 7–8: `Kα` and `Kθ` along the line at 100 mph, δ = 7.84 cm, for
+///   ξ = 0.6 … 1.4;
+/// * `path.png` — Figs. 10–12: the simulated club path, ξ = 1, y = 0.5 y_max, ±10 ms;
+/// * `torques.png` — Fig. 14: `Mα`, `Kα`, `Tα` through impact for the same simulation;
+/// * `error_map.png` — Fig. 15: the fit to MacKenzie's golfer over the paper's search box.
+///
+/// Nothing depends on the clock, the machine's fonts or chance: the same code draws the same
+/// bytes.
+///
+/// # Errors
+/// [`GalleryError`] if the solver or the renderer fails (neither should, on these cases).
+///
+/// # Example
+/// ```no_run
+/// let figures = nearimpact_render::gallery::readme_figures()?;
+/// assert!(figures.iter().any(|f| f.file_name == "couples.png"));
+/// # Ok::<(), nearimpact_render::gallery::GalleryError>(())
+/// ```
+pub fn readme_figures() -> Result<Vec<GalleryFigure>, GalleryError> {
+    let model = Model::paper();
+    let mut rows = Vec::with_capacity(SWEEP_XI.len() * SWEEP_Y_STEPS);
+    for xi in SWEEP_XI {
+        for i in 0..SWEEP_Y_STEPS {
+            let swing = Swing::new(SwingParams {
+                xi,
+                position: LinePosition::Fraction(i as f64 / (SWEEP_Y_STEPS - 1) as f64),
+                ..SwingParams::default()
+            })?;
+            rows.push(impact(&model, &swing)?);
+        }
+    }
+    // Fig. 3 shows one path: the paper's ξ = 1.
+    let circle: Vec<_> = rows.iter().copied().filter(|r| r.xi == 1.0).collect();
+    let simulation = simulate(
+        &model,
+        &Swing::new(SwingParams::default())?,
+        &SimOptions::default(),
+    )?;
+    let search = FitSearch {
+        include_grid: true,
+        ..FitSearch::default()
+    };
+    let result = fit(&model, &Measured::MACKENZIE, &search)?;
+
+    let figures = [
+        (
+            "geometry.png",
+            Figure::Geometry,
+            FigureData::Sweep {
+                model: &model,
+                rows: &circle,
+            },
+        ),
+        (
+            "couples.png",
+            Figure::Couples,
+            FigureData::Sweep {
+                model: &model,
+                rows: &rows,
+            },
+        ),
+        (
+            "path.png",
+            Figure::Path,
+            FigureData::Simulation(&simulation),
+        ),
+        (
+            "torques.png",
+            Figure::Torques,
+            FigureData::Simulation(&simulation),
+        ),
+        (
+            "error_map.png",
+            Figure::ErrorMap,
+            FigureData::Fit {
+                measured: &Measured::MACKENZIE,
+                result: &result,
+            },
+        ),
+    ];
+    figures
+        .into_iter()
+        .map(|(file_name, figure, data)| {
+            let png = render(figure, data, ImageFormat::Png, ImageSize::default())?;
+            Ok(GalleryFigure { file_name, png })
+        })
+        .collect()
+}
