@@ -74,6 +74,24 @@ impl TestApp {
         self.post_json("/fit", body).await
     }
 
+    /// `POST /couples/sweep`.
+    #[allow(dead_code)] // used by the tables-and-pictures tests only
+    pub async fn sweep(&self, body: &Value) -> Response {
+        self.post_json("/couples/sweep", body).await
+    }
+
+    /// A JSON `POST` to `path` (with its query) that asks for `accept`.
+    #[allow(dead_code)] // used by the tables-and-pictures tests only
+    pub async fn post_accepting(&self, path: &str, body: &Value, accept: &str) -> Response {
+        self.client
+            .post(self.url(path))
+            .header(reqwest::header::ACCEPT, accept)
+            .json(body)
+            .send()
+            .await
+            .expect("the server answers")
+    }
+
     pub async fn get(&self, path: &str) -> Response {
         self.client
             .get(self.url(path))
