@@ -218,3 +218,23 @@ fn no_model_yields_a_5xx_or_a_number_that_is_not_finite() {
         })
         .unwrap();
 }
+
+#[tokio::test]
+async fn a_panicking_handler_is_caught_and_answered_with_a_500_problem() {
+    // No route of the service panics; this one does on purpose, behind the same middleware.
+    async fn panics() -> &'static str {
+        panic!("deliberate panic in a test handler")
+    }
+    let router = axum::Router::new().route("/panic", axum::routing::get(panics));
+    let app = nearimpact::with_service_layers(router, &Config::default());
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    tokio::spawn(async move { axum::serve(listener, app).await });
+    let response = reqwest::get(format!("http://{addr}/panic")).await.unwrap();
+    let doc = problem(response, StatusCode::INTERNAL_SERVER_ERROR).await;
+    assert_eq!(doc["type"], "urn:nearimpact:problem:internal");
+    assert!(
+        !doc["detail"].as_str().unwrap().contains("deliberate"),
+        "no details leak"
+    );
+}
