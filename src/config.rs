@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
 
-/// Default cap on swings in one batch `POST /couples`.
+/// Default cap on swings in one batch `POST /couples`, and on rows in one `POST /couples/sweep`.
 pub const DEFAULT_MAX_BATCH: usize = 10_000;
 /// Default cap on samples in one `POST /simulate`.
 pub const DEFAULT_MAX_SAMPLES: usize = nearimpact_solver::DEFAULT_MAX_SAMPLES;
@@ -27,7 +27,8 @@ pub const BODY_LIMIT_BYTES: usize = 8 * 1024 * 1024;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
-    /// Most swings in one batch `POST /couples` (default: `10000`).
+    /// Most swings in one batch `POST /couples`, and rows (`ξ` values × `y` steps) in one
+    /// `POST /couples/sweep` (default: `10000`).
     pub max_batch: usize,
     /// Most samples in one `POST /simulate` (default: `200000`).
     pub max_samples: usize,
@@ -99,7 +100,7 @@ pub struct Cli {
         value_parser = parse_origin
     )]
     pub cors_origins: Vec<String>,
-    /// Most swings in one batch POST /couples.
+    /// Most swings in one batch POST /couples, and rows in one POST /couples/sweep.
     #[arg(long, env = "NEARIMPACT_MAX_BATCH", default_value_t = DEFAULT_MAX_BATCH)]
     pub max_batch: usize,
     /// Most samples in one POST /simulate.
