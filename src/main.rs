@@ -33,39 +33,46 @@ fn main() -> ExitCode {
 }
 
 async fn serve(cli: Cli) -> std::io::Result<()> {
+    // The handlers are installed before the listening line, so that a SIGTERM sent as soon
+    // as a supervisor reads it still drains and exits 0 instead of killing the process.
+    let shutdown = shutdown_signal()?;
     let listener = tokio::net::TcpListener::bind(cli.bind).await?;
     let addr = listener.local_addr()?;
     tracing::info!("listening on http://{addr}");
-    nearimpact::run(listener, cli.config(), shutdown_signal()).await?;
+    nearimpact::run(listener, cli.config(), shutdown).await?;
     tracing::info!("stopped: all requests in flight were answered");
     Ok(())
 }
 
-/// Completes on Ctrl-C or SIGTERM (what `docker stop` and orchestrators send).
-async fn shutdown_signal() {
-    let ctrl_c = async {
-        if tokio::signal::ctrl_c().await.is_err() {
-            // Without a handler, wait for SIGTERM alone.
-            std::future::pending::<()>().await;
+/// A future that completes on Ctrl-C or SIGTERM (what `docker stop` and orchestrators send),
+/// with both handlers already installed.
+///
+/// # Errors
+/// The operating system's, if a handler cannot be installed.
+#[cfg(unix)]
+fn shutdown_signal() -> std::io::Result<impl std::future::Future<Output = ()> + Send> {
+    use tokio::signal::unix::{signal, SignalKind};
+    let mut interrupt = signal(SignalKind::interrupt())?;
+    let mut terminate = signal(SignalKind::terminate())?;
+    Ok(async move {
+        tokio::select! {
+            _ = interrupt.recv() => {},
+            _ = terminate.recv() => {},
         }
-    };
-    #[cfg(unix)]
-    let terminate = async {
-        use tokio::signal::unix::{signal, SignalKind};
-        match signal(SignalKind::terminate()) {
-            Ok(mut sigterm) => {
-                sigterm.recv().await;
-            }
-            Err(_) => std::future::pending::<()>().await,
-        }
-    };
-    #[cfg(not(unix))]
-    let terminate = std::future::pending::<()>();
-    tokio::select! {
-        () = ctrl_c => {},
-        () = terminate => {},
-    }
-    tracing::info!("shutting down");
+        tracing::info!("shutting down");
+    })
+}
+
+/// A future that completes on Ctrl-C.
+///
+/// # Errors
+/// None here; the handler is installed when the future is first polled.
+#[cfg(not(unix))]
+fn shutdown_signal() -> std::io::Result<impl std::future::Future<Output = ()> + Send> {
+    Ok(async {
+        let _ = tokio::signal::ctrl_c().await;
+        tracing::info!("shutting down");
+    })
 }
 
 fn init_tracing(format: LogFormat) {

@@ -117,6 +117,7 @@ fn the_binary_logs_json_lines_when_asked() {
         }
     });
     let first = lines.recv_timeout(PATIENCE).expect("a line at start");
+    // SIGTERM at once, as a supervisor may: the handler is already installed.
     let kill = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
         .status()
