@@ -87,7 +87,7 @@ pub struct BatchError {
 
 /// The CSV example of the OpenAPI document: the header and the start of a row.
 const CSV_EXAMPLE: &str =
-    "club_speed_m_s,delta_m,xi,y_m,y_frac,...\r\n44.704,0.0784,1,0.0843,0.5,...\r\n";
+    "club_speed_m_s,delta_m,xi,y_m,y_frac,...\r\n44.704,0.0784,1,0.1686055752340355,0.5,...\r\n";
 
 /// The impact state of one swing, from query parameters, under the default model.
 /// `Accept: text/csv` gives it as a one-row table.

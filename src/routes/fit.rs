@@ -250,7 +250,7 @@ struct FitNames {
             cells, or the error map",
          content(
             (FitResponse = "application/json"),
-            (String = "text/csv", example = "delta_m,xi,y_frac,log10_error\r\n0.0508,0.6,0,-0.41\r\n"),
+            (String = "text/csv", example = "delta_m,xi,y_frac,log10_error\r\n0.0508,0.6,0,0.06899833355088282\r\n"),
             (String = "image/svg+xml"),
             ("image/png"),
          )),

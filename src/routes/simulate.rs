@@ -238,7 +238,7 @@ const OPTION_FIELDS: [&str; 5] = [
             samples with the JSON field names of `Sample` as header, or the figure",
          content(
             (SimulateResponse = "application/json"),
-            (String = "text/csv", example = "t_s,theta_rad,phi_rad,...\r\n-0.01,...\r\n"),
+            (String = "text/csv", example = "t_s,theta_rad,phi_rad,...\r\n-0.01,0.26089346882562997,-0.4450362300387889,...\r\n"),
             (String = "image/svg+xml"),
             ("image/png"),
          )),

@@ -127,7 +127,7 @@ const DEFAULT_Y_FRAC: Range = Range {
             rows with the JSON field names as header, or the figure",
          content(
             (SweepResponse = "application/json"),
-            (String = "text/csv", example = "club_speed_m_s,delta_m,xi,y_m,...\r\n44.704,0.0784,1,0,...\r\n"),
+            (String = "text/csv", example = "club_speed_m_s,delta_m,xi,y_m,y_frac,...\r\n44.704,0.0784,0.8,0,0,...\r\n"),
             (String = "image/svg+xml"),
             ("image/png"),
          )),
