@@ -312,7 +312,9 @@ pub(crate) fn impact_at(
         // eq. 51
         euler_torque_n_m: -c * pose.cos_alpha * m.theta_ddot_rad_s2,
         centrifugal_torque_n_m: c * pose.sin_alpha * m.theta_dot_rad_s * m.theta_dot_rad_s,
-        squaring_torque_n_m: -p.squaring_inertia_kg_m2 * (m.phi_ddot_rad_s2 - m.theta_ddot_rad_s2),
+        // `+ 0.0` turns the −0 of `Is = 0` into a plain 0 for clients that print it.
+        squaring_torque_n_m: p.squaring_inertia_kg_m2 * (m.theta_ddot_rad_s2 - m.phi_ddot_rad_s2)
+            + 0.0,
         hands_x_m: hands.0,
         hands_y_m: hands.1,
         head_x_m: hands.0 + r2 * pose.cos_phi,
