@@ -29,7 +29,7 @@
 //! * [`hands`] — the section IX estimates (§7).
 //! * [`error`] — the one error type.
 //!
-//! Section numbers refer to the project's `model.md`; equation numbers to the paper.
+//! Section numbers (§) refer to the repository's `docs/model.md`; equation numbers to the paper.
 
 pub mod dynamics;
 pub mod error;
