@@ -54,3 +54,8 @@ pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,
     MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,
 };
+
+/// The Rust example in the repository's README, compiled and run as a doc test.
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
