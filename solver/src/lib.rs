@@ -31,6 +31,8 @@
 //!
 //! Section numbers (§) refer to the repository's `docs/model.md`; equation numbers to the paper.
 
+#![warn(missing_docs)]
+
 pub mod dynamics;
 pub mod error;
 pub mod fit;
