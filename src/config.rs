@@ -15,6 +15,12 @@ pub const DEFAULT_MAX_FIT_CELLS: usize = nearimpact_solver::DEFAULT_MAX_FIT_CELL
 pub const DEFAULT_REQUEST_TIMEOUT_S: u64 = 30;
 /// Largest request body accepted, bytes (8 MiB); larger bodies get a 413.
 pub const BODY_LIMIT_BYTES: usize = 8 * 1024 * 1024;
+/// Default time a client has to send a request's head, s.
+pub const DEFAULT_HEADER_READ_TIMEOUT_S: u64 = 10;
+/// Default time requests in flight have to finish after SIGTERM, s.
+pub const DEFAULT_SHUTDOWN_GRACE_S: u64 = 30;
+/// Default cap on open connections.
+pub const DEFAULT_MAX_CONNECTIONS: usize = 1024;
 
 /// What the service needs to know to build its router.
 ///
@@ -40,6 +46,19 @@ pub struct Config {
     pub body_limit_bytes: usize,
     /// Origins allowed by CORS; `*` allows any; empty sends no CORS headers (default: empty).
     pub cors_origins: Vec<String>,
+    /// Heavy computations (batches, sweeps, simulations, fits) that may run at once
+    /// (default: the cores available).
+    pub heavy_running: usize,
+    /// Heavy requests that may wait for a turn; past running + waiting, a heavy request gets
+    /// a 503 with `Retry-After` at once (default: twice `heavy_running`).
+    pub heavy_queue: usize,
+    /// Time a client has to send a request's head (default: 10 s).
+    pub header_read_timeout: Duration,
+    /// Time the requests in flight have to finish after SIGTERM (default: 30 s).
+    pub shutdown_grace: Duration,
+    /// Most connections open at once; past it, new connections wait in the listen backlog
+    /// (default: 1024).
+    pub max_connections: usize,
 }
 
 impl Default for Config {
@@ -51,6 +70,11 @@ impl Default for Config {
             request_timeout: Duration::from_secs(DEFAULT_REQUEST_TIMEOUT_S),
             body_limit_bytes: BODY_LIMIT_BYTES,
             cors_origins: Vec::new(),
+            heavy_running: crate::overload::default_heavy_running(),
+            heavy_queue: crate::overload::default_heavy_queue(),
+            header_read_timeout: Duration::from_secs(DEFAULT_HEADER_READ_TIMEOUT_S),
+            shutdown_grace: Duration::from_secs(DEFAULT_SHUTDOWN_GRACE_S),
+            max_connections: DEFAULT_MAX_CONNECTIONS,
         }
     }
 }
@@ -72,6 +96,9 @@ pub enum LogFormat {
 /// let cli = nearimpact::Cli::try_parse_from(["nearimpact", "--bind", "127.0.0.1:0"]).unwrap();
 /// assert_eq!(cli.bind.port(), 0);
 /// assert_eq!(cli.config().max_fit_cells, 4_000_000);
+/// let busy = nearimpact::Cli::try_parse_from(["nearimpact", "--heavy-running", "3"]).unwrap();
+/// assert_eq!((busy.config().heavy_running, busy.config().heavy_queue), (3, 6));
+/// assert!(nearimpact::Cli::try_parse_from(["nearimpact", "--heavy-running", "0"]).is_err());
 /// assert!(nearimpact::Cli::try_parse_from(["nearimpact", "--cors-origin", "example/"]).is_err());
 /// ```
 #[derive(Debug, Clone, Parser)]
@@ -113,6 +140,26 @@ pub struct Cli {
     #[arg(long, env = "NEARIMPACT_REQUEST_TIMEOUT_S", default_value_t = DEFAULT_REQUEST_TIMEOUT_S,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub request_timeout_s: u64,
+    /// Heavy computations (batches, sweeps, simulations, fits) that may run at once
+    /// [default: the cores available].
+    #[arg(long, env = "NEARIMPACT_HEAVY_RUNNING",
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub heavy_running: Option<usize>,
+    /// Heavy requests that may wait for a turn; past running + waiting, a heavy request gets
+    /// a 503 with Retry-After at once [default: twice --heavy-running].
+    #[arg(long, env = "NEARIMPACT_HEAVY_QUEUE")]
+    pub heavy_queue: Option<usize>,
+    /// Seconds a client has to send a request's head before its connection is closed.
+    #[arg(long, env = "NEARIMPACT_HEADER_READ_TIMEOUT_S", default_value_t = DEFAULT_HEADER_READ_TIMEOUT_S,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub header_read_timeout_s: u64,
+    /// Seconds the requests in flight have to finish after SIGTERM or Ctrl-C.
+    #[arg(long, env = "NEARIMPACT_SHUTDOWN_GRACE_S", default_value_t = DEFAULT_SHUTDOWN_GRACE_S)]
+    pub shutdown_grace_s: u64,
+    /// Most connections open at once; more wait in the listen backlog.
+    #[arg(long, env = "NEARIMPACT_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub max_connections: usize,
     /// Instead of serving, ask a server at `--bind` for GET /healthz and exit 0 if it answers
     /// 200 (for container health checks, where no HTTP client is installed).
     #[arg(long)]
@@ -145,6 +192,17 @@ impl Cli {
             request_timeout: Duration::from_secs(self.request_timeout_s),
             body_limit_bytes: BODY_LIMIT_BYTES,
             cors_origins: self.cors_origins.clone(),
+            heavy_running: self
+                .heavy_running
+                .unwrap_or_else(crate::overload::default_heavy_running),
+            heavy_queue: match (self.heavy_queue, self.heavy_running) {
+                (Some(queue), _) => queue,
+                (None, Some(running)) => running.saturating_mul(2),
+                (None, None) => crate::overload::default_heavy_queue(),
+            },
+            header_read_timeout: Duration::from_secs(self.header_read_timeout_s),
+            shutdown_grace: Duration::from_secs(self.shutdown_grace_s),
+            max_connections: self.max_connections,
         }
     }
 }

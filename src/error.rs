@@ -48,8 +48,8 @@ impl FieldError {
 pub struct Problem {
     /// URI naming the kind of problem: `urn:nearimpact:problem:` followed by
     /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input`,
-    /// `limit-exceeded`, `not-acceptable`, `not-found`, `method-not-allowed`, `timeout` or
-    /// `internal`.
+    /// `limit-exceeded`, `not-acceptable`, `not-found`, `method-not-allowed`, `overloaded`,
+    /// `timeout` or `internal`.
     #[serde(rename = "type")]
     pub type_uri: String,
     /// Short summary of the kind of problem; the same for every occurrence of a `type`.
@@ -115,6 +115,12 @@ pub enum ApiError {
         /// The methods the route has, as in the `Allow` header.
         allowed: Option<String>,
     },
+    /// 503: every place for heavy work is taken; the client should retry after
+    /// `retry_after_s` (sent as `Retry-After`).
+    Overloaded {
+        /// Seconds to wait before retrying.
+        retry_after_s: u64,
+    },
     /// 503: the request took longer than the configured timeout.
     Timeout {
         /// The timeout.
@@ -173,7 +179,9 @@ impl ApiError {
             ApiError::NotAcceptable { .. } => StatusCode::NOT_ACCEPTABLE,
             ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
-            ApiError::Timeout { .. } => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Overloaded { .. } | ApiError::Timeout { .. } => {
+                StatusCode::SERVICE_UNAVAILABLE
+            }
             ApiError::Internal => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -262,6 +270,15 @@ impl ApiError {
                 },
                 Vec::new(),
             ),
+            ApiError::Overloaded { retry_after_s } => (
+                "overloaded",
+                "Overloaded",
+                format!(
+                    "the service is computing as much as it can at once and has no place left \
+                     to queue this request; retry in {retry_after_s} s"
+                ),
+                Vec::new(),
+            ),
             ApiError::Timeout { after } => (
                 "timeout",
                 "Timeout",
@@ -299,14 +316,21 @@ impl IntoResponse for ApiError {
         response
             .headers_mut()
             .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
-        if let ApiError::MethodNotAllowed {
-            allowed: Some(allowed),
-            ..
-        } = &self
-        {
-            if let Ok(value) = HeaderValue::from_str(allowed) {
-                response.headers_mut().insert(header::ALLOW, value);
+        match &self {
+            ApiError::MethodNotAllowed {
+                allowed: Some(allowed),
+                ..
+            } => {
+                if let Ok(value) = HeaderValue::from_str(allowed) {
+                    response.headers_mut().insert(header::ALLOW, value);
+                }
             }
+            ApiError::Overloaded { retry_after_s } => {
+                response
+                    .headers_mut()
+                    .insert(header::RETRY_AFTER, HeaderValue::from(*retry_after_s));
+            }
+            _ => {}
         }
         response
     }
@@ -353,6 +377,7 @@ mod tests {
                 available: vec!["application/json"],
             },
             ApiError::NotFound { path: "/x".into() },
+            ApiError::Overloaded { retry_after_s: 1 },
             ApiError::Internal,
         ];
         for err in all {

@@ -33,13 +33,18 @@
 pub mod config;
 pub mod error;
 pub mod extract;
+pub mod metrics;
 mod negotiate;
+pub mod overload;
 mod respond;
 pub mod routes;
 pub mod schema;
+mod serve;
+pub mod strict;
 
 use std::any::Any;
 use std::future::Future;
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use axum::body::{Body, Bytes};
@@ -47,7 +52,6 @@ use axum::extract::{DefaultBodyLimit, Request, State};
 use axum::http::{header, HeaderValue, Method, StatusCode, Uri};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
-use axum::serve::ListenerExt;
 use axum::Router;
 use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::compression::CompressionLayer;
@@ -69,6 +73,31 @@ pub struct AppState {
     pub config: Config,
     /// `GET /openapi.json`'s body.
     openapi_json: Bytes,
+    /// The metrics, the admission gate and the shutdown state.
+    pub(crate) ops: Arc<Ops>,
+}
+
+/// The service's running state, shared by the middleware, `/metrics`, `/readyz` and the
+/// connection loop.
+#[derive(Debug)]
+pub(crate) struct Ops {
+    pub(crate) metrics: metrics::Metrics,
+    pub(crate) gate: Arc<overload::Admission>,
+    /// Set once shutdown has begun: `/readyz` then answers 503.
+    pub(crate) draining: AtomicBool,
+}
+
+impl Ops {
+    fn new(config: &Config) -> Arc<Self> {
+        Arc::new(Ops {
+            metrics: metrics::Metrics::default(),
+            gate: Arc::new(overload::Admission::new(
+                config.heavy_running,
+                config.heavy_queue,
+            )),
+            draining: AtomicBool::new(false),
+        })
+    }
 }
 
 /// The parts of the OpenAPI document that are not a route: its description and tags.
@@ -143,10 +172,15 @@ fn render_openapi(doc: &utoipa::openapi::OpenApi) -> String {
 /// # let _ = app;
 /// ```
 pub fn app(config: &Config) -> Router {
+    app_with_ops(config, Ops::new(config))
+}
+
+fn app_with_ops(config: &Config, ops: Arc<Ops>) -> Router {
     let (router, doc) = documented();
     let state = Arc::new(AppState {
         config: config.clone(),
         openapi_json: Bytes::from(render_openapi(&doc)),
+        ops: Arc::clone(&ops),
     });
     // The document is served by our own route, so the UI is only pointed at it; the
     // validator would send the document to an outside service.
@@ -156,14 +190,17 @@ pub fn app(config: &Config) -> Router {
         .merge(docs)
         .fallback(not_found)
         .layer(DefaultBodyLimit::max(config.body_limit_bytes))
+        // Inside the router, where the matched route is known, for the metrics' labels.
+        .layer(middleware::from_fn(metrics::tag_route))
         .with_state(state);
-    with_service_layers(router, config)
+    service_layers(router, config, ops)
 }
 
-/// Wraps `router` in the middleware every response goes through, outermost first: one log
-/// line per request, gzip, CORS, problem details for errors produced outside the handlers,
-/// the request timeout, and a catch for panics. [`app`] uses it; it is public so that a
-/// comparison server can be measured on exactly the same stack.
+/// Wraps `router` in the middleware every response goes through, outermost first: the
+/// request id, the metrics and the admission gate's scope, one log line per request, gzip,
+/// CORS, problem details for errors produced outside the handlers, the request timeout, and a
+/// catch for panics. [`app`] uses it; it is public so that a comparison server can be
+/// measured on exactly the same stack.
 ///
 /// # Example
 /// ```
@@ -174,9 +211,19 @@ pub fn app(config: &Config) -> Router {
 /// # let _ = app;
 /// ```
 pub fn with_service_layers(router: Router, config: &Config) -> Router {
+    service_layers(router, config, Ops::new(config))
+}
+
+fn service_layers(router: Router, config: &Config, ops: Arc<Ops>) -> Router {
     let trace = TraceLayer::new_for_http()
         .make_span_with(|req: &Request<Body>| {
-            tracing::info_span!("request", method = %req.method(), path = %req.uri().path())
+            // The id is set by `metrics::observe`, outside this layer.
+            let id = req
+                .headers()
+                .get(metrics::REQUEST_ID)
+                .and_then(|v| v.to_str().ok())
+                .unwrap_or_default();
+            tracing::info_span!("request", id, method = %req.method(), path = %req.uri().path())
         })
         .on_request(())
         .on_response(
@@ -205,7 +252,10 @@ pub fn with_service_layers(router: Router, config: &Config) -> Router {
     } else {
         inner.layer(cors(&config.cors_origins))
     };
-    inner.layer(CompressionLayer::new()).layer(trace)
+    inner
+        .layer(CompressionLayer::new())
+        .layer(trace)
+        .layer(middleware::from_fn_with_state(ops, metrics::observe))
 }
 
 /// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.
@@ -247,11 +297,13 @@ async fn problem_for_bare_errors(
     if !(status.is_client_error() || status.is_server_error()) {
         return response;
     }
-    let is_problem = response
+    // A bare error has no body or a plain-text one; a problem document, or an answer of
+    // its own such as `/readyz`'s 503, is left as it is.
+    let has_own_body = response
         .headers()
         .get(header::CONTENT_TYPE)
-        .is_some_and(|v| v.as_bytes() == error::PROBLEM_JSON.as_bytes());
-    if is_problem {
+        .is_some_and(|v| !v.as_bytes().starts_with(b"text/plain"));
+    if has_own_body {
         return response;
     }
     let err = match status {
@@ -292,11 +344,16 @@ fn panic_response(panic: Box<dyn Any + Send + 'static>) -> Response<Body> {
     ApiError::Internal.into_response()
 }
 
-/// Serves [`app`] on `listener` until `shutdown` completes, then lets the requests in flight
-/// finish and returns.
+/// Serves [`app`] on `listener` until `shutdown` completes; then closes the listener, turns
+/// `/readyz` to 503, lets the requests in flight finish for up to `config.shutdown_grace`,
+/// and returns.
+///
+/// Each client has `config.header_read_timeout` to send a request's head, and at most
+/// `config.max_connections` connections are open at once.
 ///
 /// # Errors
-/// The listener's I/O error, if accepting connections fails for good.
+/// None today: a failed `accept` is logged and retried, since it is either one client's
+/// problem or a shortage of file descriptors that passes.
 ///
 /// # Example
 /// ```no_run
@@ -314,13 +371,7 @@ pub async fn run<F>(
 where
     F: Future<Output = ()> + Send + 'static,
 {
-    // Responses are written whole; waiting to coalesce small packets only adds latency.
-    let listener = listener.tap_io(|tcp| {
-        if let Err(err) = tcp.set_nodelay(true) {
-            tracing::warn!(error = %err, "could not set TCP_NODELAY");
-        }
-    });
-    axum::serve(listener, app(&config))
-        .with_graceful_shutdown(shutdown)
-        .await
+    let ops = Ops::new(&config);
+    let app = app_with_ops(&config, Arc::clone(&ops));
+    serve::serve(listener, app, ops, &config, shutdown).await
 }

@@ -313,9 +313,11 @@ pub(crate) async fn fit(
         speed,
         delta: delta_name,
     };
+    let ops = Arc::clone(&state.ops);
     run_blocking(move || {
         let result = solver::fit(&model, &measured, &search)
             .map_err(|err| locate_fit_error(&err, &names, &search))?;
+        ops.metrics.count_fit_cells(result.cells_evaluated);
         // Only JSON shows the surface as nested lists; the table and the map read the
         // solver's own.
         let response = fit_response(&result, include_grid && choice.is_json())?;

@@ -4,6 +4,7 @@
 pub mod couples;
 pub mod fit;
 pub mod meta;
+pub mod ops;
 pub mod simulate;
 pub mod sweep;
 
@@ -21,21 +22,32 @@ pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(meta::healthz))
         .routes(routes!(meta::openapi_json))
         .routes(routes!(meta::model))
+        .routes(routes!(ops::readyz))
+        .routes(routes!(ops::metrics))
         .routes(routes!(couples::get_couples, couples::post_couples))
         .routes(routes!(sweep::sweep))
         .routes(routes!(simulate::simulate))
         .routes(routes!(fit::fit))
 }
 
-/// Runs CPU-heavy work on tokio's blocking pool, off the threads that serve requests.
+/// Runs CPU-heavy work on tokio's blocking pool, off the threads that serve requests, once
+/// the admission gate (`overload`) gives it a turn.
 ///
 /// # Errors
-/// [`ApiError::Internal`] if the work panicked (a bug; the panic is logged).
+/// [`ApiError::Overloaded`] at once if the gate is full; [`ApiError::Internal`] if the work
+/// panicked (a bug; the panic is logged).
 pub(crate) async fn run_blocking<T, F>(work: F) -> Result<T, ApiError>
 where
     F: FnOnce() -> T + Send + 'static,
     T: Send + 'static,
 {
+    let permit = crate::overload::admit().await?;
+    // The place is held by the computation, not by the request: a request cut off by its
+    // timeout leaves its computation running, and the place stays taken until it ends.
+    let work = move || {
+        let _permit = permit;
+        work()
+    };
     tokio::task::spawn_blocking(work).await.map_err(|err| {
         tracing::error!(error = %err, "a blocking computation failed");
         ApiError::Internal

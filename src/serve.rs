@@ -1,0 +1,126 @@
+//! The connection loop: accepting, the limits on clients, and graceful shutdown.
+//!
+//! axum's own `serve` cannot bound the time a client takes to send a request's head, so the
+//! service accepts connections itself and serves each with hyper's connection builder:
+//!
+//! * a client has `header_read_timeout` to send each request's head (a client that opens a
+//!   connection and trickles its head a byte at a time is cut off); the body and the answer
+//!   are bounded by the request timeout inside the app;
+//! * at most `max_connections` are open at once; more wait in the kernel's listen backlog;
+//! * on shutdown the listener is closed at once, `/readyz` turns 503, idle connections are
+//!   closed, and requests in flight have `shutdown_grace` to finish.
+
+use std::future::Future;
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::Router;
+use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
+use hyper_util::server::conn::auto;
+use hyper_util::server::graceful::GracefulShutdown;
+use hyper_util::service::TowerToHyperService;
+use tokio::net::TcpListener;
+use tokio::sync::Semaphore;
+
+use crate::{Config, Ops};
+
+/// Most requests in flight on one HTTP/2 connection.
+const MAX_HTTP2_STREAMS: u32 = 64;
+
+/// Serves `app` on `listener` until `shutdown` completes, then drains.
+pub(crate) async fn serve<F>(
+    listener: TcpListener,
+    app: Router,
+    ops: Arc<Ops>,
+    config: &Config,
+    shutdown: F,
+) -> std::io::Result<()>
+where
+    F: Future<Output = ()> + Send + 'static,
+{
+    let mut builder = auto::Builder::new(TokioExecutor::new());
+    builder
+        .http1()
+        .timer(TokioTimer::new())
+        .header_read_timeout(config.header_read_timeout);
+    builder
+        .http2()
+        .timer(TokioTimer::new())
+        .max_concurrent_streams(MAX_HTTP2_STREAMS)
+        // A client that stops answering pings is gone; its streams are dropped.
+        .keep_alive_interval(config.header_read_timeout)
+        .keep_alive_timeout(config.header_read_timeout);
+    let builder = Arc::new(builder);
+    let graceful = GracefulShutdown::new();
+    let connections = Arc::new(Semaphore::new(config.max_connections.max(1)));
+    let mut shutdown = std::pin::pin!(shutdown);
+
+    loop {
+        let slot = tokio::select! {
+            slot = Arc::clone(&connections).acquire_owned() => slot,
+            () = &mut shutdown => break,
+        };
+        // The semaphore is never closed.
+        let Ok(slot) = slot else { break };
+        let accepted = tokio::select! {
+            accepted = listener.accept() => accepted,
+            () = &mut shutdown => break,
+        };
+        let stream = match accepted {
+            Ok((stream, _peer)) => stream,
+            Err(err) => {
+                // Per-connection errors (the peer reset before we accepted) are the peer's
+                // business; running out of file descriptors passes with time.
+                if !is_connection_error(&err) {
+                    tracing::warn!(error = %err, "accept failed; retrying in 1 s");
+                    tokio::time::sleep(Duration::from_secs(1)).await;
+                }
+                continue;
+            }
+        };
+        // Responses are written whole; waiting to coalesce small packets only adds latency.
+        if let Err(err) = stream.set_nodelay(true) {
+            tracing::warn!(error = %err, "could not set TCP_NODELAY");
+        }
+        let service = TowerToHyperService::new(app.clone());
+        let builder = Arc::clone(&builder);
+        let watcher = graceful.watcher();
+        tokio::spawn(async move {
+            let connection = builder.serve_connection_with_upgrades(TokioIo::new(stream), service);
+            if let Err(err) = watcher.watch(connection).await {
+                tracing::debug!(error = %err, "connection ended with an error");
+            }
+            drop(slot);
+        });
+    }
+
+    // Closing the listener now makes new connections fail at once rather than wait in a
+    // backlog no one will read.
+    drop(listener);
+    ops.draining.store(true, Ordering::Release);
+    let open = graceful.count();
+    tracing::info!(
+        connections = open,
+        grace_s = config.shutdown_grace.as_secs_f64(),
+        "draining: the listener is closed, requests in flight are finishing"
+    );
+    tokio::select! {
+        () = graceful.shutdown() => {}
+        () = tokio::time::sleep(config.shutdown_grace) => {
+            tracing::warn!(
+                "the shutdown grace period is over; connections still open are dropped"
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Errors of one connection, not of the listener.
+fn is_connection_error(err: &std::io::Error) -> bool {
+    use std::io::ErrorKind;
+    matches!(
+        err.kind(),
+        ErrorKind::ConnectionRefused | ErrorKind::ConnectionAborted | ErrorKind::ConnectionReset
+    )
+}
