@@ -129,9 +129,55 @@ struct ApiDoc;
 
 /// The router and the document, from one registration.
 fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
-    OpenApiRouter::with_openapi(ApiDoc::openapi())
+    let (router, mut doc) = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .merge(routes::router())
-        .split_for_parts()
+        .split_for_parts();
+    document_service_errors(&mut doc);
+    (router, doc)
+}
+
+/// Adds to every operation the 503 that the middleware may answer for any request (the
+/// request timeout; the admission gate for heavy work), unless the route documents its own.
+fn document_service_errors(doc: &mut utoipa::openapi::OpenApi) {
+    use utoipa::openapi::header::HeaderBuilder;
+    use utoipa::openapi::schema::{Object, Type};
+    use utoipa::openapi::{Content, Ref, ResponseBuilder};
+    let unavailable = ResponseBuilder::new()
+        .description(
+            "The request took longer than the request timeout (`timeout`), or the service has \
+             no place left for heavy work (`overloaded`, with `Retry-After`: a batch, sweep, \
+             simulation or fit)",
+        )
+        .content(
+            error::PROBLEM_JSON,
+            Content::new(Some(Ref::from_schema_name("Problem"))),
+        )
+        .header(
+            "Retry-After",
+            HeaderBuilder::new()
+                .schema(Object::with_type(Type::Integer))
+                .description(Some(
+                    "Seconds to wait before retrying; sent with `overloaded`",
+                ))
+                .build(),
+        )
+        .build();
+    for item in doc.paths.paths.values_mut() {
+        let operations = [
+            &mut item.get,
+            &mut item.post,
+            &mut item.put,
+            &mut item.delete,
+            &mut item.patch,
+        ];
+        for operation in operations.into_iter().flatten() {
+            operation
+                .responses
+                .responses
+                .entry("503".to_string())
+                .or_insert_with(|| unavailable.clone().into());
+        }
+    }
 }
 
 /// The service's OpenAPI 3.1 document.

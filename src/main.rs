@@ -23,7 +23,11 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    match runtime.block_on(serve(cli)) {
+    let served = runtime.block_on(serve(cli));
+    // A computation whose request was dropped at the end of the grace period may still be
+    // running on the blocking pool; it has no one to answer, so it is not waited for.
+    runtime.shutdown_timeout(Duration::from_millis(100));
+    match served {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             tracing::error!(error = %err, "the server stopped");
@@ -40,7 +44,7 @@ async fn serve(cli: Cli) -> std::io::Result<()> {
     let addr = listener.local_addr()?;
     tracing::info!("listening on http://{addr}");
     nearimpact::run(listener, cli.config(), shutdown).await?;
-    tracing::info!("stopped: all requests in flight were answered");
+    tracing::info!("stopped");
     Ok(())
 }
 

@@ -5,9 +5,9 @@
 //! updated once per request, and their names and labels are part of its documented interface.
 //!
 //! * `nearimpact_http_requests_total{method, route, status}` — requests answered. `route` is
-//!   the route's template (`/couples`, `/docs/{*rest}`), `unmatched` for paths no route
-//!   matches, so that clients cannot make up labels; methods other than the standard ones
-//!   count as `other`.
+//!   the route's template (`/couples`, `/docs/{*rest}`), `unmatched` for requests no
+//!   handler took (a path no route matches, a method the route does not take), so that
+//!   clients cannot make up labels; methods other than the standard ones count as `other`.
 //! * `nearimpact_http_request_duration_seconds{route}` — a histogram of the time to answer
 //!   (until the response's head is ready; a large body then streams).
 //! * `nearimpact_http_requests_in_flight` — requests being answered now.

@@ -106,7 +106,9 @@ where
         "draining: the listener is closed, requests in flight are finishing"
     );
     tokio::select! {
-        () = graceful.shutdown() => {}
+        () = graceful.shutdown() => {
+            tracing::info!("drained: every request in flight was answered");
+        }
         () = tokio::time::sleep(config.shutdown_grace) => {
             tracing::warn!(
                 "the shutdown grace period is over; connections still open are dropped"
