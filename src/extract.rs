@@ -15,7 +15,7 @@ use axum::http::{HeaderMap, StatusCode};
 use serde::de::DeserializeOwned;
 
 use crate::error::ApiError;
-use crate::strict::Strict;
+use crate::strict::{count_objects, Strict, OBJECTS_BEYOND_BATCH};
 use crate::AppState;
 
 /// A JSON request body, deserialised into `T`.
@@ -47,6 +47,18 @@ where
                 }
             }
         })?;
+        let max_batch = Arc::<AppState>::from_ref(state).config.max_batch;
+        let max_objects = max_batch.saturating_add(OBJECTS_BEYOND_BATCH);
+        if count_objects(&bytes, max_objects).is_none() {
+            return Err(ApiError::LimitExceeded {
+                field: "(body)".into(),
+                limit: format!("max_batch = {max_batch}"),
+                requested: format!(
+                    "more than {max_objects} JSON objects (a batch of at most {max_batch} \
+                     and {OBJECTS_BEYOND_BATCH} more)"
+                ),
+            });
+        }
         from_json_slice(&bytes).map(Json)
     }
 }

@@ -286,7 +286,8 @@ pub(crate) async fn observe(State(ops): State<Arc<Ops>>, mut req: Request, next:
     let started = Instant::now();
     ops.metrics.in_flight.fetch_add(1, Ordering::Relaxed);
     let in_flight = InFlight(&ops.metrics.in_flight);
-    let mut response = overload::with_gate(Arc::clone(&ops.gate), next.run(req)).await;
+    let (response, held) = overload::with_gate(Arc::clone(&ops.gate), next.run(req)).await;
+    let mut response = overload::release_after_body(response, held);
     drop(in_flight);
     let route = response
         .extensions_mut()

@@ -13,8 +13,13 @@
 //! handler passing it along.
 
 use std::future::Future;
+use std::pin::Pin;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError};
+use std::task::{Context, Poll};
+
+use axum::body::{Body, Bytes};
+use axum::response::Response;
 
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 
@@ -162,14 +167,31 @@ impl Admission {
     }
 }
 
+/// What a request's handling can reach of the gate: the gate itself, and the places its
+/// computations have finished with, kept until the response has been sent.
+#[derive(Debug)]
+struct Scope {
+    gate: Arc<Admission>,
+    held: Mutex<Vec<Permit>>,
+}
+
 tokio::task_local! {
-    static GATE: Arc<Admission>;
+    static SCOPE: Arc<Scope>;
 }
 
 /// Runs `request` (a request's whole handling) with `gate` as the gate its heavy work goes
-/// through.
-pub(crate) async fn with_gate<F: Future>(gate: Arc<Admission>, request: F) -> F::Output {
-    GATE.scope(gate, request).await
+/// through; returns its output and the places to hold until its response has been sent.
+pub(crate) async fn with_gate<F: Future>(
+    gate: Arc<Admission>,
+    request: F,
+) -> (F::Output, Vec<Permit>) {
+    let scope = Arc::new(Scope {
+        gate,
+        held: Mutex::new(Vec::new()),
+    });
+    let output = SCOPE.scope(Arc::clone(&scope), request).await;
+    let held = std::mem::take(&mut *scope.held.lock().unwrap_or_else(PoisonError::into_inner));
+    (output, held)
 }
 
 /// A place at the gate of the request being handled; `None` outside the service's
@@ -178,10 +200,92 @@ pub(crate) async fn with_gate<F: Future>(gate: Arc<Admission>, request: F) -> F:
 /// # Errors
 /// [`ApiError::Overloaded`] when the gate is full.
 pub(crate) async fn admit() -> Result<Option<Permit>, ApiError> {
-    let Ok(gate) = GATE.try_with(Arc::clone) else {
+    let Ok(gate) = SCOPE.try_with(|scope| Arc::clone(&scope.gate)) else {
         return Ok(None);
     };
     gate.admit().await.map(Some)
+}
+
+/// Keeps `permit` until the response of the request being handled has been sent: the
+/// response of a heavy computation can be large (a fit's error surface is tens of MB), and
+/// letting the next computation start while it waits for a slow client would let such
+/// responses pile up in memory. Outside the middleware the place is given back at once.
+pub(crate) fn hold_until_sent(permit: Permit) {
+    let _ = SCOPE.try_with(|scope| {
+        scope
+            .held
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .push(permit);
+    });
+}
+
+/// The most of an answer handed to the connection at a time, bytes: the connection asks for
+/// more only once it has written most of what it has, so a held place is given back when
+/// all but the last piece of the answer has been written.
+const PIECE_BYTES: usize = 64 * 1024;
+
+/// `response` with `held` kept until its body has been written or dropped (the connection
+/// closed).
+pub(crate) fn release_after_body(response: Response, held: Vec<Permit>) -> Response {
+    if held.is_empty() {
+        return response;
+    }
+    response.map(|inner| {
+        Body::new(HoldingBody {
+            inner,
+            rest: Bytes::new(),
+            _held: held,
+        })
+    })
+}
+
+/// A response body that keeps the places of the computations that made it, handing its data
+/// on in pieces: given a whole answer at once, the connection would queue it and drop the
+/// body long before the client had read it.
+struct HoldingBody {
+    inner: Body,
+    /// What is left of the last data frame.
+    rest: Bytes,
+    _held: Vec<Permit>,
+}
+
+impl http_body::Body for HoldingBody {
+    type Data = Bytes;
+    type Error = axum::Error;
+
+    fn poll_frame(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+    ) -> Poll<Option<Result<http_body::Frame<Bytes>, axum::Error>>> {
+        if self.rest.is_empty() {
+            match Pin::new(&mut self.inner).poll_frame(cx) {
+                Poll::Ready(Some(Ok(frame))) => match frame.into_data() {
+                    Ok(data) => self.rest = data,
+                    Err(other) => return Poll::Ready(Some(Ok(other))),
+                },
+                other => return other,
+            }
+        }
+        let len = self.rest.len().min(PIECE_BYTES);
+        let piece = self.rest.split_to(len);
+        Poll::Ready(Some(Ok(http_body::Frame::data(piece))))
+    }
+
+    fn is_end_stream(&self) -> bool {
+        self.rest.is_empty() && self.inner.is_end_stream()
+    }
+
+    fn size_hint(&self) -> http_body::SizeHint {
+        let inner = self.inner.size_hint();
+        let rest = self.rest.len() as u64;
+        let mut hint = http_body::SizeHint::new();
+        hint.set_lower(inner.lower() + rest);
+        if let Some(upper) = inner.upper() {
+            hint.set_upper(upper + rest);
+        }
+        hint
+    }
 }
 
 #[cfg(test)]
@@ -242,12 +346,17 @@ mod tests {
     }
 
     #[tokio::test]
-    async fn without_a_gate_in_scope_work_is_admitted() {
+    async fn without_a_gate_in_scope_work_is_admitted_and_within_one_its_place_is_held() {
         assert!(admit().await.unwrap().is_none());
         let gate = Arc::new(Admission::new(1, 0));
-        let inside = with_gate(Arc::clone(&gate), async {
-            admit().await.map(|p| p.is_some())
-        });
-        assert!(inside.await.unwrap());
+        let ((), held) = with_gate(Arc::clone(&gate), async {
+            let permit = admit().await.unwrap().expect("a gate in scope");
+            hold_until_sent(permit);
+        })
+        .await;
+        // The place is held past the request's handling, until `held` is dropped.
+        assert_eq!((held.len(), gate.running()), (1, 1));
+        drop(held);
+        assert_eq!(gate.running(), 0);
     }
 }

@@ -7,6 +7,8 @@
 //! array is almost always a mistake (a list sent where one item was meant), so it must be
 //! rejected like any other value of the wrong type.
 //!
+//! [`count_objects`] bounds the memory a body can take to parse, before it is parsed.
+//!
 //! [`Strict`] wraps a deserializer and every deserializer nested in it, and answers a struct
 //! asked for from anything but a map with serde's usual "invalid type" error, which the
 //! extractor reports as a 422 naming the field.
@@ -285,6 +287,49 @@ impl<'de, A: VariantAccess<'de>> VariantAccess<'de> for Strict<A> {
     }
 }
 
+/// How many more JSON objects than `max_batch` a body may hold: the objects around the batch
+/// (the request, its `model`, a `search` and its ranges).
+pub const OBJECTS_BEYOND_BATCH: usize = 64;
+
+/// The number of JSON objects in `json` (each `{` outside a string), or `None` as soon as
+/// there are more than `max`.
+///
+/// A request's objects are where its memory goes: `{}` is 2 bytes of body and a swing of 128
+/// bytes once parsed, so an 8 MiB body of empty swings would take some 400 MB to parse before
+/// any limit on the batch could be checked. Counting first keeps a body's parsed size within
+/// a small multiple of the largest batch allowed. The count needs no parsing: a body that is
+/// not JSON at all is left for the parser to report.
+///
+/// # Example
+/// ```
+/// use nearimpact::strict::count_objects;
+/// assert_eq!(count_objects(br#"{"a": [{}, {"b": "{not one}"}]}"#, 10), Some(3));
+/// assert_eq!(count_objects(b"[{}, {}, {}]", 2), None);
+/// ```
+pub fn count_objects(json: &[u8], max: usize) -> Option<usize> {
+    let mut objects = 0usize;
+    let mut in_string = false;
+    let mut escaped = false;
+    for &byte in json {
+        if in_string {
+            match (escaped, byte) {
+                (true, _) => escaped = false,
+                (false, b'\\') => escaped = true,
+                (false, b'"') => in_string = false,
+                _ => {}
+            }
+        } else if byte == b'"' {
+            in_string = true;
+        } else if byte == b'{' {
+            objects += 1;
+            if objects > max {
+                return None;
+            }
+        }
+    }
+    Some(objects)
+}
+
 #[cfg(test)]
 mod tests {
     use serde::Deserialize;
@@ -331,6 +376,18 @@ mod tests {
             assert!(err.is_data(), "{json}: {err}");
             assert!(err.to_string().contains("invalid type: sequence"), "{err}");
         }
+    }
+
+    #[test]
+    fn braces_inside_strings_and_after_escaped_quotes_are_not_objects() {
+        use super::count_objects;
+        // One object: the brace after the escaped quote is still inside the string.
+        assert_eq!(count_objects(br#"{"a": "\"{", "b": "\\"}"#, 9), Some(1));
+        // The string ends at the quote after an escaped backslash, so this brace counts.
+        assert_eq!(count_objects(br#"["\\", {}]"#, 9), Some(1));
+        assert_eq!(count_objects(b"", 0), Some(0));
+        assert_eq!(count_objects(b"{{{", 2), None);
+        assert_eq!(count_objects(b"{{", 2), Some(2));
     }
 
     #[test]

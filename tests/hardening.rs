@@ -365,3 +365,95 @@ async fn connections_past_the_cap_wait_until_one_closes() {
         .unwrap();
     assert!(buffer[..n].starts_with(b"HTTP/1.1 200"));
 }
+
+#[tokio::test]
+async fn a_body_of_more_objects_than_any_batch_needs_is_refused_before_it_is_parsed() {
+    let app = spawn_app_with(Config {
+        max_batch: 100,
+        ..Config::default()
+    })
+    .await;
+    // 100 swings and the request around them: within the limit, answered.
+    let swings = vec![json!({"club_speed_mph": 100.0}); 100];
+    let batch = ok_json(app.post_couples(&json!({ "swings": swings })).await).await;
+    assert_eq!(batch["results"].as_array().map(Vec::len), Some(100));
+    // 100 + 64 objects in all is the most a body may hold; 165 are refused, whatever the
+    // endpoint, before any of them is parsed.
+    let empty = vec![json!({}); 164];
+    for path in ["/couples", "/fit", "/simulate", "/couples/sweep"] {
+        let doc = problem(
+            app.post_json(path, &json!({ "swings": empty })).await,
+            StatusCode::UNPROCESSABLE_ENTITY,
+        )
+        .await;
+        assert_eq!(
+            doc["type"], "urn:nearimpact:problem:limit-exceeded",
+            "{path}"
+        );
+        assert_eq!(doc["errors"][0]["field"], "(body)");
+        assert!(doc["detail"].as_str().unwrap().contains("max_batch = 100"));
+    }
+    // With one object fewer (164 in all) the body is parsed, and the batch limit answers.
+    let doc = problem(
+        app.post_couples(&json!({ "swings": vec![json!({}); 163] }))
+            .await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+    )
+    .await;
+    assert_eq!(doc["errors"][0]["field"], "swings");
+}
+
+#[tokio::test]
+async fn a_client_that_stops_reading_a_large_answer_is_cut_off_and_frees_its_place() {
+    let app = spawn_app_with(Config {
+        heavy_running: 1,
+        heavy_queue: 0,
+        request_timeout: Duration::from_secs(3),
+        ..Config::default()
+    })
+    .await;
+    // The error surface of 4 δ × 500 ξ × 500 y = 1,000,000 cells: tens of MB of JSON, far
+    // more than the sockets' buffers hold.
+    let mut fit = fit_body(&[2.0, 3.0, 4.0, 5.0], 500, 500);
+    fit["include_grid"] = json!(true);
+    let body = fit.to_string();
+    let mut stream = TcpStream::connect(addr(&app)).await.unwrap();
+    stream
+        .write_all(
+            format!(
+                "POST /fit HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\
+                 Content-Length: {}\r\n\r\n{body}",
+                body.len()
+            )
+            .as_bytes(),
+        )
+        .await
+        .unwrap();
+    // Wait until the fit has been computed and its answer started (the middleware counts a
+    // request when its head is ready), without reading a byte of it.
+    let answered =
+        "nearimpact_http_requests_total{method=\"POST\",route=\"/fit\",status=\"200\"} 1";
+    tokio::time::timeout(PATIENCE, async {
+        while !metrics_text(&app).await.contains(answered) {
+            tokio::time::sleep(Duration::from_millis(10)).await;
+        }
+    })
+    .await
+    .expect("the fit is answered");
+    // The computation is over, but its place is kept while its answer is unsent...
+    let shed = app.fit(&fit_body(&[3.0], 2, 2)).await;
+    problem(shed, StatusCode::SERVICE_UNAVAILABLE).await;
+    // ...until the client has read nothing for the request timeout and is cut off.
+    wait_for_gate(&app, "heavy_running", 0).await;
+    ok_json(app.fit(&fit_body(&[3.0], 2, 2)).await).await;
+    let mut received = Vec::new();
+    let _ = tokio::time::timeout(PATIENCE, stream.read_to_end(&mut received)).await;
+    let text = String::from_utf8_lossy(&received);
+    let (head, rest) = text.split_once("\r\n\r\n").expect("the head was sent");
+    let length: usize = head
+        .lines()
+        .find_map(|l| l.strip_prefix("content-length: "))
+        .and_then(|v| v.trim().parse().ok())
+        .expect("a content length");
+    assert!(rest.len() < length, "the whole answer was sent");
+}

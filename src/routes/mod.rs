@@ -42,14 +42,16 @@ where
     T: Send + 'static,
 {
     let permit = crate::overload::admit().await?;
-    // The place is held by the computation, not by the request: a request cut off by its
-    // timeout leaves its computation running, and the place stays taken until it ends.
-    let work = move || {
-        let _permit = permit;
-        work()
-    };
-    tokio::task::spawn_blocking(work).await.map_err(|err| {
+    // The place goes with the computation: a request cut off by its timeout leaves its
+    // computation running, and the place stays taken until it ends. Once it has ended, the
+    // place is held until the response has been sent.
+    let work = move || (work(), permit);
+    let (value, permit) = tokio::task::spawn_blocking(work).await.map_err(|err| {
         tracing::error!(error = %err, "a blocking computation failed");
         ApiError::Internal
-    })
+    })?;
+    if let Some(permit) = permit {
+        crate::overload::hold_until_sent(permit);
+    }
+    Ok(value)
 }
