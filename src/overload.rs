@@ -4,7 +4,9 @@
 //! simulation, a fit) first takes a place at the [`Admission`] gate: at most `running` of them
 //! compute at once and at most `queue` more wait for a turn. A request that finds every place
 //! taken is answered at once with a 503 and `Retry-After`, instead of waiting without bound
-//! behind work the machine cannot finish in time. Light requests (`/healthz`, `/readyz`,
+//! behind work the machine cannot finish in time. A place is held until the computation ends
+//! (even if its request has timed out) and then until its answer has been written, so that
+//! neither the cores nor the memory for answers are promised twice. Light requests (`/healthz`, `/readyz`,
 //! `/metrics`, `GET /couples`, a single-swing `POST /couples`) never go through the gate, so
 //! they stay fast while heavy work is shed.
 //!
