@@ -67,7 +67,7 @@ fn default_refine() -> bool {
 #[schema(example = json!({"force_n": 456.0, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 116.5}))]
 pub struct MeasuredSpec {
     /// `F0`, the magnitude of the force on the club at the hands, N, > 0.
-    #[schema(example = 456.0)]
+    #[schema(example = 456.0, exclusive_minimum = 0)]
     pub force_n: f64,
     /// `M0`, the moment of that force about the club's centre of mass, N m, ≠ 0.
     #[schema(example = 55.8)]
@@ -76,10 +76,10 @@ pub struct MeasuredSpec {
     #[schema(example = -59.1)]
     pub k_alpha_n_m: f64,
     /// Club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
-    #[schema(example = 52.08)]
+    #[schema(example = 52.08, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
     /// Club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0.
-    #[schema(example = 116.5)]
+    #[schema(example = 116.5, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
 }
 
@@ -88,10 +88,10 @@ pub struct MeasuredSpec {
 #[serde(deny_unknown_fields)]
 pub struct FitSearchSpec {
     /// The `δ` panels, in inches (default: 2, 3, 4, 5). At most one of `delta_in`, `delta_m`.
-    #[schema(example = json!([2.0, 3.0, 4.0, 5.0]))]
+    #[schema(example = json!([2.0, 3.0, 4.0, 5.0]), min_items = 1)]
     pub delta_in: Option<Vec<f64>>,
     /// The `δ` panels, m, instead of `delta_in`.
-    #[schema(example = json!([0.0508, 0.0762]))]
+    #[schema(example = json!([0.0508, 0.0762]), min_items = 1)]
     pub delta_m: Option<Vec<f64>>,
     /// `ξ` values searched, dimensionless (default: 0.6 to 1.4 in 81 steps).
     pub xi: Option<RangeSpec>,

@@ -35,16 +35,16 @@ pub struct SimulateRequest {
     /// The swing whose impact state the motion passes through at `t = 0`.
     pub swing: SwingSpec,
     /// Start of the window, s, ≤ 0 (default: -0.01).
-    #[schema(example = -0.01)]
+    #[schema(example = -0.01, maximum = 0)]
     pub t_start_s: Option<f64>,
     /// End of the window, s, ≥ 0; the window `t_end_s − t_start_s` is at most 1 s
     /// (default: 0.01).
-    #[schema(example = 0.01)]
+    #[schema(example = 0.01, minimum = 0)]
     pub t_end_s: Option<f64>,
     /// Interval between samples, s, > 0. Samples fall on whole multiples of it, so `t = 0`
     /// is always one; the window holds at most `--max-samples` (default 200000) and at least
     /// the few the inverse dynamics need (default: 0.0005).
-    #[schema(example = 0.0005)]
+    #[schema(example = 0.0005, exclusive_minimum = 0)]
     pub sample_interval_s: Option<f64>,
     /// Constant couples to use instead of those required at impact (each omitted one keeps
     /// its impact value).

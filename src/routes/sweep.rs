@@ -49,16 +49,16 @@ pub struct SweepRequest {
 #[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784}))]
 pub struct SweepSwingSpec {
     /// `v`, club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
-    #[schema(example = 44.704)]
+    #[schema(example = 44.704, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
     /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0.
-    #[schema(example = 100.0)]
+    #[schema(example = 100.0, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
     /// `δ`, how far inside full extension the target line lies, m, > 0 (default: 0.0784).
-    #[schema(example = 0.0784)]
+    #[schema(example = 0.0784, exclusive_minimum = 0)]
     pub delta_m: Option<f64>,
     /// `δ` in inches (1 in = 0.0254 m exactly), instead of `delta_m`.
-    #[schema(example = 3.0)]
+    #[schema(example = 3.0, exclusive_minimum = 0)]
     pub delta_in: Option<f64>,
 }
 

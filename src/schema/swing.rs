@@ -18,42 +18,44 @@ pub const M_PER_IN: f64 = 0.0254;
 #[serde(deny_unknown_fields)]
 #[into_params(parameter_in = Query)]
 #[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5}))]
+// The body schema states no numeric bounds: a batch answers a swing out of bounds with an
+// error entry of its own, not by refusing the request. The query parameters state them.
 pub struct SwingSpec {
     /// `v`, club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
     #[schema(example = 44.704)]
-    #[param(example = 44.704)]
+    #[param(example = 44.704, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
     /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0. This or
     /// `club_speed_m_s` is required.
     #[schema(example = 100.0)]
-    #[param(example = 100.0)]
+    #[param(example = 100.0, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
     /// `δ`, how far inside full extension (`R1 + R2`) the target line lies, m, > 0
     /// (default: 0.0784, about 3.09 in).
     #[schema(example = 0.0784)]
-    #[param(example = 0.0784)]
+    #[param(example = 0.0784, exclusive_minimum = 0)]
     pub delta_m: Option<f64>,
     /// `δ` in inches (1 in = 0.0254 m exactly), instead of `delta_m`.
     #[schema(example = 3.0)]
-    #[param(example = 3.0)]
+    #[param(example = 3.0, exclusive_minimum = 0)]
     pub delta_in: Option<f64>,
     /// `ξ = R_c / x_L`, the head path's radius of curvature at impact in units of the
     /// hub-to-line distance; 1 is a circle about the hub; dimensionless, > 0 (default: 1).
     #[schema(example = 1.0)]
-    #[param(example = 1.0)]
+    #[param(example = 1.0, exclusive_minimum = 0)]
     pub xi: Option<f64>,
     /// `y`, where the head meets the ball along the target line, m, from 0 (the start of the
     /// accessible line) to `y_max`. At most one of `y_m`, `y_in`, `y_frac`.
     #[schema(example = 0.1686)]
-    #[param(example = 0.1686)]
+    #[param(example = 0.1686, minimum = 0)]
     pub y_m: Option<f64>,
     /// `y` in inches, instead of `y_m`.
     #[schema(example = 6.64)]
-    #[param(example = 6.64)]
+    #[param(example = 6.64, minimum = 0)]
     pub y_in: Option<f64>,
     /// `y / y_max`, dimensionless, from 0 to 1 (default: 0.5).
     #[schema(example = 0.5)]
-    #[param(example = 0.5)]
+    #[param(example = 0.5, minimum = 0, maximum = 1)]
     pub y_frac: Option<f64>,
 }
 
