@@ -2,14 +2,17 @@
 //!
 //! It answers `GET /couples` with a fixed body: the exact bytes the service answers to
 //! `GET /couples?club_speed_mph=100&xi=1&y_frac=0.5`, rendered once at start. Everything
-//! else is the service's: the tokio runtime, axum and hyper, the same logging set-up and,
-//! unless `--no-layers` is given, the same middleware stack. The difference in throughput
-//! between the two is then the cost of the `/couples` handler itself: parsing the query,
-//! the physics, and serialising the answer.
+//! else is the service's: the tokio runtime, axum and hyper, the service's own connection loop
+//! (`nearimpact::serve_router`: the accept loop with its header-read timeout, connection cap
+//! and write timeout), the same logging set-up and, unless `--no-layers` is given, the same
+//! middleware stack. With the layers, the difference in throughput between the two is the
+//! cost of the `/couples` handler itself: parsing the query, the physics, and serialising the
+//! answer; without them (`--no-layers`, the issue's "bare axum handler"), it is the cost of
+//! the handler and of the middleware together.
 //!
 //! ```text
 //! cargo run --release --example bare_axum -- --bind 127.0.0.1:8081
-//! wrk -t2 -c64 -d10s 'http://127.0.0.1:8081/couples?club_speed_mph=100&xi=1&y_frac=0.5'
+//! wrk -t1 -c32 -d10s 'http://127.0.0.1:8081/couples?club_speed_mph=100&xi=1&y_frac=0.5'
 //! ```
 
 use std::net::SocketAddr;
@@ -18,7 +21,6 @@ use axum::body::{Body, Bytes};
 use axum::http::{header, Request};
 use axum::response::IntoResponse;
 use axum::routing::get;
-use axum::serve::ListenerExt;
 use axum::Router;
 use clap::Parser;
 use tower::ServiceExt;
@@ -39,14 +41,7 @@ struct Args {
 #[tokio::main]
 async fn main() -> std::io::Result<()> {
     let args = Args::parse();
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
-        )
-        .with_writer(std::io::stderr)
-        .with_ansi(false)
-        .init();
+    let _log = nearimpact::logging::init(nearimpact::LogFormat::Text);
 
     let config = nearimpact::Config::default();
     let body = couples_body(&config).await?;
@@ -65,11 +60,10 @@ async fn main() -> std::io::Result<()> {
 
     let listener = tokio::net::TcpListener::bind(args.bind).await?;
     tracing::info!("listening on http://{}", listener.local_addr()?);
-    // As `nearimpact::run` does.
-    let listener = listener.tap_io(|tcp| {
-        let _ = tcp.set_nodelay(true);
-    });
-    axum::serve(listener, app).await
+    let stop = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    nearimpact::serve_router(listener, app, config, stop).await
 }
 
 /// The service's own answer to [`QUERY`], asked of the router in-process.

@@ -33,6 +33,7 @@
 pub mod config;
 pub mod error;
 pub mod extract;
+pub mod logging;
 pub mod metrics;
 mod negotiate;
 pub mod overload;
@@ -57,8 +58,6 @@ use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::timeout::TimeoutLayer;
-use tower_http::trace::{DefaultOnResponse, TraceLayer};
-use tower_http::LatencyUnit;
 use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_swagger_ui::SwaggerUi;
@@ -243,7 +242,8 @@ fn app_with_ops(config: &Config, ops: Arc<Ops>) -> Router {
 }
 
 /// Wraps `router` in the middleware every response goes through, outermost first: the
-/// request id, the metrics and the admission gate's scope, one log line per request, gzip,
+/// request id, its log span and one log line per request, the metrics and the admission
+/// gate's scope, gzip,
 /// CORS, problem details for errors produced outside the handlers, the request timeout, and a
 /// catch for panics. [`app`] uses it; it is public so that a comparison server can be
 /// measured on exactly the same stack.
@@ -261,23 +261,6 @@ pub fn with_service_layers(router: Router, config: &Config) -> Router {
 }
 
 fn service_layers(router: Router, config: &Config, ops: Arc<Ops>) -> Router {
-    let trace = TraceLayer::new_for_http()
-        .make_span_with(|req: &Request<Body>| {
-            // The id is set by `metrics::observe`, outside this layer.
-            let id = req
-                .headers()
-                .get(metrics::REQUEST_ID)
-                .and_then(|v| v.to_str().ok())
-                .unwrap_or_default();
-            tracing::info_span!("request", id, method = %req.method(), path = %req.uri().path())
-        })
-        .on_request(())
-        .on_response(
-            DefaultOnResponse::new()
-                .level(tracing::Level::INFO)
-                .latency_unit(LatencyUnit::Micros),
-        )
-        .on_failure(());
     // Layers on a `Router` wrap each route; nesting the whole router as one service lets
     // them see its final answers too, such as the 405 with its `Allow` header.
     let inner = Router::new()
@@ -300,7 +283,7 @@ fn service_layers(router: Router, config: &Config, ops: Arc<Ops>) -> Router {
     };
     inner
         .layer(CompressionLayer::new())
-        .layer(trace)
+        // The request id, the log span and line, the metrics and the gate's scope: one layer.
         .layer(middleware::from_fn_with_state(ops, metrics::observe))
 }
 
@@ -420,4 +403,32 @@ where
     let ops = Ops::new(&config);
     let app = app_with_ops(&config, Arc::clone(&ops));
     serve::serve(listener, app, ops, &config, shutdown).await
+}
+
+/// Serves `router`, as it is, on the service's connection loop (the one [`run`] uses: its
+/// header-read timeout, connection cap, write timeout and shutdown), with `config`'s limits.
+/// For comparison servers, which must be measured on the same set-up as the service.
+///
+/// # Errors
+/// As [`run`]: none today.
+///
+/// # Example
+/// ```no_run
+/// # async fn serve() -> std::io::Result<()> {
+/// use axum::{routing::get, Router};
+/// let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await?;
+/// let bare = Router::new().route("/ping", get(|| async { "pong" }));
+/// nearimpact::serve_router(listener, bare, nearimpact::Config::default(), std::future::pending()).await
+/// # }
+/// ```
+pub async fn serve_router<F>(
+    listener: tokio::net::TcpListener,
+    router: Router,
+    config: Config,
+    shutdown: F,
+) -> std::io::Result<()>
+where
+    F: Future<Output = ()> + Send + 'static,
+{
+    serve::serve(listener, router, Ops::new(&config), &config, shutdown).await
 }

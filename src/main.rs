@@ -1,21 +1,21 @@
 //! The `nearimpact` binary: reads its configuration, sets up logging, binds, and serves until
 //! SIGTERM or Ctrl-C. Everything else is in the library.
 
-use std::io::{IsTerminal, Read, Write};
+use std::io::{Read, Write};
 use std::net::{Ipv4Addr, Ipv6Addr, SocketAddr, TcpStream};
 use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
-use nearimpact::{Cli, LogFormat};
-use tracing_subscriber::EnvFilter;
+use nearimpact::Cli;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if cli.healthcheck {
         return healthcheck(cli.bind);
     }
-    init_tracing(cli.log_format);
+    // Held to the end of `main`, so that the last lines ("stopped") are written.
+    let _log = nearimpact::logging::init(cli.log_format);
     let runtime = match tokio::runtime::Runtime::new() {
         Ok(runtime) => runtime,
         Err(err) => {
@@ -77,18 +77,6 @@ fn shutdown_signal() -> std::io::Result<impl std::future::Future<Output = ()> + 
         let _ = tokio::signal::ctrl_c().await;
         tracing::info!("shutting down");
     })
-}
-
-fn init_tracing(format: LogFormat) {
-    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
-    let builder = tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_ansi(std::io::stderr().is_terminal());
-    match format {
-        LogFormat::Text => builder.init(),
-        LogFormat::Json => builder.json().init(),
-    }
 }
 
 /// `GET /healthz` against a server on `bind`'s port, over a bare HTTP/1.1 connection: the

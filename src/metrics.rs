@@ -27,7 +27,7 @@ use axum::extract::{MatchedPath, Request, State};
 use axum::http::{HeaderName, HeaderValue, Method};
 use axum::middleware::Next;
 use axum::response::Response;
-use tower_http::request_id::{MakeRequestId, MakeRequestUuid};
+use tracing::Instrument;
 
 use crate::overload::{self, Admission};
 use crate::Ops;
@@ -69,10 +69,16 @@ pub struct Metrics {
 /// The series with labels, behind one lock: each request takes it once, briefly.
 #[derive(Debug, Default)]
 struct Series {
-    /// `(method, route, status)` → requests.
-    requests: BTreeMap<(&'static str, Arc<str>, u16), u64>,
-    /// `route` → latency histogram.
-    latency: BTreeMap<Arc<str>, Histogram>,
+    /// `route` → its requests and latencies. Keyed by route first so that a request finds
+    /// its entry by the template's `&str`, with no allocation once the route has been seen.
+    routes: BTreeMap<Arc<str>, RouteSeries>,
+}
+
+#[derive(Debug, Default)]
+struct RouteSeries {
+    /// `(method, status)` → requests.
+    answered: BTreeMap<(&'static str, u16), u64>,
+    latency: Histogram,
 }
 
 #[derive(Debug, Default)]
@@ -95,20 +101,21 @@ impl Histogram {
 }
 
 /// The route template a request was routed to, left in its response's extensions by
-/// [`tag_route`] for [`observe`] to read.
+/// [`tag_route`] for [`observe`] to read. axum's `MatchedPath` holds the template in an `Arc`,
+/// so passing it on is a reference count, not a copy.
 #[derive(Debug, Clone)]
-struct RouteTemplate(Arc<str>);
+struct RouteTemplate(MatchedPath);
 
 impl Metrics {
     /// Counts one answered request.
-    fn record(&self, method: &'static str, route: Arc<str>, status: u16, latency: Duration) {
+    fn record(&self, method: &'static str, route: &str, status: u16, latency: Duration) {
         let mut series = self.series.lock().unwrap_or_else(PoisonError::into_inner);
-        series
-            .latency
-            .entry(route.clone())
-            .or_default()
-            .observe(latency);
-        *series.requests.entry((method, route, status)).or_default() += 1;
+        let entry = match series.routes.get_mut(route) {
+            Some(entry) => entry,
+            None => series.routes.entry(Arc::from(route)).or_default(),
+        };
+        entry.latency.observe(latency);
+        *entry.answered.entry((method, status)).or_default() += 1;
     }
 
     /// Adds `cells` to the fit cells evaluated.
@@ -134,12 +141,14 @@ impl Metrics {
                 "counter",
                 "Requests answered, by method, route template and status.",
             );
-            for ((method, route, status), n) in &series.requests {
-                let _ = writeln!(
-                    out,
-                    "nearimpact_http_requests_total{{method=\"{method}\",route=\"{}\",status=\"{status}\"}} {n}",
-                    escape(route)
-                );
+            for (route, entry) in &series.routes {
+                let route = escape(route);
+                for ((method, status), n) in &entry.answered {
+                    let _ = writeln!(
+                        out,
+                        "nearimpact_http_requests_total{{method=\"{method}\",route=\"{route}\",status=\"{status}\"}} {n}",
+                    );
+                }
             }
             header(
                 &mut out,
@@ -147,8 +156,9 @@ impl Metrics {
                 "histogram",
                 "Time to answer a request (until its head is ready), by route template, s.",
             );
-            for (route, h) in &series.latency {
+            for (route, entry) in &series.routes {
                 let route = escape(route);
+                let h = &entry.latency;
                 let mut cumulative = 0;
                 for (le, n) in LATENCY_BUCKETS_S.iter().zip(h.buckets) {
                     cumulative += n;
@@ -251,7 +261,7 @@ fn method_label(method: &Method) -> &'static str {
 }
 
 /// The client's request id if it is a sensible one — 1 to [`MAX_REQUEST_ID_BYTES`] bytes of
-/// visible ASCII — or a new UUID.
+/// visible ASCII — or a new one from [`new_request_id`].
 fn request_id(req: &Request) -> HeaderValue {
     let sent = req.headers().get(&REQUEST_ID).filter(|v| {
         let bytes = v.as_bytes();
@@ -261,11 +271,56 @@ fn request_id(req: &Request) -> HeaderValue {
     });
     match sent {
         Some(id) => id.clone(),
-        None => MakeRequestUuid
-            .make_request_id(req)
-            .map(|id| id.into_header_value())
-            .unwrap_or_else(|| HeaderValue::from_static("unknown")),
+        None => new_request_id(),
     }
+}
+
+/// A new request id in the form of a version-4 UUID: 128 bits, 122 of them varying, drawn
+/// without a system call.
+///
+/// Ids must differ, not be secret. Each is a bijective mix of a per-process counter under
+/// keys drawn once at start (std's hasher keys, which come from the operating system's
+/// random source), so no two requests of one process share an id and ids of two processes
+/// are unrelated. Asking the operating system for 16 random bytes per request, as a random
+/// UUID does, costs a system call on every request.
+fn new_request_id() -> HeaderValue {
+    use std::hash::{BuildHasher, RandomState};
+    use std::sync::OnceLock;
+    static KEYS: OnceLock<(u64, u64)> = OnceLock::new();
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let &(k0, k1) = KEYS.get_or_init(|| {
+        let state = RandomState::new();
+        (state.hash_one(0_u8), state.hash_one(1_u8))
+    });
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    // `mix64` is a bijection, so `high` alone differs for every `n`.
+    let high = mix64(n ^ k0);
+    let low = mix64(n.wrapping_add(k1));
+    let bits = (u128::from(high) << 64 | u128::from(low))
+        // Version 4 and the RFC 9562 variant, as a random UUID has.
+        & !(0xF_u128 << 76 | 0x3_u128 << 62)
+        | (0x4_u128 << 76 | 0x2_u128 << 62);
+    let mut text = [0_u8; 36];
+    const HEX: &[u8; 16] = b"0123456789abcdef";
+    let mut nibble = 32;
+    for (i, slot) in text.iter_mut().enumerate() {
+        if matches!(i, 8 | 13 | 18 | 23) {
+            *slot = b'-';
+        } else {
+            nibble -= 1;
+            // Masked to 4 bits, so the index is in range and the cast loses nothing.
+            *slot = HEX[((bits >> (4 * nibble)) & 0xF) as usize];
+        }
+    }
+    HeaderValue::from_bytes(&text).unwrap_or_else(|_| HeaderValue::from_static("unknown"))
+}
+
+/// SplitMix64's finaliser: a bijection of `u64` that spreads every input bit over the output.
+fn mix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// Decrements the in-flight gauge when the request ends, answered or abandoned.
@@ -277,24 +332,37 @@ impl Drop for InFlight<'_> {
     }
 }
 
-/// The outermost middleware: gives the request its id (in the request, for the log span,
-/// and in the response), runs it with the admission gate in scope, and counts it.
+/// The outermost middleware, in one layer so that a request pays for one: gives the request
+/// its id (in the request, in its log span and in the response), runs it in that span with
+/// the admission gate in scope, counts it, and writes its one log line when its answer's head
+/// is ready.
 pub(crate) async fn observe(State(ops): State<Arc<Ops>>, mut req: Request, next: Next) -> Response {
     let id = request_id(&req);
     req.headers_mut().insert(REQUEST_ID, id.clone());
     let method = method_label(req.method());
+    // A request id is visible ASCII (checked or made above), so `to_str` cannot fail.
+    let span = tracing::info_span!(
+        "request",
+        id = id.to_str().unwrap_or_default(),
+        method = %req.method(),
+        path = %req.uri().path(),
+    );
     let started = Instant::now();
     ops.metrics.in_flight.fetch_add(1, Ordering::Relaxed);
     let in_flight = InFlight(&ops.metrics.in_flight);
-    let (response, held) = overload::with_gate(Arc::clone(&ops.gate), next.run(req)).await;
+    let handling = overload::with_gate(Arc::clone(&ops.gate), next.run(req));
+    let (response, held) = handling.instrument(span.clone()).await;
     let mut response = overload::release_after_body(response, held);
     drop(in_flight);
-    let route = response
-        .extensions_mut()
-        .remove::<RouteTemplate>()
-        .map_or_else(|| Arc::from(UNMATCHED), |t| t.0);
-    ops.metrics
-        .record(method, route, response.status().as_u16(), started.elapsed());
+    let latency = started.elapsed();
+    let status = response.status().as_u16();
+    let route = response.extensions_mut().remove::<RouteTemplate>();
+    let route = route.as_ref().map_or(UNMATCHED, |t| t.0.as_str());
+    ops.metrics.record(method, route, status, latency);
+    span.in_scope(|| {
+        let latency_us = u64::try_from(latency.as_micros()).unwrap_or(u64::MAX);
+        tracing::info!(status, latency_us, "answered");
+    });
     response.headers_mut().insert(REQUEST_ID, id);
     response
 }
@@ -302,13 +370,10 @@ pub(crate) async fn observe(State(ops): State<Arc<Ops>>, mut req: Request, next:
 /// Runs inside the router, where the matched route is known, and leaves its template in the
 /// response for [`observe`].
 pub(crate) async fn tag_route(req: Request, next: Next) -> Response {
-    let template = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map(|p| RouteTemplate(Arc::from(p.as_str())));
+    let template = req.extensions().get::<MatchedPath>().cloned();
     let mut response = next.run(req).await;
     if let Some(template) = template {
-        response.extensions_mut().insert(template);
+        response.extensions_mut().insert(RouteTemplate(template));
     }
     response
 }
@@ -330,9 +395,9 @@ mod tests {
         let route: Arc<str> = Arc::from("/couples");
         // 0.3 ms, 3 ms, 3 ms, 40 s (past the last bound: only in +Inf).
         for ms in [0.3, 3.0, 3.0, 40_000.0] {
-            metrics.record("GET", route.clone(), 200, Duration::from_secs_f64(ms / 1e3));
+            metrics.record("GET", &route, 200, Duration::from_secs_f64(ms / 1e3));
         }
-        metrics.record("POST", route.clone(), 422, Duration::from_millis(1));
+        metrics.record("POST", &route, 422, Duration::from_millis(1));
         let text = metrics.render(&Admission::new(1, 0));
         let bucket = |le: &str| {
             sample(
@@ -367,7 +432,7 @@ mod tests {
     #[test]
     fn every_series_has_help_and_type_and_label_values_are_escaped() {
         let metrics = Metrics::default();
-        metrics.record("GET", Arc::from("/a\"b\\c"), 200, Duration::ZERO);
+        metrics.record("GET", "/a\"b\\c", 200, Duration::ZERO);
         let text = metrics.render(&Admission::new(2, 3));
         assert!(text.contains(r#"route="/a\"b\\c""#), "{text}");
         for line in text.lines().filter(|l| !l.starts_with('#')) {
@@ -410,6 +475,23 @@ mod tests {
             assert_ne!(replaced.as_bytes(), bad);
             // A UUID: 36 characters, 4 hyphens.
             assert_eq!(replaced.len(), 36, "{replaced:?}");
+        }
+    }
+
+    #[test]
+    fn new_request_ids_are_distinct_version_4_uuids() {
+        let ids: std::collections::HashSet<String> = (0..10_000)
+            .map(|_| new_request_id().to_str().unwrap().to_string())
+            .collect();
+        assert_eq!(ids.len(), 10_000, "every id differs");
+        for id in ids.iter().take(100) {
+            let groups: Vec<&str> = id.split('-').collect();
+            let lengths: Vec<usize> = groups.iter().map(|g| g.len()).collect();
+            assert_eq!(lengths, [8, 4, 4, 4, 12], "{id}");
+            assert!(id.bytes().all(|b| b == b'-' || b.is_ascii_hexdigit()));
+            // RFC 9562: the version nibble, then the variant's two top bits `10`.
+            assert!(groups[2].starts_with('4'), "{id}");
+            assert!(groups[3].starts_with(['8', '9', 'a', 'b']), "{id}");
         }
     }
 }
