@@ -261,30 +261,28 @@ pub fn with_service_layers(router: Router, config: &Config) -> Router {
 }
 
 fn service_layers(router: Router, config: &Config, ops: Arc<Ops>) -> Router {
-    // Layers on a `Router` wrap each route; nesting the whole router as one service lets
-    // them see its final answers too, such as the 405 with its `Allow` header.
-    let inner = Router::new()
-        .fallback_service(router)
-        .layer(CatchPanicLayer::custom(panic_response))
+    // One stack of layers around the whole router, composed statically: a layer added to a
+    // `Router` boxes the service again (one more allocation and dynamic call per request
+    // each). Around the whole router, the layers see its final answers too, such as the 405
+    // with its `Allow` header. Without configured origins there is nothing for CORS to say,
+    // and its layer is left out.
+    let cors = (!config.cors_origins.is_empty()).then(|| cors(&config.cors_origins));
+    let stack = tower::ServiceBuilder::new()
+        // The request id, the log span and line, the metrics and the gate's scope.
+        .layer(middleware::from_fn_with_state(ops, metrics::observe))
+        .layer(CompressionLayer::new())
+        .option_layer(cors)
+        .layer(middleware::from_fn_with_state(
+            Arc::new(config.clone()),
+            problem_for_bare_errors,
+        ))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             config.request_timeout,
         ))
-        .layer(middleware::from_fn_with_state(
-            Arc::new(config.clone()),
-            problem_for_bare_errors,
-        ));
-    // Without configured origins there is nothing for CORS to say; the layer, which is
-    // cloned for every request, is then left out.
-    let inner = if config.cors_origins.is_empty() {
-        inner
-    } else {
-        inner.layer(cors(&config.cors_origins))
-    };
-    inner
-        .layer(CompressionLayer::new())
-        // The request id, the log span and line, the metrics and the gate's scope: one layer.
-        .layer(middleware::from_fn_with_state(ops, metrics::observe))
+        .layer(CatchPanicLayer::custom(panic_response))
+        .service(router);
+    Router::new().fallback_service(stack)
 }
 
 /// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.
