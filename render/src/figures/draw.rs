@@ -306,6 +306,44 @@ pub(crate) fn num(v: f64, decimals: usize) -> String {
     trim_number(format!("{v:.decimals$}"))
 }
 
+/// The lowest and highest of a set of values, as [`finite_span`] finds them.
+pub(crate) type Span = (f64, f64);
+
+/// The swing plane at equal scale (Figs. 3 and 10–12): `y` along the target line across, `x`
+/// from the hub towards the ball up, over the spans of the positions drawn (`across` padded by
+/// `across_pad` of its span, `up` by 5 %). Returns the chart and its horizontal range.
+///
+/// # Errors
+/// [`RenderError::NoData`] with `what` when either span is empty (no finite position), and
+/// those of [`chart`].
+pub(crate) fn swing_plane_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    theme: &Theme,
+    (across, up): (Option<Span>, Option<Span>),
+    across_pad: f64,
+    what: &str,
+) -> Result<(Chart<'a, DB>, (f64, f64)), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let (Some(across), Some(up)) = (across, up) else {
+        return Err(RenderError::NoData { what: what.into() });
+    };
+    let chart = chart(
+        area,
+        theme,
+        Axes {
+            x_label: "y, along the target line (m)",
+            y_label: "x, from the hub towards the ball (m)",
+        },
+        (padded(across, across_pad), padded(up, 0.05)),
+        true,
+    )?;
+    let r = chart.x_range();
+    let x_range = (r.start, r.end);
+    Ok((chart, x_range))
+}
+
 /// Builds a chart on `area` with labelled, ticked axes. With `equal_aspect` the ranges are
 /// widened (about their centres) until one metre is as long on both axes.
 pub(crate) fn chart<'a, DB: DrawingBackend>(

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use nearimpact_solver::{Sample, Simulation};
 
 use super::draw::{
-    arrow, chart, finite_span, header, line_panel, num, padded, with_legend, Axes, Curve,
+    arrow, finite_span, header, line_panel, num, swing_plane_chart, with_legend, Axes, Curve,
     CurveStyle, Glyph, LegendEntry, Theme, GREY, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
 };
 use crate::error::RenderError;
@@ -127,26 +127,14 @@ where
             .chain(picks.iter().map(|s| tip(s).1))
             .chain([0.0, x_l]),
     );
-    let (Some(across), Some(up)) = (across, up) else {
-        return Err(RenderError::NoData {
-            what: "no finite positions in the simulation".into(),
-        });
-    };
-    let mut chart = chart(
+    let (mut chart, (x0, x1)) = swing_plane_chart(
         &plot,
         &theme,
-        Axes {
-            x_label: "y, along the target line (m)",
-            y_label: "x, from the hub towards the ball (m)",
-        },
-        (padded(across, 0.05), padded(up, 0.05)),
-        true,
+        (across, up),
+        0.05,
+        "no finite positions in the simulation",
     )?;
     let line = theme.line();
-    let (x0, x1) = {
-        let r = chart.x_range();
-        (r.start, r.end)
-    };
     chart.draw_series(DashedLineSeries::new(
         [(x0, x_l), (x1, x_l)],
         theme.px(8.0),

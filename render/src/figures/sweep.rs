@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use nearimpact_solver::{ImpactState, Model};
 
 use super::draw::{
-    chart, curve_color, finite_span, header, line_panel, num, padded, with_legend, Axes, Curve,
+    curve_color, finite_span, header, line_panel, num, swing_plane_chart, with_legend, Axes, Curve,
     CurveStyle, Glyph, LegendEntry, Theme, GREY, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
 };
 use crate::error::RenderError;
@@ -224,26 +224,14 @@ where
             .map(|r| r.hands_x_m)
             .chain([0.0, s.hub_to_line_m]),
     );
-    let (Some(across), Some(up)) = (across, up) else {
-        return Err(RenderError::NoData {
-            what: "no finite positions in the sweep".into(),
-        });
-    };
-    let mut chart = chart(
+    let (mut chart, (x0, x1)) = swing_plane_chart(
         &plot,
         &theme,
-        Axes {
-            x_label: "y, along the target line (m)",
-            y_label: "x, from the hub towards the ball (m)",
-        },
-        (padded(across, 0.08), padded(up, 0.05)),
-        true,
+        (across, up),
+        0.08,
+        "no finite positions in the sweep",
     )?;
     let line = theme.line();
-    let (x0, x1) = {
-        let r = chart.x_range();
-        (r.start, r.end)
-    };
     chart.draw_series(std::iter::once(PathElement::new(
         vec![(x0, s.hub_to_line_m), (x1, s.hub_to_line_m)],
         GREY.stroke_width(line),
