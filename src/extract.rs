@@ -1,4 +1,4 @@
-//! Request extractors whose rejections are [`ApiError`]s.
+//! A JSON extractor and a query-string parser whose rejections are [`ApiError`]s.
 //!
 //! axum's own `Json` and `Query` answer bad input in plain text with their own statuses; these
 //! answer in the project's problem format, name the offending field by its path in the request
@@ -7,11 +7,10 @@
 
 use std::sync::Arc;
 
-use axum::body::Bytes;
-use axum::extract::{FromRef, FromRequest, FromRequestParts, Request};
+use axum::extract::{FromRef, FromRequest, Request};
 use axum::http::header::CONTENT_TYPE;
-use axum::http::request::Parts;
-use axum::http::{HeaderMap, StatusCode};
+use axum::http::HeaderMap;
+use http_body_util::{BodyExt, Collected, LengthLimitError, Limited};
 use serde::de::DeserializeOwned;
 
 use crate::error::ApiError;
@@ -37,16 +36,21 @@ where
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
         check_json_content_type(req.headers())?;
         let limit_bytes = Arc::<AppState>::from_ref(state).config.body_limit_bytes;
-        let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
-            if rejection.status() == StatusCode::PAYLOAD_TOO_LARGE {
-                ApiError::PayloadTooLarge { limit_bytes }
-            } else {
-                // The client stopped sending half way, or sent a broken chunked body.
-                ApiError::MalformedJson {
-                    detail: rejection.body_text(),
+        let body = Limited::new(req.into_body(), limit_bytes);
+        let bytes = body
+            .collect()
+            .await
+            .map(Collected::to_bytes)
+            .map_err(|err| {
+                if err.is::<LengthLimitError>() {
+                    ApiError::PayloadTooLarge { limit_bytes }
+                } else {
+                    // The client stopped sending half way, or sent a broken chunked body.
+                    ApiError::MalformedJson {
+                        detail: format!("the body could not be read: {err}"),
+                    }
                 }
-            }
-        })?;
+            })?;
         let max_batch = Arc::<AppState>::from_ref(state).config.max_batch;
         let max_objects = max_batch.saturating_add(OBJECTS_BEYOND_BATCH);
         if count_objects(&bytes, max_objects).is_none() {
@@ -174,30 +178,14 @@ fn field_path(path: &str, message: &str) -> String {
     }
 }
 
-/// A query string, deserialised into `T`.
-///
-/// Rejections: a value of the wrong type, an unknown or a repeated parameter → 422 naming the
-/// parameter. (`NaN` and `inf` parse as numbers here, unlike in JSON; the solver's
-/// constructors reject them, also with a 422.)
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Query<T>(pub T);
-
-impl<S, T> FromRequestParts<S> for Query<T>
-where
-    T: DeserializeOwned,
-    S: Send + Sync,
-{
-    type Rejection = ApiError;
-
-    async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, Self::Rejection> {
-        from_query_str(parts.uri.query().unwrap_or_default()).map(Query)
-    }
-}
-
 /// Deserialises a URL query string.
 ///
+/// (`NaN` and `inf` parse as numbers here, unlike in JSON; the solver's constructors reject
+/// them, also with a 422.)
+///
 /// # Errors
-/// [`ApiError::InvalidInput`] naming the parameter when the query is not a `T`.
+/// [`ApiError::InvalidInput`] naming the parameter when the query is not a `T`: a value of
+/// the wrong type, an unknown or a repeated parameter.
 ///
 /// # Example
 /// ```
@@ -224,6 +212,7 @@ pub fn from_query_str<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
 mod tests {
     use super::*;
     use axum::http::HeaderValue;
+    use axum::http::StatusCode;
 
     #[derive(Debug, serde::Deserialize)]
     #[serde(deny_unknown_fields)]

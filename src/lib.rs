@@ -28,11 +28,14 @@
 //! * [`error`] — the one error type, rendered as RFC 9457 problem details.
 //! * [`extract`] — JSON and query extractors whose rejections are that error type.
 //! * `negotiate` — the `Accept` header and `?figure=`: JSON, CSV tables, SVG and PNG figures.
-//! * this file — the router, the middleware stack, the OpenAPI document, and [`run`].
+//! * `front` — the one layer every request and its answer go through: request id, timeout,
+//!   panics, gzip, problem details for bare errors, metrics and the log line.
+//! * this file — the router, the OpenAPI document, and [`run`].
 
 pub mod config;
 pub mod error;
 pub mod extract;
+mod front;
 pub mod logging;
 pub mod metrics;
 mod negotiate;
@@ -43,21 +46,14 @@ pub mod schema;
 mod serve;
 pub mod strict;
 
-use std::any::Any;
 use std::future::Future;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use axum::body::{Body, Bytes};
-use axum::extract::{DefaultBodyLimit, Request, State};
-use axum::http::{header, HeaderValue, Method, StatusCode, Uri};
-use axum::middleware::{self, Next};
-use axum::response::{IntoResponse, Response};
+use axum::body::Bytes;
+use axum::http::{header, HeaderValue, Method, Uri};
 use axum::Router;
-use tower_http::catch_panic::CatchPanicLayer;
-use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
-use tower_http::timeout::TimeoutLayer;
 use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_swagger_ui::SwaggerUi;
@@ -217,11 +213,23 @@ fn render_openapi(doc: &utoipa::openapi::OpenApi) -> String {
 /// # let _ = app;
 /// ```
 pub fn app(config: &Config) -> Router {
-    app_with_ops(config, Ops::new(config))
+    Router::new().fallback_service(front_with_ops(config, Ops::new(config)))
 }
 
-fn app_with_ops(config: &Config, ops: Arc<Ops>) -> Router {
+/// The path of Swagger UI.
+const DOCS_PATH: &str = "/docs";
+
+/// The whole service as [`run`] serves it: the router inside the front.
+fn front_with_ops(config: &Config, ops: Arc<Ops>) -> front::Front {
     let (router, doc) = documented();
+    // The router's templates: the documented routes, and the three of Swagger UI (the page
+    // redirects to itself with a slash; its assets are below it).
+    let templates = doc.paths.paths.keys().cloned().chain([
+        DOCS_PATH.to_string(),
+        format!("{DOCS_PATH}/"),
+        format!("{DOCS_PATH}/{{*rest}}"),
+    ]);
+    let templates = front::RouteTemplates::new(templates);
     let state = Arc::new(AppState {
         config: config.clone(),
         openapi_json: Bytes::from(render_openapi(&doc)),
@@ -229,60 +237,46 @@ fn app_with_ops(config: &Config, ops: Arc<Ops>) -> Router {
     });
     // The document is served by our own route, so the UI is only pointed at it; the
     // validator would send the document to an outside service.
-    let docs = SwaggerUi::new("/docs")
+    let docs = SwaggerUi::new(DOCS_PATH)
         .config(utoipa_swagger_ui::Config::new(["/openapi.json"]).validator_url("none"));
-    let router = router
-        .merge(docs)
-        .fallback(not_found)
-        .layer(DefaultBodyLimit::max(config.body_limit_bytes))
-        // Inside the router, where the matched route is known, for the metrics' labels.
-        .layer(middleware::from_fn(metrics::tag_route))
-        .with_state(state);
-    service_layers(router, config, ops)
+    let router = router.merge(docs).fallback(not_found).with_state(state);
+    front::Front::new(with_cors(router, config), templates, config, ops)
 }
 
-/// Wraps `router` in the middleware every response goes through, outermost first: the
-/// request id, its log span and one log line per request, the metrics and the admission
-/// gate's scope, gzip,
-/// CORS, problem details for errors produced outside the handlers, the request timeout, and a
-/// catch for panics. [`app`] uses it; it is public so that a comparison server can be
-/// measured on exactly the same stack.
+/// Wraps `router`, whose routes are `templates` (as axum writes them: `/couples`,
+/// `/docs/{*rest}`), in what every response of the service goes through: the request id, the
+/// admission gate's scope, gzip, CORS, the request timeout, a catch for panics, problem
+/// details for errors produced outside the handlers, the metrics and one log line per request.
+/// [`app`] uses it; it is public so that a comparison server can be measured on exactly the
+/// same stack.
 ///
 /// # Example
 /// ```
 /// use axum::{routing::get, Router};
 /// let config = nearimpact::Config::default();
 /// let bare = Router::new().route("/ping", get(|| async { "pong" }));
-/// let app = nearimpact::with_service_layers(bare, &config);
+/// let app = nearimpact::with_service_layers(bare, &["/ping"], &config);
 /// # let _ = app;
 /// ```
-pub fn with_service_layers(router: Router, config: &Config) -> Router {
-    service_layers(router, config, Ops::new(config))
+pub fn with_service_layers(router: Router, templates: &[&str], config: &Config) -> Router {
+    let templates = front::RouteTemplates::new(templates.iter().copied());
+    let front = front::Front::new(
+        with_cors(router, config),
+        templates,
+        config,
+        Ops::new(config),
+    );
+    Router::new().fallback_service(front)
 }
 
-fn service_layers(router: Router, config: &Config, ops: Arc<Ops>) -> Router {
-    // One stack of layers around the whole router, composed statically: a layer added to a
-    // `Router` boxes the service again (one more allocation and dynamic call per request
-    // each). Around the whole router, the layers see its final answers too, such as the 405
-    // with its `Allow` header. Without configured origins there is nothing for CORS to say,
-    // and its layer is left out.
-    let cors = (!config.cors_origins.is_empty()).then(|| cors(&config.cors_origins));
-    let stack = tower::ServiceBuilder::new()
-        // The request id, the log span and line, the metrics and the gate's scope.
-        .layer(middleware::from_fn_with_state(ops, metrics::observe))
-        .layer(CompressionLayer::new())
-        .option_layer(cors)
-        .layer(middleware::from_fn_with_state(
-            Arc::new(config.clone()),
-            problem_for_bare_errors,
-        ))
-        .layer(TimeoutLayer::with_status_code(
-            StatusCode::SERVICE_UNAVAILABLE,
-            config.request_timeout,
-        ))
-        .layer(CatchPanicLayer::custom(panic_response))
-        .service(router);
-    Router::new().fallback_service(stack)
+/// `router` with CORS, when origins are configured; without them there is nothing for CORS
+/// to say, and its layer is left out.
+fn with_cors(router: Router, config: &Config) -> Router {
+    if config.cors_origins.is_empty() {
+        router
+    } else {
+        router.layer(cors(&config.cors_origins))
+    }
 }
 
 /// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.
@@ -307,68 +301,6 @@ async fn not_found(uri: Uri) -> ApiError {
     ApiError::NotFound {
         path: uri.path().to_string(),
     }
-}
-
-/// Errors answered by axum or by middleware (405 from the method router, 503 from the
-/// timeout, a 404 inside `/docs`) come with an empty or plain-text body; this gives them the
-/// same problem details as the handlers' errors.
-async fn problem_for_bare_errors(
-    State(config): State<Arc<Config>>,
-    req: Request,
-    next: Next,
-) -> Response {
-    let method = req.method().clone();
-    let uri = req.uri().clone();
-    let response = next.run(req).await;
-    let status = response.status();
-    if !(status.is_client_error() || status.is_server_error()) {
-        return response;
-    }
-    // A bare error has no body or a plain-text one; a problem document, or an answer of
-    // its own such as `/readyz`'s 503, is left as it is.
-    let has_own_body = response
-        .headers()
-        .get(header::CONTENT_TYPE)
-        .is_some_and(|v| !v.as_bytes().starts_with(b"text/plain"));
-    if has_own_body {
-        return response;
-    }
-    let err = match status {
-        StatusCode::NOT_FOUND => ApiError::NotFound {
-            path: uri.path().to_string(),
-        },
-        StatusCode::METHOD_NOT_ALLOWED => ApiError::MethodNotAllowed {
-            method: method.to_string(),
-            path: uri.path().to_string(),
-            allowed: response
-                .headers()
-                .get(header::ALLOW)
-                .and_then(|v| v.to_str().ok())
-                .map(str::to_string),
-        },
-        StatusCode::PAYLOAD_TOO_LARGE => ApiError::PayloadTooLarge {
-            limit_bytes: config.body_limit_bytes,
-        },
-        StatusCode::UNSUPPORTED_MEDIA_TYPE => ApiError::UnsupportedMediaType { found: None },
-        StatusCode::REQUEST_TIMEOUT | StatusCode::SERVICE_UNAVAILABLE => ApiError::Timeout {
-            after: config.request_timeout,
-        },
-        StatusCode::INTERNAL_SERVER_ERROR => ApiError::Internal,
-        _ => return response,
-    };
-    err.into_response()
-}
-
-/// The answer to a request whose handler panicked. There should be none: this logs the
-/// panic, which is a bug, and answers 500 without sending its details to the client.
-fn panic_response(panic: Box<dyn Any + Send + 'static>) -> Response<Body> {
-    let message = panic
-        .downcast_ref::<String>()
-        .map(String::as_str)
-        .or_else(|| panic.downcast_ref::<&str>().copied())
-        .unwrap_or("(no message)");
-    tracing::error!(panic = message, "a request handler panicked");
-    ApiError::Internal.into_response()
 }
 
 /// Serves [`app`] on `listener` until `shutdown` completes; then closes the listener, turns
@@ -399,7 +331,7 @@ where
     F: Future<Output = ()> + Send + 'static,
 {
     let ops = Ops::new(&config);
-    let app = app_with_ops(&config, Arc::clone(&ops));
+    let app = front_with_ops(&config, Arc::clone(&ops));
     serve::serve(listener, app, ops, &config, shutdown).await
 }
 

@@ -5,9 +5,10 @@
 //! updated once per request, and their names and labels are part of its documented interface.
 //!
 //! * `nearimpact_http_requests_total{method, route, status}` — requests answered. `route` is
-//!   the route's template (`/couples`, `/docs/{*rest}`), `unmatched` for requests no
-//!   handler took (a path no route matches, a method the route does not take), so that
-//!   clients cannot make up labels; methods other than the standard ones count as `other`.
+//!   the template of the route whose path the request's matches (`/couples`,
+//!   `/docs/{*rest}`), whether or not the route takes its method, `unmatched` for a path no
+//!   route matches, so that clients cannot make up labels; methods other than the standard
+//!   ones count as `other`.
 //! * `nearimpact_http_request_duration_seconds{route}` — a histogram of the time to answer
 //!   (until the response's head is ready; a large body then streams).
 //! * `nearimpact_http_requests_in_flight` — requests being answered now.
@@ -21,16 +22,12 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicI64, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use axum::extract::{MatchedPath, Request, State};
+use axum::extract::Request;
 use axum::http::{HeaderName, HeaderValue, Method};
-use axum::middleware::Next;
-use axum::response::Response;
-use tracing::Instrument;
 
-use crate::overload::{self, Admission};
-use crate::Ops;
+use crate::overload::Admission;
 
 /// The header that carries a request's id, in the request and in its response.
 pub const REQUEST_ID: HeaderName = HeaderName::from_static("x-request-id");
@@ -43,9 +40,6 @@ pub const MAX_REQUEST_ID_BYTES: usize = 128;
 const LATENCY_BUCKETS_S: [f64; 15] = [
     0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0,
 ];
-
-/// The label of requests no route matched.
-const UNMATCHED: &str = "unmatched";
 
 /// The service's counters, gauges and histograms.
 ///
@@ -62,7 +56,7 @@ const UNMATCHED: &str = "unmatched";
 #[derive(Debug, Default)]
 pub struct Metrics {
     series: Mutex<Series>,
-    in_flight: AtomicI64,
+    pub(crate) in_flight: AtomicI64,
     fit_cells: AtomicU64,
 }
 
@@ -100,15 +94,9 @@ impl Histogram {
     }
 }
 
-/// The route template a request was routed to, left in its response's extensions by
-/// [`tag_route`] for [`observe`] to read. axum's `MatchedPath` holds the template in an `Arc`,
-/// so passing it on is a reference count, not a copy.
-#[derive(Debug, Clone)]
-struct RouteTemplate(MatchedPath);
-
 impl Metrics {
     /// Counts one answered request.
-    fn record(&self, method: &'static str, route: &str, status: u16, latency: Duration) {
+    pub(crate) fn record(&self, method: &'static str, route: &str, status: u16, latency: Duration) {
         let mut series = self.series.lock().unwrap_or_else(PoisonError::into_inner);
         let entry = match series.routes.get_mut(route) {
             Some(entry) => entry,
@@ -242,7 +230,7 @@ fn escape(value: &str) -> String {
 
 /// The method as a label: one of the standard methods, or `other`, so that a client sending
 /// made-up methods cannot grow the registry.
-fn method_label(method: &Method) -> &'static str {
+pub(crate) fn method_label(method: &Method) -> &'static str {
     const KNOWN: [(Method, &str); 9] = [
         (Method::GET, "GET"),
         (Method::POST, "POST"),
@@ -262,7 +250,7 @@ fn method_label(method: &Method) -> &'static str {
 
 /// The client's request id if it is a sensible one — 1 to [`MAX_REQUEST_ID_BYTES`] bytes of
 /// visible ASCII — or a new one from [`new_request_id`].
-fn request_id(req: &Request) -> HeaderValue {
+pub(crate) fn request_id(req: &Request) -> HeaderValue {
     let sent = req.headers().get(&REQUEST_ID).filter(|v| {
         let bytes = v.as_bytes();
         !bytes.is_empty()
@@ -321,61 +309,6 @@ fn mix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
-}
-
-/// Decrements the in-flight gauge when the request ends, answered or abandoned.
-struct InFlight<'a>(&'a AtomicI64);
-
-impl Drop for InFlight<'_> {
-    fn drop(&mut self) {
-        self.0.fetch_sub(1, Ordering::Relaxed);
-    }
-}
-
-/// The outermost middleware, in one layer so that a request pays for one: gives the request
-/// its id (in the request, in its log span and in the response), runs it in that span with
-/// the admission gate in scope, counts it, and writes its one log line when its answer's head
-/// is ready.
-pub(crate) async fn observe(State(ops): State<Arc<Ops>>, mut req: Request, next: Next) -> Response {
-    let id = request_id(&req);
-    req.headers_mut().insert(REQUEST_ID, id.clone());
-    let method = method_label(req.method());
-    // A request id is visible ASCII (checked or made above), so `to_str` cannot fail.
-    let span = tracing::info_span!(
-        "request",
-        id = id.to_str().unwrap_or_default(),
-        method = %req.method(),
-        path = %req.uri().path(),
-    );
-    let started = Instant::now();
-    ops.metrics.in_flight.fetch_add(1, Ordering::Relaxed);
-    let in_flight = InFlight(&ops.metrics.in_flight);
-    let handling = overload::with_gate(Arc::clone(&ops.gate), next.run(req));
-    let (response, held) = handling.instrument(span.clone()).await;
-    let mut response = overload::release_after_body(response, held);
-    drop(in_flight);
-    let latency = started.elapsed();
-    let status = response.status().as_u16();
-    let route = response.extensions_mut().remove::<RouteTemplate>();
-    let route = route.as_ref().map_or(UNMATCHED, |t| t.0.as_str());
-    ops.metrics.record(method, route, status, latency);
-    span.in_scope(|| {
-        let latency_us = u64::try_from(latency.as_micros()).unwrap_or(u64::MAX);
-        tracing::info!(status, latency_us, "answered");
-    });
-    response.headers_mut().insert(REQUEST_ID, id);
-    response
-}
-
-/// Runs inside the router, where the matched route is known, and leaves its template in the
-/// response for [`observe`].
-pub(crate) async fn tag_route(req: Request, next: Next) -> Response {
-    let template = req.extensions().get::<MatchedPath>().cloned();
-    let mut response = next.run(req).await;
-    if let Some(template) = template {
-        response.extensions_mut().insert(RouteTemplate(template));
-    }
-    response
 }
 
 #[cfg(test)]

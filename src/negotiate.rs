@@ -422,7 +422,7 @@ fn render_error(err: &RenderError) -> ApiError {
         | RenderError::Font
         | RenderError::Drawing(_)
         | RenderError::Encoding(_) => {
-            tracing::error!(error = %err, "rendering a table or figure failed");
+            tracing::error!(id = crate::overload::request_id(), error = %err, "rendering a table or figure failed");
             ApiError::Internal
         }
     }

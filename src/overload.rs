@@ -14,14 +14,17 @@
 //! the one function that starts heavy work (`routes::run_blocking`) finds it without every
 //! handler passing it along.
 
+use std::cell::RefCell;
 use std::future::Future;
 use std::pin::Pin;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::Arc;
 use std::task::{Context, Poll};
 
 use axum::body::{Body, Bytes};
+use axum::http::HeaderValue;
 use axum::response::Response;
+use tokio::task::futures::TaskLocalFuture;
 
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 
@@ -169,31 +172,49 @@ impl Admission {
     }
 }
 
-/// What a request's handling can reach of the gate: the gate itself, and the places its
-/// computations have finished with, kept until the response has been sent.
+/// What a request's handling can reach: its id (for log lines written on its behalf), the
+/// gate, and the places its computations have finished with, kept until the response has
+/// been sent. Set by the service's front for the whole of a request's handling; one task
+/// reads it at a time, so the places need no lock.
 #[derive(Debug)]
-struct Scope {
+pub(crate) struct Scope {
+    id: HeaderValue,
     gate: Arc<Admission>,
-    held: Mutex<Vec<Permit>>,
+    held: RefCell<Vec<Permit>>,
+}
+
+impl Scope {
+    /// The scope of the request `id`, whose heavy work goes through `gate`.
+    pub(crate) fn new(id: HeaderValue, gate: Arc<Admission>) -> Self {
+        Scope {
+            id,
+            gate,
+            held: RefCell::new(Vec::new()),
+        }
+    }
+
+    /// The places to hold until the response has been sent.
+    pub(crate) fn into_held(self) -> Vec<Permit> {
+        self.held.into_inner()
+    }
 }
 
 tokio::task_local! {
-    static SCOPE: Arc<Scope>;
+    static SCOPE: Scope;
 }
 
-/// Runs `request` (a request's whole handling) with `gate` as the gate its heavy work goes
-/// through; returns its output and the places to hold until its response has been sent.
-pub(crate) async fn with_gate<F: Future>(
-    gate: Arc<Admission>,
-    request: F,
-) -> (F::Output, Vec<Permit>) {
-    let scope = Arc::new(Scope {
-        gate,
-        held: Mutex::new(Vec::new()),
-    });
-    let output = SCOPE.scope(Arc::clone(&scope), request).await;
-    let held = std::mem::take(&mut *scope.held.lock().unwrap_or_else(PoisonError::into_inner));
-    (output, held)
+/// `request` (a request's whole handling) run within `scope`; once it is ready,
+/// [`TaskLocalFuture::take_value`] gives the scope back, with the places to hold.
+pub(crate) fn within<F: Future>(scope: Scope, request: F) -> TaskLocalFuture<Scope, F> {
+    SCOPE.scope(scope, request)
+}
+
+/// The id of the request being handled, for a log line written on its behalf; `-` outside
+/// the service's front.
+pub(crate) fn request_id() -> String {
+    SCOPE
+        .try_with(|scope| String::from_utf8_lossy(scope.id.as_bytes()).into_owned())
+        .unwrap_or_else(|_| "-".to_string())
 }
 
 /// A place at the gate of the request being handled; `None` outside the service's
@@ -214,11 +235,7 @@ pub(crate) async fn admit() -> Result<Option<Permit>, ApiError> {
 /// responses pile up in memory. Outside the middleware the place is given back at once.
 pub(crate) fn hold_until_sent(permit: Permit) {
     let _ = SCOPE.try_with(|scope| {
-        scope
-            .held
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .push(permit);
+        scope.held.borrow_mut().push(permit);
     });
 }
 
@@ -351,11 +368,14 @@ mod tests {
     async fn without_a_gate_in_scope_work_is_admitted_and_within_one_its_place_is_held() {
         assert!(admit().await.unwrap().is_none());
         let gate = Arc::new(Admission::new(1, 0));
-        let ((), held) = with_gate(Arc::clone(&gate), async {
+        let id = HeaderValue::from_static("test-1");
+        let mut handling = std::pin::pin!(within(Scope::new(id, Arc::clone(&gate)), async {
+            assert_eq!(request_id(), "test-1");
             let permit = admit().await.unwrap().expect("a gate in scope");
             hold_until_sent(permit);
-        })
-        .await;
+        }));
+        handling.as_mut().await;
+        let held = handling.take_value().expect("the scope").into_held();
         // The place is held past the request's handling, until `held` is dropped.
         assert_eq!((held.len(), gate.running()), (1, 1));
         drop(held);

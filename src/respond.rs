@@ -25,7 +25,7 @@ pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
         }
         Err(err) => {
             // The response types hold numbers, strings and booleans only; this is a bug.
-            tracing::error!(error = %err, "could not serialise a response");
+            tracing::error!(id = crate::overload::request_id(), error = %err, "could not serialise a response");
             ApiError::Internal.into_response()
         }
     }

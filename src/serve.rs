@@ -20,7 +20,12 @@ use std::sync::Arc;
 use std::task::{Context, Poll};
 use std::time::Duration;
 
-use axum::Router;
+use std::convert::Infallible;
+
+use axum::body::Body;
+use axum::extract::Request;
+use axum::response::Response;
+use hyper::body::Incoming;
 use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
 use hyper_util::server::conn::auto;
 use hyper_util::server::graceful::GracefulShutdown;
@@ -29,6 +34,7 @@ use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
 use tokio::net::TcpListener;
 use tokio::sync::Semaphore;
 use tokio::time::Sleep;
+use tower::{Service, ServiceBuilder};
 
 use crate::{Config, Ops};
 
@@ -36,14 +42,16 @@ use crate::{Config, Ops};
 const MAX_HTTP2_STREAMS: u32 = 64;
 
 /// Serves `app` on `listener` until `shutdown` completes, then drains.
-pub(crate) async fn serve<F>(
+pub(crate) async fn serve<S, F>(
     listener: TcpListener,
-    app: Router,
+    app: S,
     ops: Arc<Ops>,
     config: &Config,
     shutdown: F,
 ) -> std::io::Result<()>
 where
+    S: Service<Request, Response = Response, Error = Infallible> + Clone + Send + Sync + 'static,
+    S::Future: Send + 'static,
     F: Future<Output = ()> + Send + 'static,
 {
     let mut builder = auto::Builder::new(TokioExecutor::new());
@@ -91,7 +99,11 @@ where
         if let Err(err) = stream.set_nodelay(true) {
             tracing::warn!(error = %err, "could not set TCP_NODELAY");
         }
-        let service = TowerToHyperService::new(app.clone());
+        let service = TowerToHyperService::new(
+            ServiceBuilder::new()
+                .map_request(|req: axum::http::Request<Incoming>| req.map(Body::new))
+                .service(app.clone()),
+        );
         let builder = Arc::clone(&builder);
         let watcher = graceful.watcher();
         tokio::spawn(async move {

@@ -167,8 +167,9 @@ async fn metrics_count_requests_by_route_template_and_status() {
     assert_eq!(requests("GET", "/couples", 200), Some(1.0));
     assert_eq!(requests("GET", "/couples", 422), Some(1.0));
     assert_eq!(requests("GET", "unmatched", 404), Some(1.0));
-    // A method no route takes is counted as `other`, and its 405 under `unmatched`.
-    assert_eq!(requests("other", "unmatched", 405), Some(1.0), "{text}");
+    // A method no route takes is counted as `other`, and its 405 under the route its path
+    // matched.
+    assert_eq!(requests("other", "/healthz", 405), Some(1.0), "{text}");
     assert_eq!(requests("POST", "/fit", 200), Some(1.0));
     let healthz_latency = |suffix: &str| {
         sample(
@@ -176,11 +177,12 @@ async fn metrics_count_requests_by_route_template_and_status() {
             &format!("nearimpact_http_request_duration_seconds{suffix}{{route=\"/healthz\"}}"),
         )
     };
-    assert_eq!(healthz_latency("_count"), Some(3.0));
+    // Three `GET`s and the `BREW`.
+    assert_eq!(healthz_latency("_count"), Some(4.0));
     assert!(healthz_latency("_sum").unwrap() > 0.0);
     let all_healthz =
         "nearimpact_http_request_duration_seconds_bucket{route=\"/healthz\",le=\"+Inf\"}";
-    assert_eq!(sample(&text, all_healthz), Some(3.0));
+    assert_eq!(sample(&text, all_healthz), Some(4.0));
     assert_eq!(
         sample(&text, "nearimpact_fit_cells_evaluated_total"),
         Some(24.0)

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use axum::extract::{RawQuery, State};
+use axum::extract::{RawQuery, Request, State};
 use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, RenderError};
@@ -13,7 +13,7 @@ use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
-use crate::extract::{Json, Query};
+use crate::extract::{from_query_str, Json};
 use crate::negotiate::{header_only, impact_csv, impact_state_fields, negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::impact_state;
@@ -108,12 +108,11 @@ const CSV_EXAMPLE: &str =
          content_type = "application/problem+json", body = Problem),
     )
 )]
-pub(crate) async fn get_couples(
-    headers: HeaderMap,
-    Query(spec): Query<SwingSpec>,
-) -> Result<Response, ApiError> {
-    // The query string is the swing: there are no picture parameters to read from it.
-    let choice = negotiate(&headers, None, Offer::Table)?;
+pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> {
+    // The request is taken whole rather than through extractors, which would copy its
+    // headers. The query string is the swing: there are no picture parameters to read.
+    let spec: SwingSpec = from_query_str(request.uri().query().unwrap_or_default())?;
+    let choice = negotiate(request.headers(), None, Offer::Table)?;
     let swing = SwingInput::try_from(&spec)?;
     let state = impact_state(&Model::paper(), &swing, "")?;
     choice.answer_table(&state, || impact_csv(std::slice::from_ref(&state)))
