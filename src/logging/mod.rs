@@ -22,6 +22,8 @@ use tracing_subscriber::EnvFilter;
 
 use crate::LogFormat;
 
+mod text;
+
 /// How long the writer lets lines gather after the first of a batch: the most a line waits to
 /// be written while the service runs.
 pub const GATHER: Duration = Duration::from_millis(10);
@@ -71,9 +73,14 @@ pub fn init(format: LogFormat) -> LogGuard {
         .with_env_filter(filter)
         .with_writer(writer)
         .with_ansi(ansi);
-    let _ = match format {
-        LogFormat::Text => builder.try_init(),
-        LogFormat::Json => builder.json().try_init(),
+    let _ = match (format, ansi) {
+        (LogFormat::Json, _) => builder.json().try_init(),
+        (LogFormat::Text, true) => builder.try_init(),
+        // The same lines as the default format's without colours, written faster.
+        (LogFormat::Text, false) => builder
+            .fmt_fields(text::TextFields)
+            .event_format(text::TextLine::default())
+            .try_init(),
     };
     guard
 }
