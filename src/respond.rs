@@ -15,18 +15,21 @@ pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
     // An impact state is about 1 kB: start there rather than grow through eight reallocations.
     let mut body = Vec::with_capacity(1024);
     match serde_json::to_writer(&mut body, value) {
-        Ok(()) => {
-            let mut response = body.into_response();
-            response.headers_mut().insert(
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("application/json"),
-            );
-            response
-        }
+        Ok(()) => json_response(body),
         Err(err) => {
             // The response types hold numbers, strings and booleans only; this is a bug.
             tracing::error!(id = crate::overload::request_id(), error = %err, "could not serialise a response");
             ApiError::Internal.into_response()
         }
     }
+}
+
+/// `body`, a JSON document, as an `application/json` response.
+pub(crate) fn json_response(body: Vec<u8>) -> Response {
+    let mut response = body.into_response();
+    response.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    );
+    response
 }

@@ -14,7 +14,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::{from_query_str, Json};
-use crate::negotiate::{header_only, impact_csv, impact_state_fields, negotiate, Offer};
+use crate::negotiate::{header_only, impact_state_fields, negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::impact_state;
 use crate::schema::model::model_from;
@@ -115,7 +115,7 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
     let choice = negotiate(request.headers(), None, Offer::Table)?;
     let swing = SwingInput::try_from(&spec)?;
     let state = impact_state(&Model::paper(), &swing, "")?;
-    choice.answer_table(&state, || impact_csv(std::slice::from_ref(&state)))
+    choice.answer_state(&state)
 }
 
 /// The impact state of one swing, or of each swing of a batch, under one model: the couples
@@ -158,10 +158,7 @@ pub(crate) async fn post_couples(
     match (request.swing, request.swings) {
         (Some(spec), None) => {
             let swing = SwingInput::try_from(&spec).map_err(|e| e.within("swing"))?;
-            let single = impact_state(&model, &swing, "swing")?;
-            choice.answer_table(&CouplesResponse::Single(single), || {
-                impact_csv(std::slice::from_ref(&single))
-            })
+            choice.answer_state(&impact_state(&model, &swing, "swing")?)
         }
         (None, Some(specs)) => {
             let max_batch = state.config.max_batch;

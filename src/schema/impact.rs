@@ -136,7 +136,13 @@ impl ImpactState {
     /// 10¹⁵⁰ m long) overflow `f64`; the service answers those with an error, never with
     /// a `null` where a number belongs.
     pub(crate) fn non_finite_field(&self) -> Option<&'static str> {
-        first_non_finite([
+        first_non_finite(self.numbers())
+    }
+
+    /// Every field but `realizable`, by its JSON name, in the order of the struct (which is
+    /// the order serde writes them in).
+    fn numbers(&self) -> [(&'static str, f64); 31] {
+        [
             ("club_speed_m_s", self.club_speed_m_s),
             ("delta_m", self.delta_m),
             ("xi", self.xi),
@@ -168,7 +174,35 @@ impl ImpactState {
             ("head_y_m", self.head_y_m),
             ("cm_x_m", self.cm_x_m),
             ("cm_y_m", self.cm_y_m),
-        ])
+        ]
+    }
+
+    /// The JSON object serde writes for this state, byte for byte (a test holds the two to
+    /// it), written straight into `out`: the answer to `GET /couples` is mostly this object,
+    /// and serde's general path spends as long on the names and the punctuation as on the
+    /// numbers.
+    pub(crate) fn write_json(&self, out: &mut Vec<u8>) {
+        out.push(b'{');
+        let mut buffer = zmij::Buffer::new();
+        for (i, (name, value)) in self.numbers().into_iter().enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            out.push(b'"');
+            out.extend_from_slice(name.as_bytes());
+            out.extend_from_slice(b"\":");
+            if value.is_finite() {
+                out.extend_from_slice(buffer.format_finite(value).as_bytes());
+            } else {
+                // As serde_json writes a NaN or an infinity.
+                out.extend_from_slice(b"null");
+            }
+        }
+        out.extend_from_slice(if self.realizable {
+            b",\"realizable\":true}"
+        } else {
+            b",\"realizable\":false}"
+        });
     }
 }
 
@@ -220,5 +254,77 @@ pub(crate) fn impact_state(
     match state.non_finite_field() {
         Some(field) => Err(overflow_error(field, swing, swing_path)),
         None => Ok(state),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Any `f64`: finite values of every size, signed zeros, NaNs and infinities.
+    fn any_number() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            4 => any::<f64>(),
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+            1 => Just(f64::NEG_INFINITY),
+            1 => Just(-0.0),
+            2 => -1e3..1e3_f64,
+        ]
+    }
+
+    fn any_state() -> impl Strategy<Value = ImpactState> {
+        (prop::collection::vec(any_number(), 31), any::<bool>()).prop_map(|(v, realizable)| {
+            ImpactState {
+                club_speed_m_s: v[0],
+                delta_m: v[1],
+                xi: v[2],
+                y_m: v[3],
+                y_frac: v[4],
+                y_max_m: v[5],
+                hub_to_line_m: v[6],
+                radius_of_curvature_m: v[7],
+                theta_rad: v[8],
+                phi_rad: v[9],
+                alpha_rad: v[10],
+                theta_dot_rad_s: v[11],
+                phi_dot_rad_s: v[12],
+                theta_ddot_rad_s2: v[13],
+                phi_ddot_rad_s2: v[14],
+                k_theta_n_m: v[15],
+                k_alpha_n_m: v[16],
+                force_x_n: v[17],
+                force_y_n: v[18],
+                force_n: v[19],
+                moment_of_force_n_m: v[20],
+                club_torque_n_m: v[21],
+                euler_torque_n_m: v[22],
+                centrifugal_torque_n_m: v[23],
+                squaring_torque_n_m: v[24],
+                hands_x_m: v[25],
+                hands_y_m: v[26],
+                head_x_m: v[27],
+                head_y_m: v[28],
+                cm_x_m: v[29],
+                cm_y_m: v[30],
+                realizable,
+            }
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        #[test]
+        fn the_direct_json_is_serdes_byte_for_byte(state in any_state()) {
+            let mut direct = Vec::new();
+            state.write_json(&mut direct);
+            let serde = serde_json::to_vec(&state).unwrap();
+            prop_assert_eq!(
+                String::from_utf8(direct).unwrap(),
+                String::from_utf8(serde).unwrap()
+            );
+        }
     }
 }
