@@ -4,7 +4,7 @@
 //! own allocations, clones and dynamic calls on every request. In order, it
 //!
 //! * gives the request its id: the client's `X-Request-Id` if it is a sensible one, else a
-//!   new one; the id goes into the request, its response and its log line;
+//!   new one; the id goes into the response, its log line and any line logged on its behalf;
 //! * runs the request's handling in its [`Scope`], where heavy work finds the admission gate
 //!   and leaves the places to hold until the answer has been sent;
 //! * sends it through gzip compression only if the client says it accepts an encoding;
@@ -92,17 +92,18 @@ impl Service<Request> for Front {
         Poll::Ready(Ok(()))
     }
 
-    fn call(&mut self, mut req: Request) -> Answer {
+    fn call(&mut self, req: Request) -> Answer {
         let started = Instant::now();
         let shared = Arc::clone(&self.shared);
         let id = request_id(&req);
-        req.headers_mut().insert(REQUEST_ID, id.clone());
         let route = shared.routes.find(req.uri().path());
         let method = req.method().clone();
         let uri = req.uri().clone();
         let gzip = req.headers().contains_key(header::ACCEPT_ENCODING);
         shared.ops.metrics.in_flight.fetch_add(1, Ordering::Relaxed);
-        let scope = Scope::new(id.clone(), Arc::clone(&shared.ops.gate));
+        // The id goes with the scope, where log lines written on the request's behalf find
+        // it, and comes back with it for the response.
+        let scope = Scope::new(id, Arc::clone(&shared.ops.gate));
         // `Router::poll_ready` is always ready, so the router is called without it. Calling
         // sets the handling up; a panic there is caught as one in the handling would be.
         let handling = catch_unwind(AssertUnwindSafe(|| {
@@ -124,7 +125,6 @@ impl Service<Request> for Front {
             timer: None,
             request: Some(Observed {
                 shared,
-                id,
                 started,
                 method,
                 uri,
@@ -149,6 +149,7 @@ pin_project! {
 enum Handled {
     Answered(Response),
     Panicked(String),
+    TimedOut(Duration),
 }
 
 impl Future for Handling {
@@ -173,7 +174,6 @@ impl Future for Handling {
 /// What the front keeps of a request until it is answered.
 struct Observed {
     shared: Arc<Shared>,
-    id: HeaderValue,
     started: Instant,
     method: Method,
     uri: Uri,
@@ -195,7 +195,7 @@ impl Drop for Observed {
 impl Observed {
     /// The answer as sent: with problem details for a bare error, counted, logged, and with
     /// the request id.
-    fn finish(self, response: Response) -> Response {
+    fn finish(self, response: Response, id: HeaderValue) -> Response {
         let mut response = problem_for_bare_error(response, &self.method, &self.uri, &self.shared);
         let latency = self.started.elapsed();
         let status = response.status().as_u16();
@@ -205,22 +205,22 @@ impl Observed {
             .metrics
             .record(method_label(&self.method), route, status, latency);
         let latency_us = u64::try_from(latency.as_micros()).unwrap_or(u64::MAX);
-        // A request id is visible ASCII (checked or made), so `to_str` cannot fail.
         tracing::info!(
-            id = self.id(),
+            id = id_text(&id),
             method = self.method.as_str(),
             path = self.uri.path(),
             status,
             latency_us,
             "answered"
         );
-        response.headers_mut().insert(REQUEST_ID, self.id.clone());
+        response.headers_mut().insert(REQUEST_ID, id);
         response
     }
+}
 
-    fn id(&self) -> &str {
-        self.id.to_str().unwrap_or_default()
-    }
+/// A request id as text: it is visible ASCII (checked or made), so this cannot fail.
+fn id_text(id: &HeaderValue) -> &str {
+    id.to_str().unwrap_or_default()
 }
 
 pin_project! {
@@ -244,18 +244,9 @@ impl Future for Answer {
             return Poll::Ready(Ok(ApiError::Internal.into_response()));
         };
         let polled = catch_unwind(AssertUnwindSafe(|| this.handling.as_mut().poll(cx)));
-        let response = match polled {
-            Ok(Poll::Ready(Handled::Answered(response))) => {
-                let held = this
-                    .handling
-                    .as_mut()
-                    .take_value()
-                    .map(Scope::into_held)
-                    .unwrap_or_default();
-                release_after_body(response, held)
-            }
-            Ok(Poll::Ready(Handled::Panicked(message))) => panicked(request.id(), &message),
-            Err(panic) => panicked(request.id(), &panic_message(&*panic)),
+        let outcome = match polled {
+            Ok(Poll::Ready(handled)) => handled,
+            Err(panic) => Handled::Panicked(panic_message(&*panic)),
             Ok(Poll::Pending) => {
                 let after = request.shared.request_timeout;
                 let timer = this.timer.get_or_insert_with(|| {
@@ -265,11 +256,21 @@ impl Future for Answer {
                 if timer.as_mut().poll(cx).is_pending() {
                     return Poll::Pending;
                 }
-                ApiError::Timeout { after }.into_response()
+                Handled::TimedOut(after)
             }
         };
+        // The scope is only ever taken here, once.
+        let (id, held) = this.handling.as_mut().take_value().map_or_else(
+            || (HeaderValue::from_static("-"), Vec::new()),
+            Scope::into_parts,
+        );
+        let response = match outcome {
+            Handled::Answered(response) => release_after_body(response, held),
+            Handled::Panicked(message) => panicked(id_text(&id), &message),
+            Handled::TimedOut(after) => ApiError::Timeout { after }.into_response(),
+        };
         match this.request.take() {
-            Some(request) => Poll::Ready(Ok(request.finish(response))),
+            Some(request) => Poll::Ready(Ok(request.finish(response, id))),
             None => Poll::Ready(Ok(response)),
         }
     }

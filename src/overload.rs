@@ -193,9 +193,9 @@ impl Scope {
         }
     }
 
-    /// The places to hold until the response has been sent.
-    pub(crate) fn into_held(self) -> Vec<Permit> {
-        self.held.into_inner()
+    /// The request's id, and the places to hold until its response has been sent.
+    pub(crate) fn into_parts(self) -> (HeaderValue, Vec<Permit>) {
+        (self.id, self.held.into_inner())
     }
 }
 
@@ -375,7 +375,8 @@ mod tests {
             hold_until_sent(permit);
         }));
         handling.as_mut().await;
-        let held = handling.take_value().expect("the scope").into_held();
+        let (id, held) = handling.take_value().expect("the scope").into_parts();
+        assert_eq!(id, "test-1");
         // The place is held past the request's handling, until `held` is dropped.
         assert_eq!((held.len(), gate.running()), (1, 1));
         drop(held);

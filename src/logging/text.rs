@@ -11,7 +11,7 @@
 //! default formatter's own code, so the two formats cannot differ.
 
 use std::cell::Cell;
-use std::fmt;
+use std::fmt::{self, Write as _};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use tracing::field::{Field, Visit};
@@ -108,13 +108,34 @@ impl TextVisitor<'_> {
         self.writer.write_char('=')
     }
 
-    /// `name=value` with `value`'s `Display`, which for integers and booleans is their `Debug`.
-    fn plain(&mut self, field: &Field, value: &dyn fmt::Display) {
+    /// `name=value` with `value` as written (an integer's or a boolean's `Display`, which is
+    /// also its `Debug`).
+    fn plain(&mut self, field: &Field, value: &str) {
         if self.result.is_ok() {
             self.result = self
                 .start(field)
-                .and_then(|()| write!(self.writer, "{value}"));
+                .and_then(|()| self.writer.write_str(value));
         }
+    }
+
+    /// The message, bare, as the default visitor writes it: its `Debug` (for a message given
+    /// as format arguments, its text), with terminal control characters escaped when the
+    /// writer asks for it.
+    fn message(&mut self, value: &dyn fmt::Debug) {
+        if self.result.is_err() {
+            return;
+        }
+        if self.is_empty {
+            self.is_empty = false;
+        } else if let Err(err) = self.writer.write_char(' ') {
+            self.result = Err(err);
+            return;
+        }
+        self.result = if self.writer.sanitizes_ansi_escapes() {
+            write!(Sanitizing(&mut self.writer), "{value:?}")
+        } else {
+            write!(self.writer, "{value:?}")
+        };
     }
 
     /// The field written by the default visitor.
@@ -153,7 +174,7 @@ impl Visit for TextVisitor<'_> {
 
     fn record_u64(&mut self, field: &Field, value: u64) {
         if Self::writes(field) {
-            self.plain(field, &value);
+            self.plain(field, itoa::Buffer::new().format(value));
         } else if !field.name().starts_with("log.") {
             self.delegate(|v| v.record_u64(field, value));
         }
@@ -161,7 +182,7 @@ impl Visit for TextVisitor<'_> {
 
     fn record_i64(&mut self, field: &Field, value: i64) {
         if Self::writes(field) {
-            self.plain(field, &value);
+            self.plain(field, itoa::Buffer::new().format(value));
         } else if !field.name().starts_with("log.") {
             self.delegate(|v| v.record_i64(field, value));
         }
@@ -169,7 +190,7 @@ impl Visit for TextVisitor<'_> {
 
     fn record_bool(&mut self, field: &Field, value: bool) {
         if Self::writes(field) {
-            self.plain(field, &value);
+            self.plain(field, if value { "true" } else { "false" });
         } else if !field.name().starts_with("log.") {
             self.delegate(|v| v.record_bool(field, value));
         }
@@ -188,9 +209,41 @@ impl Visit for TextVisitor<'_> {
     }
 
     fn record_debug(&mut self, field: &Field, value: &dyn fmt::Debug) {
-        if !field.name().starts_with("log.") {
+        if field.name() == "message" {
+            self.message(value);
+        } else if !field.name().starts_with("log.") {
             self.delegate(|v| v.record_debug(field, value));
         }
+    }
+}
+
+/// A writer that escapes the control characters a terminal could act on, exactly as the
+/// default format does for messages: ESC, BEL, BS, FF and DEL as `\xNN`, the C1 controls
+/// U+0080–U+009F as `\u{NN}`. Text without them, the usual case, is written as it is.
+struct Sanitizing<'a, 'w>(&'a mut Writer<'w>);
+
+impl fmt::Write for Sanitizing<'_, '_> {
+    fn write_str(&mut self, text: &str) -> fmt::Result {
+        // Every C1 control is encoded as 0xC2 and a second byte; other characters with that
+        // first byte take the careful path too.
+        let plain = !text
+            .bytes()
+            .any(|b| matches!(b, 0x1b | 0x07 | 0x08 | 0x0c | 0x7f | 0xc2));
+        if plain {
+            return self.0.write_str(text);
+        }
+        for ch in text.chars() {
+            match ch {
+                '\x1b' => self.0.write_str("\\x1b")?,
+                '\x07' => self.0.write_str("\\x07")?,
+                '\x08' => self.0.write_str("\\x08")?,
+                '\x0c' => self.0.write_str("\\x0c")?,
+                '\x7f' => self.0.write_str("\\x7f")?,
+                '\u{80}'..='\u{9f}' => write!(self.0, "\\u{{{:x}}}", u32::from(ch))?,
+                _ => self.0.write_char(ch)?,
+            }
+        }
+        Ok(())
     }
 }
 
@@ -342,6 +395,8 @@ mod tests {
             "a {} message", "formatted"
         );
         tracing::error!(r#type = "raw", "no other field");
+        tracing::info!("control characters: bell \x07, escape \x1b[31m, a C1 \u{9b}, é and ü");
+        tracing::info!(message = "a message given as a field\x1b", n = 1_u64);
         tracing::info!(first = 1_u64);
         let span = tracing::info_span!("request", id = "abc", n = 3_u64);
         span.in_scope(|| tracing::info!(status = 422_u64, "inside a span"));
@@ -380,8 +435,14 @@ mod tests {
             format::Format::<format::Full>::default(),
             format::DefaultFields::new(),
         );
-        assert_eq!(ours.len(), 5);
+        assert_eq!(ours.len(), 7);
         assert_eq!(ours, default);
+        // The control characters were escaped, by both.
+        assert!(
+            ours[3].ends_with(r"bell \x07, escape \x1b[31m, a C1 \u{9b}, é and ü"),
+            "{}",
+            ours[3]
+        );
         assert_eq!(
             ours[0],
             " INFO nearimpact::logging::text::tests: answered \
