@@ -119,14 +119,16 @@ pub struct BatchedWriter {
 }
 
 impl<'a> MakeWriter<'a> for BatchedWriter {
-    type Writer = BatchedWriter;
+    // A borrow, not a clone: cloning would touch the queue's shared reference count on every
+    // line, from every thread that logs.
+    type Writer = &'a BatchedWriter;
 
     fn make_writer(&'a self) -> Self::Writer {
-        self.clone()
+        self
     }
 }
 
-impl Write for BatchedWriter {
+impl Write for &BatchedWriter {
     fn write(&mut self, line: &[u8]) -> std::io::Result<usize> {
         self.queue.push(line);
         Ok(line.len())
@@ -254,10 +256,10 @@ mod tests {
         };
         let threads: Vec<_> = (0..4)
             .map(|t| {
-                let mut writer = writer.clone();
+                let writer = writer.clone();
                 std::thread::spawn(move || {
                     for i in 0..5_000 {
-                        writer
+                        (&writer)
                             .write_all(format!("thread {t} line {i}\n").as_bytes())
                             .unwrap();
                     }
@@ -290,15 +292,15 @@ mod tests {
     #[test]
     fn lines_logged_after_the_guard_is_dropped_are_written_directly() {
         let recorder = Recorder::default();
-        let (mut writer, guard) = {
+        let (writer, guard) = {
             let recorder = recorder.clone();
             batched(move || recorder.clone())
         };
-        writer.write_all(b"before\n").unwrap();
+        (&writer).write_all(b"before\n").unwrap();
         drop(guard);
         assert_eq!(recorder.0.lock().unwrap().concat(), b"before\n");
         // Afterwards a line goes to standard error; it is not lost in a queue no one reads.
-        writer.write_all(b"after\n").unwrap();
+        (&writer).write_all(b"after\n").unwrap();
         assert!(writer.queue.lock().bytes.is_empty());
     }
 }
