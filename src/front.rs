@@ -43,7 +43,7 @@ use crate::overload::{self, release_after_body, Scope};
 use crate::{Config, Ops};
 
 /// The label of requests whose path no route template matches.
-pub(crate) const UNMATCHED: &str = "unmatched";
+const UNMATCHED: &str = "unmatched";
 
 /// The front around a router: see the module's documentation.
 #[derive(Clone)]
