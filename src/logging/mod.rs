@@ -10,7 +10,8 @@
 //! load the writer wakes at most once per [`GATHER`], however many requests there are.
 //!
 //! No line is lost: when [`MAX_QUEUED_BYTES`] are waiting, a thread that logs waits for the
-//! writer rather than drop its line. Dropping the [`LogGuard`] writes what is queued.
+//! writer rather than drop its line. Dropping the [`LogGuard`] writes what is queued, waiting
+//! at most [`FINAL_WRITE`] for it.
 
 use std::io::{IsTerminal, Write};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError};
@@ -44,13 +45,21 @@ pub struct LogGuard {
 }
 
 impl Drop for LogGuard {
+    /// Writes what is queued and stops the writer; waits at most [`FINAL_WRITE`] for it, so
+    /// that a standard error nobody reads cannot keep the process from exiting.
     fn drop(&mut self) {
         self.queue.close();
+        let written = self.queue.wait_until_written(FINAL_WRITE);
         if let Some(writer) = self.writer.take() {
-            let _ = writer.join();
+            if written {
+                let _ = writer.join();
+            }
         }
     }
 }
+
+/// How long the last lines may take to be written when the guard is dropped.
+pub const FINAL_WRITE: Duration = Duration::from_secs(1);
 
 /// Installs the global subscriber: lines in `format` to standard error, filtered by
 /// `RUST_LOG` (default `info`).
@@ -103,6 +112,7 @@ where
     let writer = writer.ok();
     if writer.is_none() {
         queue.close();
+        queue.lock().finished = true;
     }
     (
         BatchedWriter {
@@ -154,6 +164,8 @@ struct Queued {
     bytes: Vec<u8>,
     /// The writer has stopped or is stopping: lines are written by the threads that log.
     closed: bool,
+    /// The writer has written its last batch.
+    finished: bool,
 }
 
 impl Queue {
@@ -187,6 +199,16 @@ impl Queue {
         if before == 0 || (before < WAKE_BYTES && after >= WAKE_BYTES) {
             self.lines.notify_one();
         }
+    }
+
+    /// Waits up to `timeout` for the writer's last batch; whether it was written.
+    fn wait_until_written(&self, timeout: Duration) -> bool {
+        let queued = self.lock();
+        let (queued, _) = self
+            .lines
+            .wait_timeout_while(queued, timeout, |q| !q.finished)
+            .unwrap_or_else(PoisonError::into_inner);
+        queued.finished
     }
 
     fn close(&self) {
@@ -223,6 +245,8 @@ impl Queue {
             let _ = out.flush();
             batch.clear();
             if closed {
+                self.lock().finished = true;
+                self.lines.notify_all();
                 return;
             }
         }
@@ -287,6 +311,30 @@ mod tests {
             "{} writes for 20,000 lines",
             writes.len()
         );
+    }
+
+    /// A sink whose writes never return, as a standard error that nobody reads.
+    struct Stuck;
+
+    impl Write for Stuck {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            loop {
+                std::thread::park();
+            }
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_sink_that_never_takes_its_lines_does_not_keep_the_guard_from_dropping() {
+        let (writer, guard) = batched(|| Stuck);
+        (&writer).write_all(b"a line no one reads\n").unwrap();
+        let started = std::time::Instant::now();
+        drop(guard);
+        // The guard gave up after `FINAL_WRITE` rather than wait for ever.
+        assert!(started.elapsed() >= FINAL_WRITE);
     }
 
     #[test]
