@@ -184,7 +184,8 @@ impl ImpactState {
     pub(crate) fn write_json(&self, out: &mut Vec<u8>) {
         out.push(b'{');
         let mut buffer = zmij::Buffer::new();
-        for (i, (name, value)) in self.numbers().into_iter().enumerate() {
+        // By reference: moving the 744-byte array into an iterator would copy it whole.
+        for (i, &(name, value)) in self.numbers().iter().enumerate() {
             if i > 0 {
                 out.push(b',');
             }
