@@ -144,6 +144,16 @@ async fn metrics_count_requests_by_route_template_and_status() {
     )
     .await;
     problem(app.get("/nowhere").await, StatusCode::NOT_FOUND).await;
+    // Swagger UI's assets count under its catch-all template, whatever the file.
+    assert_eq!(
+        app.get("/docs/swagger-initializer.js").await.status(),
+        StatusCode::OK
+    );
+    problem(
+        app.get("/docs/no-such-file.js").await,
+        StatusCode::NOT_FOUND,
+    )
+    .await;
     let brew = reqwest::Method::from_bytes(b"BREW").unwrap();
     problem(
         app.send_raw(brew, "/healthz", None, "").await,
@@ -167,6 +177,8 @@ async fn metrics_count_requests_by_route_template_and_status() {
     assert_eq!(requests("GET", "/couples", 200), Some(1.0));
     assert_eq!(requests("GET", "/couples", 422), Some(1.0));
     assert_eq!(requests("GET", "unmatched", 404), Some(1.0));
+    assert_eq!(requests("GET", "/docs/{*rest}", 200), Some(1.0), "{text}");
+    assert_eq!(requests("GET", "/docs/{*rest}", 404), Some(1.0), "{text}");
     // A method no route takes is counted as `other`, and its 405 under the route its path
     // matched.
     assert_eq!(requests("other", "/healthz", 405), Some(1.0), "{text}");
