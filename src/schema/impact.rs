@@ -141,63 +141,33 @@ impl ImpactState {
 
     /// Every field but `realizable`, by its JSON name, in the order of the struct (which is
     /// the order serde writes them in).
-    fn numbers(&self) -> [(&'static str, f64); 31] {
-        [
-            ("club_speed_m_s", self.club_speed_m_s),
-            ("delta_m", self.delta_m),
-            ("xi", self.xi),
-            ("y_m", self.y_m),
-            ("y_frac", self.y_frac),
-            ("y_max_m", self.y_max_m),
-            ("hub_to_line_m", self.hub_to_line_m),
-            ("radius_of_curvature_m", self.radius_of_curvature_m),
-            ("theta_rad", self.theta_rad),
-            ("phi_rad", self.phi_rad),
-            ("alpha_rad", self.alpha_rad),
-            ("theta_dot_rad_s", self.theta_dot_rad_s),
-            ("phi_dot_rad_s", self.phi_dot_rad_s),
-            ("theta_ddot_rad_s2", self.theta_ddot_rad_s2),
-            ("phi_ddot_rad_s2", self.phi_ddot_rad_s2),
-            ("k_theta_n_m", self.k_theta_n_m),
-            ("k_alpha_n_m", self.k_alpha_n_m),
-            ("force_x_n", self.force_x_n),
-            ("force_y_n", self.force_y_n),
-            ("force_n", self.force_n),
-            ("moment_of_force_n_m", self.moment_of_force_n_m),
-            ("club_torque_n_m", self.club_torque_n_m),
-            ("euler_torque_n_m", self.euler_torque_n_m),
-            ("centrifugal_torque_n_m", self.centrifugal_torque_n_m),
-            ("squaring_torque_n_m", self.squaring_torque_n_m),
-            ("hands_x_m", self.hands_x_m),
-            ("hands_y_m", self.hands_y_m),
-            ("head_x_m", self.head_x_m),
-            ("head_y_m", self.head_y_m),
-            ("cm_x_m", self.cm_x_m),
-            ("cm_y_m", self.cm_y_m),
-        ]
+    fn numbers(&self) -> [(&'static str, f64); NUMBERS] {
+        let values = self.number_values();
+        std::array::from_fn(|i| (NUMBER_NAMES[i], values[i]))
     }
 
     /// The JSON object serde writes for this state, byte for byte (a test holds the two to
     /// it), written straight into `out`: the answer to `GET /couples` is mostly this object,
     /// and serde's general path spends as long on the names and the punctuation as on the
-    /// numbers.
+    /// numbers. Each name, with its punctuation, is copied from [`JSON_KEYS`] as a block of
+    /// constant size, which compiles to a few moves rather than a call to `memcpy`.
     pub(crate) fn write_json(&self, out: &mut Vec<u8>) {
-        out.push(b'{');
+        let start = out.len();
         let mut buffer = zmij::Buffer::new();
-        // By reference: moving the 744-byte array into an iterator would copy it whole.
-        for (i, &(name, value)) in self.numbers().iter().enumerate() {
-            if i > 0 {
-                out.push(b',');
-            }
-            out.push(b'"');
-            out.extend_from_slice(name.as_bytes());
-            out.extend_from_slice(b"\":");
+        for (&(ref slot, len), &value) in JSON_KEYS.iter().zip(&self.number_values()) {
+            let at = out.len();
+            out.extend_from_slice(slot);
+            out.truncate(at + len);
             if value.is_finite() {
                 out.extend_from_slice(buffer.format_finite(value).as_bytes());
             } else {
                 // As serde_json writes a NaN or an infinity.
                 out.extend_from_slice(b"null");
             }
+        }
+        // The first name's comma opens the object.
+        if let Some(first) = out.get_mut(start) {
+            *first = b'{';
         }
         out.extend_from_slice(if self.realizable {
             b",\"realizable\":true}"
@@ -206,6 +176,85 @@ impl ImpactState {
         });
     }
 }
+
+/// The numbers of an `ImpactState`: every field but `realizable`.
+const NUMBERS: usize = 31;
+
+/// Defines, from one list of the numeric fields in the struct's order, their JSON names and
+/// `ImpactState::number_values`.
+macro_rules! numbers {
+    ($($field:ident),+ $(,)?) => {
+        /// The JSON names of the numbers, in the struct's order.
+        const NUMBER_NAMES: [&str; NUMBERS] = [$(stringify!($field)),+];
+
+        impl ImpactState {
+            /// The numbers, in the order of [`NUMBER_NAMES`].
+            fn number_values(&self) -> [f64; NUMBERS] {
+                [$(self.$field),+]
+            }
+        }
+    };
+}
+
+numbers!(
+    club_speed_m_s,
+    delta_m,
+    xi,
+    y_m,
+    y_frac,
+    y_max_m,
+    hub_to_line_m,
+    radius_of_curvature_m,
+    theta_rad,
+    phi_rad,
+    alpha_rad,
+    theta_dot_rad_s,
+    phi_dot_rad_s,
+    theta_ddot_rad_s2,
+    phi_ddot_rad_s2,
+    k_theta_n_m,
+    k_alpha_n_m,
+    force_x_n,
+    force_y_n,
+    force_n,
+    moment_of_force_n_m,
+    club_torque_n_m,
+    euler_torque_n_m,
+    centrifugal_torque_n_m,
+    squaring_torque_n_m,
+    hands_x_m,
+    hands_y_m,
+    head_x_m,
+    head_y_m,
+    cm_x_m,
+    cm_y_m,
+);
+
+/// The room for one name in [`JSON_KEYS`], bytes.
+const KEY_SLOT: usize = 32;
+
+/// `,"name":` for each number, padded to [`KEY_SLOT`] bytes, and its length. Built at compile
+/// time: a name too long for its slot fails the build.
+const JSON_KEYS: [([u8; KEY_SLOT], usize); NUMBERS] = {
+    let mut keys = [([0; KEY_SLOT], 0); NUMBERS];
+    let mut i = 0;
+    while i < NUMBERS {
+        let name = NUMBER_NAMES[i].as_bytes();
+        let slot = &mut keys[i].0;
+        slot[0] = b',';
+        slot[1] = b'"';
+        let mut j = 0;
+        while j < name.len() {
+            slot[2 + j] = name[j];
+            j += 1;
+        }
+        slot[2 + name.len()] = b'"';
+        slot[3 + name.len()] = b':';
+        keys[i].1 = name.len() + 4;
+        i += 1;
+    }
+    keys
+};
 
 /// The error for a result that overflowed. No single input is out of its range, so it names
 /// the object (`swing`, `swings[3]`); the query form has no object, and there the culprits can
