@@ -111,7 +111,11 @@ const CSV_EXAMPLE: &str =
 pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> {
     // The request is taken whole rather than through extractors, which would copy its
     // headers. The query string is the swing: there are no picture parameters to read.
-    let spec: SwingSpec = from_query_str(request.uri().query().unwrap_or_default())?;
+    let query = request.uri().query().unwrap_or_default();
+    let spec = match SwingSpec::from_simple_query(query) {
+        Some(spec) => spec,
+        None => from_query_str(query)?,
+    };
     let choice = negotiate(request.headers(), None, Offer::Table)?;
     let swing = SwingInput::try_from(&spec)?;
     let state = impact_state(&Model::paper(), &swing, "")?;

@@ -77,6 +77,42 @@ struct SwingNames {
     position: &'static str,
 }
 
+impl SwingSpec {
+    /// The swing of a query string such as `club_speed_mph=100&xi=1&y_frac=0.5`, read
+    /// directly when it is that simple: every parameter one of the swing's, named once, with a
+    /// value that needs no decoding. `None` for anything else (an unknown or repeated
+    /// parameter, a `%` or `+` to decode, a value that is not a number), which the general
+    /// parser reads, or names in its error. A test holds the two to the same result.
+    pub(crate) fn from_simple_query(query: &str) -> Option<SwingSpec> {
+        let mut spec = SwingSpec::default();
+        if query.is_empty() {
+            return Some(spec);
+        }
+        for pair in query.split('&') {
+            let (name, value) = pair.split_once('=')?;
+            if value.bytes().any(|b| b == b'%' || b == b'+') {
+                return None;
+            }
+            let slot = match name {
+                "club_speed_m_s" => &mut spec.club_speed_m_s,
+                "club_speed_mph" => &mut spec.club_speed_mph,
+                "delta_m" => &mut spec.delta_m,
+                "delta_in" => &mut spec.delta_in,
+                "xi" => &mut spec.xi,
+                "y_m" => &mut spec.y_m,
+                "y_in" => &mut spec.y_in,
+                "y_frac" => &mut spec.y_frac,
+                _ => return None,
+            };
+            if slot.is_some() {
+                return None;
+            }
+            *slot = Some(value.parse().ok()?);
+        }
+        Some(spec)
+    }
+}
+
 impl SwingInput {
     /// The request's name for the solver's field `solver_field`, if it is a swing field.
     pub fn name_of(&self, solver_field: &str) -> Option<&'static str> {
@@ -201,5 +237,104 @@ impl TryFrom<&SwingSpec> for SwingInput {
         };
         let swing = Swing::new(params).map_err(|err| names.error(&err))?;
         Ok(SwingInput { swing, names })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use proptest::strategy::ValueTree;
+
+    /// A parameter of a query string: the swing's names and others, values of every kind.
+    fn any_pair() -> impl Strategy<Value = String> {
+        let name = prop_oneof![
+            Just("club_speed_m_s"),
+            Just("club_speed_mph"),
+            Just("delta_m"),
+            Just("delta_in"),
+            Just("xi"),
+            Just("y_m"),
+            Just("y_in"),
+            Just("y_frac"),
+            Just("figure"),
+            Just("x%69"),
+            Just(""),
+        ];
+        let value = prop_oneof![
+            any::<f64>().prop_map(|v| v.to_string()),
+            (-1e3..1e3_f64).prop_map(|v| format!("{v:e}")),
+            Just("NaN".to_string()),
+            Just("-inf".to_string()),
+            Just("1%2E5".to_string()),
+            Just("+1".to_string()),
+            Just(" 1".to_string()),
+            Just(String::new()),
+            "[0-9.eE+-]{1,6}",
+        ];
+        (name, value, any::<bool>()).prop_map(|(name, value, with_equals)| {
+            if with_equals {
+                format!("{name}={value}")
+            } else {
+                name.to_string()
+            }
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(4000))]
+
+        #[test]
+        fn the_simple_reading_agrees_with_the_general_parser(
+            pairs in prop::collection::vec(any_pair(), 0..6),
+            separator in prop_oneof![Just("&"), Just("&&")],
+        ) {
+            let query = pairs.join(separator);
+            let general = crate::extract::from_query_str::<SwingSpec>(&query);
+            if let Some(simple) = SwingSpec::from_simple_query(&query) {
+                // Compared through `Debug`, which tells every f64 apart but NaNs, as equality
+                // does not.
+                let general = general.map_err(|e| e.problem().detail);
+                prop_assert_eq!(
+                    format!("{:?}", Ok::<_, String>(simple)),
+                    format!("{general:?}"),
+                    "{}", query
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_comparison_sees_many_queries_read_directly() {
+        // The property above only compares queries the direct reading takes: make sure
+        // they are not rare among those generated.
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let strategy = prop::collection::vec(any_pair(), 0..6);
+        let simple = (0..1000)
+            .filter(|_| {
+                let pairs = strategy.new_tree(&mut runner).unwrap().current();
+                SwingSpec::from_simple_query(&pairs.join("&")).is_some()
+            })
+            .count();
+        assert!(simple >= 100, "{simple} of 1000");
+    }
+
+    #[test]
+    fn the_usual_queries_are_read_directly() {
+        let spec = SwingSpec::from_simple_query("club_speed_mph=100&xi=1&y_frac=0.5").unwrap();
+        assert_eq!(spec.club_speed_mph, Some(100.0));
+        assert_eq!(spec.xi, Some(1.0));
+        assert_eq!(spec.y_frac, Some(0.5));
+        assert_eq!(spec.delta_m, None);
+        for other in [
+            "xi=1&xi=2",
+            "xi=1&nope=2",
+            "xi=%31",
+            "xi=",
+            "xi",
+            "xi=1&&y_m=0",
+        ] {
+            assert_eq!(SwingSpec::from_simple_query(other), None, "{other}");
+        }
     }
 }
