@@ -35,5 +35,5 @@ done
 echo '{"measured": {"force_n": 456, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 116.5}}' >"$out/fit.json"
 echo '{"swing": {"club_speed_mph": 100, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5}}' >"$out/simulate.json"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
-LABEL="POST /fit" BODY="$out/fit.json" wrk -t1 -c1 -d"${duration}s" -s bench/post.lua "$base/fit" | tail -1
-LABEL="POST /simulate" BODY="$out/simulate.json" wrk -t1 -c1 -d"${duration}s" -s bench/post.lua "$base/simulate" | tail -1
+LABEL="POST /fit" BODY="$out/fit.json" wrk -t1 -c1 -d"${duration}s" -s bench/latency.lua "$base/fit" | tail -2
+LABEL="POST /simulate" BODY="$out/simulate.json" wrk -t1 -c1 -d"${duration}s" -s bench/latency.lua "$base/simulate" | tail -2

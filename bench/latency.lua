@@ -1,4 +1,14 @@
 -- wrk script: report the latency percentiles and the count of answers other than 200.
+-- With the environment variable BODY naming a file, each request POSTs that JSON document.
+
+local body_file = os.getenv("BODY")
+if body_file then
+   local file = assert(io.open(body_file, "r"))
+   wrk.method = "POST"
+   wrk.headers["Content-Type"] = "application/json"
+   wrk.body = file:read("*a")
+   file:close()
+end
 
 local threads = {}
 

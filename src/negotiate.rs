@@ -436,7 +436,11 @@ fn render_error(err: &RenderError) -> ApiError {
         | RenderError::Font
         | RenderError::Drawing(_)
         | RenderError::Encoding(_) => {
-            tracing::error!(id = crate::overload::request_id(), error = %err, "rendering a table or figure failed");
+            tracing::error!(
+                id = crate::overload::current_request_id(),
+                error = %err,
+                "rendering a table or figure failed"
+            );
             ApiError::Internal
         }
     }

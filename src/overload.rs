@@ -211,7 +211,7 @@ pub(crate) fn within<F: Future>(scope: Scope, request: F) -> TaskLocalFuture<Sco
 
 /// The id of the request being handled, for a log line written on its behalf; `-` outside
 /// the service's front.
-pub(crate) fn request_id() -> String {
+pub(crate) fn current_request_id() -> String {
     SCOPE
         .try_with(|scope| String::from_utf8_lossy(scope.id.as_bytes()).into_owned())
         .unwrap_or_else(|_| "-".to_string())
@@ -370,7 +370,7 @@ mod tests {
         let gate = Arc::new(Admission::new(1, 0));
         let id = HeaderValue::from_static("test-1");
         let mut handling = std::pin::pin!(within(Scope::new(id, Arc::clone(&gate)), async {
-            assert_eq!(request_id(), "test-1");
+            assert_eq!(current_request_id(), "test-1");
             let permit = admit().await.unwrap().expect("a gate in scope");
             hold_until_sent(permit);
         }));

@@ -18,7 +18,11 @@ pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
         Ok(()) => json_response(body),
         Err(err) => {
             // The response types hold numbers, strings and booleans only; this is a bug.
-            tracing::error!(id = crate::overload::request_id(), error = %err, "could not serialise a response");
+            tracing::error!(
+                id = crate::overload::current_request_id(),
+                error = %err,
+                "could not serialise a response"
+            );
             ApiError::Internal.into_response()
         }
     }

@@ -47,7 +47,11 @@ where
     // place is held until the response has been sent.
     let work = move || (work(), permit);
     let (value, permit) = tokio::task::spawn_blocking(work).await.map_err(|err| {
-        tracing::error!(id = crate::overload::request_id(), error = %err, "a blocking computation failed");
+        tracing::error!(
+            id = crate::overload::current_request_id(),
+            error = %err,
+            "a blocking computation failed"
+        );
         ApiError::Internal
     })?;
     if let Some(permit) = permit {

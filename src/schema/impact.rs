@@ -8,117 +8,111 @@ use crate::error::{ApiError, FieldError};
 use crate::schema::model::MODEL_FIELDS;
 use crate::schema::swing::SwingInput;
 
-/// Everything the model says about the club at impact, as one flat record (flat so that it
-/// is also a CSV row). SI units; angles from the x axis, which points from the hub
-/// perpendicular to the target line; y points along the line, in the direction the head moves.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-pub struct ImpactState {
-    /// `v`, club-head speed at impact, m/s.
-    pub club_speed_m_s: f64,
-    /// `δ`, how far inside full extension the target line lies, m.
-    pub delta_m: f64,
-    /// `ξ = R_c / x_L`, the path's radius of curvature in units of `x_L`; dimensionless.
-    pub xi: f64,
-    /// `y`, the head's position along the target line, m.
-    pub y_m: f64,
-    /// `y / y_max`, dimensionless.
-    pub y_frac: f64,
-    /// `y_max = sqrt(2 R1 δ − δ²)`, the end of the accessible target line, m.
-    pub y_max_m: f64,
-    /// `x_L = R1 + R2 − δ`, the distance from the hub to the target line, m.
-    pub hub_to_line_m: f64,
-    /// `R_c = ξ x_L`, the radius of curvature of the head's path at impact, m.
-    pub radius_of_curvature_m: f64,
-    /// `θ`, the proximal arm's angle from the x axis, rad (positive at impact).
-    pub theta_rad: f64,
-    /// `φ`, the club's angle from the x axis, rad (negative before the end of the line).
-    pub phi_rad: f64,
-    /// `α = θ − φ`, the release angle, rad (positive while the hands lead the head).
-    pub alpha_rad: f64,
-    /// `θ̇`, the proximal arm's angular speed, rad/s.
-    pub theta_dot_rad_s: f64,
-    /// `φ̇`, the club's angular speed, rad/s.
-    pub phi_dot_rad_s: f64,
-    /// `θ̈`, the proximal arm's angular acceleration, rad/s² (≤ 0 when realizable).
-    pub theta_ddot_rad_s2: f64,
-    /// `φ̈`, the club's angular acceleration, rad/s² (≥ 0 when realizable).
-    pub phi_ddot_rad_s2: f64,
-    /// `Kθ`, the constant couple at the hub that increases `θ`, N m.
-    pub k_theta_n_m: f64,
-    /// `Kα`, the constant couple at the hands that increases `φ` relative to `θ`
-    /// (MacKenzie's couple; negative across the realizable region), N m.
-    pub k_alpha_n_m: f64,
-    /// `F_x`, the force the golfer applies to the club at the hands, x component, N.
-    pub force_x_n: f64,
-    /// `F_y`, the force at the hands, y component, N.
-    pub force_y_n: f64,
-    /// `|F|`, the magnitude of the force at the hands, N.
-    pub force_n: f64,
-    /// `Mα`, the moment of the force at the hands about the club's centre of mass
-    /// (MacKenzie's moment of force), N m.
-    pub moment_of_force_n_m: f64,
-    /// `Tα = I2,cm φ̈`, the club's total torque about its centre of mass
-    /// (= `moment_of_force_n_m + k_alpha_n_m`), N m.
-    pub club_torque_n_m: f64,
-    /// `−C cos α θ̈`, the Euler torque in the frame of the hands (eq. 51), N m.
-    pub euler_torque_n_m: f64,
-    /// `C sin α θ̇²`, the centrifugal torque in the frame of the hands (eq. 51), N m.
-    pub centrifugal_torque_n_m: f64,
-    /// `−Is (φ̈ − θ̈)`, the face-squaring torque of section IX.C (0 when `Is` = 0), N m.
-    pub squaring_torque_n_m: f64,
-    /// The hands (the hinge), x, m.
-    pub hands_x_m: f64,
-    /// The hands, y, m.
-    pub hands_y_m: f64,
-    /// The club head, x, m (equals `hub_to_line_m`).
-    pub head_x_m: f64,
-    /// The club head, y, m (equals `y_m`).
-    pub head_y_m: f64,
-    /// The club's centre of mass, x, m.
-    pub cm_x_m: f64,
-    /// The club's centre of mass, y, m.
-    pub cm_y_m: f64,
-    /// `θ̈ ≤ 0` and `φ̈ ≥ 0`: the arms slow while the club speeds up, as golfers can do.
-    pub realizable: bool,
+/// Defines [`ImpactState`] from one list of its numbers, with their docs, in the order of the
+/// record, and from the same list its conversion from the solver's record, [`NUMBER_NAMES`] and
+/// `ImpactState::number_values`: the list is written once.
+macro_rules! impact_state {
+    ($( $(#[doc = $doc:expr])* $field:ident ),+ $(,)?) => {
+        /// Everything the model says about the club at impact, as one flat record (flat so that it
+        /// is also a CSV row). SI units; angles from the x axis, which points from the hub
+        /// perpendicular to the target line; y points along the line, in the direction the head moves.
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+        pub struct ImpactState {
+            $( $(#[doc = $doc])* pub $field: f64, )+
+            /// `θ̈ ≤ 0` and `φ̈ ≥ 0`: the arms slow while the club speeds up, as golfers can do.
+            pub realizable: bool,
+        }
+
+        impl From<&solver::ImpactState> for ImpactState {
+            fn from(s: &solver::ImpactState) -> Self {
+                ImpactState {
+                    $( $field: s.$field, )+
+                    realizable: s.realizable,
+                }
+            }
+        }
+
+        /// The numbers of an `ImpactState`: every field but `realizable`.
+        const NUMBERS: usize = [$(stringify!($field)),+].len();
+
+        /// The JSON names of the numbers, in the record's order.
+        const NUMBER_NAMES: [&str; NUMBERS] = [$(stringify!($field)),+];
+
+        impl ImpactState {
+            /// The numbers, in the order of [`NUMBER_NAMES`].
+            fn number_values(&self) -> [f64; NUMBERS] {
+                [$(self.$field),+]
+            }
+        }
+    };
 }
 
-impl From<&solver::ImpactState> for ImpactState {
-    fn from(s: &solver::ImpactState) -> Self {
-        ImpactState {
-            club_speed_m_s: s.club_speed_m_s,
-            delta_m: s.delta_m,
-            xi: s.xi,
-            y_m: s.y_m,
-            y_frac: s.y_frac,
-            y_max_m: s.y_max_m,
-            hub_to_line_m: s.hub_to_line_m,
-            radius_of_curvature_m: s.radius_of_curvature_m,
-            theta_rad: s.theta_rad,
-            phi_rad: s.phi_rad,
-            alpha_rad: s.alpha_rad,
-            theta_dot_rad_s: s.theta_dot_rad_s,
-            phi_dot_rad_s: s.phi_dot_rad_s,
-            theta_ddot_rad_s2: s.theta_ddot_rad_s2,
-            phi_ddot_rad_s2: s.phi_ddot_rad_s2,
-            k_theta_n_m: s.k_theta_n_m,
-            k_alpha_n_m: s.k_alpha_n_m,
-            force_x_n: s.force_x_n,
-            force_y_n: s.force_y_n,
-            force_n: s.force_n,
-            moment_of_force_n_m: s.moment_of_force_n_m,
-            club_torque_n_m: s.club_torque_n_m,
-            euler_torque_n_m: s.euler_torque_n_m,
-            centrifugal_torque_n_m: s.centrifugal_torque_n_m,
-            squaring_torque_n_m: s.squaring_torque_n_m,
-            hands_x_m: s.hands_x_m,
-            hands_y_m: s.hands_y_m,
-            head_x_m: s.head_x_m,
-            head_y_m: s.head_y_m,
-            cm_x_m: s.cm_x_m,
-            cm_y_m: s.cm_y_m,
-            realizable: s.realizable,
-        }
-    }
+impact_state! {
+    /// `v`, club-head speed at impact, m/s.
+    club_speed_m_s,
+    /// `δ`, how far inside full extension the target line lies, m.
+    delta_m,
+    /// `ξ = R_c / x_L`, the path's radius of curvature in units of `x_L`; dimensionless.
+    xi,
+    /// `y`, the head's position along the target line, m.
+    y_m,
+    /// `y / y_max`, dimensionless.
+    y_frac,
+    /// `y_max = sqrt(2 R1 δ − δ²)`, the end of the accessible target line, m.
+    y_max_m,
+    /// `x_L = R1 + R2 − δ`, the distance from the hub to the target line, m.
+    hub_to_line_m,
+    /// `R_c = ξ x_L`, the radius of curvature of the head's path at impact, m.
+    radius_of_curvature_m,
+    /// `θ`, the proximal arm's angle from the x axis, rad (positive at impact).
+    theta_rad,
+    /// `φ`, the club's angle from the x axis, rad (negative before the end of the line).
+    phi_rad,
+    /// `α = θ − φ`, the release angle, rad (positive while the hands lead the head).
+    alpha_rad,
+    /// `θ̇`, the proximal arm's angular speed, rad/s.
+    theta_dot_rad_s,
+    /// `φ̇`, the club's angular speed, rad/s.
+    phi_dot_rad_s,
+    /// `θ̈`, the proximal arm's angular acceleration, rad/s² (≤ 0 when realizable).
+    theta_ddot_rad_s2,
+    /// `φ̈`, the club's angular acceleration, rad/s² (≥ 0 when realizable).
+    phi_ddot_rad_s2,
+    /// `Kθ`, the constant couple at the hub that increases `θ`, N m.
+    k_theta_n_m,
+    /// `Kα`, the constant couple at the hands that increases `φ` relative to `θ`
+    /// (MacKenzie's couple; negative across the realizable region), N m.
+    k_alpha_n_m,
+    /// `F_x`, the force the golfer applies to the club at the hands, x component, N.
+    force_x_n,
+    /// `F_y`, the force at the hands, y component, N.
+    force_y_n,
+    /// `|F|`, the magnitude of the force at the hands, N.
+    force_n,
+    /// `Mα`, the moment of the force at the hands about the club's centre of mass
+    /// (MacKenzie's moment of force), N m.
+    moment_of_force_n_m,
+    /// `Tα = I2,cm φ̈`, the club's total torque about its centre of mass
+    /// (= `moment_of_force_n_m + k_alpha_n_m`), N m.
+    club_torque_n_m,
+    /// `−C cos α θ̈`, the Euler torque in the frame of the hands (eq. 51), N m.
+    euler_torque_n_m,
+    /// `C sin α θ̇²`, the centrifugal torque in the frame of the hands (eq. 51), N m.
+    centrifugal_torque_n_m,
+    /// `−Is (φ̈ − θ̈)`, the face-squaring torque of section IX.C (0 when `Is` = 0), N m.
+    squaring_torque_n_m,
+    /// The hands (the hinge), x, m.
+    hands_x_m,
+    /// The hands, y, m.
+    hands_y_m,
+    /// The club head, x, m (equals `hub_to_line_m`).
+    head_x_m,
+    /// The club head, y, m (equals `y_m`).
+    head_y_m,
+    /// The club's centre of mass, x, m.
+    cm_x_m,
+    /// The club's centre of mass, y, m.
+    cm_y_m,
 }
 
 /// The name of the first of `values` that is NaN or infinite.
@@ -176,59 +170,6 @@ impl ImpactState {
         });
     }
 }
-
-/// The numbers of an `ImpactState`: every field but `realizable`.
-const NUMBERS: usize = 31;
-
-/// Defines, from one list of the numeric fields in the struct's order, their JSON names and
-/// `ImpactState::number_values`.
-macro_rules! numbers {
-    ($($field:ident),+ $(,)?) => {
-        /// The JSON names of the numbers, in the struct's order.
-        const NUMBER_NAMES: [&str; NUMBERS] = [$(stringify!($field)),+];
-
-        impl ImpactState {
-            /// The numbers, in the order of [`NUMBER_NAMES`].
-            fn number_values(&self) -> [f64; NUMBERS] {
-                [$(self.$field),+]
-            }
-        }
-    };
-}
-
-numbers!(
-    club_speed_m_s,
-    delta_m,
-    xi,
-    y_m,
-    y_frac,
-    y_max_m,
-    hub_to_line_m,
-    radius_of_curvature_m,
-    theta_rad,
-    phi_rad,
-    alpha_rad,
-    theta_dot_rad_s,
-    phi_dot_rad_s,
-    theta_ddot_rad_s2,
-    phi_ddot_rad_s2,
-    k_theta_n_m,
-    k_alpha_n_m,
-    force_x_n,
-    force_y_n,
-    force_n,
-    moment_of_force_n_m,
-    club_torque_n_m,
-    euler_torque_n_m,
-    centrifugal_torque_n_m,
-    squaring_torque_n_m,
-    hands_x_m,
-    hands_y_m,
-    head_x_m,
-    head_y_m,
-    cm_x_m,
-    cm_y_m,
-);
 
 /// The room for one name in [`JSON_KEYS`], bytes.
 const KEY_SLOT: usize = 32;
