@@ -349,11 +349,7 @@ impl FitSearch {
             });
         }
         if self.delta_m.is_empty() {
-            return Err(SolverError::InvalidParameter {
-                field: "delta_m",
-                value: 0.0,
-                reason: "at least one δ value is needed (the list is empty)".into(),
-            });
+            return Err(empty_delta_list());
         }
         let cells = self.cell_count().unwrap_or(usize::MAX);
         if cells > self.max_cells {
@@ -364,6 +360,15 @@ impl FitSearch {
             });
         }
         Ok(cells)
+    }
+}
+
+/// The error for a search without any `δ` panel.
+fn empty_delta_list() -> SolverError {
+    SolverError::InvalidParameter {
+        field: "delta_m",
+        value: 0.0,
+        reason: "at least one δ value is needed (the list is empty)".into(),
     }
 }
 
@@ -597,11 +602,7 @@ pub fn fit(model: &Model, measured: &Measured, search: &FitSearch) -> Result<Fit
         .reduce(|a, b| if b.error < a.error { b } else { a });
     let Some(best) = best else {
         // Unreachable: `check_box` rejected an empty δ list. Answer as it would.
-        return Err(SolverError::InvalidParameter {
-            field: "delta_m",
-            value: 0.0,
-            reason: "at least one δ value is needed (the list is empty)".into(),
-        });
+        return Err(empty_delta_list());
     };
     Ok(FitResult {
         best,
@@ -1247,26 +1248,18 @@ mod tests {
         for xi in [0.5, 1.0, 2.5] {
             let full = full_path_fit(&model, &Measured::MACKENZIE, (0.0762, xi, 0.3)).state;
             let u = 1.0 / xi;
-            approx::assert_relative_eq!(
-                v2 * column.theta_ddot.at(u),
-                full.theta_ddot_rad_s2,
-                max_relative = FAST_PATH_RELATIVE
-            );
-            approx::assert_relative_eq!(
-                v2 * column.phi_ddot.at(u),
-                full.phi_ddot_rad_s2,
-                max_relative = FAST_PATH_RELATIVE
-            );
-            approx::assert_relative_eq!(
-                v2 * column.k_alpha.at(u),
-                full.k_alpha_n_m,
-                max_relative = FAST_PATH_RELATIVE
-            );
-            approx::assert_relative_eq!(
-                v2 * column.moment.at(u),
-                full.moment_of_force_n_m,
-                max_relative = FAST_PATH_RELATIVE
-            );
+            for (coefficients, full_path) in [
+                (column.theta_ddot, full.theta_ddot_rad_s2),
+                (column.phi_ddot, full.phi_ddot_rad_s2),
+                (column.k_alpha, full.k_alpha_n_m),
+                (column.moment, full.moment_of_force_n_m),
+            ] {
+                approx::assert_relative_eq!(
+                    v2 * coefficients.at(u),
+                    full_path,
+                    max_relative = FAST_PATH_RELATIVE
+                );
+            }
         }
     }
 }

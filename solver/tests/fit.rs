@@ -34,20 +34,17 @@ const ROUNDING: f64 = 1e-12;
 /// most 4 per iteration (a reflection, a contraction and a two-point shrink), 200 iterations.
 const MAX_REFINE_EVALUATIONS_PER_PANEL: usize = 3 + 4 * 200;
 
+/// The `steps` values from `min` to `max`.
+fn range(min: f64, max: f64, steps: usize) -> Range {
+    Range { min, max, steps }
+}
+
 /// The paper's box (δ = 2, 3, 4, 5 in; ξ 0.6–1.4; y over the whole accessible line) sampled
 /// with the given steps.
 fn paper_box(xi_steps: usize, y_steps: usize, refine: bool) -> FitSearch {
     FitSearch {
-        xi: Range {
-            min: 0.6,
-            max: 1.4,
-            steps: xi_steps,
-        },
-        y_frac: Range {
-            min: 0.0,
-            max: 1.0,
-            steps: y_steps,
-        },
+        xi: range(0.6, 1.4, xi_steps),
+        y_frac: range(0.0, 1.0, y_steps),
         refine,
         ..FitSearch::default()
     }
@@ -150,16 +147,8 @@ fn refinement_never_makes_a_panel_worse_and_stays_in_the_box() {
         paper_box(33, 26, false),
         paper_box(81, 101, false),
         FitSearch {
-            xi: Range {
-                min: 1.0,
-                max: 1.4,
-                steps: 5,
-            },
-            y_frac: Range {
-                min: 0.5,
-                max: 1.0,
-                steps: 5,
-            },
+            xi: range(1.0, 1.4, 5),
+            y_frac: range(0.5, 1.0, 5),
             refine: false,
             ..FitSearch::default()
         },
@@ -221,16 +210,8 @@ fn the_error_surface_is_log10_e_of_every_cell_and_marks_the_best() {
     let model = Model::paper();
     let search = FitSearch {
         delta_m: vec![2.5 * INCH_M, 4.5 * INCH_M],
-        xi: Range {
-            min: 0.7,
-            max: 1.3,
-            steps: 9,
-        },
-        y_frac: Range {
-            min: 0.0,
-            max: 1.0,
-            steps: 7,
-        },
+        xi: range(0.7, 1.3, 9),
+        y_frac: range(0.0, 1.0, 7),
         refine: false,
         include_grid: true,
         ..FitSearch::default()
@@ -315,11 +296,7 @@ fn realizable_only_keeps_only_realizable_states() {
 fn a_box_without_a_realizable_cell_has_no_feasible_cell() {
     // Tight paths (ξ ≤ 0.4) need the arms to speed up, θ̈ > 0, everywhere on the line.
     let search = FitSearch {
-        xi: Range {
-            min: 0.3,
-            max: 0.4,
-            steps: 11,
-        },
+        xi: range(0.3, 0.4, 11),
         realizable_only: true,
         ..FitSearch::default()
     };
@@ -381,11 +358,7 @@ fn a_grid_over_the_limit_is_rejected_before_any_work() {
     assert!(fit(&Model::paper(), &Measured::MACKENZIE, &at).is_ok());
     // Grids far too large to allocate: the answer comes back at once, with no allocation.
     let huge = FitSearch {
-        xi: Range {
-            min: 0.6,
-            max: 1.4,
-            steps: usize::MAX / 8,
-        },
+        xi: range(0.6, 1.4, usize::MAX / 8),
         ..FitSearch::default()
     };
     assert!(matches!(
@@ -396,16 +369,8 @@ fn a_grid_over_the_limit_is_rejected_before_any_work() {
         })
     ));
     let overflowing = FitSearch {
-        xi: Range {
-            min: 0.6,
-            max: 1.4,
-            steps: usize::MAX,
-        },
-        y_frac: Range {
-            min: 0.0,
-            max: 1.0,
-            steps: usize::MAX,
-        },
+        xi: range(0.6, 1.4, usize::MAX),
+        y_frac: range(0.0, 1.0, usize::MAX),
         ..FitSearch::default()
     };
     assert!(matches!(
@@ -528,88 +493,87 @@ fn invalid_inputs_name_their_field() {
     }
 
     let d = FitSearch::default;
-    let xi = |min, max, steps| Range { min, max, steps };
     let searches = [
         (
             FitSearch {
-                xi: xi(f64::NAN, 1.4, 81),
+                xi: range(f64::NAN, 1.4, 81),
                 ..d()
             },
             "xi.min",
         ),
         (
             FitSearch {
-                xi: xi(0.0, 1.4, 81),
+                xi: range(0.0, 1.4, 81),
                 ..d()
             },
             "xi.min",
         ),
         (
             FitSearch {
-                xi: xi(-0.5, 1.4, 81),
+                xi: range(-0.5, 1.4, 81),
                 ..d()
             },
             "xi.min",
         ),
         (
             FitSearch {
-                xi: xi(0.6, f64::INFINITY, 81),
+                xi: range(0.6, f64::INFINITY, 81),
                 ..d()
             },
             "xi.max",
         ),
         (
             FitSearch {
-                xi: xi(1.4, 0.6, 81),
+                xi: range(1.4, 0.6, 81),
                 ..d()
             },
             "xi.max",
         ),
         (
             FitSearch {
-                xi: xi(0.6, 1.4, 0),
+                xi: range(0.6, 1.4, 0),
                 ..d()
             },
             "xi.steps",
         ),
         (
             FitSearch {
-                xi: xi(0.6, 1.4, 1),
+                xi: range(0.6, 1.4, 1),
                 ..d()
             },
             "xi.steps",
         ),
         (
             FitSearch {
-                y_frac: xi(-0.1, 1.0, 101),
+                y_frac: range(-0.1, 1.0, 101),
                 ..d()
             },
             "y_frac.min",
         ),
         (
             FitSearch {
-                y_frac: xi(0.0, 1.1, 101),
+                y_frac: range(0.0, 1.1, 101),
                 ..d()
             },
             "y_frac.max",
         ),
         (
             FitSearch {
-                y_frac: xi(0.0, f64::NAN, 101),
+                y_frac: range(0.0, f64::NAN, 101),
                 ..d()
             },
             "y_frac.max",
         ),
         (
             FitSearch {
-                y_frac: xi(0.8, 0.2, 101),
+                y_frac: range(0.8, 0.2, 101),
                 ..d()
             },
             "y_frac.max",
         ),
         (
             FitSearch {
-                y_frac: xi(0.0, 1.0, 0),
+                y_frac: range(0.0, 1.0, 0),
                 ..d()
             },
             "y_frac.steps",
@@ -663,11 +627,7 @@ fn invalid_inputs_name_their_field() {
 #[test]
 fn a_fixed_coordinate_stays_fixed_under_refinement() {
     let fixed_xi = FitSearch {
-        xi: Range {
-            min: 1.0,
-            max: 1.0,
-            steps: 1,
-        },
+        xi: range(1.0, 1.0, 1),
         ..FitSearch::default()
     };
     let r = mackenzie(&fixed_xi);
@@ -675,11 +635,7 @@ fn a_fixed_coordinate_stays_fixed_under_refinement() {
     assert!(r.per_delta.iter().all(|f| f.state.xi == 1.0));
 
     let fixed_y = FitSearch {
-        y_frac: Range {
-            min: 0.25,
-            max: 0.25,
-            steps: 1,
-        },
+        y_frac: range(0.25, 0.25, 1),
         ..FitSearch::default()
     };
     let r = mackenzie(&fixed_y);
@@ -714,18 +670,8 @@ fn the_fit_does_not_depend_on_thread_scheduling() {
 
 #[test]
 fn range_values_hit_both_ends_and_nest() {
-    let coarse = Range {
-        min: 0.6,
-        max: 1.4,
-        steps: 33,
-    }
-    .values();
-    let fine = Range {
-        min: 0.6,
-        max: 1.4,
-        steps: 161,
-    }
-    .values();
+    let coarse = range(0.6, 1.4, 33).values();
+    let fine = range(0.6, 1.4, 161).values();
     assert_eq!((coarse[0], coarse[32]), (0.6, 1.4));
     for (k, &c) in coarse.iter().enumerate() {
         assert_eq!(c, fine[5 * k]);

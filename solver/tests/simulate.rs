@@ -36,6 +36,18 @@ fn run(model: &Model, swing: &Swing, opts: &SimOptions) -> Simulation {
     simulate(model, swing, opts).unwrap()
 }
 
+/// Five samples `h` apart centred on impact (`t = −2h … 2h`), at tolerance `1e-13`: the
+/// window of the finite-difference checks near impact.
+fn five_samples_around_impact(h: f64) -> SimOptions {
+    SimOptions {
+        t_start_s: -2.0 * h,
+        t_end_s: 2.0 * h,
+        sample_interval_s: h,
+        tolerance: 1e-13,
+        ..SimOptions::default()
+    }
+}
+
 /// The sample at `t = 0`.
 fn at_impact(sim: &Simulation) -> &Sample {
     sim.samples.iter().find(|s| s.t_s == 0.0).unwrap()
@@ -93,13 +105,7 @@ fn the_motion_leaves_impact_with_the_impact_accelerations() {
     // Over 1e-7 s the accelerations change by about jerk × 1e-7 s, a few parts in 1e6.
     const REL_TOL: f64 = 1e-4;
     for (xi, y_frac) in [(1.0, 0.5), (0.7, 0.1), (1.3, 0.9)] {
-        let opts = SimOptions {
-            t_start_s: -2.0 * INTERVAL_S,
-            t_end_s: 2.0 * INTERVAL_S,
-            sample_interval_s: INTERVAL_S,
-            tolerance: 1e-13,
-            ..SimOptions::default()
-        };
+        let opts = five_samples_around_impact(INTERVAL_S);
         let sim = run(&Model::paper(), &swing_with(xi, y_frac), &opts);
         for s in [&sim.samples[1], &sim.samples[3]] {
             assert_relative_eq!(
@@ -206,13 +212,7 @@ fn the_head_path_has_radius_of_curvature_xi_x_l_at_impact() {
     const REL_TOL: f64 = 1e-4;
     for xi in [0.6, 0.8, 1.0, 1.2, 1.4] {
         for y_frac in [0.2, 0.5, 0.8] {
-            let opts = SimOptions {
-                t_start_s: -2.0 * INTERVAL_S,
-                t_end_s: 2.0 * INTERVAL_S,
-                sample_interval_s: INTERVAL_S,
-                tolerance: 1e-13,
-                ..SimOptions::default()
-            };
+            let opts = five_samples_around_impact(INTERVAL_S);
             let sim = run(&Model::paper(), &swing_with(xi, y_frac), &opts);
             let ((vx, vy), (ax, ay)) = head_derivatives(&sim.samples, 2, INTERVAL_S);
             let speed = vx.hypot(vy);
@@ -230,13 +230,7 @@ fn the_head_path_has_radius_of_curvature_xi_x_l_at_impact() {
 fn the_papers_head_path_curves_about_the_hub() {
     // model.md §5: radius of curvature x_L = 1.778 m at impact (to the printed 4 digits).
     let h = 1e-5;
-    let opts = SimOptions {
-        t_start_s: -2.0 * h,
-        t_end_s: 2.0 * h,
-        sample_interval_s: h,
-        tolerance: 1e-13,
-        ..SimOptions::default()
-    };
+    let opts = five_samples_around_impact(h);
     let sim = run(&Model::paper(), &paper_swing(), &opts);
     let ((vx, vy), (ax, ay)) = head_derivatives(&sim.samples, 2, h);
     let radius_m = (vx * vx + vy * vy).powf(1.5) / (vx * ay - vy * ax).abs();
@@ -256,13 +250,7 @@ fn at_impact_the_head_is_on_the_line_moving_straight_down_it() {
             ..SwingParams::default()
         })
         .unwrap();
-        let opts = SimOptions {
-            t_start_s: -2.0 * INTERVAL_S,
-            t_end_s: 2.0 * INTERVAL_S,
-            sample_interval_s: INTERVAL_S,
-            tolerance: 1e-13,
-            ..SimOptions::default()
-        };
+        let opts = five_samples_around_impact(INTERVAL_S);
         let sim = run(&Model::paper(), &swing, &opts);
         let s = at_impact(&sim);
         assert!(
@@ -717,55 +705,40 @@ fn fewer_than_four_samples_is_an_error_on_the_interval() {
     assert_eq!(run(&model, &swing, &opts).samples.len(), MIN_SAMPLES);
 }
 
+/// The `(limit, requested)` of the limit error `opts` must give on the paper's swing.
+fn limit_exceeded(opts: &SimOptions) -> (usize, usize) {
+    match simulate(&Model::paper(), &paper_swing(), opts) {
+        Err(SolverError::LimitExceeded {
+            limit, requested, ..
+        }) => (limit, requested),
+        other => panic!("{opts:?}: expected a limit error, got {other:?}"),
+    }
+}
+
 #[test]
 fn work_limits_are_enforced_before_any_work() {
-    let (model, swing) = (Model::paper(), paper_swing());
     let too_long = SimOptions {
         t_start_s: -0.6,
         t_end_s: 0.6,
         ..SimOptions::default()
     };
-    assert!(matches!(
-        simulate(&model, &swing, &too_long),
-        Err(SolverError::LimitExceeded {
-            limit: 1_000_000,
-            requested: 1_200_000,
-            ..
-        })
-    ));
+    assert_eq!(limit_exceeded(&too_long), (1_000_000, 1_200_000));
     let too_many = SimOptions {
         sample_interval_s: 1e-9,
         ..SimOptions::default()
     };
-    assert!(matches!(
-        simulate(&model, &swing, &too_many),
-        Err(SolverError::LimitExceeded {
-            limit: 200_000,
-            requested: 20_000_001,
-            ..
-        })
-    ));
+    assert_eq!(limit_exceeded(&too_many), (200_000, 20_000_001));
     // An interval so small that the count overflows every integer type.
     let absurd = SimOptions {
         sample_interval_s: 5e-324,
         ..SimOptions::default()
     };
-    assert!(matches!(
-        simulate(&model, &swing, &absurd),
-        Err(SolverError::LimitExceeded { limit: 200_000, .. })
-    ));
+    assert_eq!(limit_exceeded(&absurd).0, 200_000);
     let capped = SimOptions {
         max_samples: 40,
         ..SimOptions::default()
     };
-    assert!(matches!(
-        simulate(&model, &swing, &capped),
-        Err(SolverError::LimitExceeded {
-            limit: 40,
-            requested: 41,
-            ..
-        })
-    ));
+    assert_eq!(limit_exceeded(&capped), (40, 41));
 }
 
 #[test]
