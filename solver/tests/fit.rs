@@ -77,6 +77,19 @@ fn impact_of(model: &Model, state: &ImpactState) -> ImpactState {
     impact(model, &swing).unwrap()
 }
 
+/// The impact state the public `impact` gives for a cell `(δ, ξ, y_frac)` of a surface, at
+/// MacKenzie's club speed.
+fn mackenzie_cell(model: &Model, (delta_m, xi, y_frac): (f64, f64, f64)) -> ImpactState {
+    let swing = Swing::new(SwingParams {
+        club_speed_m_s: Measured::MACKENZIE.club_speed_m_s,
+        delta_m,
+        xi,
+        position: LinePosition::Fraction(y_frac),
+    })
+    .unwrap();
+    impact(model, &swing).unwrap()
+}
+
 #[test]
 fn the_papers_grid_reproduces_every_fig_15_panel() {
     let r = mackenzie(&paper_box(33, 26, false));
@@ -227,14 +240,7 @@ fn the_error_surface_is_log10_e_of_every_cell_and_marks_the_best() {
         let mut least = f64::INFINITY;
         for (i, &xi) in surface.xi.iter().enumerate() {
             for (j, &y_frac) in surface.y_frac.iter().enumerate() {
-                let swing = Swing::new(SwingParams {
-                    club_speed_m_s: Measured::MACKENZIE.club_speed_m_s,
-                    delta_m: surface.delta_m,
-                    xi,
-                    position: LinePosition::Fraction(y_frac),
-                })
-                .unwrap();
-                let state = impact(&model, &swing).unwrap();
+                let state = mackenzie_cell(&model, (surface.delta_m, xi, y_frac));
                 let (_, e) = errors_of(&state, &Measured::MACKENZIE);
                 let logged = surface.log10_error[i * surface.y_frac.len() + j].unwrap();
                 assert!((logged - e.log10()).abs() < ROUNDING, "cell ({i}, {j})");
@@ -274,14 +280,8 @@ fn realizable_only_keeps_only_realizable_states() {
         for surface in r.grid.as_ref().unwrap() {
             for (i, &xi) in surface.xi.iter().enumerate() {
                 for (j, &y_frac) in surface.y_frac.iter().enumerate() {
-                    let swing = Swing::new(SwingParams {
-                        club_speed_m_s: Measured::MACKENZIE.club_speed_m_s,
-                        delta_m: surface.delta_m,
-                        xi,
-                        position: LinePosition::Fraction(y_frac),
-                    })
-                    .unwrap();
-                    let realizable = impact(&model, &swing).unwrap().realizable;
+                    let realizable =
+                        mackenzie_cell(&model, (surface.delta_m, xi, y_frac)).realizable;
                     let cell = surface.log10_error[i * surface.y_frac.len() + j];
                     assert_eq!(cell.is_some(), realizable, "ξ = {xi}, y_frac = {y_frac}");
                     shown += usize::from(realizable);
