@@ -1,5 +1,6 @@
 //! What every figure shares: sizes that scale with the image, the header, a legend column
-//! beside the plot, line panels, equal-aspect panels and tick labels.
+//! beside the plot, line panels, equal-aspect panels, the club in the swing plane, units and
+//! tick labels.
 
 use std::ops::Range;
 
@@ -8,8 +9,15 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use nearimpact_solver::{ImpactState, Sample};
+
 use super::FONT_FAMILY;
 use crate::error::RenderError;
+
+/// Metres per inch.
+pub(crate) const M_PER_IN: f64 = 0.0254;
+/// Metres per second per mile per hour.
+pub(crate) const M_S_PER_MPH: f64 = 0.44704;
 
 /// A chart with `f64` axes.
 pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -223,6 +231,21 @@ where
     Ok(plot)
 }
 
+/// [`header`] with `title` and `subtitle`, then [`with_legend`] of `entries` beside what is
+/// left: returns the plot area.
+pub(crate) fn header_with_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    theme: &Theme,
+    (title, subtitle): (&str, &str),
+    entries: &[LegendEntry],
+) -> Result<DrawingArea<DB, Shift>, RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let area = header(root, theme, title, subtitle)?;
+    with_legend(&area, theme, entries)
+}
+
 /// Most open circles drawn for one curve; a longer curve shows every n-th point.
 const MAX_CIRCLES: usize = 41;
 
@@ -243,6 +266,26 @@ pub(crate) enum CurveStyle {
     /// Solid between two points both flagged `true`, dashed elsewhere: the paper's way of
     /// showing the unrealizable part of a curve (one flag per point).
     SolidWhere(Vec<bool>),
+}
+
+/// One curve to draw from a list of items: its colour, its style, and its value (ordinate) at
+/// an item.
+pub(crate) type Series<'a, T> = (RGBColor, CurveStyle, &'a dyn Fn(&T) -> f64);
+
+/// One curve per series, through the points `(x(item), value(item))` of `items` in order.
+pub(crate) fn curves_of<T>(
+    items: &[T],
+    x: impl Fn(&T) -> f64,
+    series: &[Series<'_, T>],
+) -> Vec<Curve> {
+    series
+        .iter()
+        .map(|(color, style, value)| Curve {
+            color: *color,
+            points: items.iter().map(|i| (x(i), value(i))).collect(),
+            style: style.clone(),
+        })
+        .collect()
 }
 
 /// The axes of a panel.
@@ -306,6 +349,16 @@ pub(crate) fn num(v: f64, decimals: usize) -> String {
     trim_number(format!("{v:.decimals$}"))
 }
 
+/// A club speed as the lines of inputs write it: `v` m/s to 2 decimals, then in mph to 1
+/// (`44.7 m/s (100 mph)`).
+pub(crate) fn speed_text(v_m_s: f64) -> String {
+    format!(
+        "{} m/s ({} mph)",
+        num(v_m_s, 2),
+        num(v_m_s / M_S_PER_MPH, 1)
+    )
+}
+
 /// The lowest and highest of a set of values, as [`finite_span`] finds them.
 pub(crate) type Span = (f64, f64);
 
@@ -342,6 +395,72 @@ where
     let r = chart.x_range();
     let x_range = (r.start, r.end);
     Ok((chart, x_range))
+}
+
+/// A pose of the double pendulum as the swing-plane figures draw it: points `(y, x)`, m, with
+/// the hub at the origin.
+pub(crate) trait Pose {
+    /// The hands, `(y, x)`, m.
+    fn hands(&self) -> (f64, f64);
+    /// The club head, `(y, x)`, m.
+    fn head(&self) -> (f64, f64);
+}
+
+impl Pose for ImpactState {
+    fn hands(&self) -> (f64, f64) {
+        (self.hands_y_m, self.hands_x_m)
+    }
+    fn head(&self) -> (f64, f64) {
+        (self.head_y_m, self.head_x_m)
+    }
+}
+
+impl Pose for Sample {
+    fn hands(&self) -> (f64, f64) {
+        (self.hands_y_m, self.hands_x_m)
+    }
+    fn head(&self) -> (f64, f64) {
+        (self.head_y_m, self.head_x_m)
+    }
+}
+
+/// Draws each pose as the arms (hub → hands, grey) and then the club (hands → head, black).
+pub(crate) fn draw_clubs<DB: DrawingBackend, P: Pose>(
+    chart: &mut Chart<'_, DB>,
+    theme: &Theme,
+    poses: &[&P],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let line = theme.line();
+    for p in poses {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), p.hands()],
+            GREY.stroke_width(line),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![p.hands(), p.head()],
+            BLACK.stroke_width(line),
+        )))?;
+    }
+    Ok(())
+}
+
+/// Draws the hub, the fixed pivot at the origin, as a green dot.
+pub(crate) fn draw_hub<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    theme: &Theme,
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    chart.draw_series(std::iter::once(Circle::new(
+        (0.0, 0.0),
+        theme.px(7.0),
+        PAPER_GREEN.filled(),
+    )))?;
+    Ok(())
 }
 
 /// Builds a chart on `area` with labelled, ticked axes. With `equal_aspect` the ranges are
@@ -450,6 +569,23 @@ where
         draw_curve(&mut chart, theme, c)?;
     }
     Ok(())
+}
+
+/// A figure of one line panel (Figs. 4, 9, 13 and 14): [`header_with_legend`], then
+/// [`line_panel`] of `curves` in the plot area.
+pub(crate) fn line_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    titles: (&str, &str),
+    entries: &[LegendEntry],
+    axes: Axes<'_>,
+    curves: &[Curve],
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
+    let theme = Theme::new(root);
+    let plot = header_with_legend(root, &theme, titles, entries)?;
+    line_panel(&plot, &theme, axes, curves)
 }
 
 /// Draws one curve on a chart.

@@ -6,14 +6,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use nearimpact_solver::{ErrorGrid, Fit, FitResult, Measured};
 
-use super::draw::{chart, finite_span, header, num, padded, tick_label, Axes, Theme};
+use super::draw::{
+    chart, finite_span, header, num, padded, speed_text, tick_label, Axes, Theme, M_PER_IN,
+};
 use crate::csv::check_grid;
 use crate::error::RenderError;
-
-/// Metres per inch.
-const M_PER_IN: f64 = 0.0254;
-/// Metres per second per mile per hour.
-const M_S_PER_MPH: f64 = 0.44704;
 /// At most this many colour blocks per axis of a panel: a finer grid is shown at this
 /// resolution, each block coloured by the smallest error among its cells (so the minimum
 /// never disappears), which keeps an SVG of a 4-million-cell fit small.
@@ -121,9 +118,8 @@ where
         &theme,
         "Fit to the measured force and torques (Fig. 15)",
         &format!(
-            "measured at {} m/s ({} mph): F0 = {} N, M0 = {} N m, K0 = {} N m; best E = {} % at δ = {} in, ξ = {}, y/y_max = {}",
-            num(measured.club_speed_m_s, 2),
-            num(measured.club_speed_m_s / M_S_PER_MPH, 1),
+            "measured at {}: F0 = {} N, M0 = {} N m, K0 = {} N m; best E = {} % at δ = {} in, ξ = {}, y/y_max = {}",
+            speed_text(measured.club_speed_m_s),
             num(measured.force_n, 1),
             num(measured.moment_of_force_n_m, 1),
             num(measured.k_alpha_n_m, 1),

@@ -6,13 +6,12 @@ use plotters::prelude::*;
 use nearimpact_solver::{Sample, Simulation};
 
 use super::draw::{
-    arrow, finite_span, header, line_panel, num, swing_plane_chart, with_legend, Axes, Curve,
-    CurveStyle, Glyph, LegendEntry, Theme, GREY, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
+    arrow, curves_of, draw_clubs, draw_hub, finite_span, header_with_legend, line_figure, num,
+    speed_text, swing_plane_chart, Axes, CurveStyle, Glyph, LegendEntry, Pose, Series, Theme, GREY,
+    PAPER_BLUE, PAPER_GREEN, PAPER_RED,
 };
 use crate::error::RenderError;
 
-/// Metres per second per mile per hour.
-const M_S_PER_MPH: f64 = 0.44704;
 /// About this many club positions are drawn in Fig. 10.
 const PATH_POSITIONS: usize = 11;
 /// The longest force arrow, as a fraction of the hub-to-line distance.
@@ -33,9 +32,8 @@ fn samples(sim: &Simulation) -> Result<&[Sample], RenderError> {
 fn inputs(sim: &Simulation) -> String {
     let s = &sim.impact;
     format!(
-        "v = {} m/s ({} mph), δ = {} m, ξ = {}, y/y_max = {}; constant Kθ = {} N m, Kα = {} N m",
-        num(s.club_speed_m_s, 2),
-        num(s.club_speed_m_s / M_S_PER_MPH, 1),
+        "v = {}, δ = {} m, ξ = {}, y/y_max = {}; constant Kθ = {} N m, Kα = {} N m",
+        speed_text(s.club_speed_m_s),
         num(s.delta_m, 4),
         num(s.xi, 3),
         num(s.y_frac, 3),
@@ -85,16 +83,6 @@ where
             s.hands_x_m + m_per_n * s.force_x_n,
         )
     };
-    let area = header(
-        root,
-        &theme,
-        "Club path near impact (Figs. 10–12)",
-        &format!(
-            "{}; club drawn every {} ms",
-            inputs(sim),
-            num(stride as f64 * dt_ms, 2)
-        ),
-    )?;
     let entries = [
         LegendEntry::new(Glyph::Dot(PAPER_GREEN), "hub"),
         LegendEntry::new(Glyph::Line(GREY), "arms: hub → hands"),
@@ -112,7 +100,19 @@ where
             format!("(longest arrow, {} m)", num(arrow_m, 2)),
         ),
     ];
-    let plot = with_legend(&area, &theme, &entries)?;
+    let plot = header_with_legend(
+        root,
+        &theme,
+        (
+            "Club path near impact (Figs. 10–12)",
+            &format!(
+                "{}; club drawn every {} ms",
+                inputs(sim),
+                num(stride as f64 * dt_ms, 2)
+            ),
+        ),
+        &entries,
+    )?;
     let across = finite_span(
         samples
             .iter()
@@ -141,20 +141,11 @@ where
         theme.px(5.0),
         GREY.stroke_width(line),
     ))?;
-    for s in &picks {
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![(0.0, 0.0), (s.hands_y_m, s.hands_x_m)],
-            GREY.stroke_width(line),
-        )))?;
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![(s.hands_y_m, s.hands_x_m), (s.head_y_m, s.head_x_m)],
-            BLACK.stroke_width(line),
-        )))?;
-    }
+    draw_clubs(&mut chart, &theme, &picks)?;
     chart.draw_series(LineSeries::new(
         samples
             .iter()
-            .map(|s| (s.head_y_m, s.head_x_m))
+            .map(|s| s.head())
             .filter(|p| p.0.is_finite() && p.1.is_finite()),
         PAPER_BLUE.stroke_width(line),
     ))?;
@@ -162,28 +153,23 @@ where
     chart.draw_series(
         picks
             .iter()
-            .map(|s| Circle::new((s.hands_y_m, s.hands_x_m), theme.px(4.0), hands_style)),
+            .map(|s| Circle::new(s.hands(), theme.px(4.0), hands_style)),
     )?;
     let force = FORCE_ORANGE.stroke_width(line);
     for s in &picks {
-        arrow(&mut chart, ((s.hands_y_m, s.hands_x_m), tip(s)), force)?;
+        arrow(&mut chart, (s.hands(), tip(s)), force)?;
     }
     chart.draw_series(std::iter::once(Circle::new(
         (sim.impact.head_y_m, sim.impact.head_x_m),
         theme.px(7.0),
         BLACK.filled(),
     )))?;
-    chart.draw_series(std::iter::once(Circle::new(
-        (0.0, 0.0),
-        theme.px(7.0),
-        PAPER_GREEN.filled(),
-    )))?;
-    Ok(())
+    draw_hub(&mut chart, &theme)
 }
 
-/// Points `(t in ms, value)` of every sample.
-fn over_time(samples: &[Sample], value: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
-    samples.iter().map(|s| (1000.0 * s.t_s, value(s))).collect()
+/// The abscissa of Figs. 13–14: the time from impact, ms.
+fn time_ms(s: &Sample) -> f64 {
+    1000.0 * s.t_s
 }
 
 const TIME_LABEL: &str = "t, time from impact (ms)";
@@ -198,38 +184,32 @@ where
     DB::ErrorType: 'static,
 {
     let samples = samples(sim)?;
-    let theme = Theme::new(root);
-    let area = header(
+    line_figure(
         root,
-        &theme,
-        "Force on the club at the hands: theory and inverse dynamics (Fig. 13)",
-        &inputs(sim),
-    )?;
-    let entries = [
-        LegendEntry::new(Glyph::Line(PAPER_BLUE), "F_x theory"),
-        LegendEntry::new(Glyph::Circle(PAPER_BLUE), "F_x inverse dynamics"),
-        LegendEntry::new(Glyph::Line(PAPER_RED), "F_y theory"),
-        LegendEntry::new(Glyph::Circle(PAPER_RED), "F_y inverse dynamics"),
-    ];
-    let plot = with_legend(&area, &theme, &entries)?;
-    let curve = |color, style, value: fn(&Sample) -> f64| Curve {
-        color,
-        points: over_time(samples, value),
-        style,
-    };
-    line_panel(
-        &plot,
-        &theme,
+        (
+            "Force on the club at the hands: theory and inverse dynamics (Fig. 13)",
+            &inputs(sim),
+        ),
+        &[
+            LegendEntry::new(Glyph::Line(PAPER_BLUE), "F_x theory"),
+            LegendEntry::new(Glyph::Circle(PAPER_BLUE), "F_x inverse dynamics"),
+            LegendEntry::new(Glyph::Line(PAPER_RED), "F_y theory"),
+            LegendEntry::new(Glyph::Circle(PAPER_RED), "F_y inverse dynamics"),
+        ],
         Axes {
             x_label: TIME_LABEL,
             y_label: "force on the club (N)",
         },
-        &[
-            curve(PAPER_BLUE, CurveStyle::Solid, |s| s.force_x_n),
-            curve(PAPER_RED, CurveStyle::Solid, |s| s.force_y_n),
-            curve(PAPER_BLUE, CurveStyle::Circles, |s| s.inv_force_x_n),
-            curve(PAPER_RED, CurveStyle::Circles, |s| s.inv_force_y_n),
-        ],
+        &curves_of(
+            samples,
+            time_ms,
+            &[
+                (PAPER_BLUE, CurveStyle::Solid, &|s| s.force_x_n),
+                (PAPER_RED, CurveStyle::Solid, &|s| s.force_y_n),
+                (PAPER_BLUE, CurveStyle::Circles, &|s| s.inv_force_x_n),
+                (PAPER_RED, CurveStyle::Circles, &|s| s.inv_force_y_n),
+            ],
+        ),
     )
 }
 
@@ -244,42 +224,31 @@ where
     DB::ErrorType: 'static,
 {
     let samples = samples(sim)?;
-    let theme = Theme::new(root);
-    let area = header(
-        root,
-        &theme,
-        "Torques about the club's centre of mass (Fig. 14)",
-        &inputs(sim),
-    )?;
-    let entries = [
-        LegendEntry::new(Glyph::Line(PAPER_RED), "Mα, moment of force"),
-        LegendEntry::new(Glyph::Line(PAPER_BLUE), "Kα, couple"),
-        LegendEntry::new(Glyph::Line(BLACK), "Tα = I2,cm φ̈, total"),
-        LegendEntry::new(Glyph::Circle(BLACK), "Mα + Kα (inverse dynamics)"),
-    ];
-    let plot = with_legend(&area, &theme, &entries)?;
     let k_alpha = sim.couples.k_alpha_n_m;
-    let line = |color, points| Curve {
-        color,
-        points,
-        style: CurveStyle::Solid,
-    };
-    line_panel(
-        &plot,
-        &theme,
+    let series: [Series<Sample>; 4] = [
+        (PAPER_RED, CurveStyle::Solid, &|s| s.moment_of_force_n_m),
+        (PAPER_BLUE, CurveStyle::Solid, &|_| k_alpha),
+        (BLACK, CurveStyle::Solid, &|s| s.club_torque_n_m),
+        (BLACK, CurveStyle::Circles, &|s| {
+            s.inv_moment_of_force_n_m + k_alpha
+        }),
+    ];
+    line_figure(
+        root,
+        (
+            "Torques about the club's centre of mass (Fig. 14)",
+            &inputs(sim),
+        ),
+        &[
+            LegendEntry::new(Glyph::Line(PAPER_RED), "Mα, moment of force"),
+            LegendEntry::new(Glyph::Line(PAPER_BLUE), "Kα, couple"),
+            LegendEntry::new(Glyph::Line(BLACK), "Tα = I2,cm φ̈, total"),
+            LegendEntry::new(Glyph::Circle(BLACK), "Mα + Kα (inverse dynamics)"),
+        ],
         Axes {
             x_label: TIME_LABEL,
             y_label: "torque about the centre of mass (N m)",
         },
-        &[
-            line(PAPER_RED, over_time(samples, |s| s.moment_of_force_n_m)),
-            line(PAPER_BLUE, over_time(samples, |_| k_alpha)),
-            line(BLACK, over_time(samples, |s| s.club_torque_n_m)),
-            Curve {
-                color: BLACK,
-                points: over_time(samples, |s| s.inv_moment_of_force_n_m + k_alpha),
-                style: CurveStyle::Circles,
-            },
-        ],
+        &curves_of(samples, time_ms, &series),
     )
 }

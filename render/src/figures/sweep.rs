@@ -9,15 +9,12 @@ use plotters::prelude::*;
 use nearimpact_solver::{ImpactState, Model};
 
 use super::draw::{
-    curve_color, finite_span, header, line_panel, num, swing_plane_chart, with_legend, Axes, Curve,
-    CurveStyle, Glyph, LegendEntry, Theme, GREY, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
+    curve_color, curves_of, draw_clubs, draw_hub, finite_span, header_with_legend, line_figure,
+    line_panel, num, speed_text, swing_plane_chart, Axes, Curve, CurveStyle, Glyph, LegendEntry,
+    Pose, Series, Theme, GREY, M_PER_IN, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
 };
 use crate::error::RenderError;
 
-/// Metres per inch.
-const M_PER_IN: f64 = 0.0254;
-/// Metres per second per mile per hour.
-const M_S_PER_MPH: f64 = 0.44704;
 /// Two rows belong to one sweep when their speeds and `δ` agree to this relative tolerance.
 const SAME_SWEEP_REL: f64 = 1e-9;
 /// Most curves named one by one in a legend; beyond it the legend names the first and last.
@@ -93,9 +90,8 @@ impl<'a> Sweep<'a> {
     fn inputs(&self) -> String {
         let s = self.first;
         format!(
-            "v = {} m/s ({} mph), δ = {} m ({} in), x_L = {} m, y_max = {} m",
-            num(s.club_speed_m_s, 2),
-            num(s.club_speed_m_s / M_S_PER_MPH, 1),
+            "v = {}, δ = {} m ({} in), x_L = {} m, y_max = {} m",
+            speed_text(s.club_speed_m_s),
             num(s.delta_m, 4),
             num(s.delta_m / M_PER_IN, 2),
             num(s.hub_to_line_m, 3),
@@ -192,15 +188,6 @@ where
         .collect();
     picks.dedup_by(|a, b| std::ptr::eq(*a, *b));
     let s = sweep.first;
-    let area = header(
-        root,
-        &theme,
-        "Where the club head can meet the target line (Fig. 3)",
-        &format!(
-            "{} — hands (red) always ahead of the head (blue)",
-            sweep.inputs()
-        ),
-    )?;
     let entries = [
         LegendEntry::new(Glyph::Dot(PAPER_GREEN), "hub (fixed pivot)"),
         LegendEntry::new(Glyph::Line(GREY), "arms: hub → hands"),
@@ -211,7 +198,18 @@ where
         LegendEntry::new(Glyph::Line(GREY), "target line x = x_L"),
         LegendEntry::new(Glyph::Thick(PAPER_BLUE), "accessible: 0 ≤ y ≤ y_max"),
     ];
-    let plot = with_legend(&area, &theme, &entries)?;
+    let plot = header_with_legend(
+        root,
+        &theme,
+        (
+            "Where the club head can meet the target line (Fig. 3)",
+            &format!(
+                "{} — hands (red) always ahead of the head (blue)",
+                sweep.inputs()
+            ),
+        ),
+        &entries,
+    )?;
     let across = finite_span(
         curve
             .iter()
@@ -240,18 +238,9 @@ where
         vec![(0.0, s.hub_to_line_m), (s.y_max_m, s.hub_to_line_m)],
         PAPER_BLUE.mix(0.5).stroke_width(3 * line),
     )))?;
-    for r in &picks {
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![(0.0, 0.0), (r.hands_y_m, r.hands_x_m)],
-            GREY.stroke_width(line),
-        )))?;
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![(r.hands_y_m, r.hands_x_m), (r.head_y_m, r.head_x_m)],
-            BLACK.stroke_width(line),
-        )))?;
-    }
+    draw_clubs(&mut chart, &theme, &picks)?;
     chart.draw_series(DashedLineSeries::new(
-        curve.iter().map(|r| (r.hands_y_m, r.hands_x_m)),
+        curve.iter().map(|r| r.hands()),
         theme.px(6.0),
         theme.px(4.0),
         PAPER_RED.stroke_width(line),
@@ -260,19 +249,14 @@ where
     chart.draw_series(
         picks
             .iter()
-            .map(|r| Circle::new((r.hands_y_m, r.hands_x_m), dot, PAPER_RED.filled())),
+            .map(|r| Circle::new(r.hands(), dot, PAPER_RED.filled())),
     )?;
     chart.draw_series(
         picks
             .iter()
-            .map(|r| Circle::new((r.head_y_m, r.head_x_m), dot, PAPER_BLUE.filled())),
+            .map(|r| Circle::new(r.head(), dot, PAPER_BLUE.filled())),
     )?;
-    chart.draw_series(std::iter::once(Circle::new(
-        (0.0, 0.0),
-        theme.px(7.0),
-        PAPER_GREEN.filled(),
-    )))?;
-    Ok(())
+    draw_hub(&mut chart, &theme)
 }
 
 /// Fig. 4: `θ̇` and `φ̇` against `y / y_max`. At impact they depend on the speed and the pose
@@ -286,35 +270,28 @@ where
     DB::ErrorType: 'static,
 {
     let sweep = Sweep::new(rows)?;
-    let theme = Theme::new(root);
-    let area = header(
+    line_figure(
         root,
-        &theme,
-        "Angular speeds at impact (Fig. 4)",
-        &format!("{} — independent of ξ", sweep.inputs()),
-    )?;
-    let entries = [
-        LegendEntry::new(Glyph::Line(PAPER_BLUE), "φ̇, the club"),
-        LegendEntry::new(Glyph::Line(PAPER_RED), "θ̇, the arms"),
-    ];
-    let plot = with_legend(&area, &theme, &entries)?;
-    let rows = &sweep.curves[0].rows;
-    let curve = |color, value: fn(&ImpactState) -> f64| Curve {
-        color,
-        points: rows.iter().map(|r| (r.y_frac, value(r))).collect(),
-        style: CurveStyle::Solid,
-    };
-    line_panel(
-        &plot,
-        &theme,
+        (
+            "Angular speeds at impact (Fig. 4)",
+            &format!("{} — independent of ξ", sweep.inputs()),
+        ),
+        &[
+            LegendEntry::new(Glyph::Line(PAPER_BLUE), "φ̇, the club"),
+            LegendEntry::new(Glyph::Line(PAPER_RED), "θ̇, the arms"),
+        ],
         Axes {
             x_label: Y_FRAC_LABEL,
             y_label: "angular speed (rad/s)",
         },
-        &[
-            curve(PAPER_BLUE, |r| r.phi_dot_rad_s),
-            curve(PAPER_RED, |r| r.theta_dot_rad_s),
-        ],
+        &curves_of(
+            &sweep.curves[0].rows,
+            |r| r.y_frac,
+            &[
+                (PAPER_BLUE, CurveStyle::Solid, &|r| r.phi_dot_rad_s),
+                (PAPER_RED, CurveStyle::Solid, &|r| r.theta_dot_rad_s),
+            ],
+        ),
     )
 }
 
@@ -330,8 +307,7 @@ where
 {
     let sweep = Sweep::new(rows)?;
     let theme = Theme::new(root);
-    let area = header(root, &theme, title, &sweep.inputs())?;
-    let plot = with_legend(&area, &theme, &sweep.xi_legend())?;
+    let plot = header_with_legend(root, &theme, (title, &sweep.inputs()), &sweep.xi_legend())?;
     let (_, h) = plot.dim_in_pixel();
     let (upper, lower) = plot.split_vertically(h / 2);
     for (panel, (y_label, value)) in [(&upper, top), (&lower, bottom)] {
@@ -393,15 +369,8 @@ where
     DB::ErrorType: 'static,
 {
     let sweep = Sweep::new(rows)?;
-    let theme = Theme::new(root);
     let curve = sweep.nearest_circle();
     let rows = &curve.rows;
-    let area = header(
-        root,
-        &theme,
-        "Torques on the club in the frame of the hands, eq. 51 (Fig. 9)",
-        &format!("{}, ξ = {}", sweep.inputs(), xi_label(curve.xi)),
-    )?;
     let squaring = rows.iter().any(|r| r.squaring_torque_n_m != 0.0);
     let mut entries = vec![
         LegendEntry::new(Glyph::Line(BLACK), "B φ̈, total"),
@@ -416,41 +385,38 @@ where
         ));
     }
     entries.push(LegendEntry::new(Glyph::Circle(BLACK), "sum of the terms"));
-    let plot = with_legend(&area, &theme, &entries)?;
     let b = model.b_kg_m2();
-    let points = |value: &dyn Fn(&ImpactState) -> f64| -> Vec<(f64, f64)> {
-        rows.iter().map(|r| (r.y_frac, value(r))).collect()
+    let total = |r: &&ImpactState| b * r.phi_ddot_rad_s2;
+    let euler = |r: &&ImpactState| r.euler_torque_n_m;
+    let centrifugal = |r: &&ImpactState| r.centrifugal_torque_n_m;
+    let couple = |r: &&ImpactState| r.k_alpha_n_m;
+    let face = |r: &&ImpactState| r.squaring_torque_n_m;
+    // eq. 51 (with the section IX.C term): B φ̈ = −C cos α θ̈ + C sin α θ̇² + Kα − Is (φ̈ − θ̈)
+    let sum = |r: &&ImpactState| {
+        r.euler_torque_n_m + r.centrifugal_torque_n_m + r.k_alpha_n_m + r.squaring_torque_n_m
     };
-    let line = |color, value: &dyn Fn(&ImpactState) -> f64| Curve {
-        color,
-        points: points(value),
-        style: CurveStyle::Solid,
-    };
-    let mut curves = vec![
-        line(BLACK, &|r| b * r.phi_ddot_rad_s2),
-        line(PAPER_RED, &|r| r.euler_torque_n_m),
-        line(PAPER_GREEN, &|r| r.centrifugal_torque_n_m),
-        line(PAPER_BLUE, &|r| r.k_alpha_n_m),
+    let mut series: Vec<Series<&ImpactState>> = vec![
+        (BLACK, CurveStyle::Solid, &total),
+        (PAPER_RED, CurveStyle::Solid, &euler),
+        (PAPER_GREEN, CurveStyle::Solid, &centrifugal),
+        (PAPER_BLUE, CurveStyle::Solid, &couple),
     ];
     if squaring {
-        curves.push(line(PALETTE_PURPLE, &|r| r.squaring_torque_n_m));
+        series.push((PALETTE_PURPLE, CurveStyle::Solid, &face));
     }
-    curves.push(Curve {
-        color: BLACK,
-        // eq. 51 (with the section IX.C term): B φ̈ = −C cos α θ̈ + C sin α θ̇² + Kα − Is (φ̈ − θ̈)
-        points: points(&|r| {
-            r.euler_torque_n_m + r.centrifugal_torque_n_m + r.k_alpha_n_m + r.squaring_torque_n_m
-        }),
-        style: CurveStyle::Circles,
-    });
-    line_panel(
-        &plot,
-        &theme,
+    series.push((BLACK, CurveStyle::Circles, &sum));
+    line_figure(
+        root,
+        (
+            "Torques on the club in the frame of the hands, eq. 51 (Fig. 9)",
+            &format!("{}, ξ = {}", sweep.inputs(), xi_label(curve.xi)),
+        ),
+        &entries,
         Axes {
             x_label: Y_FRAC_LABEL,
             y_label: "torque about the hands (N m)",
         },
-        &curves,
+        &curves_of(rows, |r| r.y_frac, &series),
     )
 }
 
