@@ -17,7 +17,7 @@ use crate::negotiate::{negotiate, Offer, SimulateFigure};
 use crate::routes::run_blocking;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_from;
-use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::schema::{solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
 
 /// A simulation: a swing, a window of time around impact, and optionally the couples.
@@ -75,134 +75,67 @@ pub struct SimulateResponse {
     pub samples: Vec<Sample>,
 }
 
-/// The club at one instant of a simulation: the theory's values, and the inverse-dynamics
-/// recovery (`inv_*`) computed from the sampled motion alone, as from motion capture.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-pub struct Sample {
-    /// Time from impact, s.
-    pub t_s: f64,
-    /// `θ`, the proximal arm's angle from the x axis, rad.
-    pub theta_rad: f64,
-    /// `φ`, the club's angle from the x axis, rad.
-    pub phi_rad: f64,
-    /// `α = θ − φ`, the release angle, rad.
-    pub alpha_rad: f64,
-    /// `θ̇`, rad/s.
-    pub theta_dot_rad_s: f64,
-    /// `φ̇`, rad/s.
-    pub phi_dot_rad_s: f64,
-    /// `θ̈` from the equations of motion, rad/s².
-    pub theta_ddot_rad_s2: f64,
-    /// `φ̈` from the equations of motion, rad/s².
-    pub phi_ddot_rad_s2: f64,
-    /// The hands, x, m.
-    pub hands_x_m: f64,
-    /// The hands, y, m.
-    pub hands_y_m: f64,
-    /// The club head, x, m.
-    pub head_x_m: f64,
-    /// The club head, y, m.
-    pub head_y_m: f64,
-    /// The club's centre of mass, x, m.
-    pub cm_x_m: f64,
-    /// The club's centre of mass, y, m.
-    pub cm_y_m: f64,
-    /// The club head's speed, m/s.
-    pub head_speed_m_s: f64,
-    /// `head_x_m − hub_to_line_m`: how far the head is off the target line, m (negative =
-    /// on the hub's side).
-    pub head_offset_m: f64,
-    /// Theory (eqs. 52–55): the force on the club at the hands, x, N.
-    pub force_x_n: f64,
-    /// Theory: the force at the hands, y, N.
-    pub force_y_n: f64,
-    /// Theory: `|F|`, N.
-    pub force_n: f64,
-    /// Theory: `Mα`, the moment of the force about the club's centre of mass, N m.
-    pub moment_of_force_n_m: f64,
-    /// Theory: `Tα = I2,cm φ̈`, the club's total torque about its centre of mass, N m.
-    pub club_torque_n_m: f64,
-    /// The conserved energy `KE − Kθ θ + Kα α`, J: constant along an exact motion.
-    pub energy_j: f64,
-    /// Inverse dynamics: `M2 r̈_cm`, x, from finite differences of the sampled centre of
-    /// mass, N.
-    pub inv_force_x_n: f64,
-    /// Inverse dynamics: the force, y, N.
-    pub inv_force_y_n: f64,
-    /// Inverse dynamics: `Mα` from the recovered force and the sampled shaft, N m.
-    pub inv_moment_of_force_n_m: f64,
-    /// Inverse dynamics: `Tα = I2,cm φ̈` with `φ̈` from finite differences, N m.
-    pub inv_club_torque_n_m: f64,
-    /// Inverse dynamics: `Kα = Tα − Mα`, N m.
-    pub inv_k_alpha_n_m: f64,
-}
-
-impl From<&solver::Sample> for Sample {
-    fn from(s: &solver::Sample) -> Self {
-        Sample {
-            t_s: s.t_s,
-            theta_rad: s.theta_rad,
-            phi_rad: s.phi_rad,
-            alpha_rad: s.alpha_rad,
-            theta_dot_rad_s: s.theta_dot_rad_s,
-            phi_dot_rad_s: s.phi_dot_rad_s,
-            theta_ddot_rad_s2: s.theta_ddot_rad_s2,
-            phi_ddot_rad_s2: s.phi_ddot_rad_s2,
-            hands_x_m: s.hands_x_m,
-            hands_y_m: s.hands_y_m,
-            head_x_m: s.head_x_m,
-            head_y_m: s.head_y_m,
-            cm_x_m: s.cm_x_m,
-            cm_y_m: s.cm_y_m,
-            head_speed_m_s: s.head_speed_m_s,
-            head_offset_m: s.head_offset_m,
-            force_x_n: s.force_x_n,
-            force_y_n: s.force_y_n,
-            force_n: s.force_n,
-            moment_of_force_n_m: s.moment_of_force_n_m,
-            club_torque_n_m: s.club_torque_n_m,
-            energy_j: s.energy_j,
-            inv_force_x_n: s.inv_force_x_n,
-            inv_force_y_n: s.inv_force_y_n,
-            inv_moment_of_force_n_m: s.inv_moment_of_force_n_m,
-            inv_club_torque_n_m: s.inv_club_torque_n_m,
-            inv_k_alpha_n_m: s.inv_k_alpha_n_m,
-        }
-    }
-}
-
-impl Sample {
-    /// The first field that is not a finite number.
-    fn non_finite_field(&self) -> Option<&'static str> {
-        first_non_finite([
-            ("t_s", self.t_s),
-            ("theta_rad", self.theta_rad),
-            ("phi_rad", self.phi_rad),
-            ("alpha_rad", self.alpha_rad),
-            ("theta_dot_rad_s", self.theta_dot_rad_s),
-            ("phi_dot_rad_s", self.phi_dot_rad_s),
-            ("theta_ddot_rad_s2", self.theta_ddot_rad_s2),
-            ("phi_ddot_rad_s2", self.phi_ddot_rad_s2),
-            ("hands_x_m", self.hands_x_m),
-            ("hands_y_m", self.hands_y_m),
-            ("head_x_m", self.head_x_m),
-            ("head_y_m", self.head_y_m),
-            ("cm_x_m", self.cm_x_m),
-            ("cm_y_m", self.cm_y_m),
-            ("head_speed_m_s", self.head_speed_m_s),
-            ("head_offset_m", self.head_offset_m),
-            ("force_x_n", self.force_x_n),
-            ("force_y_n", self.force_y_n),
-            ("force_n", self.force_n),
-            ("moment_of_force_n_m", self.moment_of_force_n_m),
-            ("club_torque_n_m", self.club_torque_n_m),
-            ("energy_j", self.energy_j),
-            ("inv_force_x_n", self.inv_force_x_n),
-            ("inv_force_y_n", self.inv_force_y_n),
-            ("inv_moment_of_force_n_m", self.inv_moment_of_force_n_m),
-            ("inv_club_torque_n_m", self.inv_club_torque_n_m),
-            ("inv_k_alpha_n_m", self.inv_k_alpha_n_m),
-        ])
+solver_record! {
+    /// The club at one instant of a simulation: the theory's values, and the inverse-dynamics
+    /// recovery (`inv_*`) computed from the sampled motion alone, as from motion capture.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+    pub struct Sample from solver::Sample {
+        /// Time from impact, s.
+        t_s,
+        /// `θ`, the proximal arm's angle from the x axis, rad.
+        theta_rad,
+        /// `φ`, the club's angle from the x axis, rad.
+        phi_rad,
+        /// `α = θ − φ`, the release angle, rad.
+        alpha_rad,
+        /// `θ̇`, rad/s.
+        theta_dot_rad_s,
+        /// `φ̇`, rad/s.
+        phi_dot_rad_s,
+        /// `θ̈` from the equations of motion, rad/s².
+        theta_ddot_rad_s2,
+        /// `φ̈` from the equations of motion, rad/s².
+        phi_ddot_rad_s2,
+        /// The hands, x, m.
+        hands_x_m,
+        /// The hands, y, m.
+        hands_y_m,
+        /// The club head, x, m.
+        head_x_m,
+        /// The club head, y, m.
+        head_y_m,
+        /// The club's centre of mass, x, m.
+        cm_x_m,
+        /// The club's centre of mass, y, m.
+        cm_y_m,
+        /// The club head's speed, m/s.
+        head_speed_m_s,
+        /// `head_x_m − hub_to_line_m`: how far the head is off the target line, m (negative =
+        /// on the hub's side).
+        head_offset_m,
+        /// Theory (eqs. 52–55): the force on the club at the hands, x, N.
+        force_x_n,
+        /// Theory: the force at the hands, y, N.
+        force_y_n,
+        /// Theory: `|F|`, N.
+        force_n,
+        /// Theory: `Mα`, the moment of the force about the club's centre of mass, N m.
+        moment_of_force_n_m,
+        /// Theory: `Tα = I2,cm φ̈`, the club's total torque about its centre of mass, N m.
+        club_torque_n_m,
+        /// The conserved energy `KE − Kθ θ + Kα α`, J: constant along an exact motion.
+        energy_j,
+        /// Inverse dynamics: `M2 r̈_cm`, x, from finite differences of the sampled centre of
+        /// mass, N.
+        inv_force_x_n,
+        /// Inverse dynamics: the force, y, N.
+        inv_force_y_n,
+        /// Inverse dynamics: `Mα` from the recovered force and the sampled shaft, N m.
+        inv_moment_of_force_n_m,
+        /// Inverse dynamics: `Tα = I2,cm φ̈` with `φ̈` from finite differences, N m.
+        inv_club_torque_n_m,
+        /// Inverse dynamics: `Kα = Tα − Mα`, N m.
+        inv_k_alpha_n_m,
     }
 }
 

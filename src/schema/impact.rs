@@ -6,113 +6,83 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
 use crate::schema::model::MODEL_FIELDS;
+use crate::schema::solver_record;
 use crate::schema::swing::SwingInput;
 
-/// Defines [`ImpactState`] from one list of its numbers, with their docs, in the order of the
-/// record, and from the same list its conversion from the solver's record, [`NUMBER_NAMES`] and
-/// `ImpactState::number_values`: the list is written once.
-macro_rules! impact_state {
-    ($( $(#[doc = $doc:expr])* $field:ident ),+ $(,)?) => {
-        /// Everything the model says about the club at impact, as one flat record (flat so that it
-        /// is also a CSV row). SI units; angles from the x axis, which points from the hub
-        /// perpendicular to the target line; y points along the line, in the direction the head moves.
-        #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-        pub struct ImpactState {
-            $( $(#[doc = $doc])* pub $field: f64, )+
-            /// `θ̈ ≤ 0` and `φ̈ ≥ 0`: the arms slow while the club speeds up, as golfers can do.
-            pub realizable: bool,
-        }
-
-        impl From<&solver::ImpactState> for ImpactState {
-            fn from(s: &solver::ImpactState) -> Self {
-                ImpactState {
-                    $( $field: s.$field, )+
-                    realizable: s.realizable,
-                }
-            }
-        }
-
-        /// The numbers of an `ImpactState`: every field but `realizable`.
-        const NUMBERS: usize = [$(stringify!($field)),+].len();
-
-        /// The JSON names of the numbers, in the record's order.
-        const NUMBER_NAMES: [&str; NUMBERS] = [$(stringify!($field)),+];
-
-        impl ImpactState {
-            /// The numbers, in the order of [`NUMBER_NAMES`].
-            fn number_values(&self) -> [f64; NUMBERS] {
-                [$(self.$field),+]
-            }
-        }
-    };
-}
-
-impact_state! {
-    /// `v`, club-head speed at impact, m/s.
-    club_speed_m_s,
-    /// `δ`, how far inside full extension the target line lies, m.
-    delta_m,
-    /// `ξ = R_c / x_L`, the path's radius of curvature in units of `x_L`; dimensionless.
-    xi,
-    /// `y`, the head's position along the target line, m.
-    y_m,
-    /// `y / y_max`, dimensionless.
-    y_frac,
-    /// `y_max = sqrt(2 R1 δ − δ²)`, the end of the accessible target line, m.
-    y_max_m,
-    /// `x_L = R1 + R2 − δ`, the distance from the hub to the target line, m.
-    hub_to_line_m,
-    /// `R_c = ξ x_L`, the radius of curvature of the head's path at impact, m.
-    radius_of_curvature_m,
-    /// `θ`, the proximal arm's angle from the x axis, rad (positive at impact).
-    theta_rad,
-    /// `φ`, the club's angle from the x axis, rad (negative before the end of the line).
-    phi_rad,
-    /// `α = θ − φ`, the release angle, rad (positive while the hands lead the head).
-    alpha_rad,
-    /// `θ̇`, the proximal arm's angular speed, rad/s.
-    theta_dot_rad_s,
-    /// `φ̇`, the club's angular speed, rad/s.
-    phi_dot_rad_s,
-    /// `θ̈`, the proximal arm's angular acceleration, rad/s² (≤ 0 when realizable).
-    theta_ddot_rad_s2,
-    /// `φ̈`, the club's angular acceleration, rad/s² (≥ 0 when realizable).
-    phi_ddot_rad_s2,
-    /// `Kθ`, the constant couple at the hub that increases `θ`, N m.
-    k_theta_n_m,
-    /// `Kα`, the constant couple at the hands that increases `φ` relative to `θ`
-    /// (MacKenzie's couple; negative across the realizable region), N m.
-    k_alpha_n_m,
-    /// `F_x`, the force the golfer applies to the club at the hands, x component, N.
-    force_x_n,
-    /// `F_y`, the force at the hands, y component, N.
-    force_y_n,
-    /// `|F|`, the magnitude of the force at the hands, N.
-    force_n,
-    /// `Mα`, the moment of the force at the hands about the club's centre of mass
-    /// (MacKenzie's moment of force), N m.
-    moment_of_force_n_m,
-    /// `Tα = I2,cm φ̈`, the club's total torque about its centre of mass
-    /// (= `moment_of_force_n_m + k_alpha_n_m`), N m.
-    club_torque_n_m,
-    /// `−C cos α θ̈`, the Euler torque in the frame of the hands (eq. 51), N m.
-    euler_torque_n_m,
-    /// `C sin α θ̇²`, the centrifugal torque in the frame of the hands (eq. 51), N m.
-    centrifugal_torque_n_m,
-    /// `−Is (φ̈ − θ̈)`, the face-squaring torque of section IX.C (0 when `Is` = 0), N m.
-    squaring_torque_n_m,
-    /// The hands (the hinge), x, m.
-    hands_x_m,
-    /// The hands, y, m.
-    hands_y_m,
-    /// The club head, x, m (equals `hub_to_line_m`).
-    head_x_m,
-    /// The club head, y, m (equals `y_m`).
-    head_y_m,
-    /// The club's centre of mass, x, m.
-    cm_x_m,
-    /// The club's centre of mass, y, m.
-    cm_y_m,
+solver_record! {
+    /// Everything the model says about the club at impact, as one flat record (flat so that it
+    /// is also a CSV row). SI units; angles from the x axis, which points from the hub
+    /// perpendicular to the target line; y points along the line, in the direction the head moves.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+    pub struct ImpactState from solver::ImpactState {
+        /// `v`, club-head speed at impact, m/s.
+        club_speed_m_s,
+        /// `δ`, how far inside full extension the target line lies, m.
+        delta_m,
+        /// `ξ = R_c / x_L`, the path's radius of curvature in units of `x_L`; dimensionless.
+        xi,
+        /// `y`, the head's position along the target line, m.
+        y_m,
+        /// `y / y_max`, dimensionless.
+        y_frac,
+        /// `y_max = sqrt(2 R1 δ − δ²)`, the end of the accessible target line, m.
+        y_max_m,
+        /// `x_L = R1 + R2 − δ`, the distance from the hub to the target line, m.
+        hub_to_line_m,
+        /// `R_c = ξ x_L`, the radius of curvature of the head's path at impact, m.
+        radius_of_curvature_m,
+        /// `θ`, the proximal arm's angle from the x axis, rad (positive at impact).
+        theta_rad,
+        /// `φ`, the club's angle from the x axis, rad (negative before the end of the line).
+        phi_rad,
+        /// `α = θ − φ`, the release angle, rad (positive while the hands lead the head).
+        alpha_rad,
+        /// `θ̇`, the proximal arm's angular speed, rad/s.
+        theta_dot_rad_s,
+        /// `φ̇`, the club's angular speed, rad/s.
+        phi_dot_rad_s,
+        /// `θ̈`, the proximal arm's angular acceleration, rad/s² (≤ 0 when realizable).
+        theta_ddot_rad_s2,
+        /// `φ̈`, the club's angular acceleration, rad/s² (≥ 0 when realizable).
+        phi_ddot_rad_s2,
+        /// `Kθ`, the constant couple at the hub that increases `θ`, N m.
+        k_theta_n_m,
+        /// `Kα`, the constant couple at the hands that increases `φ` relative to `θ`
+        /// (MacKenzie's couple; negative across the realizable region), N m.
+        k_alpha_n_m,
+        /// `F_x`, the force the golfer applies to the club at the hands, x component, N.
+        force_x_n,
+        /// `F_y`, the force at the hands, y component, N.
+        force_y_n,
+        /// `|F|`, the magnitude of the force at the hands, N.
+        force_n,
+        /// `Mα`, the moment of the force at the hands about the club's centre of mass
+        /// (MacKenzie's moment of force), N m.
+        moment_of_force_n_m,
+        /// `Tα = I2,cm φ̈`, the club's total torque about its centre of mass
+        /// (= `moment_of_force_n_m + k_alpha_n_m`), N m.
+        club_torque_n_m,
+        /// `−C cos α θ̈`, the Euler torque in the frame of the hands (eq. 51), N m.
+        euler_torque_n_m,
+        /// `C sin α θ̇²`, the centrifugal torque in the frame of the hands (eq. 51), N m.
+        centrifugal_torque_n_m,
+        /// `−Is (φ̈ − θ̈)`, the face-squaring torque of section IX.C (0 when `Is` = 0), N m.
+        squaring_torque_n_m,
+        /// The hands (the hinge), x, m.
+        hands_x_m,
+        /// The hands, y, m.
+        hands_y_m,
+        /// The club head, x, m (equals `hub_to_line_m`).
+        head_x_m,
+        /// The club head, y, m (equals `y_m`).
+        head_y_m,
+        /// The club's centre of mass, x, m.
+        cm_x_m,
+        /// The club's centre of mass, y, m.
+        cm_y_m,
+    }
+    /// `θ̈ ≤ 0` and `φ̈ ≥ 0`: the arms slow while the club speeds up, as golfers can do.
+    realizable: bool,
 }
 
 /// The name of the first of `values` that is NaN or infinite.
@@ -126,20 +96,6 @@ pub(crate) fn first_non_finite<const N: usize>(
 }
 
 impl ImpactState {
-    /// The first field that is not a finite number. Valid inputs of absurd size (a club
-    /// 10¹⁵⁰ m long) overflow `f64`; the service answers those with an error, never with
-    /// a `null` where a number belongs.
-    pub(crate) fn non_finite_field(&self) -> Option<&'static str> {
-        first_non_finite(self.numbers())
-    }
-
-    /// Every field but `realizable`, by its JSON name, in the order of the struct (which is
-    /// the order serde writes them in).
-    fn numbers(&self) -> [(&'static str, f64); NUMBERS] {
-        let values = self.number_values();
-        std::array::from_fn(|i| (NUMBER_NAMES[i], values[i]))
-    }
-
     /// The JSON object serde writes for this state, byte for byte (a test holds the two to
     /// it), written straight into `out`: the answer to `GET /couples` is mostly this object,
     /// and serde's general path spends as long on the names and the punctuation as on the
@@ -171,6 +127,9 @@ impl ImpactState {
     }
 }
 
+/// The numbers of an `ImpactState`: every field but `realizable`.
+const NUMBERS: usize = ImpactState::NUMBER_NAMES.len();
+
 /// The room for one name in [`JSON_KEYS`], bytes.
 const KEY_SLOT: usize = 32;
 
@@ -180,7 +139,7 @@ const JSON_KEYS: [([u8; KEY_SLOT], usize); NUMBERS] = {
     let mut keys = [([0; KEY_SLOT], 0); NUMBERS];
     let mut i = 0;
     while i < NUMBERS {
-        let name = NUMBER_NAMES[i].as_bytes();
+        let name = ImpactState::NUMBER_NAMES[i].as_bytes();
         let slot = &mut keys[i].0;
         slot[0] = b',';
         slot[1] = b'"';
