@@ -1,13 +1,18 @@
 //! The compiled binary's shutdown: on SIGTERM it closes its listener, lets the requests in
 //! flight finish within the grace period, and exits 0; and its log lines carry request ids.
 
-use std::io::{BufRead, BufReader, Read, Write};
+// Only the child-process helpers of the shared module are used here.
+#[allow(dead_code)]
+mod common;
+
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
-use std::sync::mpsc::{self, Receiver};
+use std::process::Child;
+use std::sync::mpsc::Receiver;
 use std::thread;
 use std::time::{Duration, Instant};
 
+use common::{listening_addr, sigterm, start_binary};
 use serde_json::{json, Value};
 
 /// How long the binary may take to start, to answer and to stop before a test fails instead
@@ -23,39 +28,14 @@ struct Server {
 
 impl Server {
     fn start(args: &[&str]) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
-            .args(["--bind", "127.0.0.1:0", "--log-format", "text"])
-            .args(args)
-            .env("RUST_LOG", "info")
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("start the binary");
-        let stderr = child.stderr.take().expect("the binary's stderr");
-        let (tx, log) = mpsc::channel();
-        thread::spawn(move || {
-            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-                if tx.send(line).is_err() {
-                    break;
-                }
-            }
-        });
+        let (child, log) = start_binary("text", args);
         let first = log.recv_timeout(PATIENCE).expect("a line at start");
-        let addr = first
-            .split("listening on http://")
-            .nth(1)
-            .unwrap_or_else(|| panic!("the first line says where it listens: {first}"))
-            .trim()
-            .to_string();
+        let addr = listening_addr(&first);
         Server { child, addr, log }
     }
 
     fn terminate(&self) {
-        let status = Command::new("kill")
-            .args(["-TERM", &self.child.id().to_string()])
-            .status()
-            .expect("run kill");
-        assert!(status.success());
+        sigterm(&self.child);
     }
 
     /// The exit code, waiting at most `PATIENCE`.

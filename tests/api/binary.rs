@@ -1,44 +1,23 @@
 //! The compiled binary: it binds, says where, serves, logs each request, and exits 0 on
 //! SIGTERM.
 
-use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::thread;
 use std::time::Duration;
+
+use crate::common::{listening_addr, sigterm, start_binary};
 
 /// How long the binary may take to start and to stop.
 const PATIENCE: Duration = Duration::from_secs(30);
 
 #[tokio::test]
 async fn the_binary_serves_until_sigterm_and_then_exits_0() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
-        .args(["--bind", "127.0.0.1:0", "--log-format", "text"])
-        .env("RUST_LOG", "info")
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start the binary");
-
-    // Read the log on a thread, so that a silent binary fails the test instead of hanging it.
-    let stderr = child.stderr.take().unwrap();
-    let (lines_tx, lines) = mpsc::channel::<String>();
-    thread::spawn(move || {
-        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-            if lines_tx.send(line).is_err() {
-                break;
-            }
-        }
-    });
+    let (mut child, lines) = start_binary("text", &[]);
     let listening = lines
         .recv_timeout(PATIENCE)
         .expect("the binary logs a line at start");
-    let addr = listening
-        .split("listening on http://")
-        .nth(1)
-        .unwrap_or_else(|| panic!("the first line says where it listens: {listening}"))
-        .trim()
-        .to_string();
+    let addr = listening_addr(&listening);
 
     let client = reqwest::Client::new();
     let health = client
@@ -56,11 +35,7 @@ async fn the_binary_serves_until_sigterm_and_then_exits_0() {
         assert!(request_log.contains(part), "{request_log}");
     }
 
-    let kill = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .expect("run kill");
-    assert!(kill.success());
+    sigterm(&child);
     let (done_tx, done) = mpsc::channel();
     thread::spawn(move || {
         let _ = done_tx.send(child.wait());
@@ -100,29 +75,10 @@ async fn the_healthcheck_mode_succeeds_against_a_live_server() {
 
 #[test]
 fn the_binary_logs_json_lines_when_asked() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
-        .args(["--bind", "127.0.0.1:0", "--log-format", "json"])
-        .env("RUST_LOG", "info")
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start the binary");
-    let stderr = child.stderr.take().unwrap();
-    let (tx, lines) = mpsc::channel::<String>();
-    thread::spawn(move || {
-        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-            if tx.send(line).is_err() {
-                break;
-            }
-        }
-    });
+    let (mut child, lines) = start_binary("json", &[]);
     let first = lines.recv_timeout(PATIENCE).expect("a line at start");
     // SIGTERM at once, as a supervisor may: the handler is already installed.
-    let kill = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .expect("run kill");
-    assert!(kill.success());
+    sigterm(&child);
     let status = child.wait().expect("wait for the binary");
     let record: serde_json::Value = serde_json::from_str(&first).expect("a JSON log line");
     let message = record["fields"]["message"].as_str().unwrap_or_default();

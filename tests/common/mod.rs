@@ -1,6 +1,11 @@
 //! The one helper every integration test uses: a real server on a free local port and a client
-//! with one method per endpoint.
+//! with one method per endpoint; and, for the tests of the compiled binary, that binary as a
+//! child process with its log lines.
 
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc::{self, Receiver};
+use std::thread;
 use std::time::Duration;
 
 use nearimpact::Config;
@@ -174,4 +179,53 @@ pub fn num(value: &Value, key: &str) -> f64 {
     value[key]
         .as_f64()
         .unwrap_or_else(|| panic!("`{key}` is not a number in {value}"))
+}
+
+/// The compiled `nearimpact` binary, started with `--bind 127.0.0.1:0 --log-format
+/// {log_format}`, `RUST_LOG=info` and then `args`; and its log (stderr) lines as they come.
+///
+/// The log is read on a thread, so that a test waiting with `recv_timeout` fails on a silent
+/// binary instead of hanging.
+#[allow(dead_code)] // used by the tests of the compiled binary only
+pub fn start_binary(log_format: &str, args: &[&str]) -> (Child, Receiver<String>) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
+        .args(["--bind", "127.0.0.1:0", "--log-format", log_format])
+        .args(args)
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start the binary");
+    let stderr = child.stderr.take().expect("the binary's stderr");
+    let (tx, log) = mpsc::channel();
+    thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    (child, log)
+}
+
+/// The address (`HOST:PORT`) of the binary's first text log line, `… listening on
+/// http://HOST:PORT`.
+#[allow(dead_code)] // used by the tests of the compiled binary only
+pub fn listening_addr(first: &str) -> String {
+    first
+        .split("listening on http://")
+        .nth(1)
+        .unwrap_or_else(|| panic!("the first line says where it listens: {first}"))
+        .trim()
+        .to_string()
+}
+
+/// Sends SIGTERM to `child` (with `kill -TERM`, as a supervisor would).
+#[allow(dead_code)] // used by the tests of the compiled binary only
+pub fn sigterm(child: &Child) {
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("run kill");
+    assert!(kill.success());
 }
