@@ -39,7 +39,8 @@ impl ModelParams {
         club_cm_distance_m: 0.661,
         club_inertia_cm_kg_m2: 0.071,
         arm_length_m: 0.7 * 1.092,
-        arm_inertia_kg_m2: 3.0 * 0.071,
+        // Written out: `3.0 * 0.071` is 0.21299999999999997 in floating point.
+        arm_inertia_kg_m2: 0.213,
         squaring_inertia_kg_m2: 0.0,
     };
 }
@@ -122,7 +123,9 @@ impl Model {
 
     /// The derived constants, for parameters already known to be valid.
     fn derive(p: ModelParams) -> Model {
-        let a = p.arm_inertia_kg_m2 + p.club_mass_kg * p.arm_length_m * p.arm_length_m;
+        // `M2 · R1²` with `R1²` first, as `B`'s `⟨R2⟩²`: with the paper's values this gives
+        // A = 0.43620541152 exactly as printed in model.md.
+        let a = p.arm_inertia_kg_m2 + p.club_mass_kg * p.arm_length_m.powi(2);
         let b = p.club_inertia_cm_kg_m2 + p.club_mass_kg * p.club_cm_distance_m.powi(2);
         let c = p.club_mass_kg * p.arm_length_m * p.club_cm_distance_m;
         Model { p, a, b, c }
