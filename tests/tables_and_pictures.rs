@@ -203,6 +203,56 @@ async fn a_sweep_row_is_the_couples_answer_for_its_swing() {
 }
 
 #[tokio::test]
+async fn a_marked_swing_is_the_couples_answer_and_its_dot_is_named_in_the_figure() {
+    let app = spawn_app().await;
+    // ξ = 1.1 is none of the sweep's curves: the mark is a swing of its own.
+    let mut body = sweep_body();
+    body["mark"] = json!({"xi": 1.1, "y_frac": 0.3});
+    let answer = ok_json(app.sweep(&body).await).await;
+    let single = ok_json(
+        app.post_couples(&json!({"swing": {"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.1, "y_frac": 0.3}}))
+            .await,
+    )
+    .await;
+    assert_eq!(answer["mark"], single);
+    assert_eq!(answer["rows"].as_array().unwrap().len(), 3 * 51);
+    for name in ["couples", "angular_accelerations"] {
+        let url = format!("/couples/sweep?figure={name}");
+        let svg = ok_bytes(
+            app.post_accepting(&url, &body, "image/svg+xml").await,
+            "image/svg+xml",
+        )
+        .await;
+        let texts = svg_texts(&svg);
+        assert!(
+            texts
+                .iter()
+                .any(|t| t == "this swing: ξ = 1.1, y/y_max = 0.3"),
+            "{name}: {texts:?}"
+        );
+    }
+    // Without a mark, the answer has none.
+    let plain = ok_json(app.sweep(&sweep_body()).await).await;
+    assert!(plain.get("mark").is_none(), "{plain}");
+}
+
+#[tokio::test]
+async fn an_invalid_mark_is_a_422_naming_its_field() {
+    let app = spawn_app().await;
+    for (mark, field) in [
+        (json!({"xi": 1.0, "y_frac": 1.5}), "mark.y_frac"),
+        (json!({"xi": -1.0, "y_frac": 0.5}), "mark.xi"),
+        // The mark is a point of the sweep's axes: no other unit of position.
+        (json!({"xi": 1.0, "y_frac": 0.5, "y_in": 3.0}), "mark.y_in"),
+    ] {
+        let mut body = sweep_body();
+        body["mark"] = mark;
+        let doc = problem(app.sweep(&body).await, StatusCode::UNPROCESSABLE_ENTITY).await;
+        assert_eq!(fields(&doc), [field], "{body}: {doc}");
+    }
+}
+
+#[tokio::test]
 async fn the_sweep_has_the_papers_couple_at_the_middle_of_the_line() {
     // model.md §5: 100 mph, ξ = 1, y = 0.5 y_max, defaults otherwise: Kα = −43.4 N m.
     let app = spawn_app().await;

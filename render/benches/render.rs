@@ -42,6 +42,7 @@ fn figures(c: &mut Criterion) {
             FigureData::Sweep {
                 model: &model,
                 rows: &rows,
+                mark: None,
             },
         ),
         (Figure::Path, FigureData::Simulation(&simulation)),

@@ -93,6 +93,7 @@ pub fn readme_figures() -> Result<Vec<GalleryFigure>, GalleryError> {
             FigureData::Sweep {
                 model: &model,
                 rows: &circle,
+                mark: None,
             },
         ),
         (
@@ -101,6 +102,7 @@ pub fn readme_figures() -> Result<Vec<GalleryFigure>, GalleryError> {
             FigureData::Sweep {
                 model: &model,
                 rows: &rows,
+                mark: None,
             },
         ),
         (

@@ -40,6 +40,7 @@ fn data(endpoint: Endpoint) -> FigureData<'static> {
         Endpoint::Sweep => FigureData::Sweep {
             model: &i.model,
             rows: &i.sweep,
+            mark: None,
         },
         Endpoint::Simulate => FigureData::Simulation(&i.simulation),
         Endpoint::Fit => FigureData::Fit {
@@ -428,6 +429,7 @@ fn the_unrealizable_part_of_a_curve_is_dashed() {
                 FigureData::Sweep {
                     model: &model,
                     rows,
+                    mark: None,
                 },
                 ImageFormat::Svg,
                 ImageSize::default(),
@@ -596,6 +598,7 @@ fn sweeps_without_rows_or_mixing_speeds_are_typed_errors() {
             FigureData::Sweep {
                 model: &model,
                 rows,
+                mark: None,
             },
             ImageFormat::Png,
             ImageSize::default(),
@@ -664,6 +667,7 @@ fn non_finite_values_are_left_out_or_reported_never_a_panic() {
                 FigureData::Sweep {
                     model: &model,
                     rows: &rows,
+                    mark: None,
                 },
                 format,
                 ImageSize::default(),
@@ -682,6 +686,7 @@ fn non_finite_values_are_left_out_or_reported_never_a_panic() {
         FigureData::Sweep {
             model: &model,
             rows: &rows,
+            mark: None,
         },
         ImageFormat::Png,
         ImageSize::default(),
@@ -715,6 +720,7 @@ fn many_curves_keep_a_legend_that_fits() {
         FigureData::Sweep {
             model: &model,
             rows: &rows,
+            mark: None,
         },
         ImageFormat::Svg,
         ImageSize::default(),
@@ -727,5 +733,109 @@ fn many_curves_keep_a_legend_that_fits() {
     assert!(
         !has("ξ = 1.0"),
         "the legend names only the first and last of 30 curves"
+    );
+}
+
+/// The vertices of every `<polyline>` stroked in `colour`, px.
+fn polyline_vertices(svg: &str, colour: &str) -> Vec<(f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") == Some(colour))
+        .flat_map(|n| {
+            n.attribute("points")
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// The centres of the filled `<circle>`s of `fill` and radius `r`, px.
+fn dots(svg: &str, fill: &str, r: &str) -> Vec<(f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| {
+            n.has_tag_name("circle")
+                && n.attribute("fill") == Some(fill)
+                && n.attribute("r") == Some(r)
+        })
+        .map(|n| {
+            let at = |a| n.attribute(a).unwrap().parse::<f64>().unwrap();
+            (at("cx"), at("cy"))
+        })
+        .collect()
+}
+
+#[test]
+fn a_marked_swing_is_a_dot_on_its_own_curve_in_each_panel() {
+    let model = Model::paper();
+    let rows = sweep(&model, &PAPER_XI, 41);
+    // ξ = 1, y/y_max = 0.5 is the 21st of 41 points of the third curve (the palette's green).
+    let mark = state(&model, 1.0, 0.5);
+    let draw = |figure, mark| {
+        let data = FigureData::Sweep {
+            model: &model,
+            rows: &rows,
+            mark,
+        };
+        let bytes = render(figure, data, ImageFormat::Svg, ImageSize::default()).unwrap();
+        String::from_utf8(bytes).unwrap()
+    };
+    for figure in [Figure::Couples, Figure::AngularAccelerations] {
+        let marked = draw(figure, Some(&mark));
+        // The dot is 13 px across at the design size, on a white ring 18 px across.
+        let centres = dots(&marked, "#000000", "7");
+        assert_eq!(centres.len(), 2, "{figure}: one dot per panel");
+        assert_eq!(dots(&marked, "#FFFFFF", "9"), centres, "{figure}: ringed");
+        let curve = polyline_vertices(&marked, "#2CA02C");
+        for (cx, cy) in centres {
+            // Both are rounded to whole pixels from the same point of the same state.
+            let nearest = curve
+                .iter()
+                .map(|(x, y)| (x - cx).hypot(y - cy))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest <= 1.5,
+                "{figure}: the dot is {nearest} px off its curve"
+            );
+        }
+        let legend = texts(&marked);
+        assert!(
+            legend
+                .iter()
+                .any(|t| t.content == "this swing: ξ = 1.0, y/y_max = 0.5"),
+            "{figure}: the legend names the marked swing"
+        );
+        let plain = draw(figure, None);
+        assert!(dots(&plain, "#000000", "7").is_empty(), "{figure}");
+        assert!(!plain.contains("this swing"), "{figure}");
+    }
+    // A swing of another speed is not a point of this sweep.
+    let mut faster = mark.clone();
+    faster.club_speed_m_s *= 1.1;
+    let err = render(
+        Figure::Couples,
+        FigureData::Sweep {
+            model: &model,
+            rows: &rows,
+            mark: Some(&faster),
+        },
+        ImageFormat::Svg,
+        ImageSize::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            RenderError::MixedSweep {
+                field: "club_speed_m_s",
+                ..
+            }
+        ),
+        "{err:?}"
     );
 }

@@ -16,7 +16,7 @@ use crate::extract::Json;
 use crate::negotiate::{impact_csv, negotiate, Offer, SweepFigure};
 use crate::routes::fit::RangeSpec;
 use crate::routes::run_blocking;
-use crate::schema::impact::locate;
+use crate::schema::impact::{locate, solver_impact_state};
 use crate::schema::model::model_from;
 use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
@@ -40,6 +40,23 @@ pub struct SweepRequest {
     /// The points along the accessible line, `y / y_max` within [0, 1] (default: 0 to 1 in
     /// 101 steps). `xi` values × `steps` is at most `--max-batch` (default 10000).
     pub y_frac: Option<RangeSpec>,
+    /// One swing to mark on the figures, at the sweep's speed and `δ`: its impact state is
+    /// answered as `mark`, and the `couples` and `angular_accelerations` figures draw it as a
+    /// dot on each panel, named in the legend (the other figures do not show it).
+    pub mark: Option<SweepMark>,
+}
+
+/// A swing to mark among a sweep's curves: where along the line, on which path.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"xi": 1.1, "y_frac": 0.3}))]
+pub struct SweepMark {
+    /// The swing's `ξ`, dimensionless, > 0; it need not be one of the sweep's.
+    #[schema(example = 1.1)]
+    pub xi: f64,
+    /// The swing's `y / y_max`, dimensionless, from 0 to 1.
+    #[schema(example = 0.3)]
+    pub y_frac: f64,
 }
 
 /// The speed and `δ` of a sweep, in the units of `swing` elsewhere; `ξ` and `y` are the
@@ -85,6 +102,9 @@ pub struct SweepResponse {
     /// singular point leaves a gap in its curve instead of sinking the sweep; a sweep with
     /// no point left is a 422.
     pub skipped: Vec<SkippedPoint>,
+    /// The impact state of the request's `mark`, absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mark: Option<ImpactState>,
 }
 
 /// A point of a sweep with no impact state.
@@ -170,6 +190,18 @@ pub(crate) async fn sweep(
     // The line itself depends on the model and δ alone: a δ the model cannot reach is an
     // error of the request, not a gap in every curve.
     Geometry::new(&model, base.delta_m).map_err(|err| locate(&err, &swing, "swing"))?;
+    let mark = request
+        .mark
+        .map(|mark| {
+            let spec = SwingSpec {
+                xi: Some(mark.xi),
+                y_frac: Some(mark.y_frac),
+                ..SwingSpec::from(&request.swing)
+            };
+            let input = SwingInput::try_from(&spec).map_err(|e| e.within("mark"))?;
+            solver_impact_state(&model, &input, "mark")
+        })
+        .transpose()?;
 
     run_blocking(move || {
         let (states, skipped) = compute(&model, &curves, &y_frac.values());
@@ -183,7 +215,12 @@ pub(crate) async fn sweep(
             ));
         }
         let rows: Vec<ImpactState> = states.iter().map(ImpactState::from).collect();
-        let response = SweepResponse { rows, skipped };
+        let (mark, reported_mark) = mark.unzip();
+        let response = SweepResponse {
+            rows,
+            skipped,
+            mark: reported_mark,
+        };
         choice.answer(
             &response,
             || impact_csv(&response.rows),
@@ -191,6 +228,7 @@ pub(crate) async fn sweep(
                 let data = FigureData::Sweep {
                     model: &model,
                     rows: &states,
+                    mark: mark.as_ref(),
                 };
                 render(figure, data, format, size)
             },

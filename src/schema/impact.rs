@@ -199,11 +199,24 @@ pub(crate) fn impact_state(
     swing: &SwingInput,
     swing_path: &str,
 ) -> Result<ImpactState, ApiError> {
+    solver_impact_state(model, swing, swing_path).map(|(_, reported)| reported)
+}
+
+/// [`impact_state`], with the solver's record it was made from (which figures are drawn
+/// from).
+///
+/// # Errors
+/// As [`impact_state`].
+pub(crate) fn solver_impact_state(
+    model: &solver::Model,
+    swing: &SwingInput,
+    swing_path: &str,
+) -> Result<(solver::ImpactState, ImpactState), ApiError> {
     let state = solver::impact(model, &swing.swing).map_err(|e| locate(&e, swing, swing_path))?;
-    let state = ImpactState::from(&state);
-    match state.non_finite_field() {
+    let reported = ImpactState::from(&state);
+    match reported.non_finite_field() {
         Some(field) => Err(overflow_error(field, swing, swing_path)),
-        None => Ok(state),
+        None => Ok((state, reported)),
     }
 }
 

@@ -266,6 +266,8 @@ pub(crate) enum CurveStyle {
     /// Solid between two points both flagged `true`, dashed elsewhere: the paper's way of
     /// showing the unrealizable part of a curve (one flag per point).
     SolidWhere(Vec<bool>),
+    /// A large dot on a white ring at each point, no line: one swing marked among the curves.
+    Marker,
 }
 
 /// One curve to draw from a list of items: its colour, its style, and its value (ordinate) at
@@ -618,6 +620,18 @@ where
                     .step_by(stride)
                     .filter(|p| ok(p))
                     .map(|p| Circle::new(*p, theme.px(4.5), style)),
+            )?;
+        }
+        CurveStyle::Marker => {
+            let points = curve.points.iter().filter(|p| ok(p));
+            // The ring keeps the dot apart from the curve it sits on.
+            chart.draw_series(
+                points
+                    .clone()
+                    .map(|p| Circle::new(*p, theme.px(9.0), WHITE.filled())),
+            )?;
+            chart.draw_series(
+                points.map(|p| Circle::new(*p, theme.px(6.5), curve.color.filled())),
             )?;
         }
         CurveStyle::SolidWhere(flags) => {

@@ -236,6 +236,10 @@ pub enum FigureData<'a> {
         model: &'a Model,
         /// The impact states.
         rows: &'a [ImpactState],
+        /// One swing at the sweep's speed and `δ` to mark on the per-`ξ` figures (`couples`,
+        /// `angular_accelerations`): a filled dot at its `y / y_max` on each panel, named in
+        /// the legend. The other figures of a sweep do not show it.
+        mark: Option<&'a ImpactState>,
     },
     /// A simulation near impact.
     Simulation(&'a Simulation),
@@ -255,7 +259,7 @@ impl FigureData<'_> {
     /// ```
     /// use nearimpact_render::{Endpoint, FigureData};
     /// let model = nearimpact_solver::Model::paper();
-    /// let data = FigureData::Sweep { model: &model, rows: &[] };
+    /// let data = FigureData::Sweep { model: &model, rows: &[], mark: None };
     /// assert_eq!(data.endpoint(), Endpoint::Sweep);
     /// ```
     pub fn endpoint(&self) -> Endpoint {
@@ -376,7 +380,8 @@ impl ImageSize {
 /// * [`RenderError::WrongData`] when `data` comes from another endpoint than the figure's;
 /// * [`RenderError::NoData`] when there is nothing finite to draw (no rows, no samples, an
 ///   error surface with no admissible cell);
-/// * [`RenderError::MixedSweep`] for a sweep mixing speeds or `δ`;
+/// * [`RenderError::MixedSweep`] for a sweep mixing speeds or `δ`, or a marked swing of
+///   another speed or `δ` than its rows;
 /// * [`RenderError::MissingGrid`] / [`RenderError::MalformedGrid`] for an error map without
 ///   a usable error surface;
 /// * [`RenderError::Font`], [`RenderError::Drawing`], [`RenderError::Encoding`] for failures
@@ -394,7 +399,7 @@ impl ImageSize {
 ///         impact(&model, &Swing::new(swing)?)
 ///     })
 ///     .collect::<Result<_, _>>()?;
-/// let svg = render(Figure::Couples, FigureData::Sweep { model: &model, rows: &rows },
+/// let svg = render(Figure::Couples, FigureData::Sweep { model: &model, rows: &rows, mark: None },
 ///                  ImageFormat::Svg, ImageSize::default())?;
 /// assert!(String::from_utf8(svg)?.contains("y / y_max"));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -451,15 +456,17 @@ where
     DB::ErrorType: 'static,
 {
     match (figure, *data) {
-        (Figure::Geometry, FigureData::Sweep { model, rows }) => sweep::geometry(root, model, rows),
-        (Figure::AngularSpeeds, FigureData::Sweep { model, rows }) => {
+        (Figure::Geometry, FigureData::Sweep { model, rows, .. }) => {
+            sweep::geometry(root, model, rows)
+        }
+        (Figure::AngularSpeeds, FigureData::Sweep { model, rows, .. }) => {
             sweep::angular_speeds(root, model, rows)
         }
-        (Figure::AngularAccelerations, FigureData::Sweep { model, rows }) => {
-            sweep::angular_accelerations(root, model, rows)
+        (Figure::AngularAccelerations, FigureData::Sweep { rows, mark, .. }) => {
+            sweep::angular_accelerations(root, rows, mark)
         }
-        (Figure::Couples, FigureData::Sweep { model, rows }) => sweep::couples(root, model, rows),
-        (Figure::HandleTorques, FigureData::Sweep { model, rows }) => {
+        (Figure::Couples, FigureData::Sweep { rows, mark, .. }) => sweep::couples(root, rows, mark),
+        (Figure::HandleTorques, FigureData::Sweep { model, rows, .. }) => {
             sweep::handle_torques(root, model, rows)
         }
         (Figure::Path, FigureData::Simulation(sim)) => simulation::path(root, sim),

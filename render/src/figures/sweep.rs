@@ -35,10 +35,20 @@ struct XiCurve<'a> {
 struct Sweep<'a> {
     curves: Vec<XiCurve<'a>>,
     first: &'a ImpactState,
+    /// The swing to mark, at the sweep's speed and `δ`.
+    mark: Option<&'a ImpactState>,
 }
 
 impl<'a> Sweep<'a> {
     fn new(rows: &'a [ImpactState]) -> Result<Sweep<'a>, RenderError> {
+        Sweep::marked(rows, None)
+    }
+
+    /// A sweep with a swing to mark, which must share its speed and `δ`.
+    fn marked(
+        rows: &'a [ImpactState],
+        mark: Option<&'a ImpactState>,
+    ) -> Result<Sweep<'a>, RenderError> {
         let Some(first) = rows.first() else {
             return Err(RenderError::NoData {
                 what: "the sweep has no rows".into(),
@@ -54,7 +64,7 @@ impl<'a> Sweep<'a> {
                 });
             }
         }
-        for r in rows {
+        for r in rows.iter().chain(mark) {
             for (field, a, b) in [
                 ("club_speed_m_s", first.club_speed_m_s, r.club_speed_m_s),
                 ("delta_m", first.delta_m, r.delta_m),
@@ -83,7 +93,11 @@ impl<'a> Sweep<'a> {
         for c in &mut curves {
             c.rows.sort_by(|a, b| a.y_frac.total_cmp(&b.y_frac));
         }
-        Ok(Sweep { curves, first })
+        Ok(Sweep {
+            curves,
+            first,
+            mark,
+        })
     }
 
     /// The line of inputs under the title.
@@ -107,18 +121,21 @@ impl<'a> Sweep<'a> {
             .unwrap_or(&self.curves[0])
     }
 
-    /// One curve of `value` per `ξ`, dashed where the state is unrealizable.
+    /// One curve of `value` per `ξ`, dashed where the state is unrealizable; then the marked
+    /// swing, drawn last so that no curve hides it.
     fn per_xi(&self, value: impl Fn(&ImpactState) -> f64) -> Vec<Curve> {
         let n = self.curves.len();
-        self.curves
-            .iter()
-            .enumerate()
-            .map(|(i, c)| Curve {
-                color: curve_color(i, n),
-                points: c.rows.iter().map(|r| (r.y_frac, value(r))).collect(),
-                style: CurveStyle::SolidWhere(c.rows.iter().map(|r| r.realizable).collect()),
-            })
-            .collect()
+        let curves = self.curves.iter().enumerate().map(|(i, c)| Curve {
+            color: curve_color(i, n),
+            points: c.rows.iter().map(|r| (r.y_frac, value(r))).collect(),
+            style: CurveStyle::SolidWhere(c.rows.iter().map(|r| r.realizable).collect()),
+        });
+        let mark = self.mark.map(|m| Curve {
+            color: BLACK,
+            points: vec![(m.y_frac, value(m))],
+            style: CurveStyle::Marker,
+        });
+        curves.chain(mark).collect()
     }
 
     /// The legend of [`Sweep::per_xi`] curves.
@@ -141,6 +158,16 @@ impl<'a> Sweep<'a> {
                 1,
                 LegendEntry::new(Glyph::Dot(GREY), format!("… {} curves in all", n)),
             );
+        }
+        if let Some(m) = self.mark {
+            entries.push(LegendEntry::new(
+                Glyph::Dot(BLACK),
+                format!(
+                    "this swing: ξ = {}, y/y_max = {}",
+                    xi_label(m.xi),
+                    num(m.y_frac, 2)
+                ),
+            ));
         }
         entries.push(LegendEntry::new(
             Glyph::Dashed(BLACK),
@@ -295,17 +322,16 @@ where
     )
 }
 
-/// Two stacked panels of per-`ξ` curves with a shared legend.
+/// Two stacked panels of per-`ξ` curves with a shared legend, and the marked swing if any.
 fn two_panels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    (title, rows): (&str, &[ImpactState]),
+    (title, sweep): (&str, Sweep<'_>),
     top: (&str, fn(&ImpactState) -> f64),
     bottom: (&str, fn(&ImpactState) -> f64),
 ) -> Result<(), RenderError>
 where
     DB::ErrorType: 'static,
 {
-    let sweep = Sweep::new(rows)?;
     let theme = Theme::new(root);
     let plot = header_with_legend(root, &theme, (title, &sweep.inputs()), &sweep.xi_legend())?;
     let (_, h) = plot.dim_in_pixel();
@@ -324,35 +350,41 @@ where
     Ok(())
 }
 
-/// Figs. 5–6: `φ̈` (top) and `θ̈` (bottom) per `ξ`, dashed where unrealizable.
+/// Figs. 5–6: `φ̈` (top) and `θ̈` (bottom) per `ξ`, dashed where unrealizable, `mark` dotted.
 pub(crate) fn angular_accelerations<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    _model: &Model,
     rows: &[ImpactState],
+    mark: Option<&ImpactState>,
 ) -> Result<(), RenderError>
 where
     DB::ErrorType: 'static,
 {
     two_panels(
         root,
-        ("Angular accelerations at impact (Figs. 5–6)", rows),
+        (
+            "Angular accelerations at impact (Figs. 5–6)",
+            Sweep::marked(rows, mark)?,
+        ),
         ("φ̈, the club (rad/s²)", |r| r.phi_ddot_rad_s2),
         ("θ̈, the arms (rad/s²)", |r| r.theta_ddot_rad_s2),
     )
 }
 
-/// Figs. 7–8: `Kα` (top) and `Kθ` (bottom) per `ξ`, dashed where unrealizable.
+/// Figs. 7–8: `Kα` (top) and `Kθ` (bottom) per `ξ`, dashed where unrealizable, `mark` dotted.
 pub(crate) fn couples<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    _model: &Model,
     rows: &[ImpactState],
+    mark: Option<&ImpactState>,
 ) -> Result<(), RenderError>
 where
     DB::ErrorType: 'static,
 {
     two_panels(
         root,
-        ("Couples required at impact (Figs. 7–8)", rows),
+        (
+            "Couples required at impact (Figs. 7–8)",
+            Sweep::marked(rows, mark)?,
+        ),
         ("Kα, at the hands (N m)", |r| r.k_alpha_n_m),
         ("Kθ, at the hub (N m)", |r| r.k_theta_n_m),
     )
