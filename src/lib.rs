@@ -229,6 +229,7 @@ fn front_with_ops(config: &Config, ops: Arc<Ops>) -> front::Front {
         format!("{DOCS_PATH}/"),
         format!("{DOCS_PATH}/{{*rest}}"),
     ]);
+    let templates = templates.chain(routes::page::PATHS.map(String::from));
     let templates = front::RouteTemplates::new(templates);
     let state = Arc::new(AppState {
         config: config.clone(),

@@ -5,6 +5,7 @@ pub mod couples;
 pub mod fit;
 pub mod meta;
 pub mod ops;
+pub(crate) mod page;
 pub mod simulate;
 pub mod sweep;
 
@@ -16,7 +17,8 @@ use utoipa_axum::routes;
 use crate::error::ApiError;
 use crate::AppState;
 
-/// Every documented route.
+/// Every route: the documented API, and the page (`page`), which is not API and so is left
+/// out of the document.
 pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
     OpenApiRouter::new()
         .routes(routes!(meta::healthz))
@@ -28,6 +30,7 @@ pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(sweep::sweep))
         .routes(routes!(simulate::simulate))
         .routes(routes!(fit::fit))
+        .merge(page::router())
 }
 
 /// Runs CPU-heavy work on tokio's blocking pool, off the threads that serve requests, once

@@ -1,0 +1,76 @@
+// The page: its sections, and their state in the URL, so that a coach can bookmark or send a
+// swing and back/forward step through what was computed.
+//
+// Each section (One swing, Fit a measurement; a recorded swing can join them the same way)
+// is an object with
+//   owns(name)      whether a URL parameter is the section's
+//   key(params)     the section's part of the URL, canonical; null when it shows nothing
+//   fill(params)    puts that state into the section's form
+//   read()          the form as URL parameters, or null after marking what is wrong in it
+//   run(signal, {reveal})  computes from the form and shows the result (reveal: move focus
+//                   to it); abandoned when `signal` aborts
+//   clear()         hides the section's results
+// and is handed `submit(section, params)`, which records a new state in the history and
+// computes it.
+
+import { createSwingSection } from "./swing.js";
+import { createFitSection } from "./fit.js";
+
+const sections = [];
+// What each section shows or is computing: its key and the controller that cancels it.
+const shown = new Map();
+
+/** Brings every section to the state of `params`; `forced` recomputes even when unchanged. */
+function apply(params, forced = null, reveal = false) {
+  for (const section of sections) {
+    const key = section.key(params);
+    const current = shown.get(section);
+    if (section !== forced && current && current.key === key) continue;
+    current?.controller.abort();
+    section.fill(params);
+    if (key === null) {
+      shown.delete(section);
+      section.clear();
+      continue;
+    }
+    const controller = new AbortController();
+    shown.set(section, { key, controller });
+    section.run(controller.signal, { reveal: section === forced && reveal });
+  }
+}
+
+/** The URL of the page with `params`, each section's in the order of the sections. */
+function urlOf(params) {
+  const ordered = new URLSearchParams();
+  for (const section of sections) {
+    for (const [name, value] of params) {
+      if (section.owns(name)) ordered.append(name, value);
+    }
+  }
+  const query = ordered.toString();
+  return { url: query ? `/?${query}` : "/", params: ordered };
+}
+
+/** A section's new state `own`: recorded as a new history entry, then computed. */
+function submit(section, own, { reveal = false } = {}) {
+  const merged = new URLSearchParams();
+  for (const [name, value] of new URLSearchParams(location.search)) {
+    if (!section.owns(name)) merged.append(name, value);
+  }
+  for (const [name, value] of own) merged.append(name, value);
+  const { url, params } = urlOf(merged);
+  if (url !== location.pathname + location.search) {
+    history.pushState(null, "", url);
+  }
+  apply(params, section, reveal);
+}
+
+function start() {
+  const swing = createSwingSection({ submit });
+  const fit = createFitSection({ submit, takeIntoSwing: (cell) => swing.take(cell) });
+  sections.push(swing, fit);
+  window.addEventListener("popstate", () => apply(new URLSearchParams(location.search)));
+  apply(new URLSearchParams(location.search));
+}
+
+start();

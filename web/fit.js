@@ -1,0 +1,217 @@
+// "Fit a measurement": a measured force, moment and couple at a speed, the model's best swing
+// for each δ (POST /fit) as a table, the error map (Fig. 15), and one click to take a row
+// into "One swing".
+
+import { isAbort, postJson } from "./api.js";
+import { clearErrors, readNumber, showApiError, showFieldError } from "./form.js";
+import { clearFigure, showFigure } from "./figures.js";
+import { M_PER_IN, M_S_PER_MPH, fixed } from "./format.js";
+
+// MacKenzie's golfer (model.md §6), which an empty field takes.
+const MACKENZIE = { force_n: 456, moment_of_force_n_m: 55.8, k_alpha_n_m: -59.1, club_speed_mph: 116.5 };
+
+const FIELDS = [
+  { id: "fit-force", param: "fit_force_n", api: "force_n" },
+  { id: "fit-moment", param: "fit_moment_of_force_n_m", api: "moment_of_force_n_m" },
+  { id: "fit-couple", param: "fit_k_alpha_n_m", api: "k_alpha_n_m" },
+];
+const SPEED = { id: "fit-speed", units: { mph: "fit_club_speed_mph", m_s: "fit_club_speed_m_s" } };
+const REALIZABLE = "fit_realizable_only";
+const PARAMS = [...FIELDS.map((f) => f.param), ...Object.values(SPEED.units), REALIZABLE];
+
+export function createFitSection({ submit, takeIntoSwing }) {
+  const form = document.getElementById("fit-form");
+  const status = document.getElementById("fit-status");
+  const results = document.getElementById("fit-results");
+  const speedUnit = document.getElementById("fit-speed-unit");
+  const realizable = document.getElementById("fit-realizable");
+  const input = (id) => document.getElementById(id);
+
+  const section = {
+    owns: (name) => PARAMS.includes(name),
+
+    key(params) {
+      const own = PARAMS.filter((p) => params.has(p));
+      return own.length ? own.map((p) => `${p}=${params.get(p)}`).join("&") : null;
+    },
+
+    fill(params) {
+      for (const f of FIELDS) input(f.id).value = params.get(f.param) ?? "";
+      const [unit, param] =
+        Object.entries(SPEED.units).find(([, p]) => params.has(p)) ?? Object.entries(SPEED.units)[0];
+      speedUnit.value = unit;
+      input(SPEED.id).value = params.get(param) ?? "";
+      realizable.checked = params.get(REALIZABLE) === "1";
+      clearErrors(form);
+    },
+
+    /** Every field is written, empty or not: a fit that was run is part of the page's state. */
+    read() {
+      clearErrors(form);
+      const params = new URLSearchParams();
+      let ok = true;
+      for (const { id, param } of [...FIELDS, { id: SPEED.id, param: SPEED.units[speedUnit.value] }]) {
+        const read = readNumber(input(id));
+        if (read.error) {
+          showFieldError(input(id), read.error);
+          ok = false;
+        } else {
+          params.set(param, read.value === null ? "" : String(read.value));
+        }
+      }
+      if (realizable.checked) params.set(REALIZABLE, "1");
+      if (!ok) form.querySelector("[aria-invalid='true']")?.focus();
+      return ok ? params : null;
+    },
+
+    async run(signal, { reveal = false } = {}) {
+      const request = fitRequest();
+      if (!request) {
+        hideResults();
+        setStatus("Correct the marked field, then fit again.", true);
+        return;
+      }
+      setStatus("Searching the model for the closest swings…", false);
+      results.setAttribute("aria-busy", "true");
+      // The error map is drawn from the same search, asked for at the same time.
+      const map = document.getElementById("figure-error-map");
+      let fit;
+      try {
+        fit = await postJson("/fit", request, { signal, onBusy: busy });
+      } catch (err) {
+        if (isAbort(err)) return;
+        hideResults();
+        const first = showApiError(form, err, inputFor);
+        setStatus(err.errors.length ? "The service could not fit this measurement: see the marked field." : err.message, true);
+        if (first) first.focus();
+        return;
+      } finally {
+        results.removeAttribute("aria-busy");
+      }
+      if (signal.aborted) return;
+      showTable(fit, request);
+      results.hidden = false;
+      const best = fit.best;
+      setStatus(
+        `Fitted: the closest swing is δ = ${fixed(best.delta_m / M_PER_IN, 2)} in, ξ = ${fixed(best.xi, 3)}, ` +
+          `y/y_max = ${fixed(best.y_frac, 3)}, within ${fixed(100 * best.error, 1)} %.`,
+        false,
+      );
+      if (reveal) document.getElementById("fit-results-title").focus();
+      showFigure(
+        map,
+        "/fit?figure=error_map",
+        request,
+        `One panel per δ (${fit.per_delta.map((f) => `${fixed(f.delta_m / M_PER_IN, 2)} in`).join(", ")}), ` +
+          `each a map of the error E over y/y_max and ξ, darker where the model comes closer to ` +
+          `the measurement (a colour bar gives log10 E); each panel's best swing is marked.`,
+        { signal },
+      );
+    },
+
+    clear() {
+      hideResults();
+      setStatus("", false);
+    },
+  };
+
+  /** The API request, or null after marking a field that is not a number. */
+  function fitRequest() {
+    clearErrors(form);
+    const measured = {};
+    let ok = true;
+    for (const f of FIELDS) {
+      const read = readNumber(input(f.id));
+      if (read.error) {
+        showFieldError(input(f.id), read.error);
+        ok = false;
+      }
+      measured[f.api] = read.value ?? MACKENZIE[f.api];
+    }
+    const speed = readNumber(input(SPEED.id));
+    if (speed.error) {
+      showFieldError(input(SPEED.id), speed.error);
+      ok = false;
+    }
+    if (speedUnit.value === "mph") {
+      measured.club_speed_mph = speed.value ?? MACKENZIE.club_speed_mph;
+    } else {
+      measured.club_speed_m_s = speed.value ?? MACKENZIE.club_speed_mph * M_S_PER_MPH;
+    }
+    return ok ? { measured, realizable_only: realizable.checked } : null;
+  }
+
+  function inputFor(field) {
+    const name = String(field).replace(/^measured\./, "");
+    if (name.startsWith("club_speed")) return input(SPEED.id);
+    return FIELDS.find((f) => f.api === name) ? input(FIELDS.find((f) => f.api === name).id) : null;
+  }
+
+  function setStatus(text, problem) {
+    status.textContent = text;
+    status.classList.toggle("problem", problem);
+  }
+
+  function busy(seconds) {
+    setStatus(`The service is busy; asking again in ${seconds} s…`, false);
+  }
+
+  function hideResults() {
+    results.hidden = true;
+    clearFigure(document.getElementById("figure-error-map"));
+  }
+
+  /** One row per δ; the best one marked; a button per row that takes it into One swing. */
+  function showTable(fit, request) {
+    const unit = "club_speed_mph" in request.measured ? "mph" : "m_s";
+    const speed = String(request.measured[unit === "mph" ? "club_speed_mph" : "club_speed_m_s"]);
+    const bestError = Math.min(...fit.per_delta.map((f) => f.error));
+    const rows = fit.per_delta.map((cell) => {
+      const tr = document.createElement("tr");
+      const best = cell.error === bestError;
+      if (best) tr.className = "best";
+      const inches = fixed(cell.delta_m / M_PER_IN, 2);
+      const cells = [
+        `${inches} in (${fixed(cell.delta_m * 100, 2)} cm)${best ? " — best" : ""}`,
+        fixed(cell.xi, 3),
+        fixed(cell.y_frac, 3),
+        `${fixed(100 * cell.error, 1)} %`,
+        `${fixed(cell.force_n, 1)} N`,
+        `${fixed(cell.moment_of_force_n_m, 1)} N m`,
+        `${fixed(cell.k_alpha_n_m, 1)} N m`,
+        cell.realizable ? "yes" : "no",
+      ];
+      for (const [i, text] of cells.entries()) {
+        const td = document.createElement(i === 0 ? "th" : "td");
+        if (i === 0) td.scope = "row";
+        td.textContent = text;
+        tr.append(td);
+      }
+      const button = document.createElement("button");
+      button.type = "button";
+      button.className = "small";
+      button.append("Try in One swing");
+      const which = document.createElement("span");
+      which.className = "visually-hidden";
+      which.textContent = ` (δ = ${inches} in)`;
+      button.append(which);
+      button.addEventListener("click", () =>
+        takeIntoSwing({ speedUnit: unit, speed, delta_m: cell.delta_m, xi: cell.xi, y_frac: cell.y_frac }),
+      );
+      const td = document.createElement("td");
+      td.append(button);
+      tr.append(td);
+      return tr;
+    });
+    document.querySelector("#fit-table tbody").replaceChildren(...rows);
+  }
+
+  form.addEventListener("submit", (event) => {
+    event.preventDefault();
+    const params = section.read();
+    if (params) submit(section, params, { reveal: false });
+    else setStatus("Correct the marked field, then fit again.", true);
+  });
+
+  return section;
+}
