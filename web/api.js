@@ -25,7 +25,12 @@ export function isAbort(err) {
 /** POST `body` as JSON to `path`; the JSON answer. */
 export async function postJson(path, body, { signal, onBusy } = {}) {
   const response = await send(path, body, "application/json", { signal, onBusy });
-  return response.json();
+  try {
+    return await response.json();
+  } catch (err) {
+    if (isAbort(err)) throw err;
+    throw new ApiError(`The service's answer could not be read (${err.message}).`, { status: response.status });
+  }
 }
 
 /** POST `body` as JSON to `path` asking for an SVG figure; the figure as a Blob. */

@@ -35,7 +35,9 @@ function apply(params, forced = null, reveal = false) {
     }
     const controller = new AbortController();
     shown.set(section, { key, controller });
-    section.run(controller.signal, { reveal: section === forced && reveal });
+    Promise.resolve()
+      .then(() => section.run(controller.signal, { reveal: section === forced && reveal }))
+      .catch(failed);
   }
 }
 
@@ -65,7 +67,16 @@ function submit(section, own, { reveal = false } = {}) {
   apply(params, section, reveal);
 }
 
+/** A failure of the page itself (a bug, not an answer of the service): said, not swallowed. */
+function failed(err) {
+  const el = document.getElementById("page-error");
+  el.textContent = `Something went wrong on this page (${err?.message ?? err}). Reload it to try again.`;
+  el.hidden = false;
+}
+
 function start() {
+  window.addEventListener("error", (event) => failed(event.error ?? event.message));
+  window.addEventListener("unhandledrejection", (event) => failed(event.reason));
   const swing = createSwingSection({ submit });
   const fit = createFitSection({ submit, takeIntoSwing: (cell) => swing.take(cell) });
   sections.push(swing, fit);

@@ -82,7 +82,7 @@ export function createFitSection({ submit, takeIntoSwing }) {
         if (isAbort(err)) return;
         hideResults();
         const first = showApiError(form, err, inputFor);
-        setStatus(err.errors.length ? "The service could not fit this measurement: see the marked field." : err.message, true);
+        setStatus(first ? "The service could not fit this measurement: see the marked field." : err.message, true);
         if (first) first.focus();
         return;
       } finally {
@@ -96,6 +96,7 @@ export function createFitSection({ submit, takeIntoSwing }) {
         `Fitted: the closest swing is δ = ${fixed(best.delta_m / M_PER_IN, 2)} in, ξ = ${fixed(best.xi, 3)}, ` +
           `y/y_max = ${fixed(best.y_frac, 3)}, within ${fixed(100 * best.error, 1)} %.`,
         false,
+        true,
       );
       if (reveal) document.getElementById("fit-results-title").focus();
       showFigure(
@@ -147,9 +148,11 @@ export function createFitSection({ submit, takeIntoSwing }) {
     return FIELDS.find((f) => f.api === name) ? input(FIELDS.find((f) => f.api === name).id) : null;
   }
 
-  function setStatus(text, problem) {
+  /** Says `text` in the section's live region; `quiet` for a success that the results show. */
+  function setStatus(text, problem, quiet = false) {
     status.textContent = text;
     status.classList.toggle("problem", problem);
+    status.classList.toggle("visually-hidden", quiet);
   }
 
   function busy(seconds) {
@@ -172,7 +175,7 @@ export function createFitSection({ submit, takeIntoSwing }) {
       if (best) tr.className = "best";
       const inches = fixed(cell.delta_m / M_PER_IN, 2);
       const cells = [
-        `${inches} in (${fixed(cell.delta_m * 100, 2)} cm)${best ? " — best" : ""}`,
+        `${inches} in / ${fixed(cell.delta_m * 100, 2)} cm`,
         fixed(cell.xi, 3),
         fixed(cell.y_frac, 3),
         `${fixed(100 * cell.error, 1)} %`,
@@ -185,6 +188,12 @@ export function createFitSection({ submit, takeIntoSwing }) {
         const td = document.createElement(i === 0 ? "th" : "td");
         if (i === 0) td.scope = "row";
         td.textContent = text;
+        if (i === 0 && best) {
+          const mark = document.createElement("span");
+          mark.className = "best-mark";
+          mark.textContent = "the best";
+          td.append(mark);
+        }
         tr.append(td);
       }
       const button = document.createElement("button");

@@ -44,14 +44,15 @@ export function showFormError(form, message) {
 }
 
 /**
- * Shows an ApiError in `form`: each of its field errors next to the input `inputFor(field)`
- * names (with `hintFor(field)` appended, if any), the rest and the detail for the whole form.
- * Returns the first input marked, so that focus can go to it.
+ * Shows an ApiError's field errors in `form`: each next to the input `inputFor(field)` names
+ * (with `hintFor(field)` appended, if any), those of no input with the detail for the whole
+ * form. Returns the first input marked, so that focus can go to it; without one, the caller
+ * says `err.message`.
  */
 export function showApiError(form, err, inputFor, hintFor = () => "") {
   let first = null;
   const elsewhere = [];
-  for (const { field, message } of err.errors) {
+  for (const { field, message } of err.errors ?? []) {
     const input = inputFor(field);
     if (input) {
       showFieldError(input, `${message}${hintFor(field)}`);
@@ -60,8 +61,6 @@ export function showApiError(form, err, inputFor, hintFor = () => "") {
       elsewhere.push(field ? `${field}: ${message}` : message);
     }
   }
-  if (!first || elsewhere.length) {
-    showFormError(form, [err.message, ...elsewhere].join(" "));
-  }
+  if (elsewhere.length) showFormError(form, [err.message, ...elsewhere].join(" "));
   return first;
 }

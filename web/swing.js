@@ -51,6 +51,7 @@ export function createSwingSection({ submit }) {
   const form = document.getElementById("swing-form");
   const status = document.getElementById("swing-status");
   const results = document.getElementById("swing-results");
+  const pictures = document.getElementById("swing-pictures");
   const input = (id) => document.getElementById(id);
   const unitSelect = (group) => document.getElementById(`${group.id}-unit`);
   const unitOf = (group) => unitSelect(group)?.value ?? Object.keys(group.units)[0];
@@ -119,7 +120,7 @@ export function createSwingSection({ submit }) {
         if (isAbort(err)) return;
         hideResults();
         const first = showApiError(form, err, inputFor, hintFor);
-        setStatus(err.errors.length ? "The service could not compute this swing: see the marked field." : err.message, true);
+        setStatus(first ? "The service could not compute this swing: see the marked field." : err.message, true);
         if (first) first.focus();
         return;
       } finally {
@@ -129,7 +130,8 @@ export function createSwingSection({ submit }) {
       last = state;
       showNumbers(state);
       results.hidden = false;
-      setStatus(`Computed: the couple at the hands is ${fixed(state.k_alpha_n_m, 1)} N m.`, false);
+      pictures.hidden = false;
+      setStatus(`Computed: the couple at the hands is ${fixed(state.k_alpha_n_m, 1)} N m.`, false, true);
       if (reveal) {
         const title = document.getElementById("swing-results-title");
         title.focus();
@@ -225,9 +227,11 @@ export function createSwingSection({ submit }) {
     }
   }
 
-  function setStatus(text, problem) {
+  /** Says `text` in the section's live region; `quiet` for a success that the results show. */
+  function setStatus(text, problem, quiet = false) {
     status.textContent = text;
     status.classList.toggle("problem", problem);
+    status.classList.toggle("visually-hidden", quiet);
   }
 
   function busy(seconds) {
@@ -236,6 +240,7 @@ export function createSwingSection({ submit }) {
 
   function hideResults() {
     results.hidden = true;
+    pictures.hidden = true;
     for (const id of ["figure-couples", "figure-path", "figure-torques"]) {
       clearFigure(document.getElementById(id));
     }

@@ -74,14 +74,14 @@ async function waitForSwing(page, kAlpha) {
   );
   await page.waitForFunction(
     () =>
-      [...document.querySelectorAll("#swing-results .frame")].every(
+      [...document.querySelectorAll("#swing-pictures .frame")].every(
         (f) => !f.hasAttribute("aria-busy") && f.querySelector("img, .figure-status.problem"),
       ),
     null,
     { timeout: 60_000 },
   );
   // No figure failed.
-  const failed = await page.$$eval("#swing-results .figure-status.problem", (els) => els.map((e) => e.textContent));
+  const failed = await page.$$eval("#swing-pictures .figure-status.problem", (els) => els.map((e) => e.textContent));
   assert.deepEqual(failed, []);
 }
 
@@ -157,6 +157,9 @@ const first = { club_speed_mph: 95, delta_in: 3, xi: 1.1, y_frac: 0.4 };
 const second = { ...first, xi: 1.2 };
 let firstState;
 let secondState;
+let shown; // the page of the screenshots
+// MacKenzie's golfer, every field left empty (model.md §6).
+const MACKENZIE_FIT = "fit_force_n=&fit_moment_of_force_n_m=&fit_k_alpha_n_m=&fit_club_speed_mph=";
 
 check("the page is served with a policy that forbids other origins and inline scripts", async () => {
   const response = await page.goto(base);
@@ -246,6 +249,7 @@ check("an API error is shown next to the field it names", async () => {
   assert.match(await page.$eval("#swing-y", (e) => e.getAttribute("aria-describedby")), /swing-y-error/);
   assert.equal(await page.evaluate(() => document.activeElement.id), "swing-y");
   assert.equal(await page.isVisible("#swing-results"), false, "no stale numbers beside the error");
+  assert.equal(await page.isVisible("#swing-pictures"), false, "nor stale pictures");
   expected = [];
 });
 
@@ -262,6 +266,36 @@ check("text that is not a number is marked without asking the service", async ()
   await retype(page, "0.4");
   await page.keyboard.press("Enter");
   await waitForSwing(page, secondState.k_alpha_n_m);
+});
+
+check("a service that cannot be reached is said so, in words", async () => {
+  expected = [(text) => text.includes("net::ERR_FAILED")];
+  await page.route("**/couples", (route) => route.abort("failed"));
+  await page.click("#swing-form button[type=submit]");
+  await page.waitForFunction(() => document.getElementById("swing-status").textContent.startsWith("Could not reach"));
+  assert.equal(await page.$eval("#swing-status", (e) => e.classList.contains("problem")), true);
+  await page.unroute("**/couples");
+  expected = [];
+});
+
+check("a busy service is asked again after its Retry-After", async () => {
+  expected = [(text, at) => text.includes("503") && at.endsWith("/couples")];
+  let refused = 0;
+  await page.route("**/couples", (route) => {
+    if (refused > 0) return route.continue();
+    refused += 1;
+    return route.fulfill({
+      status: 503,
+      headers: { "retry-after": "1", "content-type": "application/problem+json" },
+      body: JSON.stringify({ type: "urn:nearimpact:problem:overloaded", title: "Overloaded", status: 503, detail: "busy", errors: [] }),
+    });
+  });
+  await page.click("#swing-form button[type=submit]");
+  await page.waitForFunction(() => document.getElementById("swing-status").textContent.includes("busy"));
+  await waitForSwing(page, secondState.k_alpha_n_m);
+  assert.equal(refused, 1);
+  await page.unroute("**/couples");
+  expected = [];
 });
 
 let fit;
@@ -329,29 +363,39 @@ check("one click takes a fitted row into One swing", async () => {
 });
 
 check("at 1280 px: no accessibility violation (WCAG 2.1 A and AA, contrast included)", async () => {
-  await axe(page, "1280 px");
-  await noHorizontalScroll(page, 1280);
+  await axe(page, "1280 px, after the steps above");
+  // The pictures of the README: a swing and a fit, opened from their URL.
+  shown = watch(await context.newPage());
+  await shown.goto(`${base}/?club_speed_mph=95&delta_in=3&xi=1.1&y_frac=0.4&${MACKENZIE_FIT}`);
+  await waitForSwing(shown, firstState.k_alpha_n_m);
+  await shown.waitForFunction(() => document.querySelector("#figure-error-map img")?.naturalWidth > 0, null, {
+    timeout: 60_000,
+  });
+  await axe(shown, "1280 px");
+  await noHorizontalScroll(shown, 1280);
   mkdirSync(shots, { recursive: true });
-  await page.evaluate(() => window.scrollTo(0, 0));
-  await page.screenshot({ path: join(shots, "page-1280.png") });
-  await page.screenshot({ path: join(shots, "page-1280-full.png"), fullPage: true });
+  await shown.screenshot({ path: join(shots, "page-1280.png") });
+  await shown.screenshot({ path: join(shots, "page-1280-full.png"), fullPage: true });
 });
 
 check("at 375 px: one column, figures that scroll in their frames, still accessible", async () => {
-  await page.setViewportSize({ width: 375, height: 812 });
+  await shown.setViewportSize({ width: 375, height: 812 });
   // The frames become sideways-scrolling regions once they have been laid out again.
-  await page.waitForFunction(() =>
+  await shown.waitForFunction(() =>
     [...document.querySelectorAll(".results:not([hidden]) .frame")].every((f) => f.getAttribute("role") === "region"),
   );
-  await noHorizontalScroll(page, 375);
-  await axe(page, "375 px");
-  await page.evaluate(() => window.scrollTo(0, 0));
-  await page.screenshot({ path: join(shots, "page-375.png") });
-  await page.screenshot({ path: join(shots, "page-375-full.png"), fullPage: true });
+  await noHorizontalScroll(shown, 375);
+  await axe(shown, "375 px");
+  await shown.evaluate(() => window.scrollTo(0, 0));
+  await shown.screenshot({ path: join(shots, "page-375.png") });
+  await shown.screenshot({ path: join(shots, "page-375-full.png"), fullPage: true });
 });
 
 check("no console error, and no request to another origin in the browser's own record", async () => {
-  const resources = await page.evaluate(() => performance.getEntriesByType("resource").map((e) => e.name));
+  const resources = [];
+  for (const p of context.pages()) {
+    resources.push(...(await p.evaluate(() => performance.getEntriesByType("resource").map((e) => e.name))));
+  }
   const elsewhere = [...requests, ...resources].filter((url) => new URL(url).origin !== origin);
   assert.deepEqual(elsewhere, []);
   assert.ok(requests.some((url) => url.endsWith("/page/app.js")), "the record holds the page's requests");
