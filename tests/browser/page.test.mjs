@@ -216,6 +216,15 @@ check("back and forward step through the swings computed", async () => {
   assert.equal((await fields(page, "swing"))["swing-xi"], "1.2");
 });
 
+check("changing a unit converts the typed value, so that it keeps its meaning", async () => {
+  await page.focus("#swing-speed-unit");
+  await page.keyboard.press("ArrowDown");
+  assert.equal(await page.$eval("#swing-speed", (e) => e.value), String(Math.round(95 * 0.44704 * 1000) / 1000));
+  await page.keyboard.press("ArrowUp");
+  assert.equal(await page.$eval("#swing-speed", (e) => e.value), "95");
+  assert.equal(new URL(page.url()).searchParams.get("club_speed_mph"), "95", "nothing computed until asked");
+});
+
 check("a shared URL opens on the same swing, in its units", async () => {
   const shared = watch(await context.newPage());
   const expectedState = await couples({ club_speed_m_s: 40, delta_m: 0.08, xi: 0.9, y_in: 5 });
