@@ -173,6 +173,21 @@ async fn the_files_refer_to_no_other_origin_and_hold_no_inline_code() {
     }
 }
 
+/// `GET path` with one more request header.
+async fn get_with(
+    app: &TestApp,
+    path: &str,
+    name: header::HeaderName,
+    value: &str,
+) -> reqwest::Response {
+    app.client
+        .get(app.url(path))
+        .header(name, value)
+        .send()
+        .await
+        .expect("the server answers")
+}
+
 #[tokio::test]
 async fn an_unchanged_file_is_a_304_for_its_etag() {
     let app = spawn_app().await;
@@ -180,23 +195,11 @@ async fn an_unchanged_file_is_a_304_for_its_etag() {
         let response = app.get(path).await;
         let etag = response.headers()[header::ETAG].clone();
         assert!(etag.to_str().unwrap().starts_with("W/\""), "{etag:?}");
-        let again = app
-            .client
-            .get(app.url(path))
-            .header(header::IF_NONE_MATCH, etag.clone())
-            .send()
-            .await
-            .unwrap();
+        let again = get_with(&app, path, header::IF_NONE_MATCH, etag.to_str().unwrap()).await;
         assert_eq!(again.status(), StatusCode::NOT_MODIFIED, "{path}");
         assert_eq!(again.headers()[header::ETAG], etag);
         assert!(again.bytes().await.unwrap().is_empty());
-        let other = app
-            .client
-            .get(app.url(path))
-            .header(header::IF_NONE_MATCH, "W/\"another\"")
-            .send()
-            .await
-            .unwrap();
+        let other = get_with(&app, path, header::IF_NONE_MATCH, "W/\"another\"").await;
         assert_eq!(other.status(), StatusCode::OK, "{path}");
     }
     // Different files, different validators.
@@ -212,13 +215,7 @@ async fn the_page_is_compressed_for_clients_that_ask_and_is_light() {
     let mut compressed = 0;
     for (path, _, body) in crawl(&app).await {
         total += body.len();
-        let gzip = app
-            .client
-            .get(app.url(&path))
-            .header(header::ACCEPT_ENCODING, "gzip")
-            .send()
-            .await
-            .unwrap();
+        let gzip = get_with(&app, &path, header::ACCEPT_ENCODING, "gzip").await;
         assert_eq!(gzip.status(), StatusCode::OK, "{path}");
         if gzip.headers().get(header::CONTENT_ENCODING).is_some() {
             assert_eq!(gzip.headers()[header::CONTENT_ENCODING], "gzip", "{path}");

@@ -2,8 +2,7 @@
 // for each δ (POST /fit) as a table, the error map (Fig. 15), and one click to take a row
 // into "One swing".
 
-import { isAbort, postJson } from "./api.js";
-import { clearErrors, readNumber, showApiError, showFieldError } from "./form.js";
+import { ask, clearErrors, readInputs, statusLine } from "./form.js";
 import { clearFigure, showFigure } from "./figures.js";
 import { M_PER_IN, M_S_PER_MPH, fixed } from "./format.js";
 
@@ -21,7 +20,7 @@ const PARAMS = [...FIELDS.map((f) => f.param), ...Object.values(SPEED.units), RE
 
 export function createFitSection({ submit, takeIntoSwing }) {
   const form = document.getElementById("fit-form");
-  const status = document.getElementById("fit-status");
+  const status = statusLine(document.getElementById("fit-status"));
   const results = document.getElementById("fit-results");
   const speedUnit = document.getElementById("fit-speed-unit");
   const realizable = document.getElementById("fit-realizable");
@@ -47,52 +46,37 @@ export function createFitSection({ submit, takeIntoSwing }) {
 
     /** Every field is written, empty or not: a fit that was run is part of the page's state. */
     read() {
-      clearErrors(form);
+      const values = readAll();
+      if (!values) return null;
       const params = new URLSearchParams();
-      let ok = true;
-      for (const { id, param } of [...FIELDS, { id: SPEED.id, param: SPEED.units[speedUnit.value] }]) {
-        const read = readNumber(input(id));
-        if (read.error) {
-          showFieldError(input(id), read.error);
-          ok = false;
-        } else {
-          params.set(param, read.value === null ? "" : String(read.value));
-        }
-      }
+      const names = [...FIELDS.map((f) => f.param), SPEED.units[speedUnit.value]];
+      names.forEach((name, i) => params.set(name, values[i] === null ? "" : String(values[i])));
       if (realizable.checked) params.set(REALIZABLE, "1");
-      if (!ok) form.querySelector("[aria-invalid='true']")?.focus();
-      return ok ? params : null;
+      return params;
     },
 
     async run(signal, { reveal = false } = {}) {
       const request = fitRequest();
       if (!request) {
         hideResults();
-        setStatus("Correct the marked field, then fit again.", true);
+        status.say("Correct the marked field, then fit again.", true);
         return;
       }
-      setStatus("Searching the model for the closest swings…", false);
-      results.setAttribute("aria-busy", "true");
-      // The error map is drawn from the same search, asked for at the same time.
-      const map = document.getElementById("figure-error-map");
-      let fit;
-      try {
-        fit = await postJson("/fit", request, { signal, onBusy: busy });
-      } catch (err) {
-        if (isAbort(err)) return;
-        hideResults();
-        const first = showApiError(form, err, inputFor);
-        setStatus(first ? "The service could not fit this measurement: see the marked field." : err.message, true);
-        if (first) first.focus();
-        return;
-      } finally {
-        results.removeAttribute("aria-busy");
-      }
-      if (signal.aborted) return;
+      const fit = await ask("/fit", request, {
+        signal,
+        form,
+        status,
+        results,
+        working: "Searching the model for the closest swings…",
+        what: "fit this measurement",
+        inputFor,
+        hide: hideResults,
+      });
+      if (!fit) return;
       showTable(fit, request);
       results.hidden = false;
       const best = fit.best;
-      setStatus(
+      status.say(
         `Fitted: the closest swing is δ = ${fixed(best.delta_m / M_PER_IN, 2)} in, ξ = ${fixed(best.xi, 3)}, ` +
           `y/y_max = ${fixed(best.y_frac, 3)}, within ${fixed(100 * best.error, 1)} %.`,
         false,
@@ -100,7 +84,7 @@ export function createFitSection({ submit, takeIntoSwing }) {
       );
       if (reveal) document.getElementById("fit-results-title").focus();
       showFigure(
-        map,
+        document.getElementById("figure-error-map"),
         "/fit?figure=error_map",
         request,
         `One panel per δ (${fit.per_delta.map((f) => `${fixed(f.delta_m / M_PER_IN, 2)} in`).join(", ")}), ` +
@@ -112,51 +96,37 @@ export function createFitSection({ submit, takeIntoSwing }) {
 
     clear() {
       hideResults();
-      setStatus("", false);
+      status.say("");
     },
   };
 
+  /** The numbers of the form, the speed last (`null` where empty), or null after marking what is not a number. */
+  function readAll() {
+    return readInputs(form, [...FIELDS.map((f) => input(f.id)), input(SPEED.id)]);
+  }
+
   /** The API request, or null after marking a field that is not a number. */
   function fitRequest() {
-    clearErrors(form);
+    const values = readAll();
+    if (!values) return null;
     const measured = {};
-    let ok = true;
-    for (const f of FIELDS) {
-      const read = readNumber(input(f.id));
-      if (read.error) {
-        showFieldError(input(f.id), read.error);
-        ok = false;
-      }
-      measured[f.api] = read.value ?? MACKENZIE[f.api];
-    }
-    const speed = readNumber(input(SPEED.id));
-    if (speed.error) {
-      showFieldError(input(SPEED.id), speed.error);
-      ok = false;
-    }
+    FIELDS.forEach((f, i) => {
+      measured[f.api] = values[i] ?? MACKENZIE[f.api];
+    });
+    const speed = values[FIELDS.length];
     if (speedUnit.value === "mph") {
-      measured.club_speed_mph = speed.value ?? MACKENZIE.club_speed_mph;
+      measured.club_speed_mph = speed ?? MACKENZIE.club_speed_mph;
     } else {
-      measured.club_speed_m_s = speed.value ?? MACKENZIE.club_speed_mph * M_S_PER_MPH;
+      measured.club_speed_m_s = speed ?? MACKENZIE.club_speed_mph * M_S_PER_MPH;
     }
-    return ok ? { measured, realizable_only: realizable.checked } : null;
+    return { measured, realizable_only: realizable.checked };
   }
 
   function inputFor(field) {
     const name = String(field).replace(/^measured\./, "");
     if (name.startsWith("club_speed")) return input(SPEED.id);
-    return FIELDS.find((f) => f.api === name) ? input(FIELDS.find((f) => f.api === name).id) : null;
-  }
-
-  /** Says `text` in the section's live region; `quiet` for a success that the results show. */
-  function setStatus(text, problem, quiet = false) {
-    status.textContent = text;
-    status.classList.toggle("problem", problem);
-    status.classList.toggle("visually-hidden", quiet);
-  }
-
-  function busy(seconds) {
-    setStatus(`The service is busy; asking again in ${seconds} s…`, false);
+    const found = FIELDS.find((f) => f.api === name);
+    return found ? input(found.id) : null;
   }
 
   function hideResults() {
@@ -219,7 +189,7 @@ export function createFitSection({ submit, takeIntoSwing }) {
     event.preventDefault();
     const params = section.read();
     if (params) submit(section, params, { reveal: false });
-    else setStatus("Correct the marked field, then fit again.", true);
+    else status.say("Correct the marked field, then fit again.", true);
   });
 
   return section;

@@ -2,6 +2,8 @@
 // `#x` has its message in `#x-error`, which the input names in `aria-describedby`; a form
 // `#f` has `#f-error` for what belongs to no field.
 
+import { isAbort, postJson } from "./api.js";
+
 /**
  * The number typed in `input`: `null` when it is empty, else `{value}` or `{error}` in words.
  * A decimal comma is read as a point ("7,84" is 7.84).
@@ -63,4 +65,65 @@ export function showApiError(form, err, inputFor, hintFor = () => "") {
   }
   if (elsewhere.length) showFormError(form, [err.message, ...elsewhere].join(" "));
   return first;
+}
+
+/**
+ * Reads the numbers of `inputs` (elements) after clearing `form`'s errors: their values
+ * (`null` for an empty field), or `null` after marking each that is not a number and moving
+ * the focus to the first.
+ */
+export function readInputs(form, inputs) {
+  clearErrors(form);
+  let first = null;
+  const values = inputs.map((el) => {
+    const read = readNumber(el);
+    if (read.error) {
+      showFieldError(el, read.error);
+      first = first || el;
+    }
+    return read.value ?? null;
+  });
+  if (first) first.focus();
+  return first ? null : values;
+}
+
+/** A section's live region: what it is doing, what went wrong, or (quietly) what it did. */
+export function statusLine(el) {
+  const say = (text, problem = false, quiet = false) => {
+    el.textContent = text;
+    el.classList.toggle("problem", problem);
+    el.classList.toggle("visually-hidden", quiet);
+  };
+  return {
+    say,
+    busy: (seconds) => say(`The service is busy; asking again in ${seconds} s…`),
+    /** A failed request: its errors in `form` by field, or its message here; `what` failed. */
+    failed(form, err, what, inputFor, hintFor) {
+      const first = showApiError(form, err, inputFor, hintFor);
+      say(first ? `The service could not ${what}: see the marked field.` : err.message, true);
+      if (first) first.focus();
+    },
+  };
+}
+
+/**
+ * A section's request to the service: `status.say(working)` while it computes, `results`
+ * marked busy; on failure `hide()`, then the errors beside their fields or in the status.
+ * Resolves to the answer, or null when there is none to show (failed, or cancelled by
+ * `signal`).
+ */
+export async function ask(path, body, { signal, form, status, results, working, what, inputFor, hintFor, hide }) {
+  status.say(working);
+  results.setAttribute("aria-busy", "true");
+  try {
+    const answer = await postJson(path, body, { signal, onBusy: status.busy });
+    return signal.aborted ? null : answer;
+  } catch (err) {
+    if (isAbort(err)) return null;
+    hide();
+    status.failed(form, err, what, inputFor, hintFor);
+    return null;
+  } finally {
+    results.removeAttribute("aria-busy");
+  }
 }

@@ -1,8 +1,7 @@
 // "One swing": a swing at impact in golfers' units, its key numbers in words, and the
 // paper's pictures of it, all from the API (POST /couples, /couples/sweep, /simulate).
 
-import { isAbort, postJson } from "./api.js";
-import { clearErrors, readNumber, showApiError, showFieldError, showFormError } from "./form.js";
+import { ask, clearErrors, readInputs, readNumber, statusLine } from "./form.js";
 import { clearFigure, showFigure } from "./figures.js";
 import { M_PER_IN, M_S_PER_MPH, fixed, rounded } from "./format.js";
 
@@ -49,7 +48,7 @@ const CONVERT = {
 
 export function createSwingSection({ submit }) {
   const form = document.getElementById("swing-form");
-  const status = document.getElementById("swing-status");
+  const status = statusLine(document.getElementById("swing-status"));
   const results = document.getElementById("swing-results");
   const pictures = document.getElementById("swing-pictures");
   const input = (id) => document.getElementById(id);
@@ -79,59 +78,44 @@ export function createSwingSection({ submit }) {
     },
 
     read() {
-      clearErrors(form);
+      const values = readGroups();
+      if (!values) return null;
       const params = new URLSearchParams();
-      let ok = true;
-      for (const group of GROUPS) {
-        const el = input(group.id);
-        const unit = unitOf(group);
-        const read = readNumber(el);
-        if (read.error) {
-          showFieldError(el, read.error);
-          ok = false;
-          continue;
-        }
-        const isDefaultUnit = unit === Object.keys(group.units)[0];
-        if (read.value !== null) {
-          params.set(group.units[unit].param, String(read.value));
-        } else if (!isDefaultUnit) {
+      for (const { group, unit, value } of values) {
+        if (value !== null) {
+          params.set(group.units[unit].param, String(value));
+        } else if (unit !== Object.keys(group.units)[0]) {
           // An empty field in a chosen unit keeps the unit in the URL.
           params.set(group.units[unit].param, "");
         }
       }
-      if (!ok) focusFirstInvalid();
-      return ok ? params : null;
+      return params;
     },
 
     async run(signal, { reveal = false } = {}) {
       const swing = requestSwing();
       if (!swing) {
         hideResults();
-        setStatus("Correct the marked field, then compute again.", true);
-        focusFirstInvalid();
+        status.say("Correct the marked field, then compute again.", true);
         return;
       }
-      setStatus("Computing…", false);
-      results.setAttribute("aria-busy", "true");
-      let state;
-      try {
-        state = await postJson("/couples", { swing }, { signal, onBusy: busy });
-      } catch (err) {
-        if (isAbort(err)) return;
-        hideResults();
-        const first = showApiError(form, err, inputFor, hintFor);
-        setStatus(first ? "The service could not compute this swing: see the marked field." : err.message, true);
-        if (first) first.focus();
-        return;
-      } finally {
-        results.removeAttribute("aria-busy");
-      }
-      if (signal.aborted) return;
+      const state = await ask("/couples", { swing }, {
+        signal,
+        form,
+        status,
+        results,
+        working: "Computing…",
+        what: "compute this swing",
+        inputFor,
+        hintFor,
+        hide: hideResults,
+      });
+      if (!state) return;
       last = state;
       showNumbers(state);
       results.hidden = false;
       pictures.hidden = false;
-      setStatus(`Computed: the couple at the hands is ${fixed(state.k_alpha_n_m, 1)} N m.`, false, true);
+      status.say(`Computed: the couple at the hands is ${fixed(state.k_alpha_n_m, 1)} N m.`, false, true);
       if (reveal) {
         const title = document.getElementById("swing-results-title");
         title.focus();
@@ -142,7 +126,7 @@ export function createSwingSection({ submit }) {
 
     clear() {
       hideResults();
-      setStatus("", false);
+      status.say("");
     },
 
     /** Takes a fitted cell into the form (speed in its unit, δ in m, ξ, y/y_max) and computes it. */
@@ -161,35 +145,29 @@ export function createSwingSection({ submit }) {
     },
   };
 
+  /** Each group's unit and value (`null` when empty), or null after marking what is not a number. */
+  function readGroups() {
+    const values = readInputs(form, GROUPS.map((group) => input(group.id)));
+    return values && GROUPS.map((group, i) => ({ group, unit: unitOf(group), value: values[i] }));
+  }
+
   /** The `swing` of the API request, or null after marking a field that is not a number. */
   function requestSwing() {
-    clearErrors(form);
-    const swing = {};
-    let ok = true;
-    for (const group of GROUPS) {
-      const el = input(group.id);
-      const read = readNumber(el);
-      if (read.error) {
-        showFieldError(el, read.error);
-        ok = false;
-        continue;
-      }
-      const unit = unitOf(group);
-      const v = read.value;
-      if (group.id === "swing-speed") {
-        const mph = unit === "mph";
-        const value = v ?? (mph ? PAPER_SPEED_MPH : PAPER_SPEED_MPH * M_S_PER_MPH);
-        swing[mph ? "club_speed_mph" : "club_speed_m_s"] = value;
-      } else if (v !== null && group.id === "swing-delta") {
-        if (unit === "in") swing.delta_in = v;
-        else swing.delta_m = v / 100;
-      } else if (v !== null && group.id === "swing-xi") {
-        swing.xi = v;
-      } else if (v !== null && group.id === "swing-y") {
-        swing[unit === "in" ? "y_in" : "y_frac"] = v;
-      }
+    const values = readGroups();
+    if (!values) return null;
+    const [speed, delta, xi, y] = values;
+    const mph = speed.unit === "mph";
+    const swing = {
+      [mph ? "club_speed_mph" : "club_speed_m_s"]:
+        speed.value ?? (mph ? PAPER_SPEED_MPH : PAPER_SPEED_MPH * M_S_PER_MPH),
+    };
+    if (delta.value !== null) {
+      if (delta.unit === "in") swing.delta_in = delta.value;
+      else swing.delta_m = delta.value / 100;
     }
-    return ok ? swing : null;
+    if (xi.value !== null) swing.xi = xi.value;
+    if (y.value !== null) swing[y.unit === "in" ? "y_in" : "y_frac"] = y.value;
+    return swing;
   }
 
   /** The input an API field names: `swing.xi`, `mark.y_frac`, … */
@@ -217,25 +195,10 @@ export function createSwingSection({ submit }) {
     select.dataset.previous = unit;
   }
 
-  function focusFirstInvalid() {
-    form.querySelector("[aria-invalid='true']")?.focus();
-  }
-
   function placeholders() {
     for (const group of GROUPS) {
       input(group.id).placeholder = group.units[unitOf(group)].placeholder;
     }
-  }
-
-  /** Says `text` in the section's live region; `quiet` for a success that the results show. */
-  function setStatus(text, problem, quiet = false) {
-    status.textContent = text;
-    status.classList.toggle("problem", problem);
-    status.classList.toggle("visually-hidden", quiet);
-  }
-
-  function busy(seconds) {
-    setStatus(`The service is busy; asking again in ${seconds} s…`, false);
   }
 
   function hideResults() {
@@ -413,7 +376,7 @@ export function createSwingSection({ submit }) {
     const delta = readNumber(input("swing-delta"));
     const deltaM = delta.value === null ? 0.0784 : unitOf(GROUPS[1]) === "in" ? delta.value * M_PER_IN : delta.value / 100;
     if (!last || Math.abs(last.delta_m - deltaM) > 1e-12) {
-      setStatus("The ball's place was cleared: compute the swing once to convert it between units.", false);
+      status.say("The ball's place was cleared: compute the swing once to convert it between units.");
       return "";
     }
     const yMaxIn = last.y_max_m / M_PER_IN;
@@ -423,11 +386,8 @@ export function createSwingSection({ submit }) {
   form.addEventListener("submit", (event) => {
     event.preventDefault();
     const params = section.read();
-    if (params) {
-      submit(section, params);
-    } else {
-      setStatus("Correct the marked field, then compute again.", true);
-    }
+    if (params) submit(section, params);
+    else status.say("Correct the marked field, then compute again.", true);
   });
 
   return section;

@@ -776,15 +776,15 @@ fn a_marked_swing_is_a_dot_on_its_own_curve_in_each_panel() {
     let rows = sweep(&model, &PAPER_XI, 41);
     // ξ = 1, y/y_max = 0.5 is the 21st of 41 points of the third curve (the palette's green).
     let mark = state(&model, 1.0, 0.5);
-    let draw = |figure, mark| {
+    let render_marked = |figure, mark| {
         let data = FigureData::Sweep {
             model: &model,
             rows: &rows,
             mark,
         };
-        let bytes = render(figure, data, ImageFormat::Svg, ImageSize::default()).unwrap();
-        String::from_utf8(bytes).unwrap()
+        render(figure, data, ImageFormat::Svg, ImageSize::default())
     };
+    let draw = |figure, mark| String::from_utf8(render_marked(figure, mark).unwrap()).unwrap();
     for figure in [Figure::Couples, Figure::AngularAccelerations] {
         let marked = draw(figure, Some(&mark));
         // The dot is 13 px across at the design size, on a white ring 18 px across.
@@ -817,17 +817,7 @@ fn a_marked_swing_is_a_dot_on_its_own_curve_in_each_panel() {
     // A swing of another speed is not a point of this sweep.
     let mut faster = mark.clone();
     faster.club_speed_m_s *= 1.1;
-    let err = render(
-        Figure::Couples,
-        FigureData::Sweep {
-            model: &model,
-            rows: &rows,
-            mark: Some(&faster),
-        },
-        ImageFormat::Svg,
-        ImageSize::default(),
-    )
-    .unwrap_err();
+    let err = render_marked(Figure::Couples, Some(&faster)).unwrap_err();
     assert!(
         matches!(
             err,
