@@ -4,7 +4,7 @@
 //! the metrics under its own routes; and, last, the page itself in a real browser
 //! (`tests/browser/page.test.mjs`).
 
-#[allow(dead_code)] // each test binary uses its own part of the shared helper
+#[allow(dead_code)] // each test binary uses its own part of the shared test code
 #[path = "common/mod.rs"]
 mod common;
 
