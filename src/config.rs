@@ -102,10 +102,12 @@ pub enum LogFormat {
 /// assert!(nearimpact::Cli::try_parse_from(["nearimpact", "--cors-origin", "example/"]).is_err());
 /// ```
 #[derive(Debug, Clone, Parser)]
+// `long_about = None`: `--help` opens with `about`, not with this doc comment and its example.
 #[command(
     name = "nearimpact",
     version,
-    about = "HTTP service for the forces and torques on a golf club near impact (Grober 2020)"
+    about = "HTTP service for the forces and torques on a golf club near impact (Grober 2020)",
+    long_about = None
 )]
 pub struct Cli {
     /// Address and port to listen on.

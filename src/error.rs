@@ -42,14 +42,19 @@ impl FieldError {
     "type": "urn:nearimpact:problem:invalid-input",
     "title": "Invalid input",
     "status": 422,
-    "detail": "1 input is invalid or physically infeasible",
+    "detail": "1 input is invalid",
     "errors": [{"field": "swing.xi", "message": "xi = -1: must be greater than 0"}]
 }))]
 pub struct Problem {
     /// URI naming the kind of problem: `urn:nearimpact:problem:` followed by
-    /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input`,
-    /// `limit-exceeded`, `not-acceptable`, `not-found`, `method-not-allowed`, `overloaded`,
-    /// `timeout` or `internal`.
+    /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input` (the
+    /// request breaks a rule of this document), `infeasible` (the request keeps every rule of
+    /// this document, but its values together describe nothing the model can compute: `y`
+    /// past the end of the accessible line, the arms in line, `sin α ≈ 0`, a centre of mass
+    /// beyond the club's end, a range whose `max` is below its `min`, a result beyond double
+    /// precision), `limit-exceeded` (more work than a limit of the service allows),
+    /// `not-acceptable`, `not-found`, `method-not-allowed`, `overloaded`, `timeout` or
+    /// `internal`.
     #[serde(rename = "type")]
     pub type_uri: String,
     /// Short summary of the kind of problem; the same for every occurrence of a `type`.
@@ -80,8 +85,16 @@ pub enum ApiError {
         /// The limit, bytes.
         limit_bytes: usize,
     },
-    /// 422: well-formed but invalid or physically infeasible input.
+    /// 422: input that breaks a rule of the OpenAPI document (a wrong type, an unknown or
+    /// missing field, two fields of one unit group, a value out of its bounds).
     InvalidInput {
+        /// Each offending input.
+        errors: Vec<FieldError>,
+    },
+    /// 422: input that keeps every rule of the document, but whose values together describe
+    /// nothing the model can compute (`y` past the end of the line, `sin α ≈ 0`, a result
+    /// that overflows): what JSON Schema cannot state.
+    Infeasible {
         /// Each offending input.
         errors: Vec<FieldError>,
     },
@@ -138,9 +151,31 @@ impl ApiError {
         }
     }
 
-    /// A solver error about the input at `field` (already in the request's naming).
+    /// A 422 `infeasible` about one field.
+    pub fn infeasible(field: impl Into<String>, message: impl Into<String>) -> Self {
+        ApiError::Infeasible {
+            errors: vec![FieldError::new(field, message)],
+        }
+    }
+
+    /// A solver error about the input at `field` (already in the request's naming):
+    /// `infeasible` when the input is within the bounds the document states for it alone,
+    /// so that only its combination with others rules it out; `invalid-input` otherwise.
     pub fn from_solver(err: &SolverError, field: impl Into<String>) -> Self {
-        ApiError::invalid(field, err.to_string())
+        ApiError::from_solver_with(err, field, err.to_string())
+    }
+
+    /// As [`ApiError::from_solver`], with `message` in place of the solver's.
+    pub(crate) fn from_solver_with(
+        err: &SolverError,
+        field: impl Into<String>,
+        message: String,
+    ) -> Self {
+        if crate::schema::is_infeasible(err) {
+            ApiError::infeasible(field, message)
+        } else {
+            ApiError::invalid(field, message)
+        }
     }
 
     /// The same error with every field path placed under `prefix` (`swing`, `swings[3]`,
@@ -149,10 +184,10 @@ impl ApiError {
     pub fn within(self, prefix: &str) -> Self {
         match self {
             ApiError::InvalidInput { errors } => ApiError::InvalidInput {
-                errors: errors
-                    .into_iter()
-                    .map(|e| FieldError::new(join_path(prefix, &e.field), e.message))
-                    .collect(),
+                errors: within(prefix, errors),
+            },
+            ApiError::Infeasible { errors } => ApiError::Infeasible {
+                errors: within(prefix, errors),
             },
             ApiError::LimitExceeded {
                 field,
@@ -173,9 +208,9 @@ impl ApiError {
             ApiError::MalformedJson { .. } => StatusCode::BAD_REQUEST,
             ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
-            ApiError::InvalidInput { .. } | ApiError::LimitExceeded { .. } => {
-                StatusCode::UNPROCESSABLE_ENTITY
-            }
+            ApiError::InvalidInput { .. }
+            | ApiError::Infeasible { .. }
+            | ApiError::LimitExceeded { .. } => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::NotAcceptable { .. } => StatusCode::NOT_ACCEPTABLE,
             ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
@@ -218,8 +253,17 @@ impl ApiError {
                 "invalid-input",
                 "Invalid input",
                 match errors.len() {
-                    1 => "1 input is invalid or physically infeasible".to_string(),
-                    n => format!("{n} inputs are invalid or physically infeasible"),
+                    1 => "1 input is invalid".to_string(),
+                    n => format!("{n} inputs are invalid"),
+                },
+                errors.clone(),
+            ),
+            ApiError::Infeasible { errors } => (
+                "infeasible",
+                "Infeasible input",
+                match errors.len() {
+                    1 => "1 input is physically infeasible".to_string(),
+                    n => format!("{n} inputs are physically infeasible"),
                 },
                 errors.clone(),
             ),
@@ -336,6 +380,14 @@ impl IntoResponse for ApiError {
     }
 }
 
+/// Each error with its field placed under `prefix`.
+fn within(prefix: &str, errors: Vec<FieldError>) -> Vec<FieldError> {
+    errors
+        .into_iter()
+        .map(|e| FieldError::new(join_path(prefix, &e.field), e.message))
+        .collect()
+}
+
 /// `prefix.field`, or `prefix[3]` style when `field` is an index, or `prefix` alone.
 fn join_path(prefix: &str, field: &str) -> String {
     match (prefix.is_empty(), field.is_empty()) {
@@ -372,6 +424,7 @@ mod tests {
             ApiError::UnsupportedMediaType { found: None },
             ApiError::PayloadTooLarge { limit_bytes: 1 },
             ApiError::invalid("a", "b"),
+            ApiError::infeasible("a", "b"),
             ApiError::NotAcceptable {
                 accept: "text/html".into(),
                 available: vec!["application/json"],

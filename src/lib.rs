@@ -100,6 +100,7 @@ impl Ops {
 #[openapi(
     info(
         title = "nearimpact",
+        version = env!("CARGO_PKG_VERSION"),
         description = "Forces and torques on a golf club near impact, from R. D. Grober's \
             double-pendulum model (\"Forces and Torques Near to Impact in the Golf Swing\", 2020).\n\n\
             SI units inside; every dimensional field names its unit as a suffix (`_m`, `_m_s`, \
@@ -109,7 +110,19 @@ impl Ops {
             Coordinates: the hub (mid-sternum) is the origin; x points from the hub \
             perpendicular to the target line, y along it in the direction the club head moves. \
             `θ` is the arms' angle and `φ` the club's, both from the x axis; `α = θ − φ`. \
-            `Kθ` (at the hub) increases `θ`; `Kα` (at the hands) increases `φ` relative to `θ`."
+            `Kθ` (at the hub) increases `θ`; `Kα` (at the hands) increases `φ` relative to `θ`.\n\n\
+            Every rule on a request that JSON Schema can state is in this document: required \
+            fields, bounds, exactly one speed unit, at most one unit of `δ` and of the position, \
+            `swing` or `swings`. A request that keeps them all can still describe nothing the \
+            model can compute — a ball past the end of the accessible line for the model's \
+            lengths, the arms in line (`sin α ≈ 0`), a result beyond double precision: that is a \
+            422 whose problem `type` is `urn:nearimpact:problem:infeasible`. More work than a \
+            limit of the service allows is a 422 `urn:nearimpact:problem:limit-exceeded`; the \
+            limits this document states are the defaults. Any other 422 \
+            (`urn:nearimpact:problem:invalid-input`) is a request that breaks a rule stated here."
+    ),
+    servers(
+        (url = "http://127.0.0.1:8080", description = "The service on its default address (`--bind`)"),
     ),
     tags(
         (name = "couples", description = "The state of the club at impact"),
@@ -128,6 +141,7 @@ fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
         .merge(routes::router())
         .split_for_parts();
     document_service_errors(&mut doc);
+    schema::add_field_rules(&mut doc);
     (router, doc)
 }
 

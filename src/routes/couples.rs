@@ -16,9 +16,11 @@ use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::{from_query_str, Json};
 use crate::negotiate::{header_only, impact_state_fields, negotiate, Offer};
 use crate::routes::run_blocking;
+use crate::schema::examples;
 use crate::schema::impact::impact_state;
 use crate::schema::model::model_from;
-use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::schema::rules::Rule;
+use crate::schema::{present, BatchSwing, ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
 
 /// One swing (`swing`) or a batch of swings (`swings`) under one model. Give exactly one of
@@ -38,17 +40,27 @@ use crate::AppState;
 ))]
 pub struct CouplesRequest {
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// One swing: the answer is one `ImpactState`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub swing: Option<SwingSpec>,
-    /// A batch of swings (at most `--max-batch`, default 10000): the answer has one entry per
-    /// swing, in order.
+    /// A batch of swings (at most `--max-batch`, 10000 unless the service was started with
+    /// another): the answer has one entry per swing, in order.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, value_type = Vec<BatchSwing>, max_items = 10000)]
     pub swings: Option<Vec<SwingSpec>>,
 }
+
+/// The rule between the fields of [`CouplesRequest`].
+pub(crate) const COUPLES_RULES: &[Rule] = &[Rule::ExactlyOne(&["swing", "swings"])];
 
 /// The answer to `POST /couples`: an `ImpactState` for `swing`, a `CouplesBatch` for `swings`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
+#[schema(example = examples::impact_state)]
 // Built once per request and serialised at once: boxing would only add an allocation.
 #[allow(clippy::large_enum_variant)]
 pub enum CouplesResponse {
@@ -60,6 +72,7 @@ pub enum CouplesResponse {
 
 /// The results of a batch, one per swing in the order given.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = examples::couples_batch)]
 pub struct CouplesBatch {
     /// One entry per swing: its impact state, or the error that made it infeasible.
     pub results: Vec<BatchEntry>,
@@ -68,6 +81,7 @@ pub struct CouplesBatch {
 /// The impact state of one swing of a batch, or why there is none.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
+#[schema(example = examples::batch_entry)]
 // Most entries of a batch are states: boxing them would allocate once per swing.
 #[allow(clippy::large_enum_variant)]
 pub enum BatchEntry {
@@ -89,13 +103,21 @@ pub struct BatchError {
 const CSV_EXAMPLE: &str =
     "club_speed_m_s,delta_m,xi,y_m,y_frac,...\r\n44.704,0.0784,1,0.1686055752340355,0.5,...\r\n";
 
-/// The impact state of one swing, from query parameters, under the default model.
-/// `Accept: text/csv` gives it as a one-row table.
+/// One swing's impact state, from query parameters.
+///
+/// The impact state of one swing under the default model, the swing's fields given as query
+/// parameters: `GET /couples?club_speed_mph=100&xi=1&y_frac=0.5`. `Accept: text/csv` gives it
+/// as a one-row table.
 #[utoipa::path(
     get,
     path = "/couples",
+    operation_id = "get_couples",
     tag = "couples",
-    params(SwingSpec),
+    params(
+        ("swing" = SwingSpec, Query, style = Form, explode,
+         description = "The swing, its fields as query parameters (`club_speed_mph=100&xi=1&y_frac=0.5`), \
+            under the same rules as a `SwingSpec` in a body"),
+    ),
     responses(
         (status = 200, description = "The impact state, by `Accept`: JSON (the default) or a one-row CSV \
             table with the JSON field names as header",
@@ -122,8 +144,11 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
     choice.answer_state(&state)
 }
 
-/// The impact state of one swing, or of each swing of a batch, under one model: the couples
-/// `Kθ` and `Kα`, the force at the hands and its moment, the torques, the angles and rates.
+/// The impact state of one swing or of a batch of swings.
+///
+/// The impact state of one swing (`swing`), or of each swing of a batch (`swings`), under one
+/// model: the couples `Kθ` and `Kα`, the force at the hands and its moment, the torques, the
+/// angles and rates.
 ///
 /// `Accept: text/csv` gives a table with one row per swing: the `ImpactState` fields, then
 /// `error_field` and `error_message`, empty for a swing with a state; a swing of a batch that
@@ -131,6 +156,7 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
 #[utoipa::path(
     post,
     path = "/couples",
+    operation_id = "post_couples",
     tag = "couples",
     request_body = CouplesRequest,
     responses(

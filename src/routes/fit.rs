@@ -8,7 +8,8 @@ use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
 use nearimpact_solver::{self as solver, FitSearch, Geometry, Measured, Range, SolverError};
 use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
+use utoipa::openapi::{RefOr, Schema};
+use utoipa::{PartialSchema, ToSchema};
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
@@ -16,8 +17,9 @@ use crate::negotiate::{negotiate, FitFigure, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::first_non_finite;
 use crate::schema::model::{model_from, MODEL_FIELDS};
+use crate::schema::rules::Rule;
 use crate::schema::swing::one_of;
-use crate::schema::{ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH};
+use crate::schema::{present, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH};
 use crate::AppState;
 
 /// A fit: what was measured at impact, the model, and the box to search.
@@ -38,22 +40,25 @@ pub struct FitRequest {
     /// The force, moment and couple measured at impact (MacKenzie's golfer in the example).
     pub measured: MeasuredSpec,
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The box searched over `δ`, `ξ` and `y / y_max` (default: the paper's, below).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub search: Option<FitSearchSpec>,
+    // The flags' defaults are stated in words, not as JSON Schema `default`s, which
+    // openapi-typescript reads as "always present" and would make required in requests.
     /// Polish each `δ` panel's best grid cell with a bounded Nelder–Mead search inside the
     /// box (default: true).
     #[serde(default = "default_refine")]
-    #[schema(default = true)]
     pub refine: bool,
     /// Keep only realizable states, `θ̈ ≤ 0` and `φ̈ ≥ 0` (default: false).
     #[serde(default)]
-    #[schema(default = false)]
     pub realizable_only: bool,
     /// Add the whole error surface, `log10 E` per cell, as in the paper's Fig. 15
     /// (default: false).
     #[serde(default)]
-    #[schema(default = false)]
     pub include_grid: bool,
 }
 
@@ -61,7 +66,7 @@ fn default_refine() -> bool {
     true
 }
 
-/// What was measured at impact.
+/// What was measured at impact. Exactly one speed.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"force_n": 456.0, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 116.5}))]
@@ -75,43 +80,142 @@ pub struct MeasuredSpec {
     /// `K0`, the couple at the hands, N m, ≠ 0.
     #[schema(example = -59.1)]
     pub k_alpha_n_m: f64,
-    /// Club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
-    #[schema(example = 52.08, exclusive_minimum = 0)]
+    /// Club-head speed at impact, m/s, > 0. Exactly one of `club_speed_m_s` and
+    /// `club_speed_mph` is required.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 52.08, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
-    /// Club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0.
-    #[schema(example = 116.5, exclusive_minimum = 0)]
+    /// Club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0, instead of
+    /// `club_speed_m_s`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 116.5, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
 }
 
-/// The search box. Each omitted part takes the paper's value.
+/// The rules of [`MeasuredSpec`]: one speed, and a moment and couple the fractional errors
+/// can divide by.
+pub(crate) const MEASURED_RULES: &[Rule] = &[
+    Rule::ExactlyOne(&["club_speed_m_s", "club_speed_mph"]),
+    Rule::NotZero("moment_of_force_n_m"),
+    Rule::NotZero("k_alpha_n_m"),
+];
+
+/// The search box. Each omitted part takes the paper's value. The grid, `δ` values × `ξ`
+/// steps × `y` steps, has at most `--max-fit-cells` cells (default 4000000).
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(example = json!({
+    "delta_in": [2.0, 3.0, 4.0, 5.0],
+    "xi": {"min": 0.6, "max": 1.4, "steps": 81},
+    "y_frac": {"min": 0.0, "max": 1.0, "steps": 101}
+}))]
 pub struct FitSearchSpec {
-    /// The `δ` panels, in inches (default: 2, 3, 4, 5). At most one of `delta_in`, `delta_m`.
-    #[schema(example = json!([2.0, 3.0, 4.0, 5.0]), min_items = 1)]
+    /// The `δ` panels, in inches, each > 0 (default: 2, 3, 4, 5). At most one of
+    /// `delta_in`, `delta_m`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = json!([2.0, 3.0, 4.0, 5.0]), min_items = 1,
+             max_items = 4000000, exclusive_minimum = 0)]
     pub delta_in: Option<Vec<f64>>,
-    /// The `δ` panels, m, instead of `delta_in`.
-    #[schema(example = json!([0.0508, 0.0762]), min_items = 1)]
+    /// The `δ` panels, m, each > 0, instead of `delta_in`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = json!([0.0508, 0.0762]), min_items = 1,
+             max_items = 4000000, exclusive_minimum = 0)]
     pub delta_m: Option<Vec<f64>>,
-    /// `ξ` values searched, dimensionless (default: 0.6 to 1.4 in 81 steps).
+    /// `ξ` values searched, dimensionless, > 0 (default: 0.6 to 1.4 in 81 steps).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, value_type = XiRange)]
     pub xi: Option<RangeSpec>,
     /// `y / y_max` values searched, dimensionless, within [0, 1] (default: 0 to 1 in 101
     /// steps).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, value_type = FractionRange)]
     pub y_frac: Option<RangeSpec>,
 }
 
-/// `steps` evenly spaced values from `min` to `max`, both included.
-#[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
+/// The rule between the fields of [`FitSearchSpec`].
+pub(crate) const FIT_SEARCH_RULES: &[Rule] = &[Rule::AtMostOne(&["delta_in", "delta_m"])];
+
+/// `steps` evenly spaced values from `min` to `max`, both included. Its schema is one of
+/// [`XiRange`] and [`FractionRange`], by what it ranges over.
+#[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[schema(example = json!({"min": 0.6, "max": 1.4, "steps": 81}))]
 pub struct RangeSpec {
     /// The first value.
     pub min: f64,
     /// The last value, ≥ `min`.
     pub max: f64,
     /// How many values, ≥ 1 (1 only when `min` = `max`).
-    #[schema(minimum = 1)]
     pub steps: usize,
+}
+
+/// The schema of a [`RangeSpec`] whose ends are each within `bounds` (a JSON object of
+/// JSON Schema bounds), with `steps` at most the default cell limit of a fit.
+fn range_schema(
+    description: &str,
+    bounds: serde_json::Value,
+    example: serde_json::Value,
+) -> RefOr<Schema> {
+    let number = |what: &str| {
+        let mut schema =
+            serde_json::json!({"type": "number", "format": "double", "description": what});
+        if let (Some(schema), Some(bounds)) = (schema.as_object_mut(), bounds.as_object()) {
+            schema.extend(bounds.clone());
+        }
+        schema
+    };
+    let schema = serde_json::json!({
+        "type": "object",
+        "description": description,
+        "required": ["min", "max", "steps"],
+        "properties": {
+            "min": number("The first value."),
+            "max": number("The last value, ≥ `min` (below it: `infeasible`)."),
+            "steps": {
+                "type": "integer",
+                "minimum": 1,
+                "maximum": crate::config::DEFAULT_MAX_FIT_CELLS,
+                "description": "How many values, ≥ 1; 1 only when `min` = `max` (otherwise: \
+                    `infeasible`). The request's limit bounds it further (`limit-exceeded`): a \
+                    fit's cells (`--max-fit-cells`, default 4000000), a sweep's rows \
+                    (`--max-batch`, default 10000)."
+            }
+        },
+        "additionalProperties": false,
+        "example": example
+    });
+    // A literal schema of types, numbers and strings always deserialises.
+    serde_json::from_value(schema).unwrap_or_else(|_| RefOr::T(Schema::default()))
+}
+
+/// The schema of a range of `ξ`: both ends > 0.
+pub struct XiRange;
+
+impl ToSchema for XiRange {}
+
+impl PartialSchema for XiRange {
+    fn schema() -> RefOr<Schema> {
+        range_schema(
+            "`steps` evenly spaced values of `ξ` from `min` to `max`, both included; each > 0.",
+            serde_json::json!({"exclusiveMinimum": 0}),
+            serde_json::json!({"min": 0.6, "max": 1.4, "steps": 81}),
+        )
+    }
+}
+
+/// The schema of a range of `y / y_max`: both ends within [0, 1].
+pub struct FractionRange;
+
+impl ToSchema for FractionRange {}
+
+impl PartialSchema for FractionRange {
+    fn schema() -> RefOr<Schema> {
+        range_schema(
+            "`steps` evenly spaced values of `y / y_max` from `min` to `max`, both included; \
+             each within [0, 1].",
+            serde_json::json!({"minimum": 0, "maximum": 1}),
+            serde_json::json!({"min": 0.0, "max": 1.0, "steps": 101}),
+        )
+    }
 }
 
 impl From<RangeSpec> for Range {
@@ -126,6 +230,7 @@ impl From<RangeSpec> for Range {
 
 /// The result of a fit.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = crate::schema::examples::fit_response)]
 pub struct FitResponse {
     /// The best fit over all `δ` panels.
     pub best: Fit,
@@ -142,6 +247,7 @@ pub struct FitResponse {
 
 /// One fitted impact state and how far it is from the measurement.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+#[schema(example = crate::schema::examples::fit)]
 pub struct Fit {
     /// The model's impact state at the fitted `δ`, `ξ`, `y`.
     #[serde(flatten)]
@@ -184,6 +290,7 @@ impl Fit {
 
 /// The error surface of one `δ` panel (one panel of the paper's Fig. 15).
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[schema(example = crate::schema::examples::error_grid)]
 pub struct ErrorGrid {
     /// The panel's `δ`, m.
     pub delta_m: f64,
@@ -224,6 +331,8 @@ struct FitNames {
     delta: &'static str,
 }
 
+/// The impact state that best matches a measured force, moment and couple.
+///
 /// Searches the box for the impact state whose force, moment of force and couple best match
 /// the measurement, by the root-mean-square fractional error `E` of the paper's section VIII
 /// (model.md §6), and reports the best cell of each `δ` panel.
@@ -235,6 +344,7 @@ struct FitNames {
 #[utoipa::path(
     post,
     path = "/fit",
+    operation_id = "fit",
     tag = "fit",
     request_body = FitRequest,
     params(
@@ -352,7 +462,7 @@ fn fit_response(result: &solver::FitResult, with_grid: bool) -> Result<FitRespon
     };
     let all_fits = std::iter::once(&response.best).chain(&response.per_delta);
     if let Some(field) = all_fits.into_iter().find_map(Fit::non_finite_field) {
-        return Err(ApiError::invalid(
+        return Err(ApiError::infeasible(
             "measured",
             format!(
                 "the fitted {field} is not a finite number: the measurement or model is too \

@@ -15,16 +15,18 @@ use crate::AppState;
 
 /// The answer of a live service.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"status": "ok"}))]
 pub struct Health {
     /// Always `ok`.
     #[schema(example = "ok")]
     pub status: &'static str,
 }
 
-/// Liveness: answers 200 while the service accepts requests.
+/// Liveness: 200 while the service accepts requests.
 #[utoipa::path(
     get,
     path = "/healthz",
+    operation_id = "healthz",
     tag = "service",
     responses((status = 200, description = "The service is up", body = Health))
 )]
@@ -36,6 +38,7 @@ pub(crate) async fn healthz() -> Response {
 #[utoipa::path(
     get,
     path = "/model",
+    operation_id = "model",
     tag = "model",
     responses((status = 200, description = "The paper's Appendix A model", body = ModelDefaults))
 )]
@@ -43,13 +46,17 @@ pub(crate) async fn model() -> Response {
     respond(&ModelDefaults::from(&Model::paper()))
 }
 
-/// This document: the OpenAPI 3.1 description of the service, byte for byte the committed
+/// This document.
+///
+/// The OpenAPI 3.1 description of the service, byte for byte the committed
 /// `openapi/openapi.json`.
 #[utoipa::path(
     get,
     path = "/openapi.json",
+    operation_id = "openapi",
     tag = "service",
-    responses((status = 200, description = "The OpenAPI document", content_type = "application/json", body = Object))
+    responses((status = 200, description = "The OpenAPI document", content_type = "application/json", body = Object,
+               example = json!({"openapi": "3.1.0", "info": {"title": "nearimpact", "version": env!("CARGO_PKG_VERSION")}})))
 )]
 pub(crate) async fn openapi_json(State(state): State<Arc<AppState>>) -> Response {
     (

@@ -32,13 +32,15 @@ pub struct Readiness {
     pub heavy_queue_places: usize,
 }
 
-/// Readiness: 200 while the service takes new requests, 503 once shutdown has begun (the
-/// requests in flight are finishing and the listener is closed). A full admission gate does
-/// not make the service unready: light requests are still answered, and heavy ones get a 503
-/// of their own.
+/// Readiness: 200 while the service takes new requests, 503 once shutting down.
+///
+/// 503 once shutdown has begun: the requests in flight are finishing and the listener is
+/// closed. A full admission gate does not make the service unready: light requests are still
+/// answered, and heavy ones get a 503 of their own.
 #[utoipa::path(
     get,
     path = "/readyz",
+    operation_id = "readyz",
     tag = "service",
     responses(
         (status = 200, description = "The service takes new requests", body = Readiness),
@@ -62,12 +64,14 @@ pub(crate) async fn readyz(State(state): State<Arc<AppState>>) -> Response {
     response
 }
 
-/// The service's metrics in the Prometheus text format: requests by method, route template
-/// and status; a latency histogram by route; requests in flight; heavy requests shed, running
-/// and waiting; fit cells evaluated.
+/// The service's metrics, in the Prometheus text format.
+///
+/// Requests by method, route template and status; a latency histogram by route; requests in
+/// flight; heavy requests shed, running and waiting; fit cells evaluated.
 #[utoipa::path(
     get,
     path = "/metrics",
+    operation_id = "metrics",
     tag = "service",
     responses(
         (status = 200, description = "Prometheus text exposition format 0.0.4",

@@ -17,7 +17,7 @@ use crate::negotiate::{negotiate, Offer, SimulateFigure};
 use crate::routes::run_blocking;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_from;
-use crate::schema::{solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::schema::{present, solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
 
 /// A simulation: a swing, a window of time around impact, and optionally the couples.
@@ -31,23 +31,31 @@ use crate::AppState;
 }))]
 pub struct SimulateRequest {
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The swing whose impact state the motion passes through at `t = 0`.
     pub swing: SwingSpec,
-    /// Start of the window, s, ≤ 0 (default: -0.01).
-    #[schema(example = -0.01, maximum = 0)]
+    /// Start of the window, s, from −1 to 0 (default: -0.01).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = -0.01, minimum = -1, maximum = 0)]
     pub t_start_s: Option<f64>,
-    /// End of the window, s, ≥ 0; the window `t_end_s − t_start_s` is at most 1 s
-    /// (default: 0.01).
-    #[schema(example = 0.01, minimum = 0)]
+    /// End of the window, s, from 0 to 1; the window `t_end_s − t_start_s` is at most 1 s
+    /// (beyond: `limit-exceeded`) (default: 0.01).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.01, minimum = 0, maximum = 1)]
     pub t_end_s: Option<f64>,
     /// Interval between samples, s, > 0. Samples fall on whole multiples of it, so `t = 0`
-    /// is always one; the window holds at most `--max-samples` (default 200000) and at least
-    /// the few the inverse dynamics need (default: 0.0005).
-    #[schema(example = 0.0005, exclusive_minimum = 0)]
+    /// is always one; the window holds at most `--max-samples` (default 200000; beyond:
+    /// `limit-exceeded`) and at least the 4 the inverse dynamics need (fewer: `infeasible`)
+    /// (default: 0.0005).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.0005, exclusive_minimum = 0)]
     pub sample_interval_s: Option<f64>,
     /// Constant couples to use instead of those required at impact (each omitted one keeps
     /// its impact value).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub couples: Option<CouplesOverride>,
 }
 
@@ -57,13 +65,18 @@ pub struct SimulateRequest {
 #[schema(example = json!({"k_alpha_n_m": 0.0}))]
 pub struct CouplesOverride {
     /// `Kθ`, the constant couple at the hub, N m (default: the value required at impact).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub k_theta_n_m: Option<f64>,
     /// `Kα`, the constant couple at the hands, N m (default: the value required at impact).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub k_alpha_n_m: Option<f64>,
 }
 
 /// A simulated motion.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = crate::schema::examples::simulate_response)]
 pub struct SimulateResponse {
     /// The impact state the motion passes through at `t = 0`.
     pub impact: ImpactState,
@@ -79,6 +92,7 @@ solver_record! {
     /// The club at one instant of a simulation: the theory's values, and the inverse-dynamics
     /// recovery (`inv_*`) computed from the sampled motion alone, as from motion capture.
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+    #[schema(example = crate::schema::examples::sample)]
     pub struct Sample from solver::Sample {
         /// Time from impact, s.
         t_s,
@@ -148,6 +162,8 @@ const OPTION_FIELDS: [&str; 5] = [
     "couples.k_alpha_n_m",
 ];
 
+/// The motion near impact under constant couples, with inverse dynamics.
+///
 /// Integrates the equations of motion backwards and forwards from the impact state under
 /// constant couples (the ones required at impact unless overridden), samples the motion, and
 /// recovers force, moment and couple from the samples alone by inverse dynamics.
@@ -156,6 +172,7 @@ const OPTION_FIELDS: [&str; 5] = [
 #[utoipa::path(
     post,
     path = "/simulate",
+    operation_id = "simulate",
     tag = "simulate",
     request_body = SimulateRequest,
     params(
@@ -257,7 +274,7 @@ fn simulate_response(simulation: &solver::Simulation) -> Result<SimulateResponse
             })
     });
     if let Some(field) = non_finite {
-        return Err(ApiError::invalid(
+        return Err(ApiError::infeasible(
             "swing",
             format!(
                 "the simulated {field} is not a finite number: the swing, model or couples are \

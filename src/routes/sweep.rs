@@ -14,11 +14,12 @@ use utoipa::ToSchema;
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
 use crate::negotiate::{impact_csv, negotiate, Offer, SweepFigure};
-use crate::routes::fit::RangeSpec;
+use crate::routes::fit::{FractionRange, RangeSpec};
 use crate::routes::run_blocking;
 use crate::schema::impact::locate;
 use crate::schema::model::model_from;
-use crate::schema::{ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::schema::rules::Rule;
+use crate::schema::{present, ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
 
 /// A sweep: one speed and one `δ`, a list of `ξ`, and the points along the target line.
@@ -31,36 +32,54 @@ use crate::AppState;
 }))]
 pub struct SweepRequest {
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The speed and `δ` shared by every point.
     pub swing: SweepSwingSpec,
-    /// The `ξ` of each curve, dimensionless, each > 0; at least one.
-    #[schema(example = json!([0.8, 1.0, 1.2]), min_items = 1)]
+    /// The `ξ` of each curve, dimensionless, each > 0; at least one, and `xi` values ×
+    /// `y_frac.steps` at most `--max-batch` (default 10000).
+    #[schema(example = json!([0.8, 1.0, 1.2]), min_items = 1, max_items = 10000, exclusive_minimum = 0)]
     pub xi: Vec<f64>,
     /// The points along the accessible line, `y / y_max` within [0, 1] (default: 0 to 1 in
     /// 101 steps). `xi` values × `steps` is at most `--max-batch` (default 10000).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, value_type = FractionRange)]
     pub y_frac: Option<RangeSpec>,
 }
 
 /// The speed and `δ` of a sweep, in the units of `swing` elsewhere; `ξ` and `y` are the
-/// sweep's own axes.
+/// sweep's own axes. Exactly one speed; at most one `δ`.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784}))]
 pub struct SweepSwingSpec {
-    /// `v`, club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
-    #[schema(example = 44.704, exclusive_minimum = 0)]
+    /// `v`, club-head speed at impact, m/s, > 0. Exactly one of `club_speed_m_s` and
+    /// `club_speed_mph` is required.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 44.704, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
-    /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0.
-    #[schema(example = 100.0, exclusive_minimum = 0)]
+    /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0, instead of
+    /// `club_speed_m_s`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 100.0, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
-    /// `δ`, how far inside full extension the target line lies, m, > 0 (default: 0.0784).
-    #[schema(example = 0.0784, exclusive_minimum = 0)]
+    /// `δ`, how far inside full extension the target line lies, m, > 0 and less than `2 R1`
+    /// (default: 0.0784). At most one of `delta_m`, `delta_in`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.0784, exclusive_minimum = 0)]
     pub delta_m: Option<f64>,
-    /// `δ` in inches (1 in = 0.0254 m exactly), instead of `delta_m`.
-    #[schema(example = 3.0, exclusive_minimum = 0)]
+    /// `δ` in inches (1 in = 0.0254 m exactly), > 0, instead of `delta_m`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 3.0, exclusive_minimum = 0)]
     pub delta_in: Option<f64>,
 }
+
+/// The rules between the fields of [`SweepSwingSpec`]: its two unit groups.
+pub(crate) const SWEEP_SWING_RULES: &[Rule] = &[
+    Rule::ExactlyOne(&["club_speed_m_s", "club_speed_mph"]),
+    Rule::AtMostOne(&["delta_m", "delta_in"]),
+];
 
 impl From<&SweepSwingSpec> for SwingSpec {
     fn from(s: &SweepSwingSpec) -> Self {
@@ -76,6 +95,7 @@ impl From<&SweepSwingSpec> for SwingSpec {
 
 /// The rows of a sweep.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = crate::schema::examples::sweep_response)]
 pub struct SweepResponse {
     /// One impact state per (`ξ`, `y`) point, `ξ` in the order given, `y` increasing.
     pub rows: Vec<ImpactState>,
@@ -106,12 +126,15 @@ const DEFAULT_Y_FRAC: Range = Range {
     steps: 101,
 };
 
+/// The impact state along the target line for several `ξ`: the paper's Figs. 4–9.
+///
 /// The impact state at each point of a grid of `ξ` and `y / y_max` at one speed and `δ`: the
 /// curves of the paper's Figs. 4–9. `Accept: text/csv` gives the rows as a table;
 /// `image/svg+xml` or `image/png` draws the figure `?figure=` names.
 #[utoipa::path(
     post,
     path = "/couples/sweep",
+    operation_id = "sweep_couples",
     tag = "couples",
     request_body = SweepRequest,
     params(
@@ -174,7 +197,7 @@ pub(crate) async fn sweep(
     run_blocking(move || {
         let (states, skipped) = compute(&model, &curves, &y_frac.values());
         if let (true, Some(first)) = (states.is_empty(), skipped.first()) {
-            return Err(ApiError::invalid(
+            return Err(ApiError::infeasible(
                 "swing",
                 format!(
                     "no point of the sweep has an impact state: {}",
@@ -199,8 +222,9 @@ pub(crate) async fn sweep(
     .await?
 }
 
-/// Checks the points along the line: finite, `0 ≤ min ≤ max ≤ 1`, at least one step, and a
-/// single step only for a single value.
+/// Checks the points along the line: each end within [0, 1] and at least one step (the
+/// document's bounds: `invalid-input`); then `min ≤ max` and a single step only for a single
+/// value (what the document cannot state: `infeasible`).
 fn check_y_frac(range: &Range) -> Result<(), ApiError> {
     let mut errors = Vec::new();
     for (name, value) in [("y_frac.min", range.min), ("y_frac.max", range.max)] {
@@ -211,8 +235,17 @@ fn check_y_frac(range: &Range) -> Result<(), ApiError> {
             ));
         }
     }
-    if errors.is_empty() && range.min > range.max {
+    if range.steps == 0 {
         errors.push(FieldError::new(
+            "y_frac.steps",
+            "y_frac.steps = 0: must be 1 or more",
+        ));
+    }
+    if !errors.is_empty() {
+        return Err(ApiError::InvalidInput { errors });
+    }
+    if range.min > range.max {
+        return Err(ApiError::infeasible(
             "y_frac.max",
             format!(
                 "y_frac.max = {} is below y_frac.min = {}: give min ≤ max",
@@ -220,21 +253,13 @@ fn check_y_frac(range: &Range) -> Result<(), ApiError> {
             ),
         ));
     }
-    match range.steps {
-        0 => errors.push(FieldError::new(
-            "y_frac.steps",
-            "y_frac.steps = 0: must be 1 or more",
-        )),
-        1 if range.min != range.max => errors.push(FieldError::new(
+    if range.steps == 1 && range.min != range.max {
+        return Err(ApiError::infeasible(
             "y_frac.steps",
             "y_frac.steps = 1 gives one point: give min = max, or 2 steps or more",
-        )),
-        _ => {}
+        ));
     }
-    match errors.is_empty() {
-        true => Ok(()),
-        false => Err(ApiError::InvalidInput { errors }),
-    }
+    Ok(())
 }
 
 /// The swing of each curve, checked by the solver's constructor at the start of the line.

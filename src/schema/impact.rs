@@ -14,6 +14,7 @@ solver_record! {
     /// is also a CSV row). SI units; angles from the x axis, which points from the hub
     /// perpendicular to the target line; y points along the line, in the direction the head moves.
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+    #[schema(example = crate::schema::examples::impact_state)]
     pub struct ImpactState from solver::ImpactState {
         /// `v`, club-head speed at impact, m/s.
         club_speed_m_s,
@@ -172,7 +173,7 @@ pub(crate) fn overflow_error(output_field: &str, swing: &SwingInput, swing_path:
     } else {
         vec![swing_path]
     };
-    ApiError::InvalidInput {
+    ApiError::Infeasible {
         errors: fields
             .into_iter()
             .map(|field| FieldError::new(field, message.clone()))

@@ -4,9 +4,74 @@
 //! Requests are parsed, not validated: each `*Spec` converts with `TryFrom` into the solver's
 //! validated type, and the solver's constructors are the one place the physics' rules live.
 
+pub(crate) mod examples;
 pub mod impact;
 pub mod model;
+pub(crate) mod rules;
 pub mod swing;
+
+use nearimpact_solver::SolverError;
+use serde::{Deserialize, Deserializer};
+
+/// `deserialize_with` for an optional field of a request, with `#[serde(default)]`: absent is
+/// `None`, a value is `Some`, and `null` is refused as a value of the wrong type. The document
+/// types optional fields as absent-or-a-value, so that generated clients do not offer `null`
+/// (it would mean nothing the default does not).
+pub(crate) fn present<'de, D, T>(deserializer: D) -> Result<Option<T>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    T::deserialize(deserializer).map(Some)
+}
+
+/// Adds to the document the rules between fields that `#[derive(ToSchema)]` cannot state.
+pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
+    use crate::routes::{couples, fit, sweep};
+    let rules: [(&str, &[rules::Rule]); 5] = [
+        ("SwingSpec", swing::SWING_RULES),
+        ("CouplesRequest", couples::COUPLES_RULES),
+        ("SweepSwingSpec", sweep::SWEEP_SWING_RULES),
+        ("MeasuredSpec", fit::MEASURED_RULES),
+        ("FitSearchSpec", fit::FIT_SEARCH_RULES),
+    ];
+    for (name, rules) in rules {
+        rules::add_rules(doc, name, rules);
+    }
+}
+
+/// Whether a solver error is about inputs that are each within the bounds the OpenAPI
+/// document states for them alone, so that only their combination with other inputs, or the
+/// model, rules them out: such a request is `infeasible`, not invalid. (Limits are neither:
+/// their errors are `limit-exceeded`.)
+pub(crate) fn is_infeasible(err: &SolverError) -> bool {
+    match err {
+        SolverError::InvalidParameter { field, value, .. } => within_own_bounds(field, *value),
+        SolverError::LimitExceeded { .. } => false,
+        SolverError::OffTargetLine { .. }
+        | SolverError::Singular { .. }
+        | SolverError::Overflow { .. }
+        | SolverError::NoFeasibleCell { .. }
+        | SolverError::Integration { .. } => true,
+    }
+}
+
+/// Whether `value` is within the bounds the document states for the solver's field `field`
+/// alone (the contract test holds the two to each other, request by request): `y_frac` in
+/// [0, 1]; `y_m`, `Is` and `t_end_s` ≥ 0; `t_start_s` ≤ 0; the measured moment and couple
+/// ≠ 0; a range's `steps` ≥ 1; the override couples any number; every other number > 0.
+fn within_own_bounds(field: &str, value: f64) -> bool {
+    let within = match field {
+        "y_frac" | "y_frac.min" | "y_frac.max" => (0.0..=1.0).contains(&value),
+        "y_m" | "squaring_inertia_kg_m2" | "t_end_s" => value >= 0.0,
+        "t_start_s" => value <= 0.0,
+        "moment_of_force_n_m" | "k_alpha_n_m" => value != 0.0,
+        "xi.steps" | "y_frac.steps" => value >= 1.0,
+        "couples.k_theta_n_m" | "couples.k_alpha_n_m" => true,
+        _ => value > 0.0,
+    };
+    value.is_finite() && within
+}
 
 /// Defines a response record that mirrors one of the solver's: a struct of numbers (each
 /// with its doc, which the OpenAPI document shows) and then other fields, written once; from
@@ -64,4 +129,4 @@ pub(crate) use solver_record;
 
 pub use impact::ImpactState;
 pub use model::{ModelDefaults, ModelSpec};
-pub use swing::{SwingInput, SwingSpec, M_PER_IN, M_S_PER_MPH};
+pub use swing::{BatchSwing, SwingInput, SwingSpec, M_PER_IN, M_S_PER_MPH};

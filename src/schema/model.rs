@@ -5,37 +5,47 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::error::ApiError;
+use crate::schema::present;
 
 /// The model's physical parameters. Every field is optional and defaults to the paper's
-/// Appendix A value (club from Nesbit).
+/// Appendix A value (club from Nesbit). Values each within their bounds that cannot go
+/// together — a centre of mass beyond the club's end, more inertia than a club of that mass,
+/// length and balance point can have — are answered 422 with the problem type `infeasible`.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"club_length_m": 1.092, "club_mass_kg": 0.382}))]
 pub struct ModelSpec {
     /// `R2`, club length from the hands to the middle of the face, m (default: 1.092).
-    #[schema(example = 1.092, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 1.092, exclusive_minimum = 0)]
     pub club_length_m: Option<f64>,
     /// `M2`, club mass, kg (default: 0.382).
-    #[schema(example = 0.382, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.382, exclusive_minimum = 0)]
     pub club_mass_kg: Option<f64>,
     /// `⟨R2⟩`, distance from the hands to the club's centre of mass, m; less than
     /// `club_length_m` (default: 0.661).
-    #[schema(example = 0.661, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.661, exclusive_minimum = 0)]
     pub club_cm_distance_m: Option<f64>,
     /// `I2,cm`, the club's moment of inertia about its centre of mass, kg m² (default: 0.071).
-    #[schema(example = 0.071, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.071, exclusive_minimum = 0)]
     pub club_inertia_cm_kg_m2: Option<f64>,
     /// `R1`, proximal arm length from the hub (mid-sternum) to the hands, m (default: 0.7644,
     /// 0.7 times the default club length; it does not follow a `club_length_m` you give).
-    #[schema(example = 0.7644, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.7644, exclusive_minimum = 0)]
     pub arm_length_m: Option<f64>,
     /// `I1`, the proximal arm's moment of inertia about the hub, kg m² (default: 0.213,
     /// 3 times the default `I2,cm`).
-    #[schema(example = 0.213, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.213, exclusive_minimum = 0)]
     pub arm_inertia_kg_m2: Option<f64>,
     /// `Is`, face-squaring inertia of the paper's section IX.C extension, kg m²; 0 switches
     /// the extension off (default: 0).
-    #[schema(example = 0.0, minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.0, minimum = 0)]
     pub squaring_inertia_kg_m2: Option<f64>,
 }
 
@@ -83,6 +93,7 @@ pub(crate) fn model_from(spec: Option<&ModelSpec>) -> Result<Model, ApiError> {
 
 /// The default model: its parameters and the derived inertial constants.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[schema(example = crate::schema::examples::model_defaults)]
 pub struct ModelDefaults {
     /// `R2`, club length from the hands to the middle of the face, m.
     pub club_length_m: f64,

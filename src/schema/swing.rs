@@ -2,9 +2,12 @@
 
 use nearimpact_solver::{LinePosition, SolverError, Swing, SwingParams};
 use serde::Deserialize;
-use utoipa::{IntoParams, ToSchema};
+use utoipa::openapi::{RefOr, Schema};
+use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
+use crate::schema::present;
+use crate::schema::rules::Rule;
 
 /// Metres per second in one mile per hour (exact: 1609.344 m / 3600 s).
 pub const M_S_PER_MPH: f64 = 0.44704;
@@ -14,49 +17,93 @@ pub const M_PER_IN: f64 = 0.0254;
 /// The swing at impact. Give the club-head speed in exactly one unit; give `δ` in at most one
 /// unit and the position on the target line in at most one form. Two fields of one group are
 /// an error. Omitted fields default to the paper's section VII case.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema, IntoParams)]
+///
+/// The bounds below are each value's own; whether the values fit together (a ball within the
+/// accessible line of this model, arms not in line) only the model can say: a swing that
+/// does not is answered 422 with the problem type `infeasible`.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-#[into_params(parameter_in = Query)]
 #[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5}))]
-// The body schema states no numeric bounds: a batch answers a swing out of bounds with an
-// error entry of its own, not by refusing the request. The query parameters state them.
 pub struct SwingSpec {
-    /// `v`, club-head speed at impact, m/s, > 0. This or `club_speed_mph` is required.
-    #[schema(example = 44.704)]
-    #[param(example = 44.704, exclusive_minimum = 0)]
+    /// `v`, club-head speed at impact, m/s, > 0. Exactly one of `club_speed_m_s` and
+    /// `club_speed_mph` is required.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 44.704, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
-    /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0. This or
-    /// `club_speed_m_s` is required.
-    #[schema(example = 100.0)]
-    #[param(example = 100.0, exclusive_minimum = 0)]
+    /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0, instead of
+    /// `club_speed_m_s`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 100.0, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
-    /// `δ`, how far inside full extension (`R1 + R2`) the target line lies, m, > 0
-    /// (default: 0.0784, about 3.09 in).
-    #[schema(example = 0.0784)]
-    #[param(example = 0.0784, exclusive_minimum = 0)]
+    /// `δ`, how far inside full extension (`R1 + R2`) the target line lies, m, > 0 and less
+    /// than `2 R1` (default: 0.0784, about 3.09 in). At most one of `delta_m`, `delta_in`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.0784, exclusive_minimum = 0)]
     pub delta_m: Option<f64>,
-    /// `δ` in inches (1 in = 0.0254 m exactly), instead of `delta_m`.
-    #[schema(example = 3.0)]
-    #[param(example = 3.0, exclusive_minimum = 0)]
+    /// `δ` in inches (1 in = 0.0254 m exactly), > 0, instead of `delta_m`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 3.0, exclusive_minimum = 0)]
     pub delta_in: Option<f64>,
     /// `ξ = R_c / x_L`, the head path's radius of curvature at impact in units of the
     /// hub-to-line distance; 1 is a circle about the hub; dimensionless, > 0 (default: 1).
-    #[schema(example = 1.0)]
-    #[param(example = 1.0, exclusive_minimum = 0)]
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 1.0, exclusive_minimum = 0)]
     pub xi: Option<f64>,
     /// `y`, where the head meets the ball along the target line, m, from 0 (the start of the
-    /// accessible line) to `y_max`. At most one of `y_m`, `y_in`, `y_frac`.
-    #[schema(example = 0.1686)]
-    #[param(example = 0.1686, minimum = 0)]
+    /// accessible line) to `y_max` (past it: `infeasible`). At most one of `y_m`, `y_in`,
+    /// `y_frac`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.1686, minimum = 0)]
     pub y_m: Option<f64>,
-    /// `y` in inches, instead of `y_m`.
-    #[schema(example = 6.64)]
-    #[param(example = 6.64, minimum = 0)]
+    /// `y` in inches, ≥ 0, instead of `y_m`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 6.64, minimum = 0)]
     pub y_in: Option<f64>,
-    /// `y / y_max`, dimensionless, from 0 to 1 (default: 0.5).
-    #[schema(example = 0.5)]
-    #[param(example = 0.5, minimum = 0, maximum = 1)]
+    /// `y / y_max`, dimensionless, from 0 to 1 (default: 0.5), instead of `y_m`.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false, example = 0.5, minimum = 0, maximum = 1)]
     pub y_frac: Option<f64>,
+}
+
+/// The rules between the fields of [`SwingSpec`]: its three unit groups.
+pub(crate) const SWING_RULES: &[Rule] = &[
+    Rule::ExactlyOne(&["club_speed_m_s", "club_speed_mph"]),
+    Rule::AtMostOne(&["delta_m", "delta_in"]),
+    Rule::AtMostOne(&["y_m", "y_in", "y_frac"]),
+];
+
+/// A swing of a batch: the fields of [`SwingSpec`], with their types but none of its rules.
+/// The server checks each swing of a batch on its own and answers one that breaks a rule (or
+/// is infeasible) with an error entry in `results`, so that one bad shot does not sink the
+/// batch; only a wrong type or an unknown field refuses the whole request.
+#[derive(Debug, Clone, Copy)]
+pub struct BatchSwing;
+
+impl ToSchema for BatchSwing {}
+
+impl utoipa::PartialSchema for BatchSwing {
+    fn schema() -> RefOr<Schema> {
+        let mut schema = SwingSpec::schema();
+        if let RefOr::T(Schema::Object(object)) = &mut schema {
+            object.description = Some(
+                "A swing of a batch: the fields of `SwingSpec`, but each swing is checked on its \
+                 own. One that breaks a rule of `SwingSpec` (two fields of one unit group, no \
+                 speed, a value out of its bounds) or that is infeasible gets an error entry in \
+                 `results` instead of failing the batch; only a wrong type or an unknown field \
+                 refuses the whole request."
+                    .to_string(),
+            );
+            for property in object.properties.values_mut() {
+                if let RefOr::T(Schema::Object(field)) = property {
+                    field.minimum = None;
+                    field.maximum = None;
+                    field.exclusive_minimum = None;
+                    field.exclusive_maximum = None;
+                }
+            }
+        }
+        schema
+    }
 }
 
 /// A validated swing, with the names the request used for its inputs, so that errors the
@@ -141,9 +188,11 @@ impl SwingNames {
     fn error(&self, err: &SolverError) -> ApiError {
         let field = err.field();
         match self.name_of(field) {
-            Some(name) if name != field => {
-                ApiError::invalid(name, format!("{err} (after conversion to {field})"))
-            }
+            Some(name) if name != field => ApiError::from_solver_with(
+                err,
+                name,
+                format!("{err} (after conversion to {field})"),
+            ),
             Some(name) => ApiError::from_solver(err, name),
             None => ApiError::from_solver(err, field),
         }

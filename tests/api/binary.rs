@@ -88,3 +88,26 @@ fn the_binary_logs_json_lines_when_asked() {
     );
     assert_eq!(status.code(), Some(0));
 }
+
+#[test]
+fn help_opens_with_what_the_program_is_and_version_prints_it() {
+    let run = |flag: &str| {
+        let output = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
+            .arg(flag)
+            .output()
+            .expect("run the binary");
+        assert!(output.status.success(), "{flag}");
+        String::from_utf8(output.stdout).expect("UTF-8")
+    };
+    let help = run("--help");
+    assert_eq!(
+        help.lines().next(),
+        Some("HTTP service for the forces and torques on a golf club near impact (Grober 2020)"),
+        "{help}"
+    );
+    assert!(!help.contains("# Example"), "{help}");
+    assert_eq!(
+        run("--version").trim(),
+        format!("nearimpact {}", env!("CARGO_PKG_VERSION"))
+    );
+}

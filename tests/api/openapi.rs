@@ -60,13 +60,15 @@ async fn the_document_is_openapi_3_1_with_every_endpoint() {
     }
 }
 
-/// Every property of every schema, with the schema's name.
+/// Every property of every schema, with the schema's name: its own, or for a schema that is
+/// only an `allOf` (a record flattened into another), its parts'. (The `allOf` beside a
+/// schema's own properties holds the rules between them, whose branches repeat the fields.)
 fn properties(doc: &Value) -> Vec<(String, String, Value)> {
     let mut out = Vec::new();
     for (name, schema) in doc["components"]["schemas"].as_object().unwrap() {
-        let parts = match schema["allOf"].as_array() {
-            Some(parts) => parts.clone(),
-            None => vec![schema.clone()],
+        let parts = match (schema["allOf"].as_array(), schema.get("properties")) {
+            (Some(parts), None) => parts.clone(),
+            _ => vec![schema.clone()],
         };
         for part in parts {
             if let Some(props) = part["properties"].as_object() {
@@ -115,7 +117,11 @@ fn request_schemas_are_closed_to_unknown_fields() {
         "FitRequest",
         "MeasuredSpec",
         "FitSearchSpec",
-        "RangeSpec",
+        "XiRange",
+        "FractionRange",
+        "SweepRequest",
+        "SweepSwingSpec",
+        "BatchSwing",
     ] {
         assert_eq!(schemas[name]["additionalProperties"], false, "{name}");
     }
