@@ -162,16 +162,19 @@ impl ApiError {
     /// `infeasible` when the input is within the bounds the document states for it alone,
     /// so that only its combination with others rules it out; `invalid-input` otherwise.
     pub fn from_solver(err: &SolverError, field: impl Into<String>) -> Self {
-        ApiError::from_solver_with(err, field, err.to_string())
+        ApiError::from_solver_with(err, field, err.to_string(), None)
     }
 
-    /// As [`ApiError::from_solver`], with `message` in place of the solver's.
+    /// As [`ApiError::from_solver`], with `message` in place of the solver's; `sent` is the
+    /// value as the request gave it, when the solver saw it converted to SI (the document's
+    /// bounds are on the value sent).
     pub(crate) fn from_solver_with(
         err: &SolverError,
         field: impl Into<String>,
         message: String,
+        sent: Option<f64>,
     ) -> Self {
-        if crate::schema::is_infeasible(err) {
+        if crate::schema::is_infeasible(err, sent) {
             ApiError::infeasible(field, message)
         } else {
             ApiError::invalid(field, message)

@@ -11,6 +11,7 @@
 //! Then: every example in the document validates against its own schema, and every response
 //! example is the service's answer to the request it was captured from.
 
+#[allow(dead_code)] // each test binary uses its own part of the shared helper
 #[path = "common/mod.rs"]
 mod common;
 
@@ -558,6 +559,22 @@ fn cases() -> Vec<Case> {
             ),
             Invalid,
         ),
+        case(
+            "fit: steps as a whole number with a fraction part of 0",
+            Fit,
+            fit_with(json!({"xi": {"min": 0.8, "max": 1.0, "steps": 3.0}})),
+            Ok,
+        ),
+        case(
+            "sweep: steps 2.5",
+            Sweep,
+            sweep_with(
+                mph.clone(),
+                json!([1]),
+                json!({"min": 0, "max": 1, "steps": 2.5}),
+            ),
+            Invalid,
+        ),
         // Absent or a value, never null; types; unknown fields.
         case(
             "swing: ξ null",
@@ -674,6 +691,32 @@ fn cases() -> Vec<Case> {
                 json!([1]),
                 Value::Null,
             ),
+            Infeasible,
+        ),
+        case(
+            "GET: a speed in mph that is 0 in m/s",
+            GetCouples,
+            json!({"club_speed_mph": 5e-324}),
+            Infeasible,
+        ),
+        case(
+            "fit: a measured speed in mph that is 0 in m/s",
+            Fit,
+            fit_measured(
+                json!({"force_n": 456, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 5e-324}),
+            ),
+            Infeasible,
+        ),
+        case(
+            "fit: a δ in inches that is 0 in metres",
+            Fit,
+            fit_with(json!({"delta_in": [5e-324]})),
+            Infeasible,
+        ),
+        case(
+            "swing: a δ in inches that is 0 in metres",
+            PostCouples,
+            json!({"swing": {"club_speed_mph": 100, "delta_in": 5e-324}}),
             Infeasible,
         ),
         // Limits.

@@ -19,7 +19,7 @@ use crate::schema::impact::first_non_finite;
 use crate::schema::model::{model_from, MODEL_FIELDS};
 use crate::schema::rules::Rule;
 use crate::schema::swing::one_of;
-use crate::schema::{present, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH};
+use crate::schema::{present, whole_number, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH};
 use crate::AppState;
 
 /// A fit: what was measured at impact, the model, and the box to search.
@@ -145,6 +145,7 @@ pub struct RangeSpec {
     /// The last value, ≥ `min`.
     pub max: f64,
     /// How many values, ≥ 1 (1 only when `min` = `max`).
+    #[serde(deserialize_with = "whole_number")]
     pub steps: usize,
 }
 
@@ -406,8 +407,15 @@ pub(crate) async fn fit(
     // Each δ is checked here, where its index in the list is known, by the same
     // constructor the fit uses.
     for (i, &d) in delta_m.iter().enumerate() {
-        Geometry::new(&model, d)
-            .map_err(|err| ApiError::from_solver(&err, format!("search.{delta_name}[{i}]")))?;
+        // The document's bound is on the value sent, which may be in inches.
+        let sent = spec
+            .delta_in
+            .as_ref()
+            .and_then(|inches| inches.get(i).copied());
+        Geometry::new(&model, d).map_err(|err| {
+            let field = format!("search.{delta_name}[{i}]");
+            ApiError::from_solver_with(&err, field, err.to_string(), sent)
+        })?;
     }
     let search = FitSearch {
         delta_m,
@@ -483,7 +491,7 @@ fn measured_from(spec: &MeasuredSpec) -> Result<(Measured, &'static str), ApiErr
         ],
         &mut errors,
     );
-    let Some((speed_name, club_speed_m_s)) = speed else {
+    let Some((speed_name, speed_sent, club_speed_m_s)) = speed else {
         if errors.is_empty() {
             errors.push(FieldError::new(
                 "club_speed_m_s",
@@ -499,12 +507,11 @@ fn measured_from(spec: &MeasuredSpec) -> Result<(Measured, &'static str), ApiErr
         club_speed_m_s,
     };
     let located = |err: SolverError| {
-        let field = if err.field() == "club_speed_m_s" {
-            speed_name
+        if err.field() == "club_speed_m_s" {
+            ApiError::from_solver_with(&err, speed_name, err.to_string(), Some(speed_sent))
         } else {
-            err.field()
-        };
-        ApiError::from_solver(&err, field)
+            ApiError::from_solver(&err, err.field())
+        }
     };
     measured.validate().map_err(located)?;
     Ok((measured, speed_name))

@@ -25,6 +25,45 @@ where
     T::deserialize(deserializer).map(Some)
 }
 
+/// `deserialize_with` for a count: a JSON number that is a whole number, `81` or `81.0`, as
+/// JSON Schema's `integer` is (serde's `usize` takes only the first).
+pub(crate) fn whole_number<'de, D>(deserializer: D) -> Result<usize, D::Error>
+where
+    D: Deserializer<'de>,
+{
+    struct WholeNumber;
+
+    impl serde::de::Visitor<'_> for WholeNumber {
+        type Value = usize;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a whole number, 0 or more")
+        }
+
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<usize, E> {
+            usize::try_from(v)
+                .map_err(|_| E::invalid_value(serde::de::Unexpected::Unsigned(v), &self))
+        }
+
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<usize, E> {
+            usize::try_from(v)
+                .map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+        }
+
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<usize, E> {
+            // Exact below 2^53; larger counts are far over every limit anyway.
+            const EXACT: f64 = 9_007_199_254_740_992.0;
+            if v.fract() == 0.0 && (0.0..EXACT).contains(&v) {
+                Ok(v as usize)
+            } else {
+                Err(E::invalid_value(serde::de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+
+    deserializer.deserialize_any(WholeNumber)
+}
+
 /// Adds to the document the rules between fields that `#[derive(ToSchema)]` cannot state.
 pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
     use crate::routes::{couples, fit, sweep};
@@ -43,10 +82,14 @@ pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
 /// Whether a solver error is about inputs that are each within the bounds the OpenAPI
 /// document states for them alone, so that only their combination with other inputs, or the
 /// model, rules them out: such a request is `infeasible`, not invalid. (Limits are neither:
-/// their errors are `limit-exceeded`.)
-pub(crate) fn is_infeasible(err: &SolverError) -> bool {
+/// their errors are `limit-exceeded`.) `sent` is the value as the request gave it, when the
+/// solver saw it converted to SI: a positive speed in mph so small that it is 0 in m/s keeps
+/// the document's bound and is beyond double precision.
+pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
     match err {
-        SolverError::InvalidParameter { field, value, .. } => within_own_bounds(field, *value),
+        SolverError::InvalidParameter { field, value, .. } => {
+            within_own_bounds(field, sent.unwrap_or(*value))
+        }
         SolverError::LimitExceeded { .. } => false,
         SolverError::OffTargetLine { .. }
         | SolverError::Singular { .. }

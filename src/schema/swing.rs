@@ -116,12 +116,16 @@ pub struct SwingInput {
     names: SwingNames,
 }
 
-/// Which unit of each group the request used.
+/// Which unit of each group the request used, and the speed and `δ` as it sent them: the
+/// document's bounds are on the values sent, and a positive value so small that it is 0 once
+/// converted to SI is beyond double precision (`infeasible`), not out of bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct SwingNames {
     speed: &'static str,
     delta: &'static str,
     position: &'static str,
+    speed_sent: f64,
+    delta_sent: f64,
 }
 
 impl SwingSpec {
@@ -187,11 +191,17 @@ impl SwingNames {
 
     fn error(&self, err: &SolverError) -> ApiError {
         let field = err.field();
+        let sent = match field {
+            "club_speed_m_s" => Some(self.speed_sent),
+            "delta_m" => Some(self.delta_sent),
+            _ => None,
+        };
         match self.name_of(field) {
             Some(name) if name != field => ApiError::from_solver_with(
                 err,
                 name,
                 format!("{err} (after conversion to {field})"),
+                sent,
             ),
             Some(name) => ApiError::from_solver(err, name),
             None => ApiError::from_solver(err, field),
@@ -199,14 +209,15 @@ impl SwingNames {
     }
 }
 
-/// The one value given of a unit group, converted to SI by `scale`, with its field name.
+/// The one value given of a unit group: its field name, the value as sent, and the value
+/// converted to SI by `scale`.
 ///
 /// # Errors
 /// Every field of the group, when more than one is given.
 pub(crate) fn one_of(
     group: &[(&'static str, Option<f64>, f64)],
     errors: &mut Vec<FieldError>,
-) -> Option<(&'static str, f64)> {
+) -> Option<(&'static str, f64, f64)> {
     let given: Vec<_> = group.iter().filter(|(_, v, _)| v.is_some()).collect();
     if given.len() > 1 {
         let names: Vec<_> = given
@@ -224,7 +235,7 @@ pub(crate) fn one_of(
     }
     given
         .first()
-        .and_then(|(name, value, scale)| value.map(|v| (*name, v * scale)))
+        .and_then(|(name, value, scale)| value.map(|v| (*name, v, v * scale)))
 }
 
 impl TryFrom<&SwingSpec> for SwingInput {
@@ -264,19 +275,23 @@ impl TryFrom<&SwingSpec> for SwingInput {
                 "required: give the club-head speed as `club_speed_m_s` or `club_speed_mph`",
             ));
         }
-        let (Some((speed_name, club_speed_m_s)), true) = (speed, errors.is_empty()) else {
+        let (Some((speed_name, speed_sent, club_speed_m_s)), true) = (speed, errors.is_empty())
+        else {
             return Err(ApiError::InvalidInput { errors });
         };
-        let (delta_name, delta_m) = delta.unwrap_or(("delta_m", defaults.delta_m));
+        let (delta_name, delta_sent, delta_m) =
+            delta.unwrap_or(("delta_m", defaults.delta_m, defaults.delta_m));
         let (position_name, position) = match position {
-            Some(("y_frac", f)) => ("y_frac", LinePosition::Fraction(f)),
-            Some((name, y)) => (name, LinePosition::Metres(y)),
+            Some(("y_frac", f, _)) => ("y_frac", LinePosition::Fraction(f)),
+            Some((name, _, y)) => (name, LinePosition::Metres(y)),
             None => ("y_frac", defaults.position),
         };
         let names = SwingNames {
             speed: speed_name,
             delta: delta_name,
             position: position_name,
+            speed_sent,
+            delta_sent,
         };
         let params = SwingParams {
             club_speed_m_s,
