@@ -255,19 +255,13 @@ impl ApiError {
             ApiError::InvalidInput { errors } => (
                 "invalid-input",
                 "Invalid input",
-                match errors.len() {
-                    1 => "1 input is invalid".to_string(),
-                    n => format!("{n} inputs are invalid"),
-                },
+                inputs_that_are(errors, "invalid"),
                 errors.clone(),
             ),
             ApiError::Infeasible { errors } => (
                 "infeasible",
                 "Infeasible input",
-                match errors.len() {
-                    1 => "1 input is physically infeasible".to_string(),
-                    n => format!("{n} inputs are physically infeasible"),
-                },
+                inputs_that_are(errors, "physically infeasible"),
                 errors.clone(),
             ),
             ApiError::LimitExceeded {
@@ -380,6 +374,14 @@ impl IntoResponse for ApiError {
             _ => {}
         }
         response
+    }
+}
+
+/// "1 input is {what}", "3 inputs are {what}".
+fn inputs_that_are(errors: &[FieldError], what: &str) -> String {
+    match errors.len() {
+        1 => format!("1 input is {what}"),
+        n => format!("{n} inputs are {what}"),
     }
 }
 
