@@ -8,9 +8,10 @@
 //! `additionalProperties: false`; an `allOf` holds one `oneOf` per group, whose disjoint
 //! branches each list the fields they require, typed, and every other field of the group as
 //! forbidden, `{"type": "null", "not": {}}`. That matches no value at all (as `false`
-//! would): openapi-typescript reads it as `null`, so `tsc` refuses a request with two units or
-//! none, and openapi-python-client accepts it (it refuses the boolean schema `false`) and
-//! gives a flat class with every field.
+//! would): openapi-typescript reads it as `null`, which meets the property's own `number` in
+//! an intersection and leaves `never`, so `tsc` refuses a request with two units or none; and
+//! openapi-python-client accepts it (it refuses the boolean schema `false`) and gives a flat
+//! class with every field.
 
 use serde_json::{json, Map, Value};
 use utoipa::openapi::{OpenApi, RefOr, Schema};
