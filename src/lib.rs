@@ -40,6 +40,7 @@ pub mod logging;
 pub mod metrics;
 mod negotiate;
 pub mod overload;
+pub mod recording;
 mod respond;
 pub mod routes;
 pub mod schema;
