@@ -864,13 +864,14 @@ impl<'a> C3dFile<'a> {
 
     /// The `EVENT` group's events (`EVENT:TIMES`, a 2 × n float array of minutes and seconds,
     /// with `LABELS` and `CONTEXTS`), or the header's when the group has no usable times;
-    /// each on the recording's clock.
+    /// each on the recording's clock. `EVENT:TIMES` count from the trial's frame 1, which a
+    /// cut file need not hold (its first frame is `TRIAL:ACTUAL_START_FIELD`, or the header's
+    /// word 4); the header's times count from the file's first frame.
     fn events(&self, header: Vec<(String, f64)>) -> Vec<Event> {
-        let offset_s = f64::from(self.info.first_frame.saturating_sub(1)) / self.info.rate_hz;
-        let on_clock = |label: String, context: String, t: f64| Event {
+        let event = |label: String, context: String, time_s: f64| Event {
             label,
             context,
-            time_s: t - offset_s,
+            time_s,
         };
         let times = self
             .param("EVENT", "TIMES")
@@ -879,9 +880,10 @@ impl<'a> C3dFile<'a> {
         let Some(times) = times else {
             return header
                 .into_iter()
-                .map(|(label, t)| on_clock(label, String::new(), t))
+                .map(|(label, t)| event(label, String::new(), t))
                 .collect();
         };
+        let offset_s = f64::from(self.info.first_frame.saturating_sub(1)) / self.info.rate_hz;
         let used = self
             .count("EVENT", "USED")
             .unwrap_or(usize::MAX)
@@ -890,8 +892,8 @@ impl<'a> C3dFile<'a> {
         let contexts = self.strings("EVENT", "CONTEXTS").unwrap_or_default();
         (0..used)
             .map(|i| {
-                let t = 60.0 * f64::from(times[2 * i]) + f64::from(times[2 * i + 1]);
-                on_clock(
+                let t = 60.0 * f64::from(times[2 * i]) + f64::from(times[2 * i + 1]) - offset_s;
+                event(
                     labels.get(i).cloned().unwrap_or_default(),
                     contexts.get(i).cloned().unwrap_or_default(),
                     t,
