@@ -61,7 +61,7 @@ fn bench_recording(c: &mut Criterion) {
         b.iter(|| read_c3d(black_box(&bytes), &options).map(|r| r.t_s.len()))
     });
     group.bench_function("c3dio_alone_10mb_all_points", |b| {
-        b.iter(|| c3dio::C3d::from_bytes(black_box(&bytes)).map(|c| c.points.rows()))
+        b.iter(|| c3dio::C3d::from_bytes(black_box(&bytes)).map_or(0, |c| c.points.rows()))
     });
     let text = table(FRAMES);
     eprintln!("CSV table: {} bytes", text.len());

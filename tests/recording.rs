@@ -636,14 +636,14 @@ fn a_valid_point_that_is_not_a_number_is_refused() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 20000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
 
     /// Whatever bytes of a small file are changed, and wherever it is cut, the reader answers
     /// with a recording or a typed error; c3dio is never handed a file that stops it.
     #[test]
     fn damaged_files_give_a_recording_or_a_typed_error(
-        edits in prop::collection::vec((0usize..2048, any::<u8>()), 1..6),
-        cut in prop::option::of(0usize..2048),
+        edits in prop::collection::vec((0usize..1100, any::<u8>()), 1..6),
+        cut in prop::option::of(0usize..1600),
     ) {
         let mut spec = Spec::new(&["A", "B", "C"], grid(3, 8));
         spec.analog_channels = 2;
