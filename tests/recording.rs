@@ -760,52 +760,28 @@ fn header_problems_name_the_column() {
             ..
         }
     ));
-    let err = csv("t_s,hands_x_m,head_x_m,head_y_m\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            RecordingError::MissingColumn {
-                name: "hands_y_m",
-                ..
-            }
+    for (header, missing) in [
+        ("t_s,hands_x_m,head_x_m,head_y_m", "hands_y_m"),
+        (
+            "t_s,hands_x_m,hands_y_m,hands_z_m,head_x_m,head_y_m",
+            "head_z_m",
         ),
-        "{err:?}"
-    );
-    let err = csv("t_s,hands_x_m,hands_y_m,hands_z_m,head_x_m,head_y_m\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            RecordingError::MissingColumn {
-                name: "head_z_m",
-                ..
-            }
+        (
+            "t_s,hands_x_m,hands_y_m,head_x_m,head_y_m,hub_x_m",
+            "hub_y_m",
         ),
-        "{err:?}"
-    );
-    let err = csv("t_s,hands_x_m,hands_y_m,head_x_m,head_y_m,hub_x_m\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            RecordingError::MissingColumn {
-                name: "hub_y_m",
-                ..
-            }
+        (
+            "t_s,hands_x_m,hands_y_m,head_x_m,head_y_m,hub_x_m,hub_y_m,hub_z_m",
+            "hands_z_m",
         ),
-        "{err:?}"
-    );
-    let err =
-        csv("t_s,hands_x_m,hands_y_m,head_x_m,head_y_m,hub_x_m,hub_y_m,hub_z_m\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            RecordingError::MissingColumn {
-                name: "hands_z_m",
-                ..
-            }
-        ),
-        "{err:?}"
-    );
-    assert_eq!(err.field(), "file");
+    ] {
+        let err = csv(&format!("{header}\n")).unwrap_err();
+        assert!(
+            matches!(err, RecordingError::MissingColumn { name, .. } if name == missing),
+            "{header}: {err:?}"
+        );
+        assert_eq!(err.field(), "file");
+    }
 }
 
 #[test]

@@ -364,7 +364,7 @@ impl<'a> C3dFile<'a> {
         }
         if !header_scale.is_finite() {
             return Err(malformed(format!(
-                "the header's scale is {header_scale}, not a number"
+                "the header's scale is {header_scale}, not a finite number"
             )));
         }
         let (groups, params) = walk_parameters(bytes, processor, param_start..data_start)?;
