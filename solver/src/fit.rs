@@ -105,6 +105,29 @@ impl Measured {
         self.target().map(|_| ())
     }
 
+    /// How well an impact state matches this measurement: the three fractional errors of §6
+    /// and their root-mean-square `E`, as [`fit`] reports them for its cells.
+    ///
+    /// # Errors
+    /// Those of [`Measured::validate`].
+    ///
+    /// # Example
+    /// ```
+    /// use nearimpact_solver::{impact, Measured, Model, Swing, SwingParams};
+    /// let state = impact(&Model::paper(), &Swing::new(SwingParams::default())?)?;
+    /// let itself = Measured {
+    ///     force_n: state.force_n,
+    ///     moment_of_force_n_m: state.moment_of_force_n_m,
+    ///     k_alpha_n_m: state.k_alpha_n_m,
+    ///     club_speed_m_s: state.club_speed_m_s,
+    /// };
+    /// assert_eq!(itself.compare(state)?.error, 0.0);
+    /// # Ok::<(), nearimpact_solver::SolverError>(())
+    /// ```
+    pub fn compare(&self, state: ImpactState) -> Result<Fit> {
+        Ok(self.target()?.fit_of(state))
+    }
+
     /// The measurement in the form the error of §6 needs, with the reciprocals precomputed.
     fn target(&self) -> Result<Target> {
         positive("force_n", self.force_n)?;

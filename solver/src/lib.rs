@@ -7,7 +7,9 @@
 //! couples the golfer must apply at the hub (`Kθ`) and at the hands (`Kα`, MacKenzie's
 //! *negative couple*), the force on the club at the hands and its moment; it simulates the
 //! motion near impact under constant couples and recovers the forces by inverse dynamics; and
-//! it fits the model to measured force, moment and couple.
+//! it fits the model to measured force, moment and couple. And it reads recorded club motion
+//! (marker paths from motion capture) by rigid-body inverse dynamics and holds the model
+//! against it.
 //!
 //! Pure Rust: no I/O, no async. SI units throughout; every name carries its unit.
 //!
@@ -27,6 +29,8 @@
 //! * [`simulate`] — constant-couple simulation and inverse dynamics (§5).
 //! * [`fit`] — fitting to measured force and torques (§6).
 //! * [`hands`] — the section IX estimates (§7).
+//! * [`recorded`] — recorded motion: gaps, smoothing, swing plane, inverse dynamics,
+//!   identification (§8).
 //! * [`error`] — the one error type.
 //!
 //! Section numbers (§) refer to the repository's `docs/model.md`; equation numbers to the paper.
@@ -40,6 +44,7 @@ pub mod geometry;
 pub mod hands;
 pub mod impact;
 pub mod model;
+pub mod recorded;
 pub mod simulate;
 
 pub use dynamics::{

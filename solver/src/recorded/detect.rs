@@ -1,0 +1,149 @@
+//! Finding the impact frame: ball contact, or else the head's peak speed.
+//!
+//! **Contact.** The ball takes about a third of the head's speed in half a millisecond, so
+//! contact shows as a step down in the head's speed between frames, `|H_{k+1} − H_k| / Δt`,
+//! that lasts. A step is a contact when the mean speed over the [`CONTACT_WINDOW_S`] after
+//! it is at least [`CONTACT_DROP`] below the mean over the same time before it, and the speed
+//! before it is at least half the recording's fastest (so that a club at rest, whose speed is
+//! all noise, never qualifies). Within that step the contact interval is the first whose
+//! speed is down by half the threshold; the impact frame is the frame that starts it, the
+//! last one the ball has not touched. Everything after it is left out of the analysis.
+//!
+//! **Peak speed.** Without a contact (a recording through impact of a swing with no ball, or
+//! cut before the ball), the impact frame is the one of peak head speed, from the filtered
+//! path: at impact the head is at its fastest (model.md §2, `ÿ = 0` along the line).
+
+/// The time over which speeds are averaged either side of a contact, s: `0.002`, at least two
+/// frames.
+pub const CONTACT_WINDOW_S: f64 = 0.002;
+/// The fractional fall of the head's mean speed that marks a contact: `0.10` (a driver's head
+/// loses about 30 % to the ball; a swing's own deceleration after impact costs about 1 % in
+/// 2 ms).
+pub const CONTACT_DROP: f64 = 0.10;
+
+/// How the impact frame was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DetectedBy {
+    /// Ball contact: the last frame before the head's speed drops.
+    Contact,
+    /// The frame of peak head speed (no contact in the recording).
+    PeakSpeed,
+    /// The caller's `impact_t_s`, at the nearest frame.
+    Given,
+}
+
+impl DetectedBy {
+    /// The API's name: `contact`, `peak_speed`, `given`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            DetectedBy::Contact => "contact",
+            DetectedBy::PeakSpeed => "peak_speed",
+            DetectedBy::Given => "given",
+        }
+    }
+}
+
+/// The speed over each interval between frames, m/s.
+pub(crate) fn interval_speeds(t_s: &[f64], head: &[[f64; 3]]) -> Vec<f64> {
+    head.windows(2)
+        .zip(t_s.windows(2))
+        .map(|(p, t)| distance(&p[0], &p[1]) / (t[1] - t[0]))
+        .collect()
+}
+
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// The averaging window of the contact test, in intervals.
+fn window_intervals(dt_s: f64) -> usize {
+    ((CONTACT_WINDOW_S / dt_s).ceil() as usize).max(2)
+}
+
+/// The impact frame of a contact, if the head's speed shows one.
+pub(crate) fn contact_frame(speeds: &[f64], dt_s: f64) -> Option<usize> {
+    let w = window_intervals(dt_s);
+    if speeds.len() < 2 * w + 1 {
+        return None;
+    }
+    // Running sums: mean over [k, k + w) is (sum[k + w] − sum[k]) / w.
+    let mut sum = Vec::with_capacity(speeds.len() + 1);
+    sum.push(0.0);
+    for s in speeds {
+        sum.push(sum.last().copied().unwrap_or(0.0) + s);
+    }
+    let mean = |k: usize| (sum[k + w] - sum[k]) / w as f64;
+    let fastest = (0..=speeds.len() - w).map(mean).fold(0.0, f64::max);
+    if fastest <= 0.0 {
+        return None;
+    }
+    let k = (w..=speeds.len() - w).find(|&k| {
+        let before = mean(k - w);
+        before >= 0.5 * fastest && mean(k) < (1.0 - CONTACT_DROP) * before
+    })?;
+    let before = mean(k - w);
+    let first_slow = (k..k + w)
+        .find(|&j| speeds[j] < (1.0 - 0.5 * CONTACT_DROP) * before)
+        .unwrap_or(k);
+    Some(first_slow)
+}
+
+/// The frame (of those given) where the speed peaks.
+pub(crate) fn peak_frame(speeds: &[f64]) -> usize {
+    speeds
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |(bi, bv), (i, &v)| {
+            if v > bv {
+                (i, v)
+            } else {
+                (bi, bv)
+            }
+        })
+        .0
+}
+
+/// The frame nearest `t` (the times are increasing).
+pub(crate) fn nearest_frame(t_s: &[f64], t: f64) -> usize {
+    let i = t_s.partition_point(|&ti| ti < t);
+    if i == 0 {
+        0
+    } else if i == t_s.len() || t - t_s[i - 1] <= t_s[i] - t {
+        i - 1
+    } else {
+        i
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lasting_drop_is_a_contact_at_the_frame_before_it() {
+        // 40 m/s for 30 intervals, then 28 m/s: the slow interval is 30, starting at frame 30.
+        let speeds: Vec<f64> = (0..60).map(|k| if k < 30 { 40.0 } else { 28.0 }).collect();
+        assert_eq!(contact_frame(&speeds, 0.001), Some(30));
+        assert_eq!(contact_frame(&speeds, 0.0002), Some(30));
+    }
+
+    #[test]
+    fn a_slow_decline_or_a_club_at_rest_is_no_contact() {
+        let decline: Vec<f64> = (0..200).map(|k| 45.0 - 0.05 * k as f64).collect();
+        assert_eq!(contact_frame(&decline, 0.001), None);
+        // At rest then swinging: jumps between tiny speeds are not contacts.
+        let mut speeds = vec![0.01, 0.002, 0.03, 0.0, 0.02, 0.001, 0.01, 0.0];
+        speeds.extend((0..40).map(|k| k as f64));
+        assert_eq!(contact_frame(&speeds, 0.001), None);
+    }
+
+    #[test]
+    fn the_nearest_frame_rounds_to_the_closer_time() {
+        let t = [0.0, 0.001, 0.002, 0.003];
+        assert_eq!(nearest_frame(&t, 0.0014), 1);
+        assert_eq!(nearest_frame(&t, 0.0016), 2);
+        assert_eq!(nearest_frame(&t, -1.0), 0);
+        assert_eq!(nearest_frame(&t, 1.0), 3);
+        assert_eq!(peak_frame(&[1.0, 3.0, 2.0]), 1);
+    }
+}

@@ -1,0 +1,150 @@
+//! What a caller hands to [`super::analyze`]: the recording and the options.
+
+use crate::model::Model;
+
+use super::estimate::LocalPolynomial;
+
+/// One marker position: in the swing plane already (2 coordinates) or in the lab (3).
+///
+/// A recording is either all-planar or all-lab; mixing the two is an error
+/// ([`super::RecordingError::MixedDimensions`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Point {
+    /// `[x, y]` in a plane, m: the swing plane, up to a rotation and a reflection.
+    Plane([f64; 2]),
+    /// `[x, y, z]` in the lab, m.
+    Lab([f64; 3]),
+}
+
+impl Point {
+    /// 2 or 3.
+    pub fn dimensions(&self) -> usize {
+        match self {
+            Point::Plane(_) => 2,
+            Point::Lab(_) => 3,
+        }
+    }
+
+    /// The coordinates as a lab point, `z = 0` for a planar one.
+    pub(crate) fn lab(&self) -> [f64; 3] {
+        match *self {
+            Point::Plane([x, y]) => [x, y, 0.0],
+            Point::Lab(p) => p,
+        }
+    }
+}
+
+/// When the frames were taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Timebase<'a> {
+    /// The time of every frame, s: strictly increasing and evenly spaced within
+    /// [`super::SAMPLING_TOLERANCE`].
+    Times(&'a [f64]),
+    /// Frames at `i / rate`, Hz.
+    FrameRateHz(f64),
+}
+
+/// The hub (mid-sternum), when the recording has one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HubTrack<'a> {
+    /// One point for the whole recording.
+    Fixed(Point),
+    /// A point per frame (`None` where it is missing), as many as the other markers.
+    PerFrame(&'a [Option<Point>]),
+}
+
+/// A recorded swing: per frame, the grip and the head (and optionally the hub), `None` where
+/// a marker is missing from a frame. Missing points are filled or refused, never read as 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Recording<'a> {
+    /// When the frames were taken.
+    pub time: Timebase<'a>,
+    /// The grip point, between the hands, m.
+    pub hands_m: &'a [Option<Point>],
+    /// The middle of the club face, m.
+    pub head_m: &'a [Option<Point>],
+    /// The hub, mid-sternum, m (default: none).
+    pub hub_m: Option<HubTrack<'a>>,
+}
+
+/// The low-pass filter applied to the marker paths for the per-frame inverse dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum FilterChoice {
+    /// A zero-lag Butterworth low-pass whose cutoff is chosen from the data (default; see
+    /// [`super::smooth`]).
+    #[default]
+    Auto,
+    /// No filtering: differences of the raw positions.
+    None,
+    /// A zero-lag Butterworth low-pass with this cutoff of the whole (two-pass) filter, Hz,
+    /// below the Nyquist frequency.
+    CutoffHz(f64),
+}
+
+/// How the recording is analysed.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::recorded::{FilterChoice, InverseOptions};
+/// let opts = InverseOptions { filter: FilterChoice::CutoffHz(40.0), ..InverseOptions::default() };
+/// assert_eq!(opts.max_frames, 200_000);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InverseOptions {
+    /// The club's inertia (`club_mass_kg`, `club_cm_distance_m`, `club_inertia_cm_kg_m2`) and,
+    /// for the model comparison, the arm's (`arm_inertia_kg_m2`, `squaring_inertia_kg_m2`).
+    /// The lengths `club_length_m` and `arm_length_m` are measured from the recording and
+    /// these two are ignored (default: [`Model::paper`]).
+    pub model: Model,
+    /// The low-pass filter of the per-frame values (default: [`FilterChoice::Auto`]).
+    pub filter: FilterChoice,
+    /// The time of impact, s, on the recording's clock; `None` detects it (default: `None`).
+    pub impact_t_s: Option<f64>,
+    /// Gravity in the recording's coordinates, m/s², as many coordinates as the points; `None`
+    /// leaves it out, as the paper's model does (default: `None`).
+    pub gravity_m_s2: Option<Point>,
+    /// Most frames a recording may have (default: [`DEFAULT_MAX_FRAMES`]).
+    pub max_frames: usize,
+    /// Longest gap in a marker's path that is filled, s; a longer one is an error (default:
+    /// [`DEFAULT_MAX_GAP_S`]).
+    pub max_gap_s: f64,
+    /// Largest spread (max − min) of the grip-to-head distance a rigid club may show, m
+    /// (default: [`DEFAULT_MAX_LENGTH_RANGE_M`]).
+    pub max_length_range_m: f64,
+    /// The swing plane is fitted to the frames within this time of impact, s (default:
+    /// [`DEFAULT_PLANE_WINDOW_S`]).
+    pub plane_window_s: f64,
+    /// The model-free estimator of the values at impact (default:
+    /// [`LocalPolynomial::default`]).
+    pub estimator: LocalPolynomial,
+}
+
+/// Default [`InverseOptions::max_frames`]: `200_000`.
+pub const DEFAULT_MAX_FRAMES: usize = 200_000;
+/// Default [`InverseOptions::max_gap_s`]: `0.010` s. A cubic through the neighbours of a gap
+/// in the head's path at impact speed (45 m/s, turning at 40 rad/s) is off by about 0.1 mm
+/// at the middle of a 10 ms gap: below the noise of motion capture.
+pub const DEFAULT_MAX_GAP_S: f64 = 0.010;
+/// Default [`InverseOptions::max_length_range_m`]: `0.02` m. A shaft bent by 5 cm at the head
+/// shortens the grip-to-head distance by about 1 mm and marker noise of 0.5 mm spreads it by
+/// about 6 mm over 200,000 frames; a slipped or swapped marker moves it by centimetres.
+pub const DEFAULT_MAX_LENGTH_RANGE_M: f64 = 0.02;
+/// Default [`InverseOptions::plane_window_s`]: `0.04` s either side of impact (only frames
+/// up to a contact).
+pub const DEFAULT_PLANE_WINDOW_S: f64 = 0.04;
+
+impl Default for InverseOptions {
+    fn default() -> Self {
+        InverseOptions {
+            model: Model::paper(),
+            filter: FilterChoice::Auto,
+            impact_t_s: None,
+            gravity_m_s2: None,
+            max_frames: DEFAULT_MAX_FRAMES,
+            max_gap_s: DEFAULT_MAX_GAP_S,
+            max_length_range_m: DEFAULT_MAX_LENGTH_RANGE_M,
+            plane_window_s: DEFAULT_PLANE_WINDOW_S,
+            estimator: LocalPolynomial::default(),
+        }
+    }
+}

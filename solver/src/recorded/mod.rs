@@ -1,0 +1,762 @@
+//! Recorded motion: rigid-body inverse dynamics of a tracked club, and the model held
+//! against it (model.md §8; the physics of `POST /inverse`).
+//!
+//! A [`Recording`] is the grip and head marker paths (and optionally the hub's) over time,
+//! 2-D in the swing plane or 3-D in the lab, with missing points marked `None`. [`analyze`]
+//! turns it into the forces and torques on the club frame by frame and at impact:
+//!
+//! 1. **Checks** ([`RecordingError`]): equal lengths, one dimension, finite values, a clock
+//!    strictly increasing and even to [`SAMPLING_TOLERANCE`], the frame limit.
+//! 2. **Gaps** ([`gaps`]): the frames every marker spans; short gaps filled by a cubic
+//!    through the neighbours, longer ones refused by marker and frames.
+//! 3. **Rigid club**: the grip-to-head distance may spread by at most
+//!    [`InverseOptions::max_length_range_m`].
+//! 4. **Impact** ([`detect`]): given, or the frame before ball contact, or the frame of peak
+//!    head speed; frames after a contact are dropped.
+//! 5. **Smoothing** ([`smooth`]): zero-lag Butterworth, cutoff given or chosen by residual
+//!    analysis.
+//! 6. **Plane and axes** ([`plane`]): the least-squares swing plane near impact, and the
+//!    model's axes in it (hub at the origin, `y` along the head's velocity at impact).
+//! 7. **Per frame** ([`club`]): `φ`, `φ̇`, `φ̈`, `F`, `Mα`, `Tα`, `Kα`, speed, path radius
+//!    from differences of the filtered paths (and `θ`, `α` with a hub).
+//! 8. **At impact** ([`estimate`]): an [`ImpactEstimator`] (by default the model-free
+//!    [`LocalPolynomial`] on the raw paths) gives the kinematics and their covariance, and
+//!    §8 the loads with a standard error each.
+//! 9. **Identification** ([`identify`], with a hub): `R1`, `R2`, `x_L`, `δ`, `y`, `ξ`, the
+//!    model's [`crate::ImpactState`] for them and the agreement (`E` of §6).
+//!
+//! ```
+//! use nearimpact_solver::recorded::{analyze, InverseOptions, Point, Recording, Timebase};
+//! // A club spinning at 40 rad/s about a grip fixed at the origin, filmed in its plane at
+//! // 1000 Hz for 40 ms: the force at the grip is centripetal and there is no couple.
+//! let (t, head): (Vec<f64>, Vec<Option<Point>>) = (0..41)
+//!     .map(|i| {
+//!         let t = 0.001 * i as f64;
+//!         let a = 40.0 * t;
+//!         (t, Some(Point::Plane([1.092 * a.cos(), 1.092 * a.sin()])))
+//!     })
+//!     .unzip();
+//! let hands = vec![Some(Point::Plane([0.0, 0.0])); 41];
+//! let rec = Recording { time: Timebase::Times(&t), hands_m: &hands, head_m: &head, hub_m: None };
+//! let opts = InverseOptions { impact_t_s: Some(0.02), ..InverseOptions::default() };
+//! let out = analyze(&rec, &opts)?;
+//! let m2_r = 0.382 * 0.661; // M2 ⟨R2⟩ of the default club
+//! assert!((out.impact.force_n - m2_r * 1600.0).abs() < 1e-6 * m2_r * 1600.0);
+//! assert!(out.impact.k_alpha_n_m.abs() < 1e-6);
+//! assert!((out.impact.club_speed_m_s - 40.0 * 1.092).abs() < 1e-9);
+//! # Ok::<(), nearimpact_solver::recorded::RecordingError>(())
+//! ```
+//!
+//! ## Layout
+//!
+//! * [`input`] — [`Recording`], [`Point`], [`Timebase`], [`HubTrack`], [`InverseOptions`].
+//! * [`error`] — [`RecordingError`], each variant naming the field and the frames.
+//! * `validate` — the checks of step 1.
+//! * [`gaps`], [`detect`], [`smooth`], [`plane`], [`club`], [`estimate`], [`identify`] —
+//!   steps 2–9.
+//! * `poly` — the least-squares polynomials shared by the gap filler and the estimator.
+//! * [`testing`] (feature `testing`) — recordings made from the model's own motion.
+
+pub mod club;
+pub mod detect;
+pub mod error;
+pub mod estimate;
+pub mod gaps;
+pub mod identify;
+pub mod input;
+pub mod plane;
+mod poly;
+pub mod smooth;
+#[cfg(feature = "testing")]
+pub mod testing;
+mod validate;
+
+pub use club::{club_loads, ClubKinematics, ClubLoads};
+pub use detect::{DetectedBy, CONTACT_DROP, CONTACT_WINDOW_S};
+pub use error::RecordingError;
+pub use estimate::{
+    values_at_impact, Basis, ClubEstimate, EstimatorInput, ImpactEstimator, LocalPolynomial,
+    ShaftFit, Uncertainty, COVARIANCE_ORDER,
+};
+pub use gaps::{FilledGap, GapReport};
+pub use identify::{Agreement, Identification, Identified, ModelComparison};
+pub use input::{
+    FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase, DEFAULT_MAX_FRAMES,
+    DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
+};
+pub use plane::{Axes, PlaneFit};
+pub use smooth::{CutoffSource, FilterReport};
+pub use validate::{
+    MAX_COORDINATE_M, MAX_FRAME_INTERVAL_S, MIN_FRAMES, MIN_FRAME_INTERVAL_S, SAMPLING_TOLERANCE,
+};
+
+use poly::PolyDesign;
+use smooth::ZeroLag;
+use validate::Hub;
+
+/// Shortest grip-to-head distance taken for a club, m: `0.1`.
+pub const MIN_CLUB_LENGTH_M: f64 = 0.1;
+
+/// One frame of the per-frame inverse dynamics, in the model's in-plane axes, from the
+/// filtered paths by differences.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// The frame's number in the recording (0-based).
+    pub frame: usize,
+    /// Its time, s.
+    pub t_s: f64,
+    /// Whether a marker's point in it was filled rather than recorded.
+    pub filled: bool,
+    /// Grip, x, m.
+    pub hands_x_m: f64,
+    /// Grip, y, m.
+    pub hands_y_m: f64,
+    /// Head, x, m.
+    pub head_x_m: f64,
+    /// Head, y, m.
+    pub head_y_m: f64,
+    /// Club centre of mass, x, m.
+    pub cm_x_m: f64,
+    /// Club centre of mass, y, m.
+    pub cm_y_m: f64,
+    /// Head speed, m/s.
+    pub head_speed_m_s: f64,
+    /// Radius of curvature of the head's path, m; `None` where it is straight.
+    pub radius_of_curvature_m: Option<f64>,
+    /// `φ`, rad (continuous through the recording, in `(−π, π]` at impact).
+    pub phi_rad: f64,
+    /// `φ̇`, rad/s.
+    pub phi_dot_rad_s: f64,
+    /// `φ̈`, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// Force of the hands on the club, x, N.
+    pub force_x_n: f64,
+    /// Force, y, N.
+    pub force_y_n: f64,
+    /// `|F|`, N.
+    pub force_n: f64,
+    /// `Mα`, N m.
+    pub moment_of_force_n_m: f64,
+    /// `Kα = Tα − Mα`, N m.
+    pub k_alpha_n_m: f64,
+    /// `Tα = I2,cm φ̈`, N m.
+    pub club_torque_n_m: f64,
+    /// With a hub: `θ`, the grip's angle from the hub, rad.
+    pub theta_rad: Option<f64>,
+    /// With a hub: `θ̇`, rad/s.
+    pub theta_dot_rad_s: Option<f64>,
+    /// With a hub: `θ̈`, rad/s².
+    pub theta_ddot_rad_s2: Option<f64>,
+    /// With a hub: `α = θ − φ`, rad.
+    pub alpha_rad: Option<f64>,
+}
+
+/// The values at impact, MacKenzie's numbers, from the estimator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactValues {
+    /// The impact frame's number in the recording.
+    pub frame: usize,
+    /// Its time, s.
+    pub t_s: f64,
+    /// How it was found.
+    pub detected_by: DetectedBy,
+    /// Head speed, m/s.
+    pub club_speed_m_s: f64,
+    /// Radius of curvature of the head's path, m; `None` when straight.
+    pub radius_of_curvature_m: Option<f64>,
+    /// Force of the hands on the club, x, N.
+    pub force_x_n: f64,
+    /// Force, y, N.
+    pub force_y_n: f64,
+    /// `|F|`, N.
+    pub force_n: f64,
+    /// `Mα`, N m.
+    pub moment_of_force_n_m: f64,
+    /// `Kα`, N m.
+    pub k_alpha_n_m: f64,
+    /// `Tα`, N m.
+    pub club_torque_n_m: f64,
+    /// `φ`, rad.
+    pub phi_rad: f64,
+    /// `φ̇`, rad/s.
+    pub phi_dot_rad_s: f64,
+    /// `φ̈`, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// Grip, x, m.
+    pub hands_x_m: f64,
+    /// Grip, y, m.
+    pub hands_y_m: f64,
+    /// Head, x, m.
+    pub head_x_m: f64,
+    /// Head, y, m.
+    pub head_y_m: f64,
+    /// One standard error of each, from the recording's noise.
+    pub uncertainty: Uncertainty,
+    /// The estimator's name.
+    pub estimator: &'static str,
+    /// Whether these values are model-free or model-based.
+    pub basis: Basis,
+}
+
+/// The rigid-club check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClubCheck {
+    /// Mean grip-to-head distance over the recorded frames, m.
+    pub measured_length_m: f64,
+    /// Its spread, max − min, m.
+    pub length_range_m: f64,
+    /// The spread allowed, m.
+    pub max_length_range_m: f64,
+}
+
+/// Everything [`analyze`] finds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// The per-frame inverse dynamics, one per frame used (the frames every marker spans, up
+    /// to a contact).
+    pub frames: Vec<Frame>,
+    /// The values at impact.
+    pub impact: ImpactValues,
+    /// The estimator's kinematics at impact and their covariance.
+    pub estimate: ClubEstimate,
+    /// The swing plane (lab recordings only).
+    pub plane: Option<PlaneFit>,
+    /// The model's axes in the recording's coordinates.
+    pub axes: Axes,
+    /// The rigid-club check.
+    pub club: ClubCheck,
+    /// The filter applied to the per-frame values.
+    pub filter: FilterReport,
+    /// Gaps filled and frames dropped.
+    pub gaps: GapReport,
+    /// Frames dropped after a contact.
+    pub frames_after_contact: usize,
+    /// With a hub: the model's inputs, its state and the agreement.
+    pub identification: Option<Identification>,
+}
+
+/// Analyses a recording with the options' [`LocalPolynomial`] estimator at impact.
+///
+/// # Errors
+/// The [`RecordingError`] of the first problem found: the checks, a gap too long, a club
+/// that is not rigid, too few frames before a contact, `impact_t_s` after a contact or
+/// outside the frames every marker spans, a degenerate motion (no plane, a head that does
+/// not move at impact, or a result that is not finite).
+pub fn analyze(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Analysis, RecordingError> {
+    analyze_with(rec, opts, &opts.estimator)
+}
+
+/// The frames `[a, b]` within `reach` frames of `centre` and not past `end`, widened to at
+/// least `min_count` frames where the recording allows.
+fn frames_around(centre: usize, end: usize, reach: usize, min_count: usize) -> (usize, usize) {
+    let mut a = centre.saturating_sub(reach);
+    let mut b = (centre + reach).min(end);
+    while b - a + 1 < min_count && (a > 0 || b < end) {
+        a = a.saturating_sub(1);
+        if b < end {
+            b += 1;
+        }
+    }
+    (a, b)
+}
+
+fn frames_in(time_s: f64, dt_s: f64) -> usize {
+    (time_s / dt_s * (1.0 + 1e-9)).floor() as usize
+}
+
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// The filled paths of the frames every marker spans.
+struct Paths {
+    t_s: Vec<f64>,
+    hands: Vec<[f64; 3]>,
+    head: Vec<[f64; 3]>,
+    hub: Option<HubPath>,
+    filled: Vec<bool>,
+}
+
+enum HubPath {
+    Fixed([f64; 3]),
+    PerFrame(Vec<[f64; 3]>),
+}
+
+/// Step 2: the common span and the gaps.
+fn fill_gaps(
+    c: &validate::Checked,
+    opts: &InverseOptions,
+) -> Result<(Paths, GapReport), RecordingError> {
+    let n = c.t_s.len();
+    let mut tracks: Vec<(&'static str, &[Option<[f64; 3]>])> =
+        vec![("motion.hands_m", &c.hands), ("motion.head_m", &c.head)];
+    if let Some(Hub::PerFrame(h)) = &c.hub {
+        tracks.push(("motion.hub_m", h));
+    }
+    let (first, last) = gaps::common_span(&tracks)?;
+    if last - first + 1 < MIN_FRAMES {
+        return Err(RecordingError::TooFewFrames {
+            field: "motion",
+            frames: last - first + 1,
+            needed: MIN_FRAMES,
+            reason: format!(
+                "frames {first} to {last} are the only ones between every marker's first and \
+                 last point"
+            ),
+        });
+    }
+    let max_gap_frames = frames_in(opts.max_gap_s, c.dt_s);
+    let mut report = GapReport {
+        filled: Vec::new(),
+        longest_filled_frames: 0,
+        max_gap_frames,
+        dropped_at_start: first,
+        dropped_at_end: n - 1 - last,
+        method: gaps::METHOD,
+    };
+    let limits = (max_gap_frames, opts.max_gap_s);
+    let span = (first, last);
+    let (hands, mut filled) = gaps::fill(
+        "motion.hands_m",
+        &c.hands,
+        span,
+        &c.t_s,
+        limits,
+        &mut report,
+    )?;
+    let (head, head_filled) =
+        gaps::fill("motion.head_m", &c.head, span, &c.t_s, limits, &mut report)?;
+    let hub = match &c.hub {
+        None => None,
+        Some(Hub::Fixed(p)) => Some(HubPath::Fixed(*p)),
+        Some(Hub::PerFrame(h)) => {
+            let (hub, hub_filled) =
+                gaps::fill("motion.hub_m", h, span, &c.t_s, limits, &mut report)?;
+            for (f, g) in filled.iter_mut().zip(hub_filled) {
+                *f |= g;
+            }
+            Some(HubPath::PerFrame(hub))
+        }
+    };
+    for (f, g) in filled.iter_mut().zip(&head_filled) {
+        *f |= g;
+    }
+    let paths = Paths {
+        t_s: c.t_s[first..=last].to_vec(),
+        hands,
+        head,
+        hub,
+        filled,
+    };
+    Ok((paths, report))
+}
+
+/// Step 3: the rigid-club check, on the frames where both grip and head were recorded
+/// (filled points are not evidence).
+fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, RecordingError> {
+    let (mut sum, mut count) = (0.0, 0usize);
+    let (mut short, mut long) = ((f64::INFINITY, 0), (f64::NEG_INFINITY, 0));
+    for (i, (g, h)) in c.hands.iter().zip(&c.head).enumerate() {
+        if let (Some(g), Some(h)) = (g, h) {
+            let l = distance(g, h);
+            sum += l;
+            count += 1;
+            if l < short.0 {
+                short = (l, i);
+            }
+            if l > long.0 {
+                long = (l, i);
+            }
+        }
+    }
+    if count == 0 {
+        return Err(RecordingError::MarkerMissing {
+            field: "motion.head_m",
+            reason: "no frame has both a grip and a head point".into(),
+        });
+    }
+    let mean = sum / count as f64;
+    if mean < MIN_CLUB_LENGTH_M {
+        return Err(RecordingError::Degenerate {
+            field: "club",
+            reason: format!(
+                "the grip and head points are {mean} m apart on average, less than the \
+                 {MIN_CLUB_LENGTH_M} m of any club: are they the same marker?"
+            ),
+        });
+    }
+    let range = long.0 - short.0;
+    if range > max_range_m {
+        return Err(RecordingError::NotRigid {
+            range_m: range,
+            tolerance_m: max_range_m,
+            shortest_m: short.0,
+            shortest_frame: short.1,
+            longest_m: long.0,
+            longest_frame: long.1,
+        });
+    }
+    Ok(ClubCheck {
+        measured_length_m: mean,
+        length_range_m: range,
+        max_length_range_m: max_range_m,
+    })
+}
+
+/// The `dims` coordinates of a path filtered (or copied, without a filter).
+fn filter_path(path: &[[f64; 3]], dims: usize, filter: Option<&ZeroLag>) -> Vec<[f64; 3]> {
+    let Some(f) = filter else {
+        return path.to_vec();
+    };
+    let mut out = path.to_vec();
+    for c in 0..dims {
+        let series: Vec<f64> = path.iter().map(|p| p[c]).collect();
+        for (o, v) in out.iter_mut().zip(f.apply(&series)) {
+            o[c] = v;
+        }
+    }
+    out
+}
+
+/// Analyses a recording with a caller's estimator at impact (e.g. a model-based one).
+///
+/// # Errors
+/// Those of [`analyze`], and the estimator's own.
+pub fn analyze_with(
+    rec: &Recording<'_>,
+    opts: &InverseOptions,
+    estimator: &dyn ImpactEstimator,
+) -> Result<Analysis, RecordingError> {
+    let c = validate::check(rec, opts)?;
+    let (paths, gap_report) = fill_gaps(&c, opts)?;
+    let first = gap_report.dropped_at_start;
+    let club = check_rigid(&c, opts.max_length_range_m)?;
+    let dt = c.dt_s;
+    let rate_hz = 1.0 / dt;
+    let t = &paths.t_s;
+    let m = t.len();
+
+    // Step 4: contact, a given impact, and the frames that can be used.
+    let speeds = detect::interval_speeds(t, &paths.head);
+    let contact = detect::contact_frame(&speeds, dt);
+    let given = match opts.impact_t_s {
+        None => None,
+        Some(ti) => {
+            let (t_first, t_last) = (t[0], t[m - 1]);
+            if ti < t_first - 0.5 * dt || ti > t_last + 0.5 * dt {
+                return Err(RecordingError::InvalidOption {
+                    field: "impact_t_s",
+                    value: ti,
+                    reason: format!(
+                        "is outside the frames where every marker is seen, {t_first} s to \
+                         {t_last} s"
+                    ),
+                });
+            }
+            Some(detect::nearest_frame(t, ti))
+        }
+    };
+    if let (Some(g), Some(k)) = (given, contact) {
+        if g > k {
+            return Err(RecordingError::InvalidOption {
+                field: "impact_t_s",
+                value: opts.impact_t_s.unwrap_or(f64::NAN),
+                reason: format!(
+                    "is after the ball contact seen at {} s (the head's speed drops there); \
+                     frames after a contact never enter the values at impact",
+                    t[k]
+                ),
+            });
+        }
+    }
+    let end = contact.unwrap_or(m - 1);
+    if end + 1 < MIN_FRAMES {
+        return Err(RecordingError::TooFewFrames {
+            field: "motion",
+            frames: end + 1,
+            needed: MIN_FRAMES,
+            reason: format!("frames before the ball contact at {} s", t[end]),
+        });
+    }
+    let centre = given
+        .or(contact)
+        .unwrap_or_else(|| detect::peak_frame(&speeds[..end]));
+
+    // Step 5: the filter.
+    let (filter, filter_report) = {
+        let (a, b) = frames_around(centre, end, frames_in(smooth::AUTO_WINDOW_S, dt), 16);
+        let mut series: Vec<Vec<f64>> = Vec::new();
+        for path in [&paths.hands, &paths.head] {
+            for k in 0..c.dims {
+                series.push(path[a..=b].iter().map(|p| p[k]).collect());
+            }
+        }
+        let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
+        let noise = smooth::noise_rms(&refs);
+        let (cutoff, source, noise) = match opts.filter {
+            FilterChoice::None => (None, CutoffSource::Unfiltered, noise),
+            FilterChoice::CutoffHz(f) => (Some(f), CutoffSource::Given, noise),
+            FilterChoice::Auto => {
+                let (f, source, noise) = smooth::auto_cutoff(&refs, rate_hz);
+                (Some(f), source, noise)
+            }
+        };
+        (
+            cutoff.and_then(|f| ZeroLag::new(f, rate_hz)),
+            FilterReport {
+                cutoff_hz: cutoff,
+                chosen_by: source,
+                noise_rms_m: noise,
+            },
+        )
+    };
+    let hands_f = filter_path(&paths.hands[..=end], c.dims, filter.as_ref());
+    let head_f = filter_path(&paths.head[..=end], c.dims, filter.as_ref());
+    let hub_f = match &paths.hub {
+        Some(HubPath::PerFrame(h)) => Some(filter_path(&h[..=end], c.dims, filter.as_ref())),
+        _ => None,
+    };
+
+    // The impact frame.
+    let (impact_index, detected_by) = match (given, contact) {
+        (Some(g), _) => (g, DetectedBy::Given),
+        (None, Some(k)) => (k, DetectedBy::Contact),
+        (None, None) => {
+            let mut speed = vec![0.0; end + 1];
+            for k in 0..3 {
+                let x: Vec<f64> = head_f.iter().map(|p| p[k]).collect();
+                let (d1, _) = club::differentiate(&x, dt);
+                for (s, v) in speed.iter_mut().zip(d1) {
+                    *s += v * v;
+                }
+            }
+            (detect::peak_frame(&speed), DetectedBy::PeakSpeed)
+        }
+    };
+
+    // Step 6: plane and axes.
+    let lab_points = |a: usize, b: usize| -> Vec<[f64; 3]> {
+        paths.hands[a..=b]
+            .iter()
+            .chain(&paths.head[a..=b])
+            .copied()
+            .collect()
+    };
+    let (plane, normal) = if c.dims == 3 {
+        let (a, b) = frames_around(impact_index, end, frames_in(opts.plane_window_s, dt), 8);
+        let fit = plane::fit_plane(&lab_points(a, b))?;
+        (Some(fit), fit.normal)
+    } else {
+        (None, [0.0, 0.0, 1.0])
+    };
+    let (degree, wa, wb) = opts.estimator.window(end + 1, impact_index, dt);
+    let offsets: Vec<f64> = t[wa..=wb].iter().map(|ti| ti - t[impact_index]).collect();
+    let design = PolyDesign::new(&offsets, degree).ok_or_else(|| RecordingError::TooFewFrames {
+        field: "motion",
+        frames: wb - wa + 1,
+        needed: degree + 3,
+        reason: "the polynomial at impact needs this many frames up to the impact".into(),
+    })?;
+    let local = |path: &[[f64; 3]]| -> ([f64; 3], [f64; 3]) {
+        let mut value = [0.0; 3];
+        let mut rate = [0.0; 3];
+        for k in 0..3 {
+            let y: Vec<f64> = path[wa..=wb].iter().map(|p| p[k]).collect();
+            let [v, d, _] = design.derivatives_at_origin(&design.fit(&y).0);
+            value[k] = v;
+            rate[k] = d;
+        }
+        (value, rate)
+    };
+    let (head_at, head_velocity) = local(&paths.head);
+    let origin = match &paths.hub {
+        Some(HubPath::Fixed(p)) => *p,
+        Some(HubPath::PerFrame(h)) => local(h).0,
+        None => local(&paths.hands).0,
+    };
+    let axes = plane::axes(&normal, origin, &head_at, &head_velocity)?;
+    let project =
+        |path: &[[f64; 3]]| -> Vec<[f64; 2]> { path.iter().map(|p| axes.project(p)).collect() };
+    let grip2 = project(&paths.hands[..=end]);
+    let head2 = project(&paths.head[..=end]);
+    let hub2: Option<Vec<[f64; 2]>> = paths.hub.as_ref().map(|h| match h {
+        HubPath::Fixed(p) => vec![axes.project(p); end + 1],
+        HubPath::PerFrame(h) => project(&h[..=end]),
+    });
+    let gravity = c
+        .gravity_m_s2
+        .map(|g| axes.project_vector(&g))
+        .unwrap_or([0.0, 0.0]);
+
+    // Step 8: at impact.
+    let input = EstimatorInput {
+        t_s: &t[..=end],
+        dt_s: dt,
+        grip_m: &grip2,
+        head_m: &head2,
+        hub_m: hub2.as_deref(),
+        impact_index,
+        model: &opts.model,
+    };
+    let estimate = estimator.estimate(&input)?;
+    let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
+    let k = &estimate.kinematics;
+    let impact = ImpactValues {
+        frame: first + impact_index,
+        t_s: t[impact_index],
+        detected_by,
+        club_speed_m_s: loads.head_speed_m_s,
+        radius_of_curvature_m: loads.radius_of_curvature_m,
+        force_x_n: loads.force_n[0],
+        force_y_n: loads.force_n[1],
+        force_n: loads.force_magnitude_n,
+        moment_of_force_n_m: loads.moment_of_force_n_m,
+        k_alpha_n_m: loads.k_alpha_n_m,
+        club_torque_n_m: loads.club_torque_n_m,
+        phi_rad: k.phi_rad,
+        phi_dot_rad_s: k.phi_dot_rad_s,
+        phi_ddot_rad_s2: k.phi_ddot_rad_s2,
+        hands_x_m: k.grip_m[0],
+        hands_y_m: k.grip_m[1],
+        head_x_m: loads.head_m[0],
+        head_y_m: loads.head_m[1],
+        uncertainty,
+        estimator: estimator.name(),
+        basis: estimator.basis(),
+    };
+
+    // Step 7: per frame.
+    let grip2_f = project(&hands_f);
+    let head2_f = project(&head_f);
+    let kinematics = club::frame_kinematics(&grip2_f, &head2_f, dt, impact_index);
+    let arm = hub2.as_ref().map(|fixed_or_raw| {
+        let hub_path: Vec<[f64; 2]> = match &hub_f {
+            Some(h) => project(h),
+            None => fixed_or_raw.clone(),
+        };
+        let rel: Vec<[f64; 2]> = grip2_f
+            .iter()
+            .zip(&hub_path)
+            .map(|(g, o)| [g[0] - o[0], g[1] - o[1]])
+            .collect();
+        let theta = club::unwrapped_angles(&rel, impact_index);
+        let (d1, d2) = club::differentiate(&theta, dt);
+        (theta, d1, d2)
+    });
+    let frames: Vec<Frame> = kinematics
+        .iter()
+        .enumerate()
+        .map(|(i, kin)| {
+            let l = club_loads(kin, &opts.model, gravity);
+            let theta = arm.as_ref().map(|(a, _, _)| a[i]);
+            Frame {
+                frame: first + i,
+                t_s: t[i],
+                filled: paths.filled[i],
+                hands_x_m: kin.grip_m[0],
+                hands_y_m: kin.grip_m[1],
+                head_x_m: l.head_m[0],
+                head_y_m: l.head_m[1],
+                cm_x_m: l.cm_m[0],
+                cm_y_m: l.cm_m[1],
+                head_speed_m_s: l.head_speed_m_s,
+                radius_of_curvature_m: l.radius_of_curvature_m,
+                phi_rad: kin.phi_rad,
+                phi_dot_rad_s: kin.phi_dot_rad_s,
+                phi_ddot_rad_s2: kin.phi_ddot_rad_s2,
+                force_x_n: l.force_n[0],
+                force_y_n: l.force_n[1],
+                force_n: l.force_magnitude_n,
+                moment_of_force_n_m: l.moment_of_force_n_m,
+                k_alpha_n_m: l.k_alpha_n_m,
+                club_torque_n_m: l.club_torque_n_m,
+                theta_rad: theta,
+                theta_dot_rad_s: arm.as_ref().map(|(_, d, _)| d[i]),
+                theta_ddot_rad_s2: arm.as_ref().map(|(_, _, d)| d[i]),
+                alpha_rad: theta.map(|th| th - kin.phi_rad),
+            }
+        })
+        .collect();
+
+    // Step 9: with a hub.
+    let identification = paths
+        .hub
+        .as_ref()
+        .map(|_| identify::identify(&estimate, &loads, &opts.model));
+
+    let analysis = Analysis {
+        frames,
+        impact,
+        estimate,
+        plane,
+        axes,
+        club,
+        filter: filter_report,
+        gaps: gap_report,
+        frames_after_contact: m - 1 - end,
+        identification,
+    };
+    if !is_finite(&analysis) {
+        return Err(RecordingError::Degenerate {
+            field: "motion",
+            reason: "the recording's numbers lead to a result that is not finite".into(),
+        });
+    }
+    Ok(analysis)
+}
+
+/// Whether every number of the frames and the values at impact is finite.
+fn is_finite(a: &Analysis) -> bool {
+    let i = &a.impact;
+    let u = &i.uncertainty;
+    let impact = [
+        i.club_speed_m_s,
+        i.radius_of_curvature_m.unwrap_or(0.0),
+        i.force_x_n,
+        i.force_y_n,
+        i.force_n,
+        i.moment_of_force_n_m,
+        i.k_alpha_n_m,
+        i.club_torque_n_m,
+        i.phi_rad,
+        i.phi_dot_rad_s,
+        i.phi_ddot_rad_s2,
+        i.hands_x_m,
+        i.hands_y_m,
+        i.head_x_m,
+        i.head_y_m,
+        u.force_n,
+        u.moment_of_force_n_m,
+        u.k_alpha_n_m,
+        u.club_torque_n_m,
+        u.club_speed_m_s,
+    ];
+    let frame_ok = |f: &Frame| {
+        [
+            f.hands_x_m,
+            f.hands_y_m,
+            f.head_x_m,
+            f.head_y_m,
+            f.cm_x_m,
+            f.cm_y_m,
+            f.head_speed_m_s,
+            f.radius_of_curvature_m.unwrap_or(0.0),
+            f.phi_rad,
+            f.phi_dot_rad_s,
+            f.phi_ddot_rad_s2,
+            f.force_x_n,
+            f.force_y_n,
+            f.force_n,
+            f.moment_of_force_n_m,
+            f.k_alpha_n_m,
+            f.club_torque_n_m,
+            f.theta_rad.unwrap_or(0.0),
+            f.theta_dot_rad_s.unwrap_or(0.0),
+            f.theta_ddot_rad_s2.unwrap_or(0.0),
+            f.alpha_rad.unwrap_or(0.0),
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    };
+    impact.iter().all(|v| v.is_finite()) && a.frames.iter().all(frame_ok)
+}

@@ -1,0 +1,284 @@
+//! Recordings made from the model's own motion (feature `testing`), for tests, examples and
+//! benches: [`crate::simulate()`] sampled at a frame rate, embedded in a tilted lab frame with
+//! the hub away from the origin (or in a plane, rotated and optionally mirrored), with seeded
+//! Gaussian marker noise, through impact or cut at it, and optionally with a ball contact.
+//!
+//! ```
+//! use nearimpact_solver::recorded::testing::SyntheticSwing;
+//! let rec = SyntheticSwing { noise_m: 2e-4, ..SyntheticSwing::default() }.record()?;
+//! assert_eq!(rec.t_s.len(), 101); // −50 ms to +50 ms at 1000 Hz
+//! assert_eq!(rec.t_s[rec.impact_index], 0.0);
+//! # Ok::<(), nearimpact_solver::SolverError>(())
+//! ```
+
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+use rand_distr::{Distribution, Normal};
+
+use crate::error::{Result, SolverError};
+use crate::impact::{ImpactState, Swing, SwingParams};
+use crate::model::Model;
+use crate::simulate::{simulate, Sample, SimOptions, DEFAULT_MAX_SAMPLES};
+
+use super::input::{HubTrack, Point, Recording, Timebase};
+
+/// Where the model's plane is put.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Embedding {
+    /// In the lab: a model point `(x, y)` goes to `hub_m + rotation · (x, y, 0)`.
+    Lab {
+        /// A rotation matrix (rows), orthonormal with determinant 1.
+        rotation: [[f64; 3]; 3],
+        /// Where the hub is, m.
+        hub_m: [f64; 3],
+    },
+    /// In a plane: rotated by `angle_rad`, mirrored in the x axis first if asked, shifted.
+    Plane {
+        /// Rotation, rad.
+        angle_rad: f64,
+        /// Mirror `y → −y` before rotating (a left-handed golfer, or left-handed axes).
+        mirrored: bool,
+        /// Where the hub is, m.
+        hub_m: [f64; 2],
+    },
+}
+
+impl Embedding {
+    /// A swing plane tilted 55° from the horizontal and turned 20° about the vertical (z up),
+    /// with the hub at (0.35, −0.2, 1.25) m.
+    pub fn tilted_lab() -> Embedding {
+        let (a, b) = (55f64.to_radians(), 20f64.to_radians());
+        let (sa, ca) = a.sin_cos();
+        let (sb, cb) = b.sin_cos();
+        // Rz(b) · Rx(a)
+        let rotation = [
+            [cb, -sb * ca, sb * sa],
+            [sb, cb * ca, -cb * sa],
+            [0.0, sa, ca],
+        ];
+        Embedding::Lab {
+            rotation,
+            hub_m: [0.35, -0.2, 1.25],
+        }
+    }
+
+    /// The lab (or plane) coordinates of a model point.
+    pub fn place(&self, p: [f64; 2]) -> Point {
+        match *self {
+            Embedding::Lab { rotation: r, hub_m } => {
+                Point::Lab([0, 1, 2].map(|i| hub_m[i] + r[i][0] * p[0] + r[i][1] * p[1]))
+            }
+            Embedding::Plane {
+                angle_rad,
+                mirrored,
+                hub_m,
+            } => {
+                let y = if mirrored { -p[1] } else { p[1] };
+                let (s, c) = angle_rad.sin_cos();
+                Point::Plane([hub_m[0] + c * p[0] - s * y, hub_m[1] + s * p[0] + c * y])
+            }
+        }
+    }
+
+    /// Gravity `g` (model-plane components) in the embedding's coordinates.
+    pub fn place_vector(&self, v: [f64; 2]) -> Point {
+        match *self {
+            Embedding::Lab { rotation: r, .. } => {
+                Point::Lab([0, 1, 2].map(|i| r[i][0] * v[0] + r[i][1] * v[1]))
+            }
+            Embedding::Plane {
+                angle_rad,
+                mirrored,
+                ..
+            } => {
+                let y = if mirrored { -v[1] } else { v[1] };
+                let (s, c) = angle_rad.sin_cos();
+                Point::Plane([c * v[0] - s * y, s * v[0] + c * y])
+            }
+        }
+    }
+}
+
+/// Which hub the recording carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SyntheticHub {
+    /// None.
+    None,
+    /// One fixed point (exact, no noise).
+    Fixed,
+    /// A point per frame, with the markers' noise.
+    PerFrame,
+}
+
+/// How to make a recording of the model's motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SyntheticSwing {
+    /// The model (default: the paper's).
+    pub model: Model,
+    /// The swing (default: the paper's section VII case).
+    pub swing: SwingParams,
+    /// Frame rate, Hz (default: `1000`).
+    pub rate_hz: f64,
+    /// Recorded time before impact, s (default: `0.05`).
+    pub before_s: f64,
+    /// Recorded time after impact, s; 0 cuts the recording at impact (default: `0.05`).
+    pub after_s: f64,
+    /// RMS Gaussian noise per coordinate of every marker, m (default: `0`).
+    pub noise_m: f64,
+    /// Seed of the noise (default: `1`).
+    pub seed: u64,
+    /// Where the plane goes (default: [`Embedding::tilted_lab`]).
+    pub embedding: Embedding,
+    /// The hub (default: [`SyntheticHub::PerFrame`]).
+    pub hub: SyntheticHub,
+    /// A ball contact at impact: after `t = 0` the motion runs at this fraction of its speed
+    /// (the model's motion at time `c t`) (default: `None`).
+    pub contact_speed_factor: Option<f64>,
+}
+
+impl Default for SyntheticSwing {
+    fn default() -> Self {
+        SyntheticSwing {
+            model: Model::paper(),
+            swing: SwingParams::default(),
+            rate_hz: 1000.0,
+            before_s: 0.05,
+            after_s: 0.05,
+            noise_m: 0.0,
+            seed: 1,
+            embedding: Embedding::tilted_lab(),
+            hub: SyntheticHub::PerFrame,
+            contact_speed_factor: None,
+        }
+    }
+}
+
+/// A recording of the model's motion, with the truth it was made from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SyntheticRecording {
+    /// Frame times, s (impact at 0).
+    pub t_s: Vec<f64>,
+    /// Grip per frame.
+    pub hands_m: Vec<Option<Point>>,
+    /// Head per frame.
+    pub head_m: Vec<Option<Point>>,
+    /// Hub per frame ([`SyntheticHub::PerFrame`]).
+    pub hub_per_frame_m: Option<Vec<Option<Point>>>,
+    /// Fixed hub ([`SyntheticHub::Fixed`]).
+    pub hub_fixed_m: Option<Point>,
+    /// The model's impact state: the truth at `t = 0`.
+    pub truth: ImpactState,
+    /// The frame at `t = 0`.
+    pub impact_index: usize,
+    /// The noise-free samples, frame by frame (after a contact, those of the slowed motion,
+    /// with its times).
+    pub samples: Vec<Sample>,
+}
+
+impl SyntheticRecording {
+    /// The recording as [`super::analyze`] takes it.
+    pub fn recording(&self) -> Recording<'_> {
+        Recording {
+            time: Timebase::Times(&self.t_s),
+            hands_m: &self.hands_m,
+            head_m: &self.head_m,
+            hub_m: match (&self.hub_per_frame_m, self.hub_fixed_m) {
+                (Some(h), _) => Some(HubTrack::PerFrame(h)),
+                (None, Some(p)) => Some(HubTrack::Fixed(p)),
+                (None, None) => None,
+            },
+        }
+    }
+}
+
+impl SyntheticSwing {
+    /// Makes the recording.
+    ///
+    /// # Errors
+    /// Those of [`crate::simulate()`]; [`SolverError::InvalidParameter`] on `noise_m` when
+    /// it is negative or not finite, and on `contact_speed_factor` outside `(0, 1]`.
+    pub fn record(&self) -> Result<SyntheticRecording> {
+        let swing = Swing::new(self.swing)?;
+        let h = 1.0 / self.rate_hz;
+        let run = |t_start_s: f64, t_end_s: f64, interval: f64| {
+            simulate(
+                &self.model,
+                &swing,
+                &SimOptions {
+                    t_start_s,
+                    t_end_s,
+                    sample_interval_s: interval,
+                    tolerance: 1e-12,
+                    max_samples: DEFAULT_MAX_SAMPLES,
+                    ..SimOptions::default()
+                },
+            )
+        };
+        let noise = Normal::new(0.0, self.noise_m).map_err(|_| SolverError::InvalidParameter {
+            field: "noise_m",
+            value: self.noise_m,
+            reason: "must be a finite number, 0 or more".into(),
+        })?;
+        // A window of at least the 4 samples the simulation needs, cut back afterwards.
+        let sim = run(-self.before_s, self.after_s.max(4.0 * h), h)?;
+        let mut samples: Vec<Sample> = sim
+            .samples
+            .iter()
+            .filter(|s| s.t_s <= self.after_s * (1.0 + 1e-9) + 1e-12)
+            .copied()
+            .collect();
+        if let Some(c) = self.contact_speed_factor {
+            if !(c > 0.0 && c <= 1.0) {
+                return Err(SolverError::InvalidParameter {
+                    field: "contact_speed_factor",
+                    value: c,
+                    reason: "must be greater than 0 and at most 1".into(),
+                });
+            }
+            let slow = run(0.0, (self.after_s * c).max(4.0 * c * h), c * h)?;
+            samples.retain(|s| s.t_s <= 0.0);
+            let after = slow
+                .samples
+                .iter()
+                .skip(1)
+                .take_while(|s| s.t_s <= self.after_s * c * (1.0 + 1e-9) + 1e-12);
+            samples.extend(after.map(|s| Sample {
+                t_s: s.t_s / c,
+                ..*s
+            }));
+        }
+        let impact_index = samples.iter().position(|s| s.t_s == 0.0).unwrap_or(0);
+        let mut rng = StdRng::seed_from_u64(self.seed);
+        let mut jitter = |p: [f64; 2]| -> Point {
+            let placed = self.embedding.place(p);
+            if self.noise_m == 0.0 {
+                return placed;
+            }
+            match placed {
+                Point::Lab(q) => Point::Lab(q.map(|v| v + noise.sample(&mut rng))),
+                Point::Plane(q) => Point::Plane(q.map(|v| v + noise.sample(&mut rng))),
+            }
+        };
+        let mut hands_m = Vec::with_capacity(samples.len());
+        let mut head_m = Vec::with_capacity(samples.len());
+        let mut hub = Vec::with_capacity(samples.len());
+        for s in &samples {
+            hands_m.push(Some(jitter([s.hands_x_m, s.hands_y_m])));
+            head_m.push(Some(jitter([s.head_x_m, s.head_y_m])));
+            if self.hub == SyntheticHub::PerFrame {
+                hub.push(Some(jitter([0.0, 0.0])));
+            }
+        }
+        Ok(SyntheticRecording {
+            t_s: samples.iter().map(|s| s.t_s).collect(),
+            hands_m,
+            head_m,
+            hub_per_frame_m: (self.hub == SyntheticHub::PerFrame).then_some(hub),
+            hub_fixed_m: (self.hub == SyntheticHub::Fixed)
+                .then(|| self.embedding.place([0.0, 0.0])),
+            truth: sim.impact,
+            impact_index,
+            samples,
+        })
+    }
+}
