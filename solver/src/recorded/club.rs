@@ -67,6 +67,9 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// §8 for one state, with the club's mass, centre of mass and inertia from `model` and
 /// gravity `g` (in-plane, m/s²; zeros for none).
 ///
+/// Magnitudes use plain square roots rather than `hypot`, which costs several times as much;
+/// the recording's checks bound the positions, so the squares cannot overflow.
+///
 /// # Example
 /// ```
 /// use nearimpact_solver::recorded::{club_loads, ClubKinematics};
@@ -104,7 +107,7 @@ pub fn club_loads(k: &ClubKinematics, model: &Model, g: [f64; 2]) -> ClubLoads {
         k.grip_velocity_m_s[1] + l * w * u_perp[1],
     ];
     let ha = [ga[0] + l * turn[0], ga[1] + l * turn[1]];
-    let speed = hv[0].hypot(hv[1]);
+    let speed = (hv[0] * hv[0] + hv[1] * hv[1]).sqrt();
     let bend = cross(hv, ha).abs();
     let radius = speed.powi(3) / bend;
     ClubLoads {
@@ -115,7 +118,7 @@ pub fn club_loads(k: &ClubKinematics, model: &Model, g: [f64; 2]) -> ClubLoads {
         head_speed_m_s: speed,
         radius_of_curvature_m: (radius.is_finite() && bend > 0.0).then_some(radius),
         force_n: force,
-        force_magnitude_n: force[0].hypot(force[1]),
+        force_magnitude_n: (force[0] * force[0] + force[1] * force[1]).sqrt(),
         moment_of_force_n_m: moment,
         club_torque_n_m: torque,
         k_alpha_n_m: torque - moment,
@@ -196,7 +199,7 @@ pub(crate) fn frame_kinematics(
             phi_rad: phi[i],
             phi_dot_rad_s: phi_d[i],
             phi_ddot_rad_s2: phi_dd[i],
-            club_length_m: shaft[i][0].hypot(shaft[i][1]),
+            club_length_m: (shaft[i][0] * shaft[i][0] + shaft[i][1] * shaft[i][1]).sqrt(),
         })
         .collect()
 }

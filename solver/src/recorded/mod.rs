@@ -403,19 +403,9 @@ fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, Rec
     })
 }
 
-/// The `dims` coordinates of a path filtered (or copied, without a filter).
-fn filter_path(path: &[[f64; 3]], dims: usize, filter: Option<&ZeroLag>) -> Vec<[f64; 3]> {
-    let Some(f) = filter else {
-        return path.to_vec();
-    };
-    let mut out = path.to_vec();
-    for c in 0..dims {
-        let series: Vec<f64> = path.iter().map(|p| p[c]).collect();
-        for (o, v) in out.iter_mut().zip(f.apply(&series)) {
-            o[c] = v;
-        }
-    }
-    out
+/// A path filtered, or copied without a filter.
+fn filter_path(path: &[[f64; 3]], filter: Option<&ZeroLag>) -> Vec<[f64; 3]> {
+    filter.map_or_else(|| path.to_vec(), |f| f.apply_path(path))
 }
 
 /// Analyses a recording with a caller's estimator at impact (e.g. a model-based one).
@@ -485,19 +475,13 @@ pub fn analyze_with(
     // Step 5: the filter.
     let (filter, filter_report) = {
         let (a, b) = frames_around(centre, end, frames_in(smooth::AUTO_WINDOW_S, dt), 16);
-        let mut series: Vec<Vec<f64>> = Vec::new();
-        for path in [&paths.hands, &paths.head] {
-            for k in 0..c.dims {
-                series.push(path[a..=b].iter().map(|p| p[k]).collect());
-            }
-        }
-        let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
-        let noise = smooth::noise_rms(&refs);
+        let windows = [&paths.hands[a..=b], &paths.head[a..=b]];
+        let noise = smooth::noise_rms(&windows, c.dims);
         let (cutoff, source, noise) = match opts.filter {
             FilterChoice::None => (None, CutoffSource::Unfiltered, noise),
             FilterChoice::CutoffHz(f) => (Some(f), CutoffSource::Given, noise),
             FilterChoice::Auto => {
-                let (f, source, noise) = smooth::auto_cutoff(&refs, rate_hz);
+                let (f, source, noise) = smooth::auto_cutoff(&windows, c.dims, rate_hz);
                 (Some(f), source, noise)
             }
         };
@@ -510,10 +494,10 @@ pub fn analyze_with(
             },
         )
     };
-    let hands_f = filter_path(&paths.hands[..=end], c.dims, filter.as_ref());
-    let head_f = filter_path(&paths.head[..=end], c.dims, filter.as_ref());
+    let hands_f = filter_path(&paths.hands[..=end], filter.as_ref());
+    let head_f = filter_path(&paths.head[..=end], filter.as_ref());
     let hub_f = match &paths.hub {
-        Some(HubPath::PerFrame(h)) => Some(filter_path(&h[..=end], c.dims, filter.as_ref())),
+        Some(HubPath::PerFrame(h)) => Some(filter_path(&h[..=end], filter.as_ref())),
         _ => None,
     };
 

@@ -7,9 +7,14 @@
 //! higher frequency: the classic correction divides the cutoff by
 //! `C = (2^{1/2} − 1)^{1/4} = 0.802`; here it is applied to the bilinear transform's warped
 //! frequency, `tan(π f_pass / f_s) = tan(π f_c / f_s) / C`, which puts the two-pass −3 dB
-//! point at `f_c` exactly for any `f_c` below the Nyquist frequency. The filtering itself is
-//! the `butterworth` crate's `bidirectional` (MATLAB's `filtfilt`: odd reflection at the
-//! ends, initial state matched to the first sample).
+//! point at `f_c` exactly for any `f_c` below the Nyquist frequency.
+//!
+//! The two passes are MATLAB's `filtfilt` as the `butterworth` crate (0.1) implements it —
+//! the same coefficients (scipy's `butter`), the same odd reflection of 6 samples at each end,
+//! the same initial state matched to the first sample — hand-written here because the crate's
+//! general-order loop and its allocations cost 39 % of the whole analysis of one second at
+//! 1000 Hz (`benches/recorded.rs` under perf: 36 % in `Filter::forward`, 2.5 % in its
+//! padding). A unit test holds the two to 1e-12 on the same data.
 //!
 //! **Automatic cutoff** ([`super::FilterChoice::Auto`]): Winter's residual analysis. The RMS
 //! residual between the raw and the filtered paths falls as the cutoff rises; Winter picks
@@ -21,8 +26,6 @@
 //! `log f_c` between [`AUTO_LOWEST_FRACTION`] and [`AUTO_HIGHEST_FRACTION`] of the frame rate,
 //! over the grip and head paths within [`AUTO_WINDOW_S`] of impact, where the motion is
 //! fastest. Data with no measurable noise (the model's own motion) keep the highest cutoff.
-
-use butterworth::{Cutoff, Filter};
 
 /// The cutoff is chosen from the frames within this time of impact, s: `0.1`.
 pub const AUTO_WINDOW_S: f64 = 0.1;
@@ -80,11 +83,20 @@ fn two_pass_correction() -> f64 {
     (std::f64::consts::SQRT_2 - 1.0).powf(0.25)
 }
 
+/// Samples reflected at each end before filtering: `6`, three times the order, as MATLAB's
+/// `filtfilt` and the `butterworth` crate's `bidirectional` do.
+const PADDING: usize = 6;
+
 /// A 2nd-order Butterworth low-pass run forwards and backwards, whose combined −3 dB point is
 /// `cutoff_hz`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct ZeroLag {
-    filter: Filter,
+    /// Numerator `b0, b1, b2`.
+    b: [f64; 3],
+    /// Denominator `a1, a2` (`a0 = 1`).
+    a: [f64; 2],
+    /// The state a constant unit input settles to (scipy's `lfilter_zi`).
+    zi: [f64; 2],
 }
 
 impl ZeroLag {
@@ -93,30 +105,86 @@ impl ZeroLag {
         if !(cutoff_hz > 0.0 && cutoff_hz < 0.5 * rate_hz) {
             return None;
         }
-        let pi = std::f64::consts::PI;
-        let warped = (pi * cutoff_hz / rate_hz).tan() / two_pass_correction();
-        let pass_hz = rate_hz / pi * warped.atan();
-        Filter::new(2, rate_hz, Cutoff::LowPass(pass_hz))
-            .ok()
-            .map(|filter| ZeroLag { filter })
+        // The bilinear transform of the analog 2nd-order Butterworth, prewarped to the
+        // single pass's frequency: k = tan(π f_pass / f_s) = tan(π f_c / f_s) / C.
+        let k = (std::f64::consts::PI * cutoff_hz / rate_hz).tan() / two_pass_correction();
+        let (k2, r2k) = (k * k, std::f64::consts::SQRT_2 * k);
+        let norm = 1.0 / (1.0 + r2k + k2);
+        let b0 = k2 * norm;
+        let b = [b0, 2.0 * b0, b0];
+        let a = [2.0 * (k2 - 1.0) * norm, (1.0 - r2k + k2) * norm];
+        let s = [b[1] - b[0] * a[0], b[2] - b[0] * a[1]];
+        let zi0 = (s[0] + s[1]) / (1.0 + a[0] + a[1]);
+        let zi = [zi0, a[0] * zi0 + zi0 - s[0]];
+        b.iter()
+            .chain(&a)
+            .chain(&zi)
+            .all(|v| v.is_finite())
+            .then_some(ZeroLag { b, a, zi })
     }
 
-    /// The filtered series (at least 7 samples; shorter ones are returned as they are).
+    /// One pass over the points in place (transposed direct form II, the three coordinates in
+    /// lockstep so that their recursions overlap), starting from the state a constant input
+    /// equal to the first point settles to.
+    fn pass(&self, x: &mut [[f64; 3]]) {
+        let [b0, b1, b2] = self.b;
+        let [a1, a2] = self.a;
+        let x0 = x.first().copied().unwrap_or([0.0; 3]);
+        let mut z1 = x0.map(|v| self.zi[0] * v);
+        let mut z2 = x0.map(|v| self.zi[1] * v);
+        for p in x.iter_mut() {
+            for c in 0..3 {
+                let xi = p[c];
+                let y = b0 * xi + z1[c];
+                z1[c] = b1 * xi - a1 * y + z2[c];
+                z2[c] = b2 * xi - a2 * y;
+                p[c] = y;
+            }
+        }
+    }
+
+    /// The filtered path, every coordinate: forwards then backwards over the path reflected
+    /// oddly by [`PADDING`] points at each end. Paths of `PADDING` points or fewer are returned
+    /// as they are.
+    pub fn apply_path(&self, path: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        let n = path.len();
+        if n <= PADDING {
+            return path.to_vec();
+        }
+        let reflect = |about: &[f64; 3], p: &[f64; 3]| [0, 1, 2].map(|c| 2.0 * about[c] - p[c]);
+        let (first, last) = (path[0], path[n - 1]);
+        let mut buf = Vec::with_capacity(n + 2 * PADDING);
+        buf.extend((0..PADDING).map(|i| reflect(&first, &path[PADDING - i])));
+        buf.extend_from_slice(path);
+        buf.extend((0..PADDING).map(|i| reflect(&last, &path[n - 2 - i])));
+        self.pass(&mut buf);
+        buf.reverse();
+        self.pass(&mut buf);
+        buf.reverse();
+        buf.truncate(n + PADDING);
+        buf.drain(..PADDING);
+        buf
+    }
+
+    /// One series filtered, as [`Self::apply_path`] does each coordinate.
+    #[cfg(test)]
     pub fn apply(&self, series: &[f64]) -> Vec<f64> {
-        self.filter
-            .bidirectional(&series.to_vec())
-            .unwrap_or_else(|_| series.to_vec())
+        let path: Vec<[f64; 3]> = series.iter().map(|&v| [v, 0.0, 0.0]).collect();
+        self.apply_path(&path).iter().map(|p| p[0]).collect()
     }
 }
 
-/// The RMS noise per sample of the series, from their fourth differences, m.
-pub(crate) fn noise_rms(series: &[&[f64]]) -> f64 {
+/// The RMS noise per coordinate of the paths (their first `dims` coordinates), from their
+/// fourth differences, m.
+pub(crate) fn noise_rms(paths: &[&[[f64; 3]]], dims: usize) -> f64 {
     let (mut sum, mut count) = (0.0, 0usize);
-    for s in series {
-        for w in s.windows(5) {
-            let d4 = w[0] - 4.0 * w[1] + 6.0 * w[2] - 4.0 * w[3] + w[4];
-            sum += d4 * d4;
-            count += 1;
+    for path in paths {
+        for w in path.windows(5) {
+            for c in 0..dims {
+                let d4 = w[0][c] - 4.0 * w[1][c] + 6.0 * w[2][c] - 4.0 * w[3][c] + w[4][c];
+                sum += d4 * d4;
+                count += 1;
+            }
         }
     }
     if count == 0 {
@@ -125,41 +193,46 @@ pub(crate) fn noise_rms(series: &[&[f64]]) -> f64 {
     (sum / (70.0 * count as f64)).sqrt()
 }
 
-/// The RMS residual of the series filtered at `cutoff_hz`.
-fn residual_rms(series: &[&[f64]], cutoff_hz: f64, rate_hz: f64) -> f64 {
+/// The RMS residual per coordinate of the paths filtered at `cutoff_hz`.
+fn residual_rms(paths: &[&[[f64; 3]]], dims: usize, cutoff_hz: f64, rate_hz: f64) -> f64 {
     let Some(filter) = ZeroLag::new(cutoff_hz, rate_hz) else {
         return 0.0;
     };
     let (mut sum, mut count) = (0.0, 0usize);
-    for s in series {
-        let smooth = filter.apply(s);
-        sum += s
-            .iter()
-            .zip(&smooth)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>();
-        count += s.len();
+    for path in paths {
+        let smooth = filter.apply_path(path);
+        for (a, b) in path.iter().zip(&smooth) {
+            for c in 0..dims {
+                sum += (a[c] - b[c]) * (a[c] - b[c]);
+            }
+        }
+        count += dims * path.len();
     }
     (sum / count.max(1) as f64).sqrt()
 }
 
-/// The automatic cutoff for the series (each at least 7 samples), Hz, how it was found, and
-/// the noise it aimed at.
-pub(crate) fn auto_cutoff(series: &[&[f64]], rate_hz: f64) -> (f64, CutoffSource, f64) {
-    let noise = noise_rms(series);
+/// The automatic cutoff for the paths (each at least 7 points, `dims` coordinates used), Hz,
+/// how it was found, and the noise it aimed at.
+pub(crate) fn auto_cutoff(
+    paths: &[&[[f64; 3]]],
+    dims: usize,
+    rate_hz: f64,
+) -> (f64, CutoffSource, f64) {
+    let noise = noise_rms(paths, dims);
+    let residual = |f: f64| residual_rms(paths, dims, f, rate_hz);
     let (mut lo, mut hi) = (
         (AUTO_LOWEST_FRACTION * rate_hz).ln(),
         (AUTO_HIGHEST_FRACTION * rate_hz).ln(),
     );
-    if residual_rms(series, hi.exp(), rate_hz) >= noise {
+    if residual(hi.exp()) >= noise {
         return (hi.exp(), CutoffSource::HighestCutoff, noise);
     }
-    if residual_rms(series, lo.exp(), rate_hz) <= noise {
+    if residual(lo.exp()) <= noise {
         return (lo.exp(), CutoffSource::LowestCutoff, noise);
     }
     for _ in 0..AUTO_STEPS {
         let mid = 0.5 * (lo + hi);
-        if residual_rms(series, mid.exp(), rate_hz) > noise {
+        if residual(mid.exp()) > noise {
             lo = mid;
         } else {
             hi = mid;
@@ -198,12 +271,22 @@ mod tests {
     }
 
     #[test]
-    fn the_filter_passes_slow_motion_and_keeps_a_straight_line_to_the_ends() {
-        assert!((gain(2.0, 40.0, 1000.0) - 1.0).abs() < 1e-3);
-        assert!(gain(200.0, 40.0, 1000.0) < 1e-3);
-        let line: Vec<f64> = (0..50).map(|i| 0.3 + 0.01 * i as f64).collect();
-        let out = ZeroLag::new(40.0, 1000.0).unwrap().apply(&line);
-        for (a, b) in line.iter().zip(&out) {
+    fn the_filter_has_the_squared_butterworth_response_and_keeps_a_constant_to_the_ends() {
+        // Two passes of |H|² = 1 / (1 + (tan(π f / f_s) / tan(π f_pass / f_s))⁴).
+        let (cutoff, rate) = (40.0, 1000.0);
+        let pi = std::f64::consts::PI;
+        let k = (pi * cutoff / rate).tan() / two_pass_correction();
+        for f in [2.0, 20.0, 60.0, 200.0] {
+            let expected = 1.0 / (1.0 + ((pi * f / rate).tan() / k).powi(4));
+            let g = gain(f, cutoff, rate);
+            assert!(
+                (g - expected).abs() < 2e-3 * expected.max(0.01),
+                "{f} Hz: {g} vs {expected}"
+            );
+        }
+        let still = vec![0.3; 50];
+        let out = ZeroLag::new(40.0, 1000.0).unwrap().apply(&still);
+        for (a, b) in still.iter().zip(&out) {
             assert!((a - b).abs() < 1e-12);
         }
     }
@@ -225,8 +308,30 @@ mod tests {
                 }
             })
             .collect();
-        let measured = noise_rms(&[&x]);
+        let path: Vec<[f64; 3]> = x.iter().map(|&v| [v, 0.0, 0.0]).collect();
+        let measured = noise_rms(&[&path], 1);
         assert!((measured / sigma - 1.0).abs() < 0.03, "{measured}");
+    }
+
+    #[test]
+    fn the_biquad_is_the_butterworth_crates_filtfilt() {
+        // The crate's design at the single pass's frequency, the same data, the same answer.
+        let (cutoff, rate) = (37.0, 1000.0);
+        let pi = std::f64::consts::PI;
+        let pass_hz = rate / pi * ((pi * cutoff / rate).tan() / two_pass_correction()).atan();
+        let reference =
+            butterworth::Filter::new(2, rate, butterworth::Cutoff::LowPass(pass_hz)).unwrap();
+        let x: Vec<f64> = (0..300)
+            .map(|i| {
+                let t = i as f64 / rate;
+                (9.0 * t).sin() + 0.3 * (170.0 * t).cos() + 0.05 * ((i * 7919) % 13) as f64
+            })
+            .collect();
+        let ours = ZeroLag::new(cutoff, rate).unwrap().apply(&x);
+        let theirs = reference.bidirectional(&x).unwrap();
+        for (a, b) in ours.iter().zip(&theirs) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
     }
 
     #[test]

@@ -238,11 +238,14 @@ fn points(
     given: &[Option<Point>],
     dims: usize,
 ) -> Result<Vec<Option<[f64; 3]>>, RecordingError> {
-    given
-        .iter()
-        .enumerate()
-        .map(|(i, p)| p.as_ref().map(|p| point(field, i, p, dims)).transpose())
-        .collect()
+    let mut out = Vec::with_capacity(given.len());
+    for (i, p) in given.iter().enumerate() {
+        out.push(match p {
+            Some(p) => Some(point(field, i, p, dims)?),
+            None => None,
+        });
+    }
+    Ok(out)
 }
 
 /// One point as a lab triple, checked.
@@ -261,10 +264,13 @@ fn point(
         });
     }
     let xyz = p.lab();
-    if let Some(&bad) = xyz
-        .iter()
-        .find(|c| !(c.is_finite() && c.abs() <= MAX_COORDINATE_M))
-    {
+    // One test for the common case; the offending coordinate is looked for only on failure.
+    if !xyz.iter().all(|c| c.abs() <= MAX_COORDINATE_M) {
+        let bad = xyz
+            .iter()
+            .copied()
+            .find(|c| !(c.abs() <= MAX_COORDINATE_M))
+            .unwrap_or(f64::NAN);
         return Err(RecordingError::InvalidValue {
             field,
             frame,
