@@ -229,8 +229,8 @@ mod tests {
             })
             .collect();
         let a = unwrapped_angles(&v, 9);
-        for k in 0..10 {
-            assert!((a[k] - (2.5 + 0.3 * k as f64 - std::f64::consts::TAU)).abs() < 1e-12);
+        for (k, ak) in a.iter().enumerate() {
+            assert!((ak - (2.5 + 0.3 * k as f64 - std::f64::consts::TAU)).abs() < 1e-12);
         }
         assert!(a[9] > -std::f64::consts::PI && a[9] <= std::f64::consts::PI);
     }

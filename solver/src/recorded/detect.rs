@@ -2,12 +2,17 @@
 //!
 //! **Contact.** The ball takes about a third of the head's speed in half a millisecond, so
 //! contact shows as a step down in the head's speed between frames, `|H_{k+1} − H_k| / Δt`,
-//! that lasts. A step is a contact when the mean speed over the [`CONTACT_WINDOW_S`] after
-//! it is at least [`CONTACT_DROP`] below the mean over the same time before it, and the speed
-//! before it is at least half the recording's fastest (so that a club at rest, whose speed is
-//! all noise, never qualifies). Within that step the contact interval is the first whose
-//! speed is down by half the threshold; the impact frame is the frame that starts it, the
-//! last one the ball has not touched. Everything after it is left out of the analysis.
+//! that lasts. A step is a contact when
+//! * the mean speed over the [`CONTACT_WINDOW_S`] after it is at least [`CONTACT_DROP`] below
+//!   the mean over the same time before it;
+//! * it is a step and not a slope: over the window before that, the speed fell by less than
+//!   a third as much (a swing slowing down steadily is no contact);
+//! * the speed before it is at least half the recording's fastest (so that a club at rest,
+//!   whose speed is all noise, never qualifies).
+//!
+//! Within that step the contact interval is the first whose speed is down by half the
+//! threshold; the impact frame is the frame that starts it, the last one the ball has not
+//! touched. Everything after it is left out of the analysis.
 //!
 //! **Peak speed.** Without a contact (a recording through impact of a swing with no ball, or
 //! cut before the ball), the impact frame is the one of peak head speed, from the filtered
@@ -63,7 +68,7 @@ fn window_intervals(dt_s: f64) -> usize {
 /// The impact frame of a contact, if the head's speed shows one.
 pub(crate) fn contact_frame(speeds: &[f64], dt_s: f64) -> Option<usize> {
     let w = window_intervals(dt_s);
-    if speeds.len() < 2 * w + 1 {
+    if speeds.len() < 3 * w + 1 {
         return None;
     }
     // Running sums: mean over [k, k + w) is (sum[k + w] − sum[k]) / w.
@@ -77,9 +82,11 @@ pub(crate) fn contact_frame(speeds: &[f64], dt_s: f64) -> Option<usize> {
     if fastest <= 0.0 {
         return None;
     }
-    let k = (w..=speeds.len() - w).find(|&k| {
+    let k = (2 * w..=speeds.len() - w).find(|&k| {
         let before = mean(k - w);
-        before >= 0.5 * fastest && mean(k) < (1.0 - CONTACT_DROP) * before
+        let drop = before - mean(k);
+        let trend = mean(k - 2 * w) - before;
+        before >= 0.5 * fastest && drop > CONTACT_DROP * before && trend < drop / 3.0
     })?;
     let before = mean(k - w);
     let first_slow = (k..k + w)

@@ -70,13 +70,13 @@ pub enum RecordingError {
         previous_t_s: f64,
     },
     /// The frames are not evenly spaced in time.
-    #[error("motion.t_s: frames {} and {frame} are {interval_s} s apart where the recording's frames are {expected_s} s apart on average (more than {percent} % off): the filter and the differences need evenly sampled frames; mark a missing frame with null points rather than leaving it out", frame - 1, percent = super::SAMPLING_TOLERANCE * 100.0)]
+    #[error("motion.t_s: frames {} and {frame} are {interval_s} s apart where the recording's frames are {expected_s} s apart (the median interval; more than {percent} % off): the filter and the differences need evenly sampled frames; mark a missing frame with null points rather than leaving it out", frame - 1, percent = super::SAMPLING_TOLERANCE * 100.0)]
     UnevenSampling {
         /// The frame ending the odd interval.
         frame: usize,
         /// The interval before it, s.
         interval_s: f64,
-        /// The recording's mean interval, s.
+        /// The recording's median interval, s.
         expected_s: f64,
     },
     /// A marker that is in no frame, or in no frame together with the others.

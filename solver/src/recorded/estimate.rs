@@ -100,17 +100,33 @@ pub trait ImpactEstimator {
     fn estimate(&self, input: &EstimatorInput<'_>) -> Result<ClubEstimate, RecordingError>;
 }
 
-/// A least-squares polynomial in time, fitted to the frames around impact: to the grip's two
-/// coordinates and to the shaft angle `φ` (of `H − G`, unwrapped), and differentiated at the
-/// impact frame. Model-free: it assumes only a rigid club and smooth motion.
+/// A least-squares polynomial in time, fitted to the frames around impact — to the grip's two
+/// coordinates and to the shaft angle `φ` of `H − G`, unwrapped (or, with
+/// [`ShaftFit::Cartesian`], to the head's coordinates) — and differentiated at the impact
+/// frame. Model-free: it assumes only a rigid club and smooth motion.
 ///
-/// Fitting the angle rather than the head's coordinates matters: the head swings on a
-/// circle of about a metre at 40 rad/s, whose Cartesian coordinates need high powers of
-/// time, while `φ(t)` is nearly quadratic. The window is `span_s` either side of impact
-/// where frames exist (after a contact none do, so a recording cut at impact gets a
-/// one-sided window), widened to `degree + 3` frames when the span holds fewer. The noise is
-/// the residuals' 3 × 3 covariance (grip x, grip y, `φ`), and the coefficients' covariance is
-/// that times `(XᵀX)⁻¹`, as for any linear least-squares fit with white noise.
+/// **Window.** Up to `span_s` either side of impact where frames exist; after a contact none
+/// do, so a recording cut at impact gets a one-sided window of up to `one_sided_span_s`. A
+/// window is widened to `degree + 1 +` [`MIN_RESIDUAL_DOF`] frames when it holds fewer and the
+/// recording has them; fewer than `degree + 3` is an error.
+///
+/// **Span.** With `adaptive` (the default) the span is chosen from the data by the
+/// intersection of confidence intervals (Goldenshluger & Nemirovski 1997; Katkovnik 1999):
+/// the fit is made over the spans [`ADAPTIVE_SPAN_FRACTIONS`] of the longest, shortest
+/// first, and the longest span is kept whose intervals `value ± ADAPTIVE_KAPPA · SE` of
+/// `|F|`, `Mα` and `Kα` still overlap those of every shorter span. Short spans have little
+/// bias and much noise, long ones the reverse; the first span whose estimate leaves the
+/// others' intervals is where bias has begun to show. Noise-free data keep a short span
+/// (the residuals, and so the intervals, are tiny), noisy data a long one. What the estimate
+/// changed from the span before the chosen one is added to its covariance as a bias term
+/// (`C + δδᵀ`), so that the standard errors own up to the bias the search let through.
+///
+/// **Errors.** The noise is the residuals' covariance over the fitted series (grip x, grip y
+/// and `φ`, or the head's x and y), and the coefficients' covariance is that times
+/// `(XᵀX)⁻¹`, as for any linear least-squares fit with white noise; the residuals of a
+/// window too long for the motion grow with the misfit, which widens the errors with the
+/// bias. Noise that the recording system has already filtered is not white, and the errors
+/// are then too small.
 ///
 /// The defaults come from the accuracy study (`docs/recorded-accuracy.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,9 +139,22 @@ pub struct LocalPolynomial {
     pub span_s: f64,
     /// Degree when the window ends at impact (default: `6`).
     pub one_sided_degree: usize,
-    /// Length of the window when it ends at impact, s (default: `0.05`).
+    /// Length of the window when it ends at impact, s (default: `0.1`).
     pub one_sided_span_s: f64,
+    /// Choose the span from the data, up to the spans above (default: `true`).
+    pub adaptive: bool,
 }
+
+/// Fewest residual degrees of freedom a [`LocalPolynomial`] window is widened to, where the
+/// recording allows: `8` (with 2 the noise estimate is off by a factor of 2 one time in 5).
+pub const MIN_RESIDUAL_DOF: usize = 8;
+
+/// The candidate spans of an adaptive [`LocalPolynomial`], as fractions of its longest.
+pub const ADAPTIVE_SPAN_FRACTIONS: [f64; 6] = [0.15, 0.22, 0.33, 0.5, 0.7, 1.0];
+/// The half-width of the confidence intervals an adaptive [`LocalPolynomial`] intersects, in
+/// standard errors: `3` (at 2 noise stops the search too early; at 4 and above bias slips
+/// through on the model's more violent swings; the accuracy study).
+pub const ADAPTIVE_KAPPA: f64 = 3.0;
 
 /// What a [`LocalPolynomial`] fits for the shaft's motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -148,7 +177,8 @@ impl Default for LocalPolynomial {
             degree: 6,
             span_s: 0.03,
             one_sided_degree: 6,
-            one_sided_span_s: 0.05,
+            one_sided_span_s: 0.1,
+            adaptive: true,
         }
     }
 }
@@ -192,15 +222,25 @@ impl LocalPolynomial {
         Ok(())
     }
 
-    /// The degree and the frames `[first, last]` of the window around `impact` among `n`
-    /// frames spaced `dt_s`.
-    pub(crate) fn window(&self, n: usize, impact: usize, dt_s: f64) -> (usize, usize, usize) {
-        let two_sided = impact + 1 < n;
-        let (degree, span) = if two_sided {
+    /// The degree and the longest span for a window around `impact` among `n` frames.
+    fn degree_and_span(&self, n: usize, impact: usize) -> (usize, f64) {
+        if impact + 1 < n {
             (self.degree, self.span_s)
         } else {
             (self.one_sided_degree, self.one_sided_span_s)
-        };
+        }
+    }
+
+    /// The frames `[first, last]` within `span` of `impact` among `n` frames spaced `dt_s`
+    /// (both sides where frames exist), widened to `degree + 1 +` [`MIN_RESIDUAL_DOF`] frames
+    /// where there are more.
+    pub(crate) fn window(
+        n: usize,
+        impact: usize,
+        dt_s: f64,
+        (degree, span): (usize, f64),
+    ) -> (usize, usize) {
+        let two_sided = impact + 1 < n;
         // Frames within the span (with a little slack for rounding of the times).
         let reach = (span / dt_s * (1.0 + 1e-9)).floor() as usize;
         let mut first = impact.saturating_sub(reach);
@@ -209,8 +249,9 @@ impl LocalPolynomial {
         } else {
             impact
         };
-        // Widen to degree + 3 frames: on both sides in turn, or backwards only.
-        let needed = degree + 3;
+        // Widen to degree + 1 + MIN_RESIDUAL_DOF frames, so that the noise is measured on
+        // enough residuals: on both sides in turn, or backwards only.
+        let needed = degree + 1 + MIN_RESIDUAL_DOF;
         if two_sided {
             while last - first + 1 < needed && (first > 0 || last + 1 < n) {
                 first = first.saturating_sub(1);
@@ -221,7 +262,7 @@ impl LocalPolynomial {
         } else {
             first = first.min(impact.saturating_sub(needed - 1));
         }
-        (degree, first, last)
+        (first, last)
     }
 }
 
@@ -237,7 +278,79 @@ impl ImpactEstimator for LocalPolynomial {
     fn estimate(&self, input: &EstimatorInput<'_>) -> Result<ClubEstimate, RecordingError> {
         let n = input.t_s.len();
         let i0 = input.impact_index;
-        let (degree, first, last) = self.window(n, i0, input.dt_s);
+        let (degree, span) = self.degree_and_span(n, i0);
+        if !self.adaptive {
+            let (first, last) = Self::window(n, i0, input.dt_s, (degree, span));
+            return self.fit_window(input, degree, (first, last));
+        }
+        // Intersection of confidence intervals over the candidate spans, shortest first.
+        let mut windows: Vec<(usize, usize)> = ADAPTIVE_SPAN_FRACTIONS
+            .iter()
+            .map(|f| Self::window(n, i0, input.dt_s, (degree, f * span)))
+            .collect();
+        windows.dedup();
+        let mut chosen: Option<ClubEstimate> = None;
+        let mut previous: Option<ClubEstimate> = None;
+        let mut failure = None;
+        let mut bounds = [(f64::NEG_INFINITY, f64::INFINITY); 3];
+        for w in windows {
+            // A short window may hold too few frames where a longer one does not.
+            let est = match self.fit_window(input, degree, w) {
+                Ok(e) => e,
+                Err(e) => {
+                    failure = Some(e);
+                    continue;
+                }
+            };
+            let (loads, se) = values_at_impact(&est, input.model, [0.0, 0.0]);
+            let values = [
+                (loads.force_magnitude_n, se.force_n),
+                (loads.moment_of_force_n_m, se.moment_of_force_n_m),
+                (loads.k_alpha_n_m, se.k_alpha_n_m),
+            ];
+            let mut next = bounds;
+            for (b, (v, e)) in next.iter_mut().zip(values) {
+                *b = (
+                    b.0.max(v - ADAPTIVE_KAPPA * e),
+                    b.1.min(v + ADAPTIVE_KAPPA * e),
+                );
+            }
+            if chosen.is_some() && next.iter().any(|(lo, hi)| lo > hi) {
+                break;
+            }
+            bounds = next;
+            previous = chosen.replace(est);
+        }
+        let Some(mut est) = chosen else {
+            return Err(failure.unwrap_or_else(|| RecordingError::Degenerate {
+                field: "motion",
+                reason: "no window around impact could be fitted".into(),
+            }));
+        };
+        // The bias the chosen span may carry: what changed from the span before it, added to
+        // the covariance as one more (systematic) term.
+        if let Some(p) = previous {
+            let (a, b) = (to_vector(&est.kinematics), to_vector(&p.kinematics));
+            let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+            for (i, row) in est.covariance.iter_mut().enumerate() {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v += d[i] * d[j];
+                }
+            }
+        }
+        Ok(est)
+    }
+}
+
+impl LocalPolynomial {
+    /// The fit over the frames `first..=last`.
+    fn fit_window(
+        &self,
+        input: &EstimatorInput<'_>,
+        degree: usize,
+        (first, last): (usize, usize),
+    ) -> Result<ClubEstimate, RecordingError> {
+        let i0 = input.impact_index;
         let frames = last - first + 1;
         if frames < degree + 3 {
             return Err(RecordingError::TooFewFrames {

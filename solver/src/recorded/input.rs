@@ -121,9 +121,9 @@ pub struct InverseOptions {
 
 /// Default [`InverseOptions::max_frames`]: `200_000`.
 pub const DEFAULT_MAX_FRAMES: usize = 200_000;
-/// Default [`InverseOptions::max_gap_s`]: `0.010` s. A cubic through the neighbours of a gap
-/// in the head's path at impact speed (45 m/s, turning at 40 rad/s) is off by about 0.1 mm
-/// at the middle of a 10 ms gap: below the noise of motion capture.
+/// Default [`InverseOptions::max_gap_s`]: `0.010` s. The fill ([`super::gaps`]) of a 10 ms gap
+/// in the head's path at impact speed (45 m/s) is off by 2 µm at 1000 Hz and 14 µm at
+/// 500 Hz on the model's motion: below the noise of motion capture.
 pub const DEFAULT_MAX_GAP_S: f64 = 0.010;
 /// Default [`InverseOptions::max_length_range_m`]: `0.02` m. A shaft bent by 5 cm at the head
 /// shortens the grip-to-head distance by about 1 mm and marker noise of 0.5 mm spreads it by

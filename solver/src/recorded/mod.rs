@@ -94,6 +94,11 @@ use poly::PolyDesign;
 use smooth::ZeroLag;
 use validate::Hub;
 
+/// Degree of the lab-frame fit that places the origin and the provisional axes: `4`.
+const LAB_FIT_DEGREE: usize = 4;
+/// Span of that fit, s: `0.02`.
+const LAB_FIT_SPAN_S: f64 = 0.02;
+
 /// Shortest grip-to-head distance taken for a club, m: `0.1`.
 pub const MIN_CLUB_LENGTH_M: f64 = 0.1;
 
@@ -280,6 +285,35 @@ struct Paths {
 enum HubPath {
     Fixed([f64; 3]),
     PerFrame(Vec<[f64; 3]>),
+}
+
+/// The usable frames' paths in one set of in-plane axes.
+struct InPlane {
+    grip: Vec<[f64; 2]>,
+    head: Vec<[f64; 2]>,
+    hub: Option<Vec<[f64; 2]>>,
+}
+
+impl InPlane {
+    /// What an estimator is given, for the frames `..=end`.
+    fn input<'a>(
+        &'a self,
+        t_s: &'a [f64],
+        end: usize,
+        dt_s: f64,
+        impact_index: usize,
+        model: &'a crate::model::Model,
+    ) -> EstimatorInput<'a> {
+        EstimatorInput {
+            t_s: &t_s[..=end],
+            dt_s,
+            grip_m: &self.grip,
+            head_m: &self.head,
+            hub_m: self.hub.as_deref(),
+            impact_index,
+            model,
+        }
+    }
 }
 
 /// Step 2: the common span and the gaps.
@@ -533,14 +567,18 @@ pub fn analyze_with(
     } else {
         (None, [0.0, 0.0, 1.0])
     };
-    let (degree, wa, wb) = opts.estimator.window(end + 1, impact_index, dt);
+    // Positions and the head's velocity at impact in the lab, for the origin and the
+    // provisional axes: a short quartic, which the refinement below does not depend on.
+    let (wa, wb) =
+        LocalPolynomial::window(end + 1, impact_index, dt, (LAB_FIT_DEGREE, LAB_FIT_SPAN_S));
     let offsets: Vec<f64> = t[wa..=wb].iter().map(|ti| ti - t[impact_index]).collect();
-    let design = PolyDesign::new(&offsets, degree).ok_or_else(|| RecordingError::TooFewFrames {
-        field: "motion",
-        frames: wb - wa + 1,
-        needed: degree + 3,
-        reason: "the polynomial at impact needs this many frames up to the impact".into(),
-    })?;
+    let design =
+        PolyDesign::new(&offsets, LAB_FIT_DEGREE).ok_or_else(|| RecordingError::TooFewFrames {
+            field: "motion",
+            frames: wb - wa + 1,
+            needed: LAB_FIT_DEGREE + 3,
+            reason: "the polynomial at impact needs this many frames up to the impact".into(),
+        })?;
     let local = |path: &[[f64; 3]]| -> ([f64; 3], [f64; 3]) {
         let mut value = [0.0; 3];
         let mut rate = [0.0; 3];
@@ -558,15 +596,36 @@ pub fn analyze_with(
         Some(HubPath::PerFrame(h)) => local(h).0,
         None => local(&paths.hands).0,
     };
-    let axes = plane::axes(&normal, origin, &head_at, &head_velocity)?;
+    // The head's velocity from a Cartesian fit sets provisional axes; the local polynomial of
+    // the shaft angle in them, less biased at impact, then sets the final y direction.
+    let provisional = plane::axes(&normal, origin, &head_at, &head_velocity)?;
+    let in_plane = |axes: &Axes| -> InPlane {
+        let project =
+            |path: &[[f64; 3]]| -> Vec<[f64; 2]> { path.iter().map(|p| axes.project(p)).collect() };
+        InPlane {
+            grip: project(&paths.hands[..=end]),
+            head: project(&paths.head[..=end]),
+            hub: paths.hub.as_ref().map(|h| match h {
+                HubPath::Fixed(p) => vec![axes.project(p); end + 1],
+                HubPath::PerFrame(h) => project(&h[..=end]),
+            }),
+        }
+    };
+    let first_look = in_plane(&provisional);
+    let refined =
+        opts.estimator
+            .estimate(&first_look.input(t, end, dt, impact_index, &opts.model))?;
+    let v = club_loads(&refined.kinematics, &opts.model, [0.0, 0.0]).head_velocity_m_s;
+    let (px, py) = (provisional.x_axis, provisional.y_axis);
+    let v_lab = [0, 1, 2].map(|i| v[0] * px[i] + v[1] * py[i]);
+    let axes = plane::axes(&normal, origin, &head_at, &v_lab)?;
+    let InPlane {
+        grip: grip2,
+        head: head2,
+        hub: hub2,
+    } = in_plane(&axes);
     let project =
         |path: &[[f64; 3]]| -> Vec<[f64; 2]> { path.iter().map(|p| axes.project(p)).collect() };
-    let grip2 = project(&paths.hands[..=end]);
-    let head2 = project(&paths.head[..=end]);
-    let hub2: Option<Vec<[f64; 2]>> = paths.hub.as_ref().map(|h| match h {
-        HubPath::Fixed(p) => vec![axes.project(p); end + 1],
-        HubPath::PerFrame(h) => project(&h[..=end]),
-    });
     let gravity = c
         .gravity_m_s2
         .map(|g| axes.project_vector(&g))

@@ -168,7 +168,8 @@ pub(crate) fn axes(
         head_m[2] - origin_m[2],
     ];
     let side = dot(&to_head, &x_axis);
-    if !(side.abs() > 0.0) {
+    // Zero, or NaN from a degenerate motion.
+    if side == 0.0 || side.is_nan() {
         return Err(degenerate(
             "the head moves straight at or away from the origin at impact: no side for x",
         ));

@@ -180,11 +180,9 @@ pub(crate) fn noise_rms(paths: &[&[[f64; 3]]], dims: usize) -> f64 {
     let (mut sum, mut count) = (0.0, 0usize);
     for path in paths {
         for w in path.windows(5) {
-            for c in 0..dims {
-                let d4 = w[0][c] - 4.0 * w[1][c] + 6.0 * w[2][c] - 4.0 * w[3][c] + w[4][c];
-                sum += d4 * d4;
-                count += 1;
-            }
+            let d4 = |c: usize| w[0][c] - 4.0 * w[1][c] + 6.0 * w[2][c] - 4.0 * w[3][c] + w[4][c];
+            sum += (0..dims).map(|c| d4(c) * d4(c)).sum::<f64>();
+            count += dims;
         }
     }
     if count == 0 {

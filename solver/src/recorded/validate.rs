@@ -15,7 +15,7 @@ pub const MAX_FRAME_INTERVAL_S: f64 = 0.1;
 /// Fewest frames a recording may have: the filter's padding needs 7, the estimator's window
 /// its own number (checked where it is built).
 pub const MIN_FRAMES: usize = 8;
-/// How far each frame interval may be from the mean interval, as a fraction: `0.01` (1 %).
+/// How far each frame interval may be from the median interval, as a fraction: `0.01` (1 %).
 pub const SAMPLING_TOLERANCE: f64 = 0.01;
 
 /// The hub's path in lab coordinates (z = 0 for planar input).
@@ -218,13 +218,18 @@ fn clock(time: &Timebase<'_>, frames: usize) -> Result<(Vec<f64>, f64), Recordin
                     reason: format!("the mean frame interval is {dt} s; {interval_range}"),
                 });
             }
-            if let Some(i) =
-                (1..frames).find(|&i| ((t[i] - t[i - 1]) - dt).abs() > SAMPLING_TOLERANCE * dt)
+            // Each interval against the median one, so that the report points at the odd
+            // interval rather than at the first of many the odd one has shifted the mean from.
+            let mut intervals: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+            let mid = intervals.len() / 2;
+            let median = *intervals.select_nth_unstable_by(mid, f64::total_cmp).1;
+            if let Some(i) = (1..frames)
+                .find(|&i| ((t[i] - t[i - 1]) - median).abs() > SAMPLING_TOLERANCE * median)
             {
                 return Err(RecordingError::UnevenSampling {
                     frame: i,
                     interval_s: t[i] - t[i - 1],
-                    expected_s: dt,
+                    expected_s: median,
                 });
             }
             Ok((t.to_vec(), dt))
@@ -269,7 +274,7 @@ fn point(
         let bad = xyz
             .iter()
             .copied()
-            .find(|c| !(c.abs() <= MAX_COORDINATE_M))
+            .find(|c| c.is_nan() || c.abs() > MAX_COORDINATE_M)
             .unwrap_or(f64::NAN);
         return Err(RecordingError::InvalidValue {
             field,

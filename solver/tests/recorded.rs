@@ -1,0 +1,998 @@
+//! Recorded motion (model.md §8) on recordings made from the model's own motion: the
+//! solver's simulation sampled at 500, 1000 and 2000 Hz, embedded in a tilted lab frame with
+//! the hub away from the origin (or in a rotated, mirrored plane), with and without seeded
+//! Gaussian marker noise, through impact and cut at impact. The truth is the model's impact
+//! state (§2–4); every expectation below comes from it, from the simulation's samples, or from
+//! an identity.
+
+use nearimpact_solver::recorded::testing::{Embedding, SyntheticHub, SyntheticSwing};
+use nearimpact_solver::recorded::{
+    analyze, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics, CutoffSource, DetectedBy,
+    EstimatorInput, FilterChoice, HubTrack, ImpactEstimator, InverseOptions, Point, Recording,
+    RecordingError, Timebase,
+};
+use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
+use proptest::prelude::*;
+
+const RATES_HZ: [f64; 3] = [500.0, 1000.0, 2000.0];
+
+/// The paper's swing at `rate_hz`, in the tilted lab with a hub per frame, 50 ms before
+/// impact and `after_s` after it.
+fn lab(rate_hz: f64, after_s: f64, noise_m: f64, seed: u64) -> SyntheticSwing {
+    SyntheticSwing {
+        rate_hz,
+        after_s,
+        noise_m,
+        seed,
+        ..SyntheticSwing::default()
+    }
+}
+
+/// The analysis with the impact given at `t = 0`.
+fn at_zero(swing: &SyntheticSwing) -> (Analysis, ImpactState) {
+    let rec = swing.record().unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    (analyze(&rec.recording(), &opts).unwrap(), rec.truth)
+}
+
+fn rel(measured: f64, truth: f64) -> f64 {
+    (measured / truth - 1.0).abs()
+}
+
+/// The fractional errors of `|F|`, `Mα`, `Kα` at impact.
+fn errors(a: &Analysis, truth: &ImpactState) -> [f64; 3] {
+    [
+        rel(a.impact.force_n, truth.force_n),
+        rel(a.impact.moment_of_force_n_m, truth.moment_of_force_n_m),
+        rel(a.impact.k_alpha_n_m, truth.k_alpha_n_m),
+    ]
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+// ---------------------------------------------------------------- accuracy at impact
+
+#[test]
+fn noise_free_through_impact_is_within_half_a_percent_at_every_rate() {
+    for rate in RATES_HZ {
+        let (a, truth) = at_zero(&lab(rate, 0.05, 0.0, 0));
+        for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
+            assert!(e < 0.005, "{rate} Hz: {name} off by {:.3} %", 100.0 * e);
+        }
+        assert_eq!(a.impact.basis, Basis::ModelFree);
+    }
+}
+
+#[test]
+fn noise_free_cut_at_impact_is_within_one_percent_at_every_rate() {
+    for rate in RATES_HZ {
+        let (a, truth) = at_zero(&lab(rate, 0.0, 0.0, 0));
+        assert_eq!(a.frames.len(), (0.05 * rate) as usize + 1);
+        assert_eq!(a.frames.last().unwrap().t_s, 0.0);
+        for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
+            assert!(e < 0.01, "{rate} Hz: {name} off by {:.3} %", 100.0 * e);
+        }
+    }
+}
+
+#[test]
+fn the_identified_delta_xi_and_y_are_within_half_a_percent() {
+    for after in [0.05, 0.0] {
+        for rate in RATES_HZ {
+            let (a, truth) = at_zero(&lab(rate, after, 0.0, 0));
+            let id = a.identification.unwrap().identified;
+            let case = format!("{rate} Hz, {} ms after", after * 1e3);
+            assert!(
+                rel(id.delta_m, truth.delta_m) < 0.005,
+                "{case}: δ {}",
+                id.delta_m
+            );
+            assert!(
+                rel(id.xi.unwrap(), truth.xi) < 0.005,
+                "{case}: ξ {:?}",
+                id.xi
+            );
+            assert!(rel(id.y_m, truth.y_m) < 0.005, "{case}: y {}", id.y_m);
+            assert!(
+                rel(id.arm_length_m, 0.7644) < 1e-4,
+                "{case}: R1 {}",
+                id.arm_length_m
+            );
+            assert!(
+                rel(id.club_length_m, 1.092) < 1e-6,
+                "{case}: R2 {}",
+                id.club_length_m
+            );
+            assert!(rel(id.club_speed_m_s, truth.club_speed_m_s) < 1e-3);
+        }
+    }
+}
+
+#[test]
+fn the_model_rebuilt_from_the_identified_swing_agrees_with_the_recording() {
+    let (a, truth) = at_zero(&lab(1000.0, 0.05, 0.0, 0));
+    let cmp = a.identification.unwrap().model.unwrap();
+    assert!(cmp.agreement.error < 0.005, "E = {}", cmp.agreement.error);
+    assert!(rel(cmp.state.k_alpha_n_m, truth.k_alpha_n_m) < 0.005);
+    assert!(rel(cmp.state.force_n, truth.force_n) < 0.005);
+    // E is the root mean square of the three fractional errors it is made of.
+    let g = cmp.agreement;
+    let e = ((g.force_error.powi(2) + g.moment_ratio_error.powi(2) + g.couple_error.powi(2)) / 3.0)
+        .sqrt();
+    assert!((g.error - e).abs() < 1e-15);
+}
+
+#[test]
+fn with_0_2_mm_noise_at_1000_hz_the_median_couple_error_through_impact_is_below_2_percent() {
+    let k: Vec<f64> = (0..20)
+        .map(|seed| {
+            let (a, truth) = at_zero(&lab(1000.0, 0.05, 2e-4, seed));
+            errors(&a, &truth)[2]
+        })
+        .collect();
+    let m = median(k);
+    assert!(m <= 0.02, "median Kα error {:.2} %", 100.0 * m);
+}
+
+/// Cut at impact, model-free: the target is a median `Kα` error of 5 % at 0.2 mm and
+/// 1000 Hz; a local polynomial at the end of the data reaches about 14 % (the accuracy
+/// study), and the target is left to a model-based estimator. This holds the model-free
+/// figure where the study puts it, so that a regression shows.
+#[test]
+fn with_0_2_mm_noise_cut_at_impact_the_model_free_median_couple_error_stays_below_20_percent() {
+    let k: Vec<f64> = (0..20)
+        .map(|seed| {
+            let (a, truth) = at_zero(&lab(1000.0, 0.0, 2e-4, seed));
+            errors(&a, &truth)[2]
+        })
+        .collect();
+    let m = median(k);
+    assert!(m <= 0.20, "median Kα error {:.2} %", 100.0 * m);
+}
+
+#[test]
+fn two_standard_errors_cover_the_truth_in_at_least_80_percent_of_noisy_recordings() {
+    for after in [0.05, 0.0] {
+        let mut covered = [0usize; 3];
+        let runs = 50;
+        for seed in 0..runs {
+            let (a, t) = at_zero(&lab(1000.0, after, 2e-4, 100 + seed));
+            let (i, u) = (a.impact, a.impact.uncertainty);
+            for (c, (value, truth, se)) in covered.iter_mut().zip([
+                (i.force_n, t.force_n, u.force_n),
+                (
+                    i.moment_of_force_n_m,
+                    t.moment_of_force_n_m,
+                    u.moment_of_force_n_m,
+                ),
+                (i.k_alpha_n_m, t.k_alpha_n_m, u.k_alpha_n_m),
+            ]) {
+                assert!(se > 0.0 && se.is_finite());
+                *c += usize::from((value - truth).abs() <= 2.0 * se);
+            }
+        }
+        for (name, c) in ["F", "M", "K"].iter().zip(covered) {
+            assert!(
+                c * 100 >= 80 * runs as usize,
+                "{after}: {name} covered {c} of {runs}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_plugged_in_estimator_is_used_and_reported() {
+    /// Returns the model's own kinematics at impact, exactly, as a perfect estimator would.
+    struct Oracle(ImpactState);
+    impl ImpactEstimator for Oracle {
+        fn name(&self) -> &'static str {
+            "oracle"
+        }
+        fn basis(&self) -> Basis {
+            Basis::ModelBased
+        }
+        fn estimate(&self, input: &EstimatorInput<'_>) -> Result<ClubEstimate, RecordingError> {
+            let s = &self.0;
+            let (r1, (st, ct)) = (0.7644, s.theta_rad.sin_cos());
+            let (td, tdd) = (s.theta_dot_rad_s, s.theta_ddot_rad_s2);
+            Ok(ClubEstimate {
+                kinematics: ClubKinematics {
+                    grip_m: [r1 * ct, r1 * st],
+                    grip_velocity_m_s: [-r1 * st * td, r1 * ct * td],
+                    grip_acceleration_m_s2: [
+                        r1 * (-st * tdd - ct * td * td),
+                        r1 * (ct * tdd - st * td * td),
+                    ],
+                    phi_rad: s.phi_rad,
+                    phi_dot_rad_s: s.phi_dot_rad_s,
+                    phi_ddot_rad_s2: s.phi_ddot_rad_s2,
+                    club_length_m: 1.092,
+                },
+                covariance: [[0.0; 9]; 9],
+                first_frame: input.impact_index,
+                last_frame: input.impact_index,
+                residual_rms_m: 0.0,
+            })
+        }
+    }
+    let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let a = analyze_with(&rec.recording(), &opts, &Oracle(rec.truth)).unwrap();
+    assert_eq!(
+        (a.impact.estimator, a.impact.basis),
+        ("oracle", Basis::ModelBased)
+    );
+    // §8 on the model's exact kinematics gives back §4's force, moment and couple.
+    let t = rec.truth;
+    assert!(rel(a.impact.force_n, t.force_n) < 1e-12);
+    assert!(rel(a.impact.moment_of_force_n_m, t.moment_of_force_n_m) < 1e-12);
+    assert!(rel(a.impact.k_alpha_n_m, t.k_alpha_n_m) < 1e-12);
+    assert!(
+        rel(
+            a.impact.radius_of_curvature_m.unwrap(),
+            t.radius_of_curvature_m
+        ) < 1e-12
+    );
+    assert_eq!(a.impact.uncertainty.k_alpha_n_m, 0.0);
+}
+
+// ---------------------------------------------------------------- coordinates and signs
+
+#[test]
+fn the_models_own_motion_comes_back_in_the_models_coordinates_and_signs() {
+    let rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        filter: FilterChoice::None,
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    let t = rec.truth;
+    assert!(a.impact.k_alpha_n_m < 0.0, "MacKenzie's negative couple");
+    // The y axis is the head's velocity at impact as the estimator reads it, within 1e-4 rad
+    // of the model's; positions within 0.2 mm (1e-4 rad at the head's 1.8 m from the hub).
+    let (angle, position) = (1e-4, 2e-4);
+    assert!((a.impact.phi_rad - t.phi_rad).abs() < angle);
+    assert!((a.impact.head_x_m - t.hub_to_line_m).abs() < position);
+    assert!((a.impact.head_y_m - t.y_m).abs() < position);
+    // Every frame's positions are the model's, in its axes (hub at the origin).
+    for (f, s) in a.frames.iter().zip(&rec.samples) {
+        for (got, want) in [
+            (f.hands_x_m, s.hands_x_m),
+            (f.hands_y_m, s.hands_y_m),
+            (f.head_x_m, s.head_x_m),
+            (f.head_y_m, s.head_y_m),
+            (f.cm_x_m, s.cm_x_m),
+            (f.cm_y_m, s.cm_y_m),
+        ] {
+            assert!(
+                (got - want).abs() < position,
+                "t = {}: {got} vs {want}",
+                f.t_s
+            );
+        }
+        assert!((f.theta_rad.unwrap() - s.theta_rad).abs() < angle);
+        assert!((f.phi_rad - s.phi_rad).abs() < angle);
+    }
+    // The axes are right-handed in the plane and the normal is x × y: the lab image of the
+    // model's z axis.
+    let Embedding::Lab { rotation: r, hub_m } = Embedding::tilted_lab() else {
+        unreachable!()
+    };
+    let plane = a.plane.unwrap();
+    for i in 0..3 {
+        assert!((plane.normal[i] - r[i][2]).abs() < 1e-9);
+        assert!((a.axes.origin_m[i] - hub_m[i]).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn a_rotated_mirrored_planar_recording_reads_like_the_model() {
+    let swing = SyntheticSwing {
+        embedding: Embedding::Plane {
+            angle_rad: 2.0,
+            mirrored: true,
+            hub_m: [3.0, -1.0],
+        },
+        ..lab(1000.0, 0.05, 0.0, 0)
+    };
+    let (a, truth) = at_zero(&swing);
+    assert!(a.plane.is_none());
+    assert!(a.impact.k_alpha_n_m < 0.0);
+    for e in errors(&a, &truth) {
+        assert!(e < 0.005);
+    }
+    assert!((a.impact.phi_rad - truth.phi_rad).abs() < 1e-4);
+    let id = a.identification.unwrap().identified;
+    assert!(
+        rel(id.y_m, truth.y_m) < 0.005,
+        "y {} vs {}",
+        id.y_m,
+        truth.y_m
+    );
+    assert!(
+        (id.theta_rad - truth.theta_rad).abs() < 1e-4,
+        "θ {}",
+        id.theta_rad
+    );
+    assert!(
+        (id.alpha_rad - truth.alpha_rad).abs() < 1e-4,
+        "α {}",
+        id.alpha_rad
+    );
+}
+
+#[test]
+fn the_plane_residuals_measure_how_far_the_points_leave_it() {
+    let rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    assert!(
+        analyze(&rec.recording(), &opts)
+            .unwrap()
+            .plane
+            .unwrap()
+            .rms_out_of_plane_m
+            < 1e-12
+    );
+    // Push every point off the plane by ±2 mm, alternately frame by frame: the plane stays,
+    // and every residual is 2 mm.
+    let Embedding::Lab { rotation: r, .. } = Embedding::tilted_lab() else {
+        unreachable!()
+    };
+    let normal = [r[0][2], r[1][2], r[2][2]];
+    let mut rec = rec;
+    let d = 2e-3;
+    for (k, (g, h)) in rec
+        .hands_m
+        .iter_mut()
+        .zip(rec.head_m.iter_mut())
+        .enumerate()
+    {
+        let sign = if k % 2 == 0 { d } else { -d };
+        for p in [g, h] {
+            if let Some(Point::Lab(q)) = p {
+                for i in 0..3 {
+                    q[i] += sign * normal[i];
+                }
+            }
+        }
+    }
+    let plane = analyze(&rec.recording(), &opts).unwrap().plane.unwrap();
+    assert!(
+        (plane.rms_out_of_plane_m / d - 1.0).abs() < 0.02,
+        "{plane:?}"
+    );
+    assert!(
+        (plane.max_out_of_plane_m / d - 1.0).abs() < 0.05,
+        "{plane:?}"
+    );
+    assert_eq!(plane.points, 2 * 81);
+}
+
+// ---------------------------------------------------------------- gaps
+
+#[test]
+fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
+    let clean = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
+    let mut rec = clean.clone();
+    let head_gap = 38..44; // 6 frames, t = −12 … −7 ms
+    let grip_gap = 60..63;
+    for k in head_gap.clone() {
+        rec.head_m[k] = None;
+    }
+    for k in grip_gap.clone() {
+        rec.hands_m[k] = None;
+    }
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let (a, b) = (
+        analyze(&clean.recording(), &opts).unwrap(),
+        analyze(&rec.recording(), &opts).unwrap(),
+    );
+    assert_eq!(b.gaps.filled.len(), 2);
+    assert_eq!(
+        (b.gaps.filled[0].first_frame, b.gaps.filled[0].last_frame),
+        (60, 62)
+    );
+    assert_eq!(b.gaps.filled[0].marker, "motion.hands_m");
+    assert_eq!(
+        (b.gaps.filled[1].first_frame, b.gaps.filled[1].last_frame),
+        (38, 43)
+    );
+    assert_eq!(b.gaps.longest_filled_frames, 6);
+    assert_eq!(b.gaps.max_gap_frames, 10);
+    // The filled head lies on the recorded path to a few micrometres.
+    for k in head_gap {
+        let (f, g) = (&b.frames[k], &a.frames[k]);
+        assert!(f.filled && !g.filled);
+        assert!((f.head_x_m - g.head_x_m).abs() < 1e-5 && (f.head_y_m - g.head_y_m).abs() < 1e-5);
+    }
+    for (x, y) in errors(&b, &clean.truth)
+        .iter()
+        .zip(errors(&a, &clean.truth))
+    {
+        assert!((x - y).abs() < 0.002);
+    }
+}
+
+#[test]
+fn a_gap_longer_than_the_limit_names_the_marker_and_the_frames() {
+    let mut rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
+    for k in 30..42 {
+        rec.head_m[k] = None;
+    }
+    let err = analyze(&rec.recording(), &InverseOptions::default()).unwrap_err();
+    assert_eq!(
+        err,
+        RecordingError::GapTooLong {
+            field: "motion.head_m",
+            first_frame: 30,
+            last_frame: 41,
+            max_gap_frames: 10,
+            max_gap_s: 0.01
+        }
+    );
+    assert_eq!(err.field(), "motion.head_m");
+}
+
+#[test]
+fn frames_before_every_marker_is_seen_are_dropped_and_reported() {
+    let mut rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
+    for k in 0..7 {
+        rec.hands_m[k] = None;
+    }
+    let n = rec.t_s.len();
+    rec.head_m[n - 1] = None;
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    assert_eq!((a.gaps.dropped_at_start, a.gaps.dropped_at_end), (7, 1));
+    assert_eq!(a.frames.len(), n - 8);
+    assert_eq!(a.frames[0].frame, 7);
+    assert_eq!(a.impact.frame, rec.impact_index);
+
+    let mut gone = rec.clone();
+    gone.head_m.iter_mut().for_each(|p| *p = None);
+    let err = analyze(&gone.recording(), &opts).unwrap_err();
+    assert!(matches!(
+        err,
+        RecordingError::MarkerMissing {
+            field: "motion.head_m",
+            ..
+        }
+    ));
+}
+
+// ---------------------------------------------------------------- impact detection
+
+#[test]
+fn a_sharp_speed_drop_after_impact_is_a_contact_and_the_frames_after_it_never_count() {
+    for rate in RATES_HZ {
+        let contact = SyntheticSwing {
+            contact_speed_factor: Some(0.7),
+            ..lab(rate, 0.05, 0.0, 0)
+        }
+        .record()
+        .unwrap();
+        let a = analyze(&contact.recording(), &InverseOptions::default()).unwrap();
+        assert_eq!(a.impact.detected_by, DetectedBy::Contact);
+        assert_eq!(a.impact.t_s, 0.0, "{rate} Hz");
+        assert_eq!(
+            a.frames_after_contact,
+            contact.t_s.len() - 1 - contact.impact_index
+        );
+        // The same values as the recording cut at impact: nothing after contact entered.
+        let cut = lab(rate, 0.0, 0.0, 0).record().unwrap();
+        let b = analyze(
+            &cut.recording(),
+            &InverseOptions {
+                impact_t_s: Some(0.0),
+                ..InverseOptions::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(a.impact.k_alpha_n_m, b.impact.k_alpha_n_m);
+        assert_eq!(a.impact.force_n, b.impact.force_n);
+        assert_eq!(a.frames.len(), b.frames.len());
+    }
+}
+
+#[test]
+fn a_contact_is_found_through_marker_noise() {
+    for seed in 0..5 {
+        let rec = SyntheticSwing {
+            contact_speed_factor: Some(0.7),
+            ..lab(2000.0, 0.05, 5e-4, seed)
+        }
+        .record()
+        .unwrap();
+        let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+        assert_eq!(
+            (a.impact.detected_by, a.impact.t_s),
+            (DetectedBy::Contact, 0.0)
+        );
+    }
+}
+
+#[test]
+fn without_a_drop_the_impact_is_the_frame_of_peak_head_speed() {
+    // The model's head is fastest at impact (ÿ = 0 there, §2).
+    for rate in RATES_HZ {
+        let rec = lab(rate, 0.05, 0.0, 0).record().unwrap();
+        let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+        assert_eq!(a.impact.detected_by, DetectedBy::PeakSpeed);
+        assert_eq!(a.impact.t_s, 0.0, "{rate} Hz");
+        assert_eq!(a.frames_after_contact, 0);
+    }
+}
+
+#[test]
+fn a_given_impact_after_a_contact_is_refused() {
+    let rec = SyntheticSwing {
+        contact_speed_factor: Some(0.7),
+        ..lab(1000.0, 0.05, 0.0, 0)
+    }
+    .record()
+    .unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.01),
+        ..InverseOptions::default()
+    };
+    let err = analyze(&rec.recording(), &opts).unwrap_err();
+    assert_eq!(err.field(), "impact_t_s");
+    assert!(err.to_string().contains("after the ball contact"), "{err}");
+    let before = InverseOptions {
+        impact_t_s: Some(-0.002),
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &before).unwrap();
+    assert_eq!(
+        (a.impact.detected_by, a.impact.t_s),
+        (DetectedBy::Given, -0.002)
+    );
+}
+
+// ---------------------------------------------------------------- rigid club, gravity, filter
+
+#[test]
+fn the_club_length_is_measured_and_a_slipping_marker_fails_the_rigid_club_check() {
+    let rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
+    let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    assert!((a.club.measured_length_m - 1.092).abs() < 1e-9);
+    assert!(a.club.length_range_m < 1e-9);
+
+    // The head marker slides 3 cm out along the shaft over the recording.
+    let mut slipped = rec.clone();
+    let n = slipped.t_s.len();
+    for (k, (g, h)) in slipped
+        .hands_m
+        .iter()
+        .zip(slipped.head_m.iter_mut())
+        .enumerate()
+    {
+        let (Some(Point::Lab(g)), Some(Point::Lab(h))) = (g, h) else {
+            unreachable!()
+        };
+        let s = 0.03 * k as f64 / (n - 1) as f64 / 1.092;
+        for i in 0..3 {
+            h[i] += s * (h[i] - g[i]);
+        }
+    }
+    let err = analyze(&slipped.recording(), &InverseOptions::default()).unwrap_err();
+    let RecordingError::NotRigid {
+        range_m,
+        shortest_frame,
+        longest_frame,
+        ..
+    } = err
+    else {
+        panic!("{err:?}")
+    };
+    assert!((range_m - 0.03).abs() < 1e-9);
+    assert_eq!((shortest_frame, longest_frame), (0, n - 1));
+    assert_eq!(err.field(), "club");
+}
+
+#[test]
+fn gravity_adds_minus_the_club_weight_to_the_force_and_nothing_by_default() {
+    let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
+    let g_lab = [0.0, 0.0, -9.81];
+    let without = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let with = InverseOptions {
+        gravity_m_s2: Some(Point::Lab(g_lab)),
+        ..without
+    };
+    let (a, b) = (
+        analyze(&rec.recording(), &without).unwrap(),
+        analyze(&rec.recording(), &with).unwrap(),
+    );
+    // In-plane gravity in the model's axes.
+    let dot = |u: [f64; 3]| u[0] * g_lab[0] + u[1] * g_lab[1] + u[2] * g_lab[2];
+    let g = [dot(b.axes.x_axis), dot(b.axes.y_axis)];
+    let m2 = 0.382;
+    assert!((b.impact.force_x_n - a.impact.force_x_n + m2 * g[0]).abs() < 1e-9);
+    assert!((b.impact.force_y_n - a.impact.force_y_n + m2 * g[1]).abs() < 1e-9);
+    // The weight's moment about the centre of mass: −⟨R2⟩ u × (−M2 g); Kα takes the opposite.
+    let (s, c) = a.impact.phi_rad.sin_cos();
+    let dm = 0.661 * m2 * (c * g[1] - s * g[0]);
+    assert!((b.impact.moment_of_force_n_m - a.impact.moment_of_force_n_m - dm).abs() < 1e-9);
+    assert!((b.impact.k_alpha_n_m - a.impact.k_alpha_n_m + dm).abs() < 1e-9);
+    assert_eq!(b.impact.club_torque_n_m, a.impact.club_torque_n_m);
+    // Without gravity the force is the model's, which has none.
+    assert!(rel(a.impact.force_n, rec.truth.force_n) < 0.01);
+}
+
+#[test]
+fn the_automatic_cutoff_measures_the_marker_noise() {
+    let noisy = lab(1000.0, 0.05, 2e-4, 3).record().unwrap();
+    let a = analyze(&noisy.recording(), &InverseOptions::default()).unwrap();
+    assert_eq!(a.filter.chosen_by, CutoffSource::ResidualAnalysis);
+    assert!(
+        (a.filter.noise_rms_m / 2e-4 - 1.0).abs() < 0.15,
+        "{:?}",
+        a.filter
+    );
+    let f = a.filter.cutoff_hz.unwrap();
+    assert!(f > 5.0 && f < 250.0);
+    let clean = lab(1000.0, 0.05, 0.0, 3).record().unwrap();
+    let b = analyze(&clean.recording(), &InverseOptions::default()).unwrap();
+    assert_eq!(b.filter.chosen_by, CutoffSource::HighestCutoff);
+    assert!((b.filter.cutoff_hz.unwrap() - 250.0).abs() < 1e-9);
+}
+
+#[test]
+fn the_frames_follow_the_theory_and_keep_the_torque_balance() {
+    let rec = lab(2000.0, 0.05, 0.0, 0).record().unwrap();
+    let opts = InverseOptions {
+        filter: FilterChoice::None,
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    let n = a.frames.len();
+    for (f, s) in a.frames.iter().zip(&rec.samples).skip(1).take(n - 2) {
+        assert!(rel(f.force_n, s.force_n) < 0.01, "t = {}", f.t_s);
+        assert!(rel(f.moment_of_force_n_m, s.moment_of_force_n_m) < 0.01);
+        assert!(rel(f.phi_ddot_rad_s2, s.phi_ddot_rad_s2) < 0.01);
+        assert!(rel(f.head_speed_m_s, s.head_speed_m_s) < 1e-4);
+        assert!((f.club_torque_n_m - f.moment_of_force_n_m - f.k_alpha_n_m).abs() < 1e-9);
+        let alpha = f.alpha_rad.unwrap();
+        assert!((alpha - s.alpha_rad).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn a_frame_rate_a_fixed_hub_and_times_give_the_same_answer() {
+    let swing = lab(1000.0, 0.05, 0.0, 0);
+    let per_frame = swing.record().unwrap();
+    let fixed = SyntheticSwing {
+        hub: SyntheticHub::Fixed,
+        ..swing
+    }
+    .record()
+    .unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let a = analyze(&per_frame.recording(), &opts).unwrap();
+    let b = analyze(&fixed.recording(), &opts).unwrap();
+    let (ia, ib) = (
+        a.identification.unwrap().identified,
+        b.identification.unwrap().identified,
+    );
+    assert!((ia.delta_m - ib.delta_m).abs() < 1e-9);
+    assert!((a.impact.k_alpha_n_m - b.impact.k_alpha_n_m).abs() < 1e-9);
+    // Frames at i / rate: the same recording on a clock that starts at its first frame.
+    let mut rec = fixed.recording();
+    rec.time = Timebase::FrameRateHz(1000.0);
+    let c = analyze(
+        &rec,
+        &InverseOptions {
+            impact_t_s: Some(0.05),
+            ..InverseOptions::default()
+        },
+    )
+    .unwrap();
+    assert!((c.impact.t_s - 0.05).abs() < 1e-12);
+    assert!((c.impact.k_alpha_n_m - b.impact.k_alpha_n_m).abs() < 1e-9);
+}
+
+#[test]
+fn without_a_hub_the_impact_is_complete_and_nothing_is_identified() {
+    let swing = SyntheticSwing {
+        hub: SyntheticHub::None,
+        ..lab(1000.0, 0.05, 0.0, 0)
+    };
+    let (a, truth) = at_zero(&swing);
+    assert!(a.identification.is_none());
+    assert!(a.frames.iter().all(|f| f.theta_rad.is_none()));
+    for e in errors(&a, &truth) {
+        assert!(e < 0.005);
+    }
+    // The origin is the grip at impact (placed by a short lab-frame fit; the estimate comes
+    // from the estimator's own, so the two agree to a few micrometres).
+    assert!(a.impact.hands_x_m.abs() < 1e-5 && a.impact.hands_y_m.abs() < 1e-5);
+}
+
+// ---------------------------------------------------------------- bad recordings
+
+/// A small valid planar recording: a club turning about a fixed grip at 1000 Hz.
+fn spinning(frames: usize) -> (Vec<f64>, Vec<Option<Point>>, Vec<Option<Point>>) {
+    let t: Vec<f64> = (0..frames).map(|i| i as f64 * 0.001).collect();
+    let hands = vec![Some(Point::Plane([0.0, 0.0])); frames];
+    let head = t
+        .iter()
+        .map(|&t| Some(Point::Plane([(30.0 * t).cos(), (30.0 * t).sin()])))
+        .collect();
+    (t, hands, head)
+}
+
+fn analyze_parts(
+    t: &[f64],
+    hands: &[Option<Point>],
+    head: &[Option<Point>],
+    opts: &InverseOptions,
+) -> Result<Analysis, RecordingError> {
+    let rec = Recording {
+        time: Timebase::Times(t),
+        hands_m: hands,
+        head_m: head,
+        hub_m: None,
+    };
+    analyze(&rec, opts)
+}
+
+#[test]
+fn every_bad_recording_is_a_typed_error_naming_the_problem() {
+    let opts = InverseOptions::default();
+    let (t, hands, head) = spinning(40);
+    assert!(analyze_parts(&t, &hands, &head, &opts).is_ok());
+
+    let few = analyze_parts(&t[..5], &hands[..5], &head[..5], &opts).unwrap_err();
+    assert!(
+        matches!(few, RecordingError::TooFewFrames { frames: 5, .. }),
+        "{few:?}"
+    );
+
+    let mut back = t.clone();
+    back[10] = back[9];
+    let err = analyze_parts(&back, &hands, &head, &opts).unwrap_err();
+    assert!(
+        matches!(err, RecordingError::TimeNotIncreasing { frame: 10, .. }),
+        "{err:?}"
+    );
+    assert_eq!(err.field(), "motion.t_s");
+
+    let mut skipped = t.clone();
+    for v in &mut skipped[20..] {
+        *v += 0.001;
+    }
+    let err = analyze_parts(&skipped, &hands, &head, &opts).unwrap_err();
+    assert!(
+        matches!(err, RecordingError::UnevenSampling { frame: 20, .. }),
+        "{err:?}"
+    );
+
+    let err = analyze_parts(&t, &hands, &head[..39], &opts).unwrap_err();
+    assert_eq!(
+        err,
+        RecordingError::LengthMismatch {
+            field: "motion.head_m",
+            found: 39,
+            reference: "motion.t_s",
+            expected: 40
+        }
+    );
+
+    let mut mixed = head.clone();
+    mixed[7] = Some(Point::Lab([1.0, 0.0, 0.0]));
+    let err = analyze_parts(&t, &hands, &mixed, &opts).unwrap_err();
+    assert_eq!(
+        err,
+        RecordingError::MixedDimensions {
+            field: "motion.head_m",
+            frame: 7,
+            found: 3,
+            expected: 2
+        }
+    );
+
+    let mut nan = head.clone();
+    nan[12] = Some(Point::Plane([f64::NAN, 0.0]));
+    let err = analyze_parts(&t, &hands, &nan, &opts).unwrap_err();
+    assert!(matches!(
+        err,
+        RecordingError::InvalidValue {
+            field: "motion.head_m",
+            frame: 12,
+            ..
+        }
+    ));
+    let mut inf_t = t.clone();
+    inf_t[3] = f64::INFINITY;
+    let err = analyze_parts(&inf_t, &hands, &head, &opts).unwrap_err();
+    assert!(matches!(
+        err,
+        RecordingError::InvalidValue {
+            field: "motion.t_s",
+            frame: 3,
+            ..
+        }
+    ));
+
+    let limited = InverseOptions {
+        max_frames: 30,
+        ..opts
+    };
+    let err = analyze_parts(&t, &hands, &head, &limited).unwrap_err();
+    assert_eq!(
+        err,
+        RecordingError::LimitExceeded {
+            what: "frames",
+            limit: 30,
+            requested: 40
+        }
+    );
+
+    for (bad, field) in [
+        (
+            InverseOptions {
+                filter: FilterChoice::CutoffHz(500.0),
+                ..opts
+            },
+            "filter.cutoff_hz",
+        ),
+        (
+            InverseOptions {
+                impact_t_s: Some(1.0),
+                ..opts
+            },
+            "impact_t_s",
+        ),
+        (
+            InverseOptions {
+                gravity_m_s2: Some(Point::Lab([0.0, 0.0, -9.81])),
+                ..opts
+            },
+            "gravity_m_s2",
+        ),
+        (
+            InverseOptions {
+                max_gap_s: f64::NAN,
+                ..opts
+            },
+            "max_gap_s",
+        ),
+    ] {
+        assert_eq!(
+            analyze_parts(&t, &hands, &head, &bad).unwrap_err().field(),
+            field
+        );
+    }
+
+    let rate = Recording {
+        time: Timebase::FrameRateHz(0.0),
+        hands_m: &hands,
+        head_m: &head,
+        hub_m: None,
+    };
+    assert_eq!(
+        analyze(&rate, &opts).unwrap_err().field(),
+        "motion.frame_rate_hz"
+    );
+
+    let hub = [Some(Point::Plane([0.0, 0.0])); 3];
+    let short_hub = Recording {
+        time: Timebase::Times(&t),
+        hands_m: &hands,
+        head_m: &head,
+        hub_m: Some(HubTrack::PerFrame(&hub)),
+    };
+    assert_eq!(
+        analyze(&short_hub, &opts).unwrap_err().field(),
+        "motion.hub_m"
+    );
+
+    // A club at rest: no plane to fit, no direction of motion.
+    let still_t: Vec<f64> = (0..40).map(|i| i as f64 * 0.001).collect();
+    let still_hands = vec![Some(Point::Lab([0.0, 0.0, 1.0])); 40];
+    let still_head = vec![Some(Point::Lab([1.0, 0.0, 0.2])); 40];
+    let err = analyze_parts(&still_t, &still_hands, &still_head, &opts).unwrap_err();
+    assert!(matches!(err, RecordingError::Degenerate { .. }), "{err:?}");
+
+    // The grip and the head on one marker.
+    let err = analyze_parts(&t, &hands, &hands, &opts).unwrap_err();
+    assert_eq!(err.field(), "club");
+}
+
+// ---------------------------------------------------------------- totality
+
+/// A point of `dims` coordinates now and then of the other kind, mostly in a capture
+/// volume, sometimes any `f64` at all, and sometimes missing.
+fn point_strategy(dims: usize) -> impl Strategy<Value = Option<Point>> {
+    let coord = prop_oneof![8 => -3.0..3.0f64, 1 => any::<f64>()];
+    let odd = 5 - dims;
+    let size = prop_oneof![9 => Just(dims), 1 => Just(odd)];
+    let point = size.prop_flat_map(move |d| prop::collection::vec(coord.clone(), d));
+    prop::option::weighted(0.9, point).prop_map(|v| {
+        v.map(|c| {
+            if c.len() == 2 {
+                Point::Plane([c[0], c[1]])
+            } else {
+                Point::Lab([c[0], c[1], c[2]])
+            }
+        })
+    })
+}
+
+/// Grip and head paths of one length.
+fn paths_strategy() -> impl Strategy<Value = (Vec<Option<Point>>, Vec<Option<Point>>)> {
+    (2usize..=3, 0usize..60).prop_flat_map(|(dims, frames)| {
+        (
+            prop::collection::vec(point_strategy(dims), frames),
+            prop::collection::vec(point_strategy(dims), frames),
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Whatever the points and options, the analysis returns finite numbers or a typed error,
+    /// never a panic.
+    #[test]
+    fn any_recording_gives_finite_numbers_or_a_typed_error(
+        (hands, head) in paths_strategy(),
+        rate in prop_oneof![Just(1000.0), 5.0..5e6f64],
+        cutoff in prop_oneof![Just(None), (0.1..600.0f64).prop_map(Some)],
+        impact in prop_oneof![Just(None), (-0.01..0.1f64).prop_map(Some)],
+    ) {
+        let rec = Recording { time: Timebase::FrameRateHz(rate), hands_m: &hands, head_m: &head, hub_m: None };
+        let opts = InverseOptions {
+            filter: cutoff.map_or(FilterChoice::Auto, FilterChoice::CutoffHz),
+            impact_t_s: impact,
+            ..InverseOptions::default()
+        };
+        if let Ok(a) = analyze(&rec, &opts) {
+            prop_assert!(a.impact.k_alpha_n_m.is_finite() && a.impact.uncertainty.k_alpha_n_m.is_finite());
+            prop_assert!(a.frames.iter().all(|f| f.force_n.is_finite()));
+        }
+    }
+
+    /// The model's own swing, anywhere on the line and at any curvature, analyses cleanly and
+    /// keeps its negative couple.
+    #[test]
+    fn the_models_swings_analyse_cleanly(xi in 0.6..1.4f64, y_frac in 0.0..1.0f64) {
+        let swing = SyntheticSwing {
+            swing: SwingParams { xi, position: LinePosition::Fraction(y_frac), ..SwingParams::default() },
+            model: Model::paper(),
+            ..lab(1000.0, 0.02, 0.0, 0)
+        };
+        let rec = swing.record().unwrap();
+        let a = analyze(&rec.recording(), &InverseOptions { impact_t_s: Some(0.0), ..InverseOptions::default() });
+        let (a, t) = (a.unwrap(), rec.truth);
+        // Kα passes through 0 on the line: its error is measured on the torques' scale.
+        let scale = 0.5 * (t.k_alpha_n_m.abs() + t.moment_of_force_n_m.abs());
+        prop_assert!((a.impact.k_alpha_n_m - t.k_alpha_n_m).abs() < 0.01 * scale);
+        prop_assert!(rel(a.impact.force_n, t.force_n) < 0.01);
+    }
+}
