@@ -92,6 +92,18 @@ struct Summary {
     failed: usize,
 }
 
+impl Summary {
+    /// The median errors of Kα, Mα and F, `"Kα / Mα / F %"`.
+    fn medians(&self) -> String {
+        format!(
+            "{} / {} / {} %",
+            pct(self.median[2]),
+            pct(self.median[1]),
+            pct(self.median[0])
+        )
+    }
+}
+
 fn quantile(v: &mut [f64], q: f64) -> f64 {
     v.sort_by(f64::total_cmp);
     v[((v.len() as f64 * q).ceil() as usize).clamp(1, v.len()) - 1]
@@ -279,12 +291,7 @@ fn main() {
                 } else {
                     String::new()
                 };
-                print!(
-                    " {} / {} / {} %{chosen} |",
-                    pct(s.median[2]),
-                    pct(s.median[1]),
-                    pct(s.median[0])
-                );
+                print!(" {}{chosen} |", s.medians());
             }
             println!();
         }
@@ -338,12 +345,7 @@ fn main() {
                     (true, Some(c)) => format!(", {:.0} %", 100.0 * c[2]),
                     _ => String::new(),
                 };
-                print!(
-                    " {} / {} / {} %{cov} |",
-                    pct(s.median[2]),
-                    pct(s.median[1]),
-                    pct(s.median[0])
-                );
+                print!(" {}{cov} |", s.medians());
             }
         }
         println!();

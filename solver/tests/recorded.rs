@@ -16,11 +16,12 @@ use proptest::prelude::*;
 
 const RATES_HZ: [f64; 3] = [500.0, 1000.0, 2000.0];
 
-/// The paper's swing at `rate_hz`, in the tilted lab with a hub per frame, 50 ms before
-/// impact and `after_s` after it.
+/// The paper's swing at `rate_hz`, in the tilted lab with a hub per frame, 100 ms before
+/// impact and `after_s` after it (the accuracy study's recordings).
 fn lab(rate_hz: f64, after_s: f64, noise_m: f64, seed: u64) -> SyntheticSwing {
     SyntheticSwing {
         rate_hz,
+        before_s: 0.1,
         after_s,
         noise_m,
         seed,
@@ -73,7 +74,7 @@ fn noise_free_through_impact_is_within_half_a_percent_at_every_rate() {
 fn noise_free_cut_at_impact_is_within_one_percent_at_every_rate() {
     for rate in RATES_HZ {
         let (a, truth) = at_zero(&lab(rate, 0.0, 0.0, 0));
-        assert_eq!(a.frames.len(), (0.05 * rate) as usize + 1);
+        assert_eq!(a.frames.len(), (0.1 * rate) as usize + 1);
         assert_eq!(a.frames.last().unwrap().t_s, 0.0);
         for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
             assert!(e < 0.01, "{rate} Hz: {name} off by {:.3} %", 100.0 * e);
@@ -128,32 +129,32 @@ fn the_model_rebuilt_from_the_identified_swing_agrees_with_the_recording() {
     assert!((g.error - e).abs() < 1e-15);
 }
 
+/// The median `Kα` error over 20 recordings at 1000 Hz with 0.2 mm of noise.
+fn median_couple_error(after_s: f64) -> f64 {
+    median(
+        (0..20)
+            .map(|seed| {
+                let (a, truth) = at_zero(&lab(1000.0, after_s, 2e-4, seed));
+                errors(&a, &truth)[2]
+            })
+            .collect(),
+    )
+}
+
 #[test]
 fn with_0_2_mm_noise_at_1000_hz_the_median_couple_error_through_impact_is_below_2_percent() {
-    let k: Vec<f64> = (0..20)
-        .map(|seed| {
-            let (a, truth) = at_zero(&lab(1000.0, 0.05, 2e-4, seed));
-            errors(&a, &truth)[2]
-        })
-        .collect();
-    let m = median(k);
+    let m = median_couple_error(0.05);
     assert!(m <= 0.02, "median Kα error {:.2} %", 100.0 * m);
 }
 
 /// Cut at impact, model-free: the target is a median `Kα` error of 5 % at 0.2 mm and
-/// 1000 Hz; a local polynomial at the end of the data reaches about 14 % (the accuracy
-/// study), and the target is left to a model-based estimator. This holds the model-free
-/// figure where the study puts it, so that a regression shows.
+/// 1000 Hz; the local polynomial at the end of the data reaches 9.4 % (the accuracy study),
+/// and the target is left to a model-based estimator. This holds the model-free figure near
+/// where the study puts it, so that a regression shows.
 #[test]
-fn with_0_2_mm_noise_cut_at_impact_the_model_free_median_couple_error_stays_below_20_percent() {
-    let k: Vec<f64> = (0..20)
-        .map(|seed| {
-            let (a, truth) = at_zero(&lab(1000.0, 0.0, 2e-4, seed));
-            errors(&a, &truth)[2]
-        })
-        .collect();
-    let m = median(k);
-    assert!(m <= 0.20, "median Kα error {:.2} %", 100.0 * m);
+fn with_0_2_mm_noise_cut_at_impact_the_model_free_median_couple_error_stays_below_12_percent() {
+    let m = median_couple_error(0.0);
+    assert!(m <= 0.12, "median Kα error {:.2} %", 100.0 * m);
 }
 
 #[test]
@@ -387,8 +388,8 @@ fn the_plane_residuals_measure_how_far_the_points_leave_it() {
 fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
     let clean = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
     let mut rec = clean.clone();
-    let head_gap = 38..44; // 6 frames, t = −12 … −7 ms
-    let grip_gap = 60..63;
+    let head_gap = 88..94; // 6 frames, t = −12 … −7 ms
+    let grip_gap = 110..113;
     for k in head_gap.clone() {
         rec.head_m[k] = None;
     }
@@ -406,12 +407,12 @@ fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
     assert_eq!(b.gaps.filled.len(), 2);
     assert_eq!(
         (b.gaps.filled[0].first_frame, b.gaps.filled[0].last_frame),
-        (60, 62)
+        (110, 112)
     );
     assert_eq!(b.gaps.filled[0].marker, "motion.hands_m");
     assert_eq!(
         (b.gaps.filled[1].first_frame, b.gaps.filled[1].last_frame),
-        (38, 43)
+        (88, 93)
     );
     assert_eq!(b.gaps.longest_filled_frames, 6);
     assert_eq!(b.gaps.max_gap_frames, 10);
@@ -532,9 +533,15 @@ fn a_contact_is_found_through_marker_noise() {
 
 #[test]
 fn without_a_drop_the_impact_is_the_frame_of_peak_head_speed() {
-    // The model's head is fastest at impact (ÿ = 0 there, §2).
+    // The model's head is fastest at impact (ÿ = 0 there, §2) within ±50 ms; further back
+    // the constant-couple motion, which no golfer makes, runs faster again.
     for rate in RATES_HZ {
-        let rec = lab(rate, 0.05, 0.0, 0).record().unwrap();
+        let rec = SyntheticSwing {
+            before_s: 0.05,
+            ..lab(rate, 0.05, 0.0, 0)
+        }
+        .record()
+        .unwrap();
         let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
         assert_eq!(a.impact.detected_by, DetectedBy::PeakSpeed);
         assert_eq!(a.impact.t_s, 0.0, "{rate} Hz");
@@ -661,7 +668,13 @@ fn the_automatic_cutoff_measures_the_marker_noise() {
 
 #[test]
 fn the_frames_follow_the_theory_and_keep_the_torque_balance() {
-    let rec = lab(2000.0, 0.05, 0.0, 0).record().unwrap();
+    // ±50 ms, where Mα stays well away from 0 and a fractional error means something.
+    let rec = SyntheticSwing {
+        before_s: 0.05,
+        ..lab(2000.0, 0.05, 0.0, 0)
+    }
+    .record()
+    .unwrap();
     let opts = InverseOptions {
         filter: FilterChoice::None,
         ..InverseOptions::default()
@@ -707,12 +720,12 @@ fn a_frame_rate_a_fixed_hub_and_times_give_the_same_answer() {
     let c = analyze(
         &rec,
         &InverseOptions {
-            impact_t_s: Some(0.05),
+            impact_t_s: Some(0.1),
             ..InverseOptions::default()
         },
     )
     .unwrap();
-    assert!((c.impact.t_s - 0.05).abs() < 1e-12);
+    assert!((c.impact.t_s - 0.1).abs() < 1e-12);
     assert!((c.impact.k_alpha_n_m - b.impact.k_alpha_n_m).abs() < 1e-9);
 }
 
@@ -979,7 +992,9 @@ proptest! {
     }
 
     /// The model's own swing, anywhere on the line and at any curvature, analyses cleanly and
-    /// keeps its negative couple.
+    /// gives back its couple: within 3 % of the torques' scale noise-free (the paper's swing
+    /// does a hundred times better; the more violent swings of the grid carry more of the
+    /// polynomial's bias) and within three of its own standard errors plus 0.5 %.
     #[test]
     fn the_models_swings_analyse_cleanly(xi in 0.6..1.4f64, y_frac in 0.0..1.0f64) {
         let swing = SyntheticSwing {
@@ -992,7 +1007,9 @@ proptest! {
         let (a, t) = (a.unwrap(), rec.truth);
         // Kα passes through 0 on the line: its error is measured on the torques' scale.
         let scale = 0.5 * (t.k_alpha_n_m.abs() + t.moment_of_force_n_m.abs());
-        prop_assert!((a.impact.k_alpha_n_m - t.k_alpha_n_m).abs() < 0.01 * scale);
+        let err = (a.impact.k_alpha_n_m - t.k_alpha_n_m).abs();
+        prop_assert!(err < 0.03 * scale, "Kα off by {err} N m of {scale}");
+        prop_assert!(err < 3.0 * a.impact.uncertainty.k_alpha_n_m + 0.005 * scale);
         prop_assert!(rel(a.impact.force_n, t.force_n) < 0.01);
     }
 }

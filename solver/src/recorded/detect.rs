@@ -10,9 +10,10 @@
 //! * the speed before it is at least half the recording's fastest (so that a club at rest,
 //!   whose speed is all noise, never qualifies).
 //!
-//! Within that step the contact interval is the first whose speed is down by half the
-//! threshold; the impact frame is the frame that starts it, the last one the ball has not
-//! touched. Everything after it is left out of the analysis.
+//! Within that step the contact interval is the one whose speed fell most from the interval
+//! before it (a single sharp fall stands out of the noise better than any threshold); the
+//! impact frame is the frame that starts it, the last one the ball has not touched.
+//! Everything after it is left out of the analysis.
 //!
 //! **Peak speed.** Without a contact (a recording through impact of a swing with no ball, or
 //! cut before the ball), the impact frame is the one of peak head speed, from the filtered
@@ -88,11 +89,10 @@ pub(crate) fn contact_frame(speeds: &[f64], dt_s: f64) -> Option<usize> {
         let trend = mean(k - 2 * w) - before;
         before >= 0.5 * fastest && drop > CONTACT_DROP * before && trend < drop / 3.0
     })?;
-    let before = mean(k - w);
-    let first_slow = (k..k + w)
-        .find(|&j| speeds[j] < (1.0 - 0.5 * CONTACT_DROP) * before)
+    let sharpest = (k + 1 - w..k + w)
+        .max_by(|&a, &b| (speeds[a - 1] - speeds[a]).total_cmp(&(speeds[b - 1] - speeds[b])))
         .unwrap_or(k);
-    Some(first_slow)
+    Some(sharpest)
 }
 
 /// The frame (of those given) where the speed peaks.
