@@ -7,8 +7,8 @@
 //!
 //! 1. **Checks** ([`RecordingError`]): equal lengths, one dimension, finite values, a clock
 //!    strictly increasing and even to [`SAMPLING_TOLERANCE`], the frame limit.
-//! 2. **Gaps** ([`gaps`]): the frames every marker spans; short gaps filled by a cubic
-//!    through the neighbours, longer ones refused by marker and frames.
+//! 2. **Gaps** ([`gaps`]): the frames every marker spans; short gaps filled by a
+//!    least-squares quintic through the neighbours, longer ones refused by marker and frames.
 //! 3. **Rigid club**: the grip-to-head distance may spread by at most
 //!    [`InverseOptions::max_length_range_m`].
 //! 4. **Impact** ([`detect`]): given, or the frame before ball contact, or the frame of peak
@@ -24,6 +24,11 @@
 //!    §8 the loads with a standard error each.
 //! 9. **Identification** ([`identify`], with a hub): `R1`, `R2`, `x_L`, `δ`, `y`, `ξ`, the
 //!    model's [`crate::ImpactState`] for them and the agreement (`E` of §6).
+//!
+//! **Model-free and model-based.** The frames, the values at impact of the default estimator
+//! and the identified inputs rest on the recording and rigid-body mechanics alone;
+//! [`ImpactValues::basis`] says which kind of estimator gave the values at impact, and
+//! [`Identification::model`] is the model's own answer for the identified swing.
 //!
 //! ```
 //! use nearimpact_solver::recorded::{analyze, InverseOptions, Point, Recording, Timebase};
@@ -55,7 +60,7 @@
 //! * [`gaps`], [`detect`], [`smooth`], [`plane`], [`club`], [`estimate`], [`identify`] —
 //!   steps 2–9.
 //! * `poly` — the least-squares polynomials shared by the gap filler and the estimator.
-//! * [`testing`] (feature `testing`) — recordings made from the model's own motion.
+//! * `testing` (feature `testing`) — recordings made from the model's own motion.
 
 pub mod club;
 pub mod detect;
