@@ -11,7 +11,7 @@
 //! standard errors): every [`ImpactEstimator`] is one through [`Method::estimator`], so a
 //! new estimator is one more line in `methods()`.
 
-use nearimpact_solver::recorded::testing::{SyntheticRecording, SyntheticSwing};
+use nearimpact_solver::recorded::testing::{Capture, SyntheticRecording, SyntheticSwing};
 use nearimpact_solver::recorded::{
     analyze, analyze_with, FilterChoice, ImpactEstimator, InverseOptions, LocalPolynomial,
 };
@@ -165,16 +165,15 @@ fn recordings(rate_hz: f64, after_s: f64, noise_m: f64) -> Vec<SyntheticRecordin
     let seeds = if noise_m == 0.0 { 1 } else { RECORDINGS };
     (0..seeds)
         .map(|seed| {
-            SyntheticSwing {
+            let capture = Capture {
                 rate_hz,
-                before_s: 0.1,
                 after_s,
                 noise_m,
                 seed,
-                ..SyntheticSwing::default()
-            }
-            .record()
-            .expect("the paper's swing simulates")
+            };
+            SyntheticSwing::study(capture)
+                .record()
+                .expect("the paper's swing simulates")
         })
         .collect()
 }

@@ -5,7 +5,7 @@
 //! state (§2–4); every expectation below comes from it, from the simulation's samples, or from
 //! an identity.
 
-use nearimpact_solver::recorded::testing::{Embedding, SyntheticHub, SyntheticSwing};
+use nearimpact_solver::recorded::testing::{Capture, Embedding, SyntheticHub, SyntheticSwing};
 use nearimpact_solver::recorded::{
     analyze, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics, CutoffSource, DetectedBy,
     EstimatorInput, FilterChoice, HubTrack, ImpactEstimator, InverseOptions, Point, Recording,
@@ -19,14 +19,12 @@ const RATES_HZ: [f64; 3] = [500.0, 1000.0, 2000.0];
 /// The paper's swing at `rate_hz`, in the tilted lab with a hub per frame, 100 ms before
 /// impact and `after_s` after it (the accuracy study's recordings).
 fn lab(rate_hz: f64, after_s: f64, noise_m: f64, seed: u64) -> SyntheticSwing {
-    SyntheticSwing {
+    SyntheticSwing::study(Capture {
         rate_hz,
-        before_s: 0.1,
         after_s,
         noise_m,
         seed,
-        ..SyntheticSwing::default()
-    }
+    })
 }
 
 /// The analysis with the impact given at `t = 0`.

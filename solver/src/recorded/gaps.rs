@@ -44,7 +44,7 @@ pub struct GapReport {
     pub method: &'static str,
 }
 
-/// How [`fill`] fills, in words.
+/// How the gaps are filled, in words.
 pub const METHOD: &str = "least-squares quintic in time through the 8 nearest recorded points \
                           on each side of the gap";
 

@@ -191,7 +191,41 @@ impl SyntheticRecording {
     }
 }
 
+/// A rate, a window after impact and a noise: what the accuracy study varies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Capture {
+    /// Frame rate, Hz.
+    pub rate_hz: f64,
+    /// Recorded time after impact, s (0: cut at impact).
+    pub after_s: f64,
+    /// RMS marker noise per coordinate, m.
+    pub noise_m: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
 impl SyntheticSwing {
+    /// The accuracy study's recording: the paper's swing in the tilted lab with a hub per
+    /// frame, 100 ms before impact, captured as `capture` says.
+    ///
+    /// # Example
+    /// ```
+    /// use nearimpact_solver::recorded::testing::{Capture, SyntheticSwing};
+    /// let capture = Capture { rate_hz: 500.0, after_s: 0.0, noise_m: 0.0, seed: 0 };
+    /// assert_eq!(SyntheticSwing::study(capture).record()?.t_s.len(), 51);
+    /// # Ok::<(), nearimpact_solver::SolverError>(())
+    /// ```
+    pub fn study(capture: Capture) -> SyntheticSwing {
+        SyntheticSwing {
+            rate_hz: capture.rate_hz,
+            before_s: 0.1,
+            after_s: capture.after_s,
+            noise_m: capture.noise_m,
+            seed: capture.seed,
+            ..SyntheticSwing::default()
+        }
+    }
+
     /// Makes the recording.
     ///
     /// # Errors
