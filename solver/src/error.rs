@@ -64,6 +64,16 @@ pub enum SolverError {
         /// The integrator's reason.
         reason: String,
     },
+    /// A fit to a recording did not converge, or its result is not determined or not finite.
+    #[error("{field}: {reason} (after {evaluations} evaluations)")]
+    NotConverged {
+        /// The input the fit was made to, e.g. `motion`.
+        field: &'static str,
+        /// Evaluations of the residuals made before giving up.
+        evaluations: usize,
+        /// Why the fit failed.
+        reason: String,
+    },
 }
 
 impl SolverError {
@@ -86,6 +96,7 @@ impl SolverError {
             SolverError::Integration { .. } => "t_end_s",
             SolverError::NoFeasibleCell { .. } => "search",
             SolverError::Overflow { .. } => "club_speed_m_s",
+            SolverError::NotConverged { field, .. } => field,
         }
     }
 }

@@ -26,6 +26,8 @@
 //! * [`impact`] — swings and the impact state (§2–4).
 //! * [`simulate`] — constant-couple simulation and inverse dynamics (§5).
 //! * [`fit`] — fitting to measured force and torques (§6).
+//! * [`pendulum_fit`] — the values at impact of a recording, by fitting the constant-couple
+//!   pendulum to its last frames (§3, §8).
 //! * [`hands`] — the section IX estimates (§7).
 //! * [`error`] — the one error type.
 //!
@@ -40,6 +42,7 @@ pub mod geometry;
 pub mod hands;
 pub mod impact;
 pub mod model;
+pub mod pendulum_fit;
 pub mod simulate;
 
 pub use dynamics::{
@@ -52,6 +55,10 @@ pub use geometry::{Geometry, Pose, MIN_SIN_ALPHA};
 pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};
 pub use impact::{impact, impact_kinematics, ImpactState, LinePosition, Swing, SwingParams};
 pub use model::{Model, ModelParams};
+pub use pendulum_fit::{
+    fit_pendulum, Convergence, InPlaneMotion, PendulumFit, PendulumOptions, PendulumUncertainty,
+    DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
+};
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,
     MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,

@@ -1,0 +1,1136 @@
+//! The values at impact from a recording, by fitting the constant-couple double pendulum of
+//! model.md §3 to the last tens of milliseconds of the grip and head positions (§8's
+//! quantities, read off the fitted motion instead of differentiated from the data).
+//!
+//! A recording of a golf swing is cut at ball contact, so the impact frame lies at the end of
+//! the usable data, where finite differences and filters are at their worst (one-sided second
+//! differences at the last frame of the model's own motion at 1000 Hz miss `Kα` by 9 %, a
+//! quartic over the last 20 ms by 0.5 %, and with 0.2 mm of marker noise by 6–15 %). The
+//! model's own idea does better: near impact the hub is (nearly) fixed and the couples `Kθ`
+//! and `Kα` are (nearly) constant, so six numbers — the state at impact `(θ, φ, θ̇, φ̇)` and
+//! the two couples — determine the whole motion of the window. [`fit_pendulum`] finds them by
+//! nonlinear least squares on every frame's grip and head positions at once, and reads
+//! everything at impact (accelerations, force, moment of force, couples, path curvature) off
+//! the fitted motion in closed form (§2–4).
+//!
+//! ## Method
+//!
+//! * **Frames**: those within [`PendulumOptions::window_s`] of the impact frame, on either
+//!   side ("through impact") or before it only ("cut at impact": the caller passes no frame
+//!   after a contact). Times may be unevenly spaced: the integration steps to each frame's
+//!   own time.
+//! * **Lengths**: `R1` = mean `|G|` (the hub is the origin) and `R2` = mean `|H − G|` over the
+//!   window, overriding the model's; `M2`, `⟨R2⟩`, `I2,cm`, `I1` and `Is` are the model's.
+//! * **Motion**: the equations of motion of §3 (with the `Is` extension) under constant
+//!   couples, integrated from the impact frame backwards and forwards with the classical
+//!   fourth-order Runge–Kutta method, a few fixed steps per frame interval (each at most
+//!   [`STEP_ANGLE_RAD`] of turn at the initial guess's angular speeds), together with the
+//!   variational equations, which give the exact Jacobian of the positions with respect to the
+//!   six unknowns. It is hand-written rather than `ode_solvers`' because those integrators
+//!   output only on a uniform grid (the continuous output of 0.6 is not wired to them), and a
+//!   recording's frame times need not be; a fixed step also keeps the residuals a smooth
+//!   function of the unknowns, which adaptive step control does not.
+//! * **Fit**: Levenberg–Marquardt (the `levenberg-marquardt` crate, a port of MINPACK's
+//!   `lmder`) on the residuals `G_model(tᵢ) − Gᵢ` and `H_model(tᵢ) − Hᵢ`, from a start read off
+//!   the data: angles unwrapped frame to frame, a quadratic in time fitted to each, and the
+//!   couples that produce that motion (§3, "Solved for the couples"). At most
+//!   [`MAX_EVALUATIONS`] evaluations of the residuals.
+//!
+//! ## The arm's inertia `A = I1 + M2 R1²`
+//!
+//! `A` appears only in `θ`'s equation of motion, where it divides `Kθ − Kα − C cos α φ̈ −
+//! C sin α φ̇²`: the recording fixes `θ̈` at impact, and `A` only through the small change of
+//! the coupling terms over the window. Fitting it as a seventh unknown makes the fit
+//! ill-conditioned with ordinary marker noise, and what it would buy is `Kθ` alone. It is
+//! therefore taken from the model (`I1` as given, `R1` as measured): `Kθ` is reported as
+//! **model-based**, proportional in effect to the `A` assumed. The club's values — `φ̈`, `F`,
+//! `Mα`, `Tα`, `Kα` — depend on `A` only through the shape it gives `θ(t)` over the window,
+//! and the study in `docs/recorded-accuracy-pendulum.md` measures that: fitting a recording
+//! of a motion with `I1` = 0.71 kg m² with the default 0.213 kg m² moves them by well under
+//! their noise.
+//!
+//! ## Uncertainty
+//!
+//! The noise is read off the residuals, one variance for the grip marker and one for the
+//! head, each `Σ r² / (dof)` with the degrees of freedom shared between them; the unknowns'
+//! covariance is the least-squares sandwich `(JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹` (which is `σ² (JᵀJ)⁻¹`
+//! when the two markers are equally noisy), propagated to each output by the delta method
+//! (gradients by central differences of the closed-form values at impact). This assumes the
+//! marker errors independent from frame to frame: pass positions that have not been smoothed.
+//! On repeated noisy recordings of one swing the true values lie within two standard errors
+//! in about 95 % of them (the tests check at least 80 %).
+//!
+//! Everything here is model-based: the values are those of the pendulum that best matches the
+//! recording's positions, exact for a motion the model describes and biased where the
+//! couples change within the window or the hub moves. Gravity is not in the model: a caller
+//! with gravity subtracts `M2 g` from the force itself.
+//!
+//! ```
+//! use nearimpact_solver::{fit_pendulum, simulate, InPlaneMotion, Model, PendulumOptions,
+//!                         SimOptions, Swing, SwingParams};
+//! let model = Model::paper();
+//! let swing = Swing::new(SwingParams::default())?;
+//! // The 30 ms before impact at 1000 Hz, cut at impact.
+//! let opts = SimOptions { t_start_s: -0.03, t_end_s: 0.0, sample_interval_s: 0.001,
+//!                         ..SimOptions::default() };
+//! let sim = simulate(&model, &swing, &opts)?;
+//! let t: Vec<f64> = sim.samples.iter().map(|s| s.t_s).collect();
+//! let grip: Vec<[f64; 2]> = sim.samples.iter().map(|s| [s.hands_x_m, s.hands_y_m]).collect();
+//! let head: Vec<[f64; 2]> = sim.samples.iter().map(|s| [s.head_x_m, s.head_y_m]).collect();
+//! let motion = InPlaneMotion { t_s: &t, grip_m: &grip, head_m: &head };
+//! let fit = fit_pendulum(&model, &motion, t.len() - 1, &PendulumOptions::default())?;
+//! assert!((fit.k_alpha_n_m / sim.impact.k_alpha_n_m - 1.0).abs() < 1e-4);
+//! # Ok::<(), nearimpact_solver::SolverError>(())
+//! ```
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+use nalgebra::storage::Owned;
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, Matrix6, OMatrix, SMatrix, Vector3, Vector4, U6};
+
+use crate::dynamics::{
+    accelerations, club_force, couples_for, moment_of_force_n_m, AngularMotion, Couples,
+};
+use crate::error::{finite, Result, SolverError};
+use crate::geometry::Pose;
+use crate::model::{Model, ModelParams};
+
+/// Default [`PendulumOptions::window_s`]: `0.03` s on each side of impact that the recording
+/// has (30 frames at 1000 Hz cut at impact), chosen by the study in
+/// `docs/recorded-accuracy-pendulum.md`.
+pub const DEFAULT_PENDULUM_WINDOW_S: f64 = 0.03;
+/// Largest accepted [`PendulumOptions::window_s`]: `0.1` s. Farther from impact the couples
+/// of a real swing are not constant, and the model does not describe the motion.
+pub const MAX_PENDULUM_WINDOW_S: f64 = 0.1;
+/// Fewest frames the fit accepts: `5`, twenty residuals for six unknowns and two lengths.
+pub const MIN_PENDULUM_FRAMES: usize = 5;
+/// Most frames one fit may use: `1000` (the largest window at 5000 Hz through impact).
+pub const MAX_PENDULUM_FRAMES: usize = 1000;
+/// Most evaluations of the residuals one fit may make: `140` (the crate's patience of 20
+/// times the unknowns plus one). A clean fit takes fewer than 15.
+pub const MAX_EVALUATIONS: usize = 140;
+/// Largest turn of either arm in one integration step at the initial guess's angular
+/// speeds, rad: `0.01` (at 40 rad/s, a step of 0.25 ms). The fourth-order error it leaves
+/// in the head's position is below a micrometre over a 30 ms window.
+pub const STEP_ANGLE_RAD: f64 = 0.01;
+/// Most integration steps per frame interval: `64`.
+const MAX_SUBSTEPS: usize = 64;
+/// Relative slack on the window's ends, so that `0.03 / 0.001` frames count 30.
+const WINDOW_SLACK: f64 = 1e-9;
+
+/// Options of [`fit_pendulum`].
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::PendulumOptions;
+/// assert_eq!(PendulumOptions::default().window_s, 0.03);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PendulumOptions {
+    /// How far from the impact frame the fit reaches on each side, s, in
+    /// `(0, MAX_PENDULUM_WINDOW_S]` (default: [`DEFAULT_PENDULUM_WINDOW_S`] = `0.03`).
+    pub window_s: f64,
+}
+
+impl Default for PendulumOptions {
+    fn default() -> Self {
+        PendulumOptions {
+            window_s: DEFAULT_PENDULUM_WINDOW_S,
+        }
+    }
+}
+
+/// A recording in the swing plane, the model's axes (§8): hub at the origin, `x` from the
+/// hub towards the target line, `y` along the head's velocity at impact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InPlaneMotion<'a> {
+    /// Frame times, s, strictly increasing over the window.
+    pub t_s: &'a [f64],
+    /// The grip point `G` per frame (the API's `hands_m`), m.
+    pub grip_m: &'a [[f64; 2]],
+    /// The middle of the face `H` per frame, m.
+    pub head_m: &'a [[f64; 2]],
+}
+
+/// How the fit ended (a failure is an error instead).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Convergence {
+    /// The relative changes of the sum of squares or of the unknowns fell below `1e-10`,
+    /// or the residuals became orthogonal to the Jacobian: the minimum.
+    Converged,
+    /// The residuals are zero to machine precision.
+    ExactFit,
+    /// No further improvement is possible at machine precision: the minimum to rounding.
+    MachinePrecision,
+}
+
+/// One standard error of each value at impact, from the recording's noise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PendulumUncertainty {
+    /// Of `|F|`, N.
+    pub force_n: f64,
+    /// Of `Mα`, N m.
+    pub moment_of_force_n_m: f64,
+    /// Of `Kα`, N m.
+    pub k_alpha_n_m: f64,
+    /// Of `Kθ`, N m (given the model's `A`).
+    pub k_theta_n_m: f64,
+    /// Of `Tα`, N m.
+    pub club_torque_n_m: f64,
+    /// Of `Tα − Mα`, N m.
+    pub club_couple_n_m: f64,
+    /// Of `θ̈`, rad/s².
+    pub theta_ddot_rad_s2: f64,
+    /// Of `φ̈`, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// Of the head's speed, m/s.
+    pub club_speed_m_s: f64,
+    /// Of the head path's radius of curvature, m.
+    pub radius_of_curvature_m: f64,
+}
+
+/// The values at impact of the pendulum fitted to a recording (model-based, see the module
+/// documentation). Vectors are `[x, y]` in the recording's in-plane axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PendulumFit {
+    /// Time of the impact frame, s.
+    pub t_s: f64,
+    /// `R1`, the mean hub-to-grip distance over the window, m.
+    pub arm_length_m: f64,
+    /// `R2`, the mean grip-to-head distance over the window, m.
+    pub club_length_m: f64,
+    /// `θ`, rad.
+    pub theta_rad: f64,
+    /// `φ`, rad.
+    pub phi_rad: f64,
+    /// `α = θ − φ`, rad.
+    pub alpha_rad: f64,
+    /// `θ̇`, rad/s.
+    pub theta_dot_rad_s: f64,
+    /// `φ̇`, rad/s.
+    pub phi_dot_rad_s: f64,
+    /// `θ̈`, rad/s².
+    pub theta_ddot_rad_s2: f64,
+    /// `φ̈`, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// Grip position, m.
+    pub grip_m: [f64; 2],
+    /// Grip velocity, m/s.
+    pub grip_velocity_m_s: [f64; 2],
+    /// Grip acceleration, m/s².
+    pub grip_acceleration_m_s2: [f64; 2],
+    /// Head position, m.
+    pub head_m: [f64; 2],
+    /// Head velocity, m/s.
+    pub head_velocity_m_s: [f64; 2],
+    /// Head acceleration, m/s².
+    pub head_acceleration_m_s2: [f64; 2],
+    /// `Kθ`, the couple at the hub, N m (model-based: it scales with the model's `A`).
+    pub k_theta_n_m: f64,
+    /// `Kα`, the couple at the hands of §3, N m.
+    pub k_alpha_n_m: f64,
+    /// `F_x`, the force of the hands on the club (eqs. 52–55), N.
+    pub force_x_n: f64,
+    /// `F_y`, N.
+    pub force_y_n: f64,
+    /// `|F|`, N.
+    pub force_n: f64,
+    /// `Mα`, the force's moment about the club's centre of mass (§4), N m.
+    pub moment_of_force_n_m: f64,
+    /// `Tα = I2,cm φ̈`, N m.
+    pub club_torque_n_m: f64,
+    /// `Tα − Mα`, the couple the club feels, what inverse dynamics of the club measures
+    /// (§8): `Kα − Is (φ̈ − θ̈)`, equal to `Kα` when `Is = 0`, N m.
+    pub club_couple_n_m: f64,
+    /// Head speed `|Ḣ|`, m/s.
+    pub club_speed_m_s: f64,
+    /// Radius of curvature of the head's path `|Ḣ|³ / |Ḣ × Ḧ|`, m (infinite on a straight
+    /// path).
+    pub radius_of_curvature_m: f64,
+    /// One standard error of each value.
+    pub uncertainty: PendulumUncertainty,
+    /// Root-mean-square distance between the fitted and recorded marker positions, both
+    /// markers, per coordinate, m.
+    pub residual_rms_m: f64,
+    /// The same for the grip alone, m.
+    pub grip_residual_rms_m: f64,
+    /// The same for the head alone, m.
+    pub head_residual_rms_m: f64,
+    /// Frames used, the impact frame included.
+    pub frames_used: usize,
+    /// Of which before the impact frame.
+    pub frames_before: usize,
+    /// Of which after the impact frame.
+    pub frames_after: usize,
+    /// Evaluations of the residuals the fit made.
+    pub evaluations: usize,
+    /// How the fit ended.
+    pub convergence: Convergence,
+}
+
+/// Fits the constant-couple double pendulum (§3) to the frames of `motion` within
+/// `opts.window_s` of frame `impact_index`, and returns the values at that frame.
+///
+/// # Errors
+/// * [`SolverError::InvalidParameter`] naming
+///   * `hands_m` or `head_m` when its length differs from `t_s`'s, or a point in the window
+///     is not finite;
+///   * `impact_t_s` when `impact_index` is not a frame;
+///   * `t_s` when a time in the window is not finite or the times do not increase;
+///   * `window_s` when it is not finite, not positive or above [`MAX_PENDULUM_WINDOW_S`], or
+///     holds fewer than [`MIN_PENDULUM_FRAMES`] frames;
+///   * `arm_length_m` or `club_length_m` when the measured lengths make no valid [`Model`]
+///     with the model's other parameters (e.g. a club shorter than `⟨R2⟩`).
+/// * [`SolverError::LimitExceeded`] when the window holds more than [`MAX_PENDULUM_FRAMES`].
+/// * [`SolverError::NotConverged`] on `motion` when the fit does not converge within
+///   [`MAX_EVALUATIONS`], the fitted motion is not finite, or the recording does not
+///   determine the six unknowns.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::{fit_pendulum, InPlaneMotion, Model, PendulumOptions};
+/// let t = [0.0, 0.001, 0.002];
+/// let points = [[0.7, 0.0]; 3];
+/// let motion = InPlaneMotion { t_s: &t, grip_m: &points, head_m: &points };
+/// let err = fit_pendulum(&Model::paper(), &motion, 2, &PendulumOptions::default());
+/// assert_eq!(err.unwrap_err().field(), "window_s"); // three frames are too few
+/// ```
+pub fn fit_pendulum(
+    model: &Model,
+    motion: &InPlaneMotion<'_>,
+    impact_index: usize,
+    opts: &PendulumOptions,
+) -> Result<PendulumFit> {
+    let frames = Frames::select(motion, impact_index, opts)?;
+    let model = measured_model(model, &frames)?;
+    let start = initial_guess(&model, &frames);
+    let problem = Problem::new(&model, &frames, &start);
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_ftol(1e-10)
+        .with_xtol(1e-10)
+        .with_gtol(1e-10)
+        .with_patience(MAX_EVALUATIONS / 7)
+        .minimize(problem);
+    let not_converged = |reason: String| SolverError::NotConverged {
+        field: "motion",
+        evaluations: report.number_of_evaluations,
+        reason,
+    };
+    let convergence = match report.termination {
+        TerminationReason::Converged { .. } | TerminationReason::Orthogonal => {
+            Convergence::Converged
+        }
+        TerminationReason::ResidualsZero => Convergence::ExactFit,
+        TerminationReason::NoImprovementPossible(_) => Convergence::MachinePrecision,
+        TerminationReason::LostPatience => {
+            return Err(not_converged(format!(
+                "the pendulum fit did not converge in {MAX_EVALUATIONS} evaluations: the \
+                 recording is not a swing the model describes near impact"
+            )))
+        }
+        other => {
+            return Err(not_converged(format!(
+                "the pendulum fit failed ({other:?}): the fitted motion is not finite"
+            )))
+        }
+    };
+    let p = problem.p;
+    let residuals = problem
+        .residuals()
+        .ok_or_else(|| not_converged("the fitted motion is not finite".into()))?;
+    let jacobian = problem
+        .jacobian()
+        .ok_or_else(|| not_converged("the fitted motion is not finite".into()))?;
+    let noise = Noise::from_residuals(&residuals);
+    let covariance = covariance(&jacobian, &noise).ok_or_else(|| {
+        not_converged(
+            "the recording does not determine the state at impact and the couples (the \
+             least-squares normal matrix is singular)"
+                .into(),
+        )
+    })?;
+    let values = ImpactValues::at(&model, &p);
+    let uncertainty = uncertainty(&model, &p, &covariance, &start.scale);
+    let fit = PendulumFit {
+        t_s: frames.t_impact_s,
+        arm_length_m: model.params().arm_length_m,
+        club_length_m: model.params().club_length_m,
+        theta_rad: p[0],
+        phi_rad: p[1],
+        alpha_rad: p[0] - p[1],
+        theta_dot_rad_s: p[2],
+        phi_dot_rad_s: p[3],
+        theta_ddot_rad_s2: values.theta_ddot_rad_s2,
+        phi_ddot_rad_s2: values.phi_ddot_rad_s2,
+        grip_m: values.grip[0],
+        grip_velocity_m_s: values.grip[1],
+        grip_acceleration_m_s2: values.grip[2],
+        head_m: values.head[0],
+        head_velocity_m_s: values.head[1],
+        head_acceleration_m_s2: values.head[2],
+        k_theta_n_m: p[4],
+        k_alpha_n_m: p[5],
+        force_x_n: values.force_x_n,
+        force_y_n: values.force_y_n,
+        force_n: values.force_n,
+        moment_of_force_n_m: values.moment_of_force_n_m,
+        club_torque_n_m: values.club_torque_n_m,
+        club_couple_n_m: values.club_torque_n_m - values.moment_of_force_n_m,
+        club_speed_m_s: values.club_speed_m_s,
+        radius_of_curvature_m: values.radius_of_curvature_m,
+        uncertainty,
+        residual_rms_m: noise.rms_m,
+        grip_residual_rms_m: noise.grip_rms_m,
+        head_residual_rms_m: noise.head_rms_m,
+        frames_used: frames.len(),
+        frames_before: frames.impact,
+        frames_after: frames.len() - 1 - frames.impact,
+        evaluations: report.number_of_evaluations,
+        convergence,
+    };
+    if !all_finite(&fit) {
+        return Err(not_converged(
+            "the fitted values at impact are not finite".into(),
+        ));
+    }
+    Ok(fit)
+}
+
+/// The frames of the window, times counted from the impact frame.
+struct Frames {
+    t_impact_s: f64,
+    tau_s: Vec<f64>,
+    grip: Vec<[f64; 2]>,
+    head: Vec<[f64; 2]>,
+    /// Index of the impact frame in these vectors.
+    impact: usize,
+}
+
+impl Frames {
+    /// Validates the recording and options and collects the frames within the window,
+    /// looking only at those (and their neighbours), so that the work does not grow with
+    /// the length of the recording.
+    fn select(motion: &InPlaneMotion<'_>, impact_index: usize, opts: &PendulumOptions) -> Result<Frames> {
+        let invalid = |field: &'static str, value: f64, reason: String| {
+            Err(SolverError::InvalidParameter {
+                field,
+                value,
+                reason,
+            })
+        };
+        let window = finite("window_s", opts.window_s)?;
+        if window <= 0.0 || window > MAX_PENDULUM_WINDOW_S {
+            return invalid(
+                "window_s",
+                window,
+                format!("must be greater than 0 and at most {MAX_PENDULUM_WINDOW_S} s"),
+            );
+        }
+        let n = motion.t_s.len();
+        for (field, len) in [
+            ("hands_m", motion.grip_m.len()),
+            ("head_m", motion.head_m.len()),
+        ] {
+            if len != n {
+                return invalid(
+                    field,
+                    len as f64,
+                    format!("has {len} frames but t_s has {n}"),
+                );
+            }
+        }
+        if impact_index >= n {
+            return invalid(
+                "impact_t_s",
+                impact_index as f64,
+                format!("the impact frame index must be below the {n} frames"),
+            );
+        }
+        let t = motion.t_s;
+        let t0 = finite("t_s", t[impact_index])?;
+        let reach = window * (1.0 + WINDOW_SLACK);
+        let mut first = impact_index;
+        while first > 0 && t0 - t[first - 1] <= reach {
+            first -= 1;
+        }
+        let mut last = impact_index;
+        while last + 1 < n && t[last + 1] - t0 <= reach {
+            last += 1;
+        }
+        // A NaN time or a decreasing one stops the walk above; look one frame further to
+        // report it instead of silently shortening the window.
+        let lo = first.saturating_sub(1);
+        let hi = (last + 1).min(n - 1);
+        for i in lo..=hi {
+            finite("t_s", t[i])?;
+            if i > lo && t[i] <= t[i - 1] {
+                return invalid(
+                    "t_s",
+                    t[i],
+                    format!("must increase: frame {i} is not later than frame {}", i - 1),
+                );
+            }
+        }
+        let count = last - first + 1;
+        if count > MAX_PENDULUM_FRAMES {
+            return Err(SolverError::LimitExceeded {
+                what: "frames in the pendulum fit's window",
+                limit: MAX_PENDULUM_FRAMES,
+                requested: count,
+            });
+        }
+        if count < MIN_PENDULUM_FRAMES {
+            return invalid(
+                "window_s",
+                window,
+                format!(
+                    "the window holds {count} frame(s) around the impact; the pendulum fit \
+                     needs at least {MIN_PENDULUM_FRAMES}: widen it or record faster"
+                ),
+            );
+        }
+        for (field, points) in [("hands_m", motion.grip_m), ("head_m", motion.head_m)] {
+            if let Some(i) = (first..=last).find(|&i| !points[i].iter().all(|c| c.is_finite())) {
+                return invalid(
+                    field,
+                    f64::NAN,
+                    format!("the point of frame {i} is missing or not finite"),
+                );
+            }
+        }
+        Ok(Frames {
+            t_impact_s: t0,
+            tau_s: t[first..=last].iter().map(|ti| ti - t0).collect(),
+            grip: motion.grip_m[first..=last].to_vec(),
+            head: motion.head_m[first..=last].to_vec(),
+            impact: impact_index - first,
+        })
+    }
+
+    fn len(&self) -> usize {
+        self.tau_s.len()
+    }
+}
+
+/// The model with the recording's lengths: `R1` = mean `|G|`, `R2` = mean `|H − G|`.
+fn measured_model(model: &Model, frames: &Frames) -> Result<Model> {
+    let n = frames.len() as f64;
+    let r1 = frames.grip.iter().map(|g| g[0].hypot(g[1])).sum::<f64>() / n;
+    let r2 = frames
+        .grip
+        .iter()
+        .zip(&frames.head)
+        .map(|(g, h)| (h[0] - g[0]).hypot(h[1] - g[1]))
+        .sum::<f64>()
+        / n;
+    Model::new(ModelParams {
+        arm_length_m: r1,
+        club_length_m: r2,
+        ..*model.params()
+    })
+    .map_err(|e| match e {
+        SolverError::InvalidParameter {
+            field,
+            value,
+            reason,
+        } => SolverError::InvalidParameter {
+            field,
+            value,
+            reason: format!("as measured over the pendulum fit's window, {reason}"),
+        },
+        other => other,
+    })
+}
+
+/// The unknowns `(θ, φ, θ̇, φ̇, Kθ, Kα)` at the impact frame.
+type Params = SMatrix<f64, 6, 1>;
+
+/// The starting point of the fit, and the scale of each unknown (for difference steps).
+struct Start {
+    p: Params,
+    scale: Params,
+    /// The larger angular speed, rad/s, which sets the integration step.
+    omega_rad_s: f64,
+}
+
+/// Angles unwrapped frame to frame, a quadratic in time fitted to each, and the couples that
+/// produce that motion at impact (§3, "Solved for the couples").
+fn initial_guess(model: &Model, frames: &Frames) -> Start {
+    let grip_angle = |i: usize| frames.grip[i];
+    let shaft = |i: usize| {
+        let (g, h) = (frames.grip[i], frames.head[i]);
+        [h[0] - g[0], h[1] - g[1]]
+    };
+    let theta = quadratic_fit(frames, unwrapped(frames, grip_angle));
+    let phi = quadratic_fit(frames, unwrapped(frames, shaft));
+    let (sin_theta, cos_theta) = theta[0].sin_cos();
+    let (sin_phi, cos_phi) = phi[0].sin_cos();
+    let (sin_alpha, cos_alpha) = (theta[0] - phi[0]).sin_cos();
+    let pose = Pose {
+        y_m: frames.head[frames.impact][1],
+        sin_theta,
+        cos_theta,
+        sin_phi,
+        cos_phi,
+        sin_alpha,
+        cos_alpha,
+    };
+    let motion = AngularMotion {
+        theta_dot_rad_s: theta[1],
+        phi_dot_rad_s: phi[1],
+        theta_ddot_rad_s2: theta[2],
+        phi_ddot_rad_s2: phi[2],
+    };
+    let k = couples_for(model, &pose, &motion);
+    let span = frames.tau_s[frames.len() - 1] - frames.tau_s[0];
+    let omega = theta[1].abs().max(phi[1].abs()).max(1.0 / span);
+    let couple_scale = k.k_theta_n_m.abs().max(k.k_alpha_n_m.abs()).max(1.0);
+    Start {
+        p: Params::from([
+            theta[0],
+            phi[0],
+            theta[1],
+            phi[1],
+            k.k_theta_n_m,
+            k.k_alpha_n_m,
+        ]),
+        scale: Params::from([1.0, 1.0, omega, omega, couple_scale, couple_scale]),
+        omega_rad_s: omega,
+    }
+}
+
+/// The direction angle of `v(i)` at every frame, continuous from frame to frame (each turn
+/// taken in `(−π, π]`), starting from its `atan2` at the impact frame.
+fn unwrapped(frames: &Frames, v: impl Fn(usize) -> [f64; 2]) -> Vec<f64> {
+    let turn = |a: [f64; 2], b: [f64; 2]| (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
+    let n = frames.len();
+    let mut angle = vec![0.0; n];
+    let i0 = frames.impact;
+    let v0 = v(i0);
+    angle[i0] = v0[1].atan2(v0[0]);
+    for i in i0 + 1..n {
+        angle[i] = angle[i - 1] + turn(v(i - 1), v(i));
+    }
+    for i in (0..i0).rev() {
+        angle[i] = angle[i + 1] - turn(v(i), v(i + 1));
+    }
+    angle
+}
+
+/// Least-squares `f(τ) ≈ c0 + c1 τ + ½ c2 τ²`, returned as `[c0, c1, c2]` (value, rate and
+/// acceleration at impact). Falls back to the impact frame's value at rest if the normal
+/// equations are singular (they are not for five distinct times).
+fn quadratic_fit(frames: &Frames, f: Vec<f64>) -> [f64; 3] {
+    let span = frames.tau_s[frames.len() - 1] - frames.tau_s[0];
+    let mut normal = Matrix3::zeros();
+    let mut rhs = Vector3::zeros();
+    for (tau, fi) in frames.tau_s.iter().zip(&f) {
+        let s = tau / span;
+        let basis = Vector3::new(1.0, s, 0.5 * s * s);
+        normal += basis * basis.transpose();
+        rhs += basis * *fi;
+    }
+    match normal.cholesky().map(|c| c.solve(&rhs)) {
+        Some(c) if c.iter().all(|x| x.is_finite()) => [c[0], c[1] / span, c[2] / (span * span)],
+        _ => [f[frames.impact], 0.0, 0.0],
+    }
+}
+
+/// The least-squares problem: residuals `G_model − G` and `H_model − H`, four per frame.
+struct Problem<'a> {
+    model: &'a Model,
+    frames: &'a Frames,
+    /// Integration steps for each frame interval `[τᵢ, τᵢ₊₁]`.
+    substeps: Vec<usize>,
+    p: Params,
+    /// The state `(θ, φ, θ̇, φ̇)` at each frame for the current `p`.
+    states: Vec<Vector4<f64>>,
+}
+
+/// The state with its sensitivities: column 0 is `(θ, φ, θ̇, φ̇)`, column `1 + j` its
+/// derivative with respect to unknown `j`.
+type Augmented = SMatrix<f64, 4, 7>;
+
+impl<'a> Problem<'a> {
+    fn new(model: &'a Model, frames: &'a Frames, start: &Start) -> Problem<'a> {
+        let substeps = frames
+            .tau_s
+            .windows(2)
+            .map(|w| {
+                let turn = (w[1] - w[0]) * start.omega_rad_s / STEP_ANGLE_RAD;
+                (turn.ceil() as usize).clamp(1, MAX_SUBSTEPS)
+            })
+            .collect();
+        let mut problem = Problem {
+            model,
+            frames,
+            substeps,
+            p: start.p,
+            states: Vec::with_capacity(frames.len()),
+        };
+        problem.integrate_states();
+        problem
+    }
+
+    fn couples(&self) -> Couples {
+        Couples {
+            k_theta_n_m: self.p[4],
+            k_alpha_n_m: self.p[5],
+        }
+    }
+
+    fn integrate_states(&mut self) {
+        let (model, k) = (self.model, self.couples());
+        let y0 = Vector4::new(self.p[0], self.p[1], self.p[2], self.p[3]);
+        let mut states = std::mem::take(&mut self.states);
+        self.propagate(y0, |y| rate(model, &k, y), &mut states);
+        self.states = states;
+    }
+
+    /// Integrates from the impact frame to every other frame, writing the state at each
+    /// frame into `out` in frame order.
+    fn propagate<T>(&self, x0: T, f: impl Fn(&T) -> T, out: &mut Vec<T>)
+    where
+        T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+    {
+        let (tau, i0) = (&self.frames.tau_s, self.frames.impact);
+        out.clear();
+        out.resize(tau.len(), x0);
+        let advance = |mut x: T, from: f64, to: f64, m: usize| {
+            let h = (to - from) / m as f64;
+            for _ in 0..m {
+                x = rk4_step(&f, x, h);
+            }
+            x
+        };
+        for i in i0..tau.len() - 1 {
+            out[i + 1] = advance(out[i], tau[i], tau[i + 1], self.substeps[i]);
+        }
+        for i in (1..=i0).rev() {
+            out[i - 1] = advance(out[i], tau[i], tau[i - 1], self.substeps[i - 1]);
+        }
+    }
+}
+
+/// One step of the classical fourth-order Runge–Kutta method.
+fn rk4_step<T>(f: &impl Fn(&T) -> T, x: T, h: f64) -> T
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    let k1 = f(&x);
+    let k2 = f(&(x + k1 * (0.5 * h)));
+    let k3 = f(&(x + k2 * (0.5 * h)));
+    let k4 = f(&(x + k3 * h));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+/// `d/dt (θ, φ, θ̇, φ̇)` under constant couples (§3).
+fn rate(model: &Model, k: &Couples, y: &Vector4<f64>) -> Vector4<f64> {
+    let (tdd, pdd) = accelerations(model, k, (y[0] - y[1]).sin_cos(), (y[2], y[3]));
+    Vector4::new(y[2], y[3], tdd, pdd)
+}
+
+/// `d/dt` of the state and of its sensitivities (the variational equations of §3's
+/// equations of motion).
+///
+/// With `M = [[A + Is, C cos α − Is], [C cos α − Is, B + Is]]`, `r = (Kθ − Kα − C sin α φ̇²,
+/// Kα + C sin α θ̇²)` and `a = (θ̈, φ̈) = M⁻¹ r`:
+/// `∂a/∂α = M⁻¹ (∂r/∂α − ∂M/∂α a)`, with `∂/∂θ = ∂/∂α = −∂/∂φ`; `∂a/∂θ̇ = M⁻¹ (0,
+/// 2 C sin α θ̇)`; `∂a/∂φ̇ = M⁻¹ (−2 C sin α φ̇, 0)`; `∂a/∂Kθ = M⁻¹ (1, 0)`; `∂a/∂Kα =
+/// M⁻¹ (−1, 1)`.
+fn rate_augmented(model: &Model, k: &Couples, x: &Augmented) -> Augmented {
+    let y = Vector4::new(x[(0, 0)], x[(1, 0)], x[(2, 0)], x[(3, 0)]);
+    let (sin_alpha, cos_alpha) = (y[0] - y[1]).sin_cos();
+    let (tdd, pdd) = accelerations(model, k, (sin_alpha, cos_alpha), (y[2], y[3]));
+    let (a, b, c) = (model.a_kg_m2(), model.b_kg_m2(), model.c_kg_m2());
+    let is = model.params().squaring_inertia_kg_m2;
+    let (m11, m12, m22) = (a + is, c * cos_alpha - is, b + is);
+    let det = m11 * m22 - m12 * m12;
+    // M⁻¹ v
+    let solve = |v0: f64, v1: f64| ((m22 * v0 - m12 * v1) / det, (m11 * v1 - m12 * v0) / det);
+    let (cs, cc) = (c * sin_alpha, c * cos_alpha);
+    let d_alpha = solve(
+        -cc * y[3] * y[3] + cs * pdd,
+        cc * y[2] * y[2] + cs * tdd,
+    );
+    let d_theta_dot = solve(0.0, 2.0 * cs * y[2]);
+    let d_phi_dot = solve(-2.0 * cs * y[3], 0.0);
+    let d_k_theta = solve(1.0, 0.0);
+    let d_k_alpha = solve(-1.0, 1.0);
+    // ∂a/∂(θ, φ, θ̇, φ̇), rows θ̈ and φ̈
+    let jac = [
+        [d_alpha.0, -d_alpha.0, d_theta_dot.0, d_phi_dot.0],
+        [d_alpha.1, -d_alpha.1, d_theta_dot.1, d_phi_dot.1],
+    ];
+    let mut out = Augmented::zeros();
+    out[(0, 0)] = y[2];
+    out[(1, 0)] = y[3];
+    out[(2, 0)] = tdd;
+    out[(3, 0)] = pdd;
+    for j in 1..7 {
+        out[(0, j)] = x[(2, j)];
+        out[(1, j)] = x[(3, j)];
+        for (row, d) in jac.iter().enumerate() {
+            out[(2 + row, j)] = (0..4).map(|l| d[l] * x[(l, j)]).sum::<f64>();
+        }
+    }
+    out[(2, 5)] += d_k_theta.0;
+    out[(3, 5)] += d_k_theta.1;
+    out[(2, 6)] += d_k_alpha.0;
+    out[(3, 6)] += d_k_alpha.1;
+    out
+}
+
+/// The grip and the head for the state `y`, with the lengths of `model`.
+fn positions(model: &Model, y: &Vector4<f64>) -> ([f64; 2], [f64; 2]) {
+    let p = model.params();
+    let (st, ct) = y[0].sin_cos();
+    let (sp, cp) = y[1].sin_cos();
+    let grip = [p.arm_length_m * ct, p.arm_length_m * st];
+    (grip, [grip[0] + p.club_length_m * cp, grip[1] + p.club_length_m * sp])
+}
+
+impl LeastSquaresProblem<f64, Dyn, U6> for Problem<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, U6>;
+    type ParameterStorage = Owned<f64, U6>;
+
+    fn set_params(&mut self, p: &Params) {
+        self.p.copy_from(p);
+        self.integrate_states();
+    }
+
+    fn params(&self) -> Params {
+        self.p
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        let n = self.frames.len();
+        let mut r = DVector::zeros(4 * n);
+        for (i, y) in self.states.iter().enumerate() {
+            let (g, h) = positions(self.model, y);
+            let (gd, hd) = (self.frames.grip[i], self.frames.head[i]);
+            r[4 * i] = g[0] - gd[0];
+            r[4 * i + 1] = g[1] - gd[1];
+            r[4 * i + 2] = h[0] - hd[0];
+            r[4 * i + 3] = h[1] - hd[1];
+        }
+        r.iter().all(|x| x.is_finite()).then_some(r)
+    }
+
+    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U6>> {
+        let (model, k) = (self.model, self.couples());
+        let mut x0 = Augmented::zeros();
+        for i in 0..4 {
+            x0[(i, 0)] = self.p[i];
+            x0[(i, 1 + i)] = 1.0;
+        }
+        let mut states = Vec::with_capacity(self.frames.len());
+        self.propagate(x0, |x| rate_augmented(model, &k, x), &mut states);
+        let (r1, r2) = (
+            model.params().arm_length_m,
+            model.params().club_length_m,
+        );
+        let n = self.frames.len();
+        let mut jac = OMatrix::<f64, Dyn, U6>::zeros(4 * n);
+        for (i, x) in states.iter().enumerate() {
+            let (st, ct) = x[(0, 0)].sin_cos();
+            let (sp, cp) = x[(1, 0)].sin_cos();
+            for j in 0..6 {
+                let (dt, dp) = (x[(0, 1 + j)], x[(1, 1 + j)]);
+                let dg = [-r1 * st * dt, r1 * ct * dt];
+                jac[(4 * i, j)] = dg[0];
+                jac[(4 * i + 1, j)] = dg[1];
+                jac[(4 * i + 2, j)] = dg[0] - r2 * sp * dp;
+                jac[(4 * i + 3, j)] = dg[1] + r2 * cp * dp;
+            }
+        }
+        jac.iter().all(|x| x.is_finite()).then_some(jac)
+    }
+}
+
+/// The recording's noise, read off the residuals.
+struct Noise {
+    rms_m: f64,
+    grip_rms_m: f64,
+    head_rms_m: f64,
+    /// Variance per coordinate of the grip's and of the head's errors, m².
+    grip_var_m2: f64,
+    head_var_m2: f64,
+}
+
+/// Unknowns fitted: the six of the pendulum and the two lengths.
+const FITTED: usize = 8;
+
+impl Noise {
+    fn from_residuals(r: &DVector<f64>) -> Noise {
+        let n = r.len() / 4;
+        let (mut grip, mut head) = (0.0, 0.0);
+        for i in 0..n {
+            grip += r[4 * i].powi(2) + r[4 * i + 1].powi(2);
+            head += r[4 * i + 2].powi(2) + r[4 * i + 3].powi(2);
+        }
+        // The degrees of freedom of each marker: its 2n coordinates less half the unknowns.
+        let dof = (2 * n) as f64 - FITTED as f64 / 2.0;
+        Noise {
+            rms_m: ((grip + head) / (4 * n) as f64).sqrt(),
+            grip_rms_m: (grip / (2 * n) as f64).sqrt(),
+            head_rms_m: (head / (2 * n) as f64).sqrt(),
+            grip_var_m2: grip / dof,
+            head_var_m2: head / dof,
+        }
+    }
+}
+
+/// The unknowns' covariance, `(JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹` with `W` the markers' variances.
+fn covariance(jac: &OMatrix<f64, Dyn, U6>, noise: &Noise) -> Option<Matrix6<f64>> {
+    let jtj: Matrix6<f64> = jac.transpose() * jac;
+    // Scaled to unit diagonal first: the unknowns' units differ by orders of magnitude.
+    let d = jtj.diagonal().map(|x| if x > 0.0 { 1.0 / x.sqrt() } else { 0.0 });
+    if d.iter().any(|x| *x == 0.0 || !x.is_finite()) {
+        return None;
+    }
+    let scaled = Matrix6::from_fn(|i, j| jtj[(i, j)] * d[i] * d[j]);
+    let inv_scaled = scaled.cholesky()?.inverse();
+    let inv = Matrix6::from_fn(|i, j| inv_scaled[(i, j)] * d[i] * d[j]);
+    let mut weighted = DMatrix::zeros(jac.nrows(), 6);
+    for i in 0..jac.nrows() {
+        let var = if i % 4 < 2 {
+            noise.grip_var_m2
+        } else {
+            noise.head_var_m2
+        };
+        for j in 0..6 {
+            weighted[(i, j)] = jac[(i, j)] * var;
+        }
+    }
+    let meat: Matrix6<f64> = Matrix6::from_iterator((jac.transpose() * weighted).iter().copied());
+    let cov = inv * meat * inv;
+    cov.iter().all(|x| x.is_finite()).then_some(cov)
+}
+
+/// The values at impact that follow from the unknowns in closed form (§2–4, §8).
+struct ImpactValues {
+    theta_ddot_rad_s2: f64,
+    phi_ddot_rad_s2: f64,
+    /// Position, velocity, acceleration.
+    grip: [[f64; 2]; 3],
+    head: [[f64; 2]; 3],
+    force_x_n: f64,
+    force_y_n: f64,
+    force_n: f64,
+    moment_of_force_n_m: f64,
+    club_torque_n_m: f64,
+    club_speed_m_s: f64,
+    radius_of_curvature_m: f64,
+}
+
+impl ImpactValues {
+    fn at(model: &Model, p: &Params) -> ImpactValues {
+        let mp = model.params();
+        let k = Couples {
+            k_theta_n_m: p[4],
+            k_alpha_n_m: p[5],
+        };
+        let (theta, phi, td, pd) = (p[0], p[1], p[2], p[3]);
+        let (sin_alpha, cos_alpha) = (theta - phi).sin_cos();
+        let (tdd, pdd) = accelerations(model, &k, (sin_alpha, cos_alpha), (td, pd));
+        let (st, ct) = theta.sin_cos();
+        let (sp, cp) = phi.sin_cos();
+        let (r1, r2) = (mp.arm_length_m, mp.club_length_m);
+        // A point at distance `r` along a unit vector at angle `(s, c)` turning at `w`, `dw`.
+        let arm = |r: f64, (s, c): (f64, f64), w: f64, dw: f64| {
+            [
+                [r * c, r * s],
+                [-r * s * w, r * c * w],
+                [-r * (s * dw + c * w * w), r * (c * dw - s * w * w)],
+            ]
+        };
+        let grip = arm(r1, (st, ct), td, tdd);
+        let club = arm(r2, (sp, cp), pd, pdd);
+        let head: [[f64; 2]; 3] =
+            std::array::from_fn(|i| [grip[i][0] + club[i][0], grip[i][1] + club[i][1]]);
+        let pose = Pose {
+            y_m: head[0][1],
+            sin_theta: st,
+            cos_theta: ct,
+            sin_phi: sp,
+            cos_phi: cp,
+            sin_alpha,
+            cos_alpha,
+        };
+        let motion = AngularMotion {
+            theta_dot_rad_s: td,
+            phi_dot_rad_s: pd,
+            theta_ddot_rad_s2: tdd,
+            phi_ddot_rad_s2: pdd,
+        };
+        let f = club_force(model, &pose, &motion); // eqs. 52–55
+        let [_, v, a] = head;
+        let speed = v[0].hypot(v[1]);
+        let cross = (v[0] * a[1] - v[1] * a[0]).abs();
+        ImpactValues {
+            theta_ddot_rad_s2: tdd,
+            phi_ddot_rad_s2: pdd,
+            grip,
+            head,
+            force_x_n: f.x_n,
+            force_y_n: f.y_n,
+            force_n: f.magnitude_n(),
+            moment_of_force_n_m: moment_of_force_n_m(model, (sp, cp), &f),
+            club_torque_n_m: mp.club_inertia_cm_kg_m2 * pdd,
+            club_speed_m_s: speed,
+            // §8: R_c = |Ḣ|³ / |Ḣ × Ḧ|
+            radius_of_curvature_m: if cross > 0.0 {
+                speed.powi(3) / cross
+            } else {
+                f64::INFINITY
+            },
+        }
+    }
+
+    /// The values that get a standard error, in [`PendulumUncertainty`]'s order.
+    fn uncertain(&self, p: &Params) -> [f64; 10] {
+        [
+            self.force_n,
+            self.moment_of_force_n_m,
+            p[5],
+            p[4],
+            self.club_torque_n_m,
+            self.club_torque_n_m - self.moment_of_force_n_m,
+            self.theta_ddot_rad_s2,
+            self.phi_ddot_rad_s2,
+            self.club_speed_m_s,
+            self.radius_of_curvature_m,
+        ]
+    }
+}
+
+/// One standard error of each value, by the delta method: `sqrt(gᵀ Σ g)` with `g` the
+/// value's gradient, by central differences at steps `1e-6` of each unknown's scale.
+fn uncertainty(model: &Model, p: &Params, cov: &Matrix6<f64>, scale: &Params) -> PendulumUncertainty {
+    let mut grad = [[0.0; 6]; 10];
+    for j in 0..6 {
+        let h = 1e-6 * scale[j];
+        let (mut up, mut down) = (*p, *p);
+        up[j] += h;
+        down[j] -= h;
+        let hi = ImpactValues::at(model, &up).uncertain(&up);
+        let lo = ImpactValues::at(model, &down).uncertain(&down);
+        for (g, (a, b)) in grad.iter_mut().zip(hi.iter().zip(&lo)) {
+            g[j] = (a - b) / (2.0 * h);
+        }
+    }
+    let se: [f64; 10] = std::array::from_fn(|i| {
+        let g = SMatrix::<f64, 6, 1>::from(grad[i]);
+        (g.transpose() * cov * g)[0].max(0.0).sqrt()
+    });
+    PendulumUncertainty {
+        force_n: se[0],
+        moment_of_force_n_m: se[1],
+        k_alpha_n_m: se[2],
+        k_theta_n_m: se[3],
+        club_torque_n_m: se[4],
+        club_couple_n_m: se[5],
+        theta_ddot_rad_s2: se[6],
+        phi_ddot_rad_s2: se[7],
+        club_speed_m_s: se[8],
+        radius_of_curvature_m: se[9],
+    }
+}
+
+/// Whether every value of the fit is finite (the radius of curvature may be infinite: a
+/// straight path).
+fn all_finite(f: &PendulumFit) -> bool {
+    let u = &f.uncertainty;
+    let scalars = [
+        f.arm_length_m,
+        f.club_length_m,
+        f.theta_rad,
+        f.phi_rad,
+        f.theta_dot_rad_s,
+        f.phi_dot_rad_s,
+        f.theta_ddot_rad_s2,
+        f.phi_ddot_rad_s2,
+        f.k_theta_n_m,
+        f.k_alpha_n_m,
+        f.force_x_n,
+        f.force_y_n,
+        f.force_n,
+        f.moment_of_force_n_m,
+        f.club_torque_n_m,
+        f.club_couple_n_m,
+        f.club_speed_m_s,
+        f.residual_rms_m,
+        u.force_n,
+        u.moment_of_force_n_m,
+        u.k_alpha_n_m,
+        u.k_theta_n_m,
+        u.club_torque_n_m,
+        u.club_couple_n_m,
+        u.theta_ddot_rad_s2,
+        u.phi_ddot_rad_s2,
+        u.club_speed_m_s,
+    ];
+    let vectors = [
+        f.grip_m,
+        f.grip_velocity_m_s,
+        f.grip_acceleration_m_s2,
+        f.head_m,
+        f.head_velocity_m_s,
+        f.head_acceleration_m_s2,
+    ];
+    scalars.iter().chain(vectors.iter().flatten()).all(|x| x.is_finite())
+        && !f.radius_of_curvature_m.is_nan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A recording of the paper's swing, cut at impact, from a plain RK4 at fine steps.
+    fn frames() -> Frames {
+        let tau_s: Vec<f64> = (0..=20).map(|i| -0.02 + 0.001 * i as f64).collect();
+        let n = tau_s.len();
+        Frames {
+            t_impact_s: 0.0,
+            tau_s,
+            grip: vec![[0.7, 0.1]; n],
+            head: vec![[1.7, 0.1]; n],
+            impact: n - 1,
+        }
+    }
+
+    /// The variational equations against central differences of the plain integration.
+    #[test]
+    fn jacobian_matches_differences_of_the_residuals() {
+        let model = Model::paper();
+        let frames = frames();
+        let start = Start {
+            p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0]),
+            scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0]),
+            omega_rad_s: 45.0,
+        };
+        let mut problem = Problem::new(&model, &frames, &start);
+        let jac = problem.jacobian().unwrap();
+        for j in 0..6 {
+            let h = 1e-6 * start.scale[j];
+            let mut up = start.p;
+            up[j] += h;
+            problem.set_params(&up);
+            let r_up = problem.residuals().unwrap();
+            let mut down = start.p;
+            down[j] -= h;
+            problem.set_params(&down);
+            let r_down = problem.residuals().unwrap();
+            for i in 0..r_up.len() {
+                let numeric = (r_up[i] - r_down[i]) / (2.0 * h);
+                let tol = 1e-6 * jac.column(j).amax().max(1e-12);
+                assert!(
+                    (numeric - jac[(i, j)]).abs() <= tol,
+                    "row {i}, column {j}: {numeric} vs {}",
+                    jac[(i, j)]
+                );
+            }
+        }
+    }
+}
