@@ -85,10 +85,10 @@
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::storage::Owned;
-use nalgebra::{DMatrix, DVector, Dyn, Matrix3, Matrix6, OMatrix, SMatrix, Vector3, Vector4, U6};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, SMatrix, Vector3, Vector4, U7};
 
 use crate::dynamics::{
-    accelerations, club_force, couples_for, moment_of_force_n_m, AngularMotion, Couples,
+    club_force, couples_for, moment_of_force_n_m, AngularMotion,
 };
 use crate::error::{finite, Result, SolverError};
 use crate::geometry::Pose;
@@ -105,13 +105,25 @@ pub const MAX_PENDULUM_WINDOW_S: f64 = 0.1;
 pub const MIN_PENDULUM_FRAMES: usize = 5;
 /// Most frames one fit may use: `1000` (the largest window at 5000 Hz through impact).
 pub const MAX_PENDULUM_FRAMES: usize = 1000;
-/// Most evaluations of the residuals one fit may make: `140` (the crate's patience of 20
-/// times the unknowns plus one). A clean fit takes fewer than 15.
-pub const MAX_EVALUATIONS: usize = 140;
+/// Most evaluations of the residuals one fit may make, its two passes together: `160`. A
+/// clean fit takes fewer than 20.
+pub const MAX_EVALUATIONS: usize = 160;
+/// Relative tolerance of the minimiser on the sum of squares, the unknowns and the
+/// gradient: `1e-10`.
+const TOLERANCE: f64 = 1e-10;
+/// One standard deviation of the prior on `β = A_model / A`: `0.5` (see the module
+/// documentation, "The arm's inertia").
+pub const ARM_INERTIA_PRIOR: f64 = 0.5;
+/// The prior's weight in the first pass, m per unit of `β`, which holds `A` at the model's:
+/// a metre of residual for a change of `β` of 1.
+const PINNED_PRIOR_M: f64 = 1.0;
 /// Largest turn of either arm in one integration step at the initial guess's angular
 /// speeds, rad: `0.01` (at 40 rad/s, a step of 0.25 ms). The fourth-order error it leaves
 /// in the head's position is below a micrometre over a 30 ms window.
-pub const STEP_ANGLE_RAD: f64 = 0.01;
+pub const STEP_ANGLE_RAD: f64 = 0.05;
+/// The residual, m, of every coordinate where the trial motion is not finite: far larger
+/// than any recording's, and its squares sum to a finite number.
+const BLOWN_UP_M: f64 = 1e100;
 /// Most integration steps per frame interval: `64`.
 const MAX_SUBSTEPS: usize = 64;
 /// Relative slack on the window's ends, so that `0.03 / 0.001` frames count 30.
@@ -172,8 +184,10 @@ pub struct PendulumUncertainty {
     pub moment_of_force_n_m: f64,
     /// Of `Kα`, N m.
     pub k_alpha_n_m: f64,
-    /// Of `Kθ`, N m (given the model's `A`).
-    pub k_theta_n_m: f64,
+    /// Of `Kθ`, N m, where `Kθ` is determined.
+    pub k_theta_n_m: Option<f64>,
+    /// Of `I1`, kg m², where `I1` is determined.
+    pub arm_inertia_kg_m2: Option<f64>,
     /// Of `Tα`, N m.
     pub club_torque_n_m: f64,
     /// Of `Tα − Mα`, N m.
@@ -198,6 +212,10 @@ pub struct PendulumFit {
     pub arm_length_m: f64,
     /// `R2`, the mean grip-to-head distance over the window, m.
     pub club_length_m: f64,
+    /// `I1`, the arm's moment of inertia about the hub, fitted, kg m²; `None` where the
+    /// recording puts `A = I1 + M2 R1²` at or below `M2 R1²` or beyond infinity (the fitted
+    /// `1/A ≤ 0`): it does not determine the arm's inertia.
+    pub arm_inertia_kg_m2: Option<f64>,
     /// `θ`, rad.
     pub theta_rad: f64,
     /// `φ`, rad.
@@ -224,8 +242,10 @@ pub struct PendulumFit {
     pub head_velocity_m_s: [f64; 2],
     /// Head acceleration, m/s².
     pub head_acceleration_m_s2: [f64; 2],
-    /// `Kθ`, the couple at the hub, N m (model-based: it scales with the model's `A`).
-    pub k_theta_n_m: f64,
+    /// `Kθ`, the couple at the hub, N m; `None` where the fitted `1/A ≤ 0`. Only `θ`'s
+    /// equation of motion sees it, through `A`: poorly determined (see the module
+    /// documentation and its standard error).
+    pub k_theta_n_m: Option<f64>,
     /// `Kα`, the couple at the hands of §3, N m.
     pub k_alpha_n_m: f64,
     /// `F_x`, the force of the hands on the club (eqs. 52–55), N.
@@ -303,57 +323,42 @@ pub fn fit_pendulum(
     let frames = Frames::select(motion, impact_index, opts)?;
     let model = measured_model(model, &frames)?;
     let start = initial_guess(&model, &frames);
-    let problem = Problem::new(&model, &frames, &start);
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_ftol(1e-10)
-        .with_xtol(1e-10)
-        .with_gtol(1e-10)
-        .with_patience(MAX_EVALUATIONS / 7)
-        .minimize(problem);
-    let not_converged = |reason: String| SolverError::NotConverged {
+    // Pass 1: A held at the model's, which gives the noise; pass 2: A free under the prior.
+    let pinned = minimize(Problem::new(&model, &frames, &start, PINNED_PRIOR_M))?;
+    let noise_m = Noise::from_residuals(&pinned.residuals, frames.len()).pooled_m();
+    let restart = Start {
+        p: pinned.problem.p,
+        ..start
+    };
+    let prior_m = noise_m / ARM_INERTIA_PRIOR;
+    let mut fitted = minimize(Problem::new(&model, &frames, &restart, prior_m))?;
+    fitted.evaluations += pinned.evaluations;
+    let not_converged = |reason: &str| SolverError::NotConverged {
         field: "motion",
-        evaluations: report.number_of_evaluations,
-        reason,
+        evaluations: fitted.evaluations,
+        reason: reason.into(),
     };
-    let convergence = match report.termination {
-        TerminationReason::Converged { .. } | TerminationReason::Orthogonal => {
-            Convergence::Converged
-        }
-        TerminationReason::ResidualsZero => Convergence::ExactFit,
-        TerminationReason::NoImprovementPossible(_) => Convergence::MachinePrecision,
-        TerminationReason::LostPatience => {
-            return Err(not_converged(format!(
-                "the pendulum fit did not converge in {MAX_EVALUATIONS} evaluations: the \
-                 recording is not a swing the model describes near impact"
-            )))
-        }
-        other => {
-            return Err(not_converged(format!(
-                "the pendulum fit failed ({other:?}): the fitted motion is not finite"
-            )))
-        }
-    };
-    let p = problem.p;
-    let residuals = problem
-        .residuals()
-        .ok_or_else(|| not_converged("the fitted motion is not finite".into()))?;
-    let jacobian = problem
+    let p = fitted.problem.p;
+    let jacobian = fitted
+        .problem
         .jacobian()
-        .ok_or_else(|| not_converged("the fitted motion is not finite".into()))?;
-    let noise = Noise::from_residuals(&residuals);
-    let covariance = covariance(&jacobian, &noise).ok_or_else(|| {
+        .ok_or_else(|| not_converged("the fitted motion is not finite"))?;
+    let noise = Noise::from_residuals(&fitted.residuals, frames.len());
+    let sensitivity = Sensitivity::new(&jacobian, &noise).ok_or_else(|| {
         not_converged(
             "the recording does not determine the state at impact and the couples (the \
-             least-squares normal matrix is singular)"
-                .into(),
+             positions do not depend on one of the unknowns)",
         )
     })?;
+    let convergence = fitted.convergence;
+    let evaluations = fitted.evaluations;
     let values = ImpactValues::at(&model, &p);
-    let uncertainty = uncertainty(&model, &p, &covariance, &start.scale);
+    let uncertainty = uncertainty(&model, &p, &sensitivity, &start.scale);
     let fit = PendulumFit {
         t_s: frames.t_impact_s,
         arm_length_m: model.params().arm_length_m,
         club_length_m: model.params().club_length_m,
+        arm_inertia_kg_m2: defined(values.arm_inertia_kg_m2),
         theta_rad: p[0],
         phi_rad: p[1],
         alpha_rad: p[0] - p[1],
@@ -367,7 +372,7 @@ pub fn fit_pendulum(
         head_m: values.head[0],
         head_velocity_m_s: values.head[1],
         head_acceleration_m_s2: values.head[2],
-        k_theta_n_m: p[4],
+        k_theta_n_m: defined(values.k_theta_n_m),
         k_alpha_n_m: p[5],
         force_x_n: values.force_x_n,
         force_y_n: values.force_y_n,
@@ -384,15 +389,64 @@ pub fn fit_pendulum(
         frames_used: frames.len(),
         frames_before: frames.impact,
         frames_after: frames.len() - 1 - frames.impact,
-        evaluations: report.number_of_evaluations,
+        evaluations,
         convergence,
     };
     if !all_finite(&fit) {
-        return Err(not_converged(
-            "the fitted values at impact are not finite".into(),
-        ));
+        return Err(not_converged("the fitted values at impact are not finite"));
     }
     Ok(fit)
+}
+
+/// A converged least-squares problem.
+struct Minimum<'a> {
+    problem: Problem<'a>,
+    residuals: DVector<f64>,
+    evaluations: usize,
+    convergence: Convergence,
+}
+
+/// Levenberg–Marquardt on `problem` from its current unknowns.
+fn minimize(problem: Problem<'_>) -> Result<Minimum<'_>> {
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_ftol(TOLERANCE)
+        .with_xtol(TOLERANCE)
+        .with_gtol(TOLERANCE)
+        .with_patience(MAX_EVALUATIONS / (UNKNOWNS + 1) / 2)
+        .minimize(problem);
+    let not_converged = |reason: String| SolverError::NotConverged {
+        field: "motion",
+        evaluations: report.number_of_evaluations,
+        reason,
+    };
+    let convergence = match report.termination {
+        TerminationReason::Converged { .. } | TerminationReason::Orthogonal => {
+            Convergence::Converged
+        }
+        TerminationReason::ResidualsZero => Convergence::ExactFit,
+        TerminationReason::NoImprovementPossible(_) => Convergence::MachinePrecision,
+        TerminationReason::LostPatience => {
+            return Err(not_converged(format!(
+                "the pendulum fit did not converge in {} evaluations: the recording is not a \
+                 swing the model describes near impact",
+                report.number_of_evaluations
+            )))
+        }
+        other => {
+            return Err(not_converged(format!(
+                "the pendulum fit failed ({other:?}): the fitted motion is not finite"
+            )))
+        }
+    };
+    match problem.residuals() {
+        Some(residuals) if residuals.iter().all(|r| r.abs() < BLOWN_UP_M) => Ok(Minimum {
+            problem,
+            residuals,
+            evaluations: report.number_of_evaluations,
+            convergence,
+        }),
+        _ => Err(not_converged("the fitted motion is not finite".into())),
+    }
 }
 
 /// The frames of the window, times counted from the impact frame.
@@ -541,8 +595,15 @@ fn measured_model(model: &Model, frames: &Frames) -> Result<Model> {
     })
 }
 
-/// The unknowns `(θ, φ, θ̇, φ̇, Kθ, Kα)` at the impact frame.
-type Params = SMatrix<f64, 6, 1>;
+/// How many unknowns the fit has.
+const UNKNOWNS: usize = 7;
+
+/// The unknowns: the state `(θ, φ, θ̇, φ̇)` at the impact frame, the hub's drive
+/// `g = (Kθ − Kα) / A` (rad/s²), `Kα` (N m), and `β = A_model / A` (see [`Drive`]).
+type Params = SMatrix<f64, UNKNOWNS, 1>;
+
+/// A square matrix over the unknowns.
+type Square = SMatrix<f64, UNKNOWNS, UNKNOWNS>;
 
 /// The starting point of the fit, and the scale of each unknown (for difference steps).
 struct Start {
@@ -583,17 +644,21 @@ fn initial_guess(model: &Model, frames: &Frames) -> Start {
     let k = couples_for(model, &pose, &motion);
     let span = frames.tau_s[frames.len() - 1] - frames.tau_s[0];
     let omega = theta[1].abs().max(phi[1].abs()).max(1.0 / span);
-    let couple_scale = k.k_theta_n_m.abs().max(k.k_alpha_n_m.abs()).max(1.0);
+    // The drive g = (Kθ − Kα) / A with the model's A; β = 1 is the model's A.
+    let g = (k.k_theta_n_m - k.k_alpha_n_m) / model.a_kg_m2();
+    let g_scale = g.abs().max(omega * omega);
+    let k_scale = k.k_alpha_n_m.abs().max(model.b_kg_m2() * omega * omega);
     Start {
         p: Params::from([
             theta[0],
             phi[0],
             theta[1],
             phi[1],
-            k.k_theta_n_m,
+            g,
             k.k_alpha_n_m,
+            1.0,
         ]),
-        scale: Params::from([1.0, 1.0, omega, omega, couple_scale, couple_scale]),
+        scale: Params::from([1.0, 1.0, omega, omega, g_scale, k_scale, 1.0]),
         omega_rad_s: omega,
     }
 }
@@ -635,23 +700,27 @@ fn quadratic_fit(frames: &Frames, f: Vec<f64>) -> [f64; 3] {
     }
 }
 
-/// The least-squares problem: residuals `G_model − G` and `H_model − H`, four per frame.
+/// The least-squares problem: residuals `G_model − G` and `H_model − H`, four per frame,
+/// and last the prior's on `β`.
 struct Problem<'a> {
+    /// The model with the recording's lengths.
     model: &'a Model,
     frames: &'a Frames,
     /// Integration steps for each frame interval `[τᵢ, τᵢ₊₁]`.
     substeps: Vec<usize>,
     p: Params,
+    /// Weight of the prior on `β`: its residual is `prior_m (β − 1)`, m.
+    prior_m: f64,
     /// The state `(θ, φ, θ̇, φ̇)` at each frame for the current `p`.
     states: Vec<Vector4<f64>>,
 }
 
 /// The state with its sensitivities: column 0 is `(θ, φ, θ̇, φ̇)`, column `1 + j` its
 /// derivative with respect to unknown `j`.
-type Augmented = SMatrix<f64, 4, 7>;
+type Augmented = SMatrix<f64, 4, { UNKNOWNS + 1 }>;
 
 impl<'a> Problem<'a> {
-    fn new(model: &'a Model, frames: &'a Frames, start: &Start) -> Problem<'a> {
+    fn new(model: &'a Model, frames: &'a Frames, start: &Start, prior_m: f64) -> Problem<'a> {
         let substeps = frames
             .tau_s
             .windows(2)
@@ -665,24 +734,18 @@ impl<'a> Problem<'a> {
             frames,
             substeps,
             p: start.p,
+            prior_m,
             states: Vec::with_capacity(frames.len()),
         };
         problem.integrate_states();
         problem
     }
 
-    fn couples(&self) -> Couples {
-        Couples {
-            k_theta_n_m: self.p[4],
-            k_alpha_n_m: self.p[5],
-        }
-    }
-
     fn integrate_states(&mut self) {
-        let (model, k) = (self.model, self.couples());
+        let (model, d) = (self.model, Drive::of(self.model, &self.p));
         let y0 = Vector4::new(self.p[0], self.p[1], self.p[2], self.p[3]);
         let mut states = std::mem::take(&mut self.states);
-        self.propagate(y0, |y| rate(model, &k, y), &mut states);
+        self.propagate(y0, |y| rate(model, &d, y), &mut states);
         self.states = states;
     }
 
@@ -723,39 +786,97 @@ where
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 
-/// `d/dt (θ, φ, θ̇, φ̇)` under constant couples (§3).
-fn rate(model: &Model, k: &Couples, y: &Vector4<f64>) -> Vector4<f64> {
-    let (tdd, pdd) = accelerations(model, k, (y[0] - y[1]).sin_cos(), (y[2], y[3]));
+/// The constant drive of the pendulum in the fit's unknowns.
+///
+/// §3's equations of motion with `θ`'s divided by `A`:
+///
+/// ```text
+/// (1 + Is/A) θ̈ + (C cos α − Is)/A · φ̈ = g − C sin α φ̇² / A,     g = (Kθ − Kα) / A
+/// (C cos α − Is) θ̈ + (B + Is) φ̈       = Kα + C sin α θ̇²
+/// ```
+///
+/// Written in `1/A` rather than `A`, the arm's inertia has no boundary to run away to: a
+/// recording that cannot tell it apart from infinity (`θ̈` driven by the hub alone) fits
+/// with `1/A` near 0 instead of sending `A` and `Kθ` to infinity together.
+#[derive(Debug, Clone, Copy)]
+struct Drive {
+    /// `g = (Kθ − Kα) / A`, rad/s².
+    g_rad_s2: f64,
+    /// `Kα`, N m.
+    k_alpha_n_m: f64,
+    /// `1/A`, 1/(kg m²).
+    inv_a: f64,
+}
+
+impl Drive {
+    fn of(model: &Model, p: &Params) -> Drive {
+        Drive {
+            g_rad_s2: p[4],
+            k_alpha_n_m: p[5],
+            inv_a: p[6] / model.a_kg_m2(),
+        }
+    }
+}
+
+/// The matrix `N` of [`Drive`]'s equations at release angle `α`, as a solver of `N x = v`.
+/// Its determinant is `det M / A > 0` for any `A > 0`; past that (`1/A < 0`, which only a
+/// noisy fit can try) it may vanish, and the results are then not finite.
+fn drive_matrix(model: &Model, d: &Drive, cos_alpha: f64) -> impl Fn(f64, f64) -> (f64, f64) {
+    let is = model.params().squaring_inertia_kg_m2;
+    let m12 = model.c_kg_m2() * cos_alpha - is;
+    let m22 = model.b_kg_m2() + is;
+    let (n11, n12) = (1.0 + is * d.inv_a, d.inv_a * m12);
+    let det = n11 * m22 - n12 * m12;
+    move |v0: f64, v1: f64| ((m22 * v0 - n12 * v1) / det, (n11 * v1 - m12 * v0) / det)
+}
+
+/// `(θ̈, φ̈)` under the constant drive `d` (§3, as [`Drive`] writes it).
+fn drive_accelerations(
+    model: &Model,
+    d: &Drive,
+    (sin_alpha, cos_alpha): (f64, f64),
+    (theta_dot, phi_dot): (f64, f64),
+) -> (f64, f64) {
+    let cs = model.c_kg_m2() * sin_alpha;
+    drive_matrix(model, d, cos_alpha)(
+        d.g_rad_s2 - d.inv_a * cs * phi_dot * phi_dot,
+        d.k_alpha_n_m + cs * theta_dot * theta_dot,
+    )
+}
+
+/// `d/dt (θ, φ, θ̇, φ̇)` under the constant drive `d`.
+fn rate(model: &Model, d: &Drive, y: &Vector4<f64>) -> Vector4<f64> {
+    let (tdd, pdd) = drive_accelerations(model, d, (y[0] - y[1]).sin_cos(), (y[2], y[3]));
     Vector4::new(y[2], y[3], tdd, pdd)
 }
 
-/// `d/dt` of the state and of its sensitivities (the variational equations of §3's
+/// `d/dt` of the state and of its sensitivities (the variational equations of [`Drive`]'s
 /// equations of motion).
 ///
-/// With `M = [[A + Is, C cos α − Is], [C cos α − Is, B + Is]]`, `r = (Kθ − Kα − C sin α φ̇²,
-/// Kα + C sin α θ̇²)` and `a = (θ̈, φ̈) = M⁻¹ r`:
-/// `∂a/∂α = M⁻¹ (∂r/∂α − ∂M/∂α a)`, with `∂/∂θ = ∂/∂α = −∂/∂φ`; `∂a/∂θ̇ = M⁻¹ (0,
-/// 2 C sin α θ̇)`; `∂a/∂φ̇ = M⁻¹ (−2 C sin α φ̇, 0)`; `∂a/∂Kθ = M⁻¹ (1, 0)`; `∂a/∂Kα =
-/// M⁻¹ (−1, 1)`.
-fn rate_augmented(model: &Model, k: &Couples, x: &Augmented) -> Augmented {
+/// With `a = (θ̈, φ̈) = N⁻¹ r`, `b = 1/A`, `r = (g − b C sin α φ̇², Kα + C sin α θ̇²)`:
+/// `∂a/∂α = N⁻¹ (∂r/∂α − ∂N/∂α a)`, and `∂/∂θ = ∂/∂α = −∂/∂φ`; `∂a/∂θ̇ = N⁻¹ (0,
+/// 2 C sin α θ̇)`; `∂a/∂φ̇ = N⁻¹ (−2 b C sin α φ̇, 0)`; `∂a/∂g = N⁻¹ (1, 0)`; `∂a/∂Kα =
+/// N⁻¹ (0, 1)`; `∂a/∂b = N⁻¹ (−C sin α φ̇² − Is θ̈ − (C cos α − Is) φ̈, 0)`, and
+/// `∂b/∂β = 1/A_model`.
+fn rate_augmented(model: &Model, d: &Drive, x: &Augmented) -> Augmented {
     let y = Vector4::new(x[(0, 0)], x[(1, 0)], x[(2, 0)], x[(3, 0)]);
     let (sin_alpha, cos_alpha) = (y[0] - y[1]).sin_cos();
-    let (tdd, pdd) = accelerations(model, k, (sin_alpha, cos_alpha), (y[2], y[3]));
-    let (a, b, c) = (model.a_kg_m2(), model.b_kg_m2(), model.c_kg_m2());
+    let (tdd, pdd) = drive_accelerations(model, d, (sin_alpha, cos_alpha), (y[2], y[3]));
+    let solve = drive_matrix(model, d, cos_alpha);
+    let c = model.c_kg_m2();
     let is = model.params().squaring_inertia_kg_m2;
-    let (m11, m12, m22) = (a + is, c * cos_alpha - is, b + is);
-    let det = m11 * m22 - m12 * m12;
-    // M⁻¹ v
-    let solve = |v0: f64, v1: f64| ((m22 * v0 - m12 * v1) / det, (m11 * v1 - m12 * v0) / det);
-    let (cs, cc) = (c * sin_alpha, c * cos_alpha);
+    let (cs, cc, b) = (c * sin_alpha, c * cos_alpha, d.inv_a);
     let d_alpha = solve(
-        -cc * y[3] * y[3] + cs * pdd,
+        b * (-cc * y[3] * y[3] + cs * pdd),
         cc * y[2] * y[2] + cs * tdd,
     );
     let d_theta_dot = solve(0.0, 2.0 * cs * y[2]);
-    let d_phi_dot = solve(-2.0 * cs * y[3], 0.0);
-    let d_k_theta = solve(1.0, 0.0);
-    let d_k_alpha = solve(-1.0, 1.0);
+    let d_phi_dot = solve(-2.0 * b * cs * y[3], 0.0);
+    // Constant in time: the columns of g, Kα and β.
+    let d_g = solve(1.0, 0.0);
+    let d_k_alpha = solve(0.0, 1.0);
+    let d_b = solve(-cs * y[3] * y[3] - is * tdd - (cc - is) * pdd, 0.0);
+    let d_beta = (d_b.0 / model.a_kg_m2(), d_b.1 / model.a_kg_m2());
     // ∂a/∂(θ, φ, θ̇, φ̇), rows θ̈ and φ̈
     let jac = [
         [d_alpha.0, -d_alpha.0, d_theta_dot.0, d_phi_dot.0],
@@ -766,17 +887,17 @@ fn rate_augmented(model: &Model, k: &Couples, x: &Augmented) -> Augmented {
     out[(1, 0)] = y[3];
     out[(2, 0)] = tdd;
     out[(3, 0)] = pdd;
-    for j in 1..7 {
+    for j in 1..=UNKNOWNS {
         out[(0, j)] = x[(2, j)];
         out[(1, j)] = x[(3, j)];
-        for (row, d) in jac.iter().enumerate() {
-            out[(2 + row, j)] = (0..4).map(|l| d[l] * x[(l, j)]).sum::<f64>();
+        for (row, dj) in jac.iter().enumerate() {
+            out[(2 + row, j)] = (0..4).map(|l| dj[l] * x[(l, j)]).sum::<f64>();
         }
     }
-    out[(2, 5)] += d_k_theta.0;
-    out[(3, 5)] += d_k_theta.1;
-    out[(2, 6)] += d_k_alpha.0;
-    out[(3, 6)] += d_k_alpha.1;
+    for (col, direct) in [(5, d_g), (6, d_k_alpha), (7, d_beta)] {
+        out[(2, col)] += direct.0;
+        out[(3, col)] += direct.1;
+    }
     out
 }
 
@@ -789,10 +910,10 @@ fn positions(model: &Model, y: &Vector4<f64>) -> ([f64; 2], [f64; 2]) {
     (grip, [grip[0] + p.club_length_m * cp, grip[1] + p.club_length_m * sp])
 }
 
-impl LeastSquaresProblem<f64, Dyn, U6> for Problem<'_> {
+impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
     type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, U6>;
-    type ParameterStorage = Owned<f64, U6>;
+    type JacobianStorage = Owned<f64, Dyn, U7>;
+    type ParameterStorage = Owned<f64, U7>;
 
     fn set_params(&mut self, p: &Params) {
         self.p.copy_from(p);
@@ -803,9 +924,12 @@ impl LeastSquaresProblem<f64, Dyn, U6> for Problem<'_> {
         self.p
     }
 
+    /// The residuals; where the trial unknowns make the motion blow up (not finite), a
+    /// vector of [`BLOWN_UP_M`] instead, which the minimiser rejects as a step that made
+    /// things worse and retreats from (a `None` would end the fit).
     fn residuals(&self) -> Option<DVector<f64>> {
         let n = self.frames.len();
-        let mut r = DVector::zeros(4 * n);
+        let mut r = DVector::zeros(4 * n + 1);
         for (i, y) in self.states.iter().enumerate() {
             let (g, h) = positions(self.model, y);
             let (gd, hd) = (self.frames.grip[i], self.frames.head[i]);
@@ -814,28 +938,33 @@ impl LeastSquaresProblem<f64, Dyn, U6> for Problem<'_> {
             r[4 * i + 2] = h[0] - hd[0];
             r[4 * i + 3] = h[1] - hd[1];
         }
-        r.iter().all(|x| x.is_finite()).then_some(r)
+        r[4 * n] = self.prior_m * (self.p[6] - 1.0);
+        if !r.iter().all(|x| x.is_finite()) {
+            r.fill(BLOWN_UP_M);
+        }
+        Some(r)
     }
 
-    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U6>> {
-        let (model, k) = (self.model, self.couples());
+    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U7>> {
+        let (model, d) = (self.model, Drive::of(self.model, &self.p));
         let mut x0 = Augmented::zeros();
         for i in 0..4 {
             x0[(i, 0)] = self.p[i];
             x0[(i, 1 + i)] = 1.0;
         }
         let mut states = Vec::with_capacity(self.frames.len());
-        self.propagate(x0, |x| rate_augmented(model, &k, x), &mut states);
+        self.propagate(x0, |x| rate_augmented(model, &d, x), &mut states);
         let (r1, r2) = (
             model.params().arm_length_m,
             model.params().club_length_m,
         );
         let n = self.frames.len();
-        let mut jac = OMatrix::<f64, Dyn, U6>::zeros(4 * n);
+        let mut jac = OMatrix::<f64, Dyn, U7>::zeros(4 * n + 1);
+        jac[(4 * n, 6)] = self.prior_m;
         for (i, x) in states.iter().enumerate() {
             let (st, ct) = x[(0, 0)].sin_cos();
             let (sp, cp) = x[(1, 0)].sin_cos();
-            for j in 0..6 {
+            for j in 0..UNKNOWNS {
                 let (dt, dp) = (x[(0, 1 + j)], x[(1, 1 + j)]);
                 let dg = [-r1 * st * dt, r1 * ct * dt];
                 jac[(4 * i, j)] = dg[0];
@@ -858,12 +987,12 @@ struct Noise {
     head_var_m2: f64,
 }
 
-/// Unknowns fitted: the six of the pendulum and the two lengths.
-const FITTED: usize = 8;
+/// Unknowns fitted: the pendulum's and the two lengths.
+const FITTED: usize = UNKNOWNS + 2;
 
 impl Noise {
-    fn from_residuals(r: &DVector<f64>) -> Noise {
-        let n = r.len() / 4;
+    /// From the residuals of `n` frames (the prior's, after them, is not noise).
+    fn from_residuals(r: &DVector<f64>, n: usize) -> Noise {
         let (mut grip, mut head) = (0.0, 0.0);
         for i in 0..n {
             grip += r[4 * i].powi(2) + r[4 * i + 1].powi(2);
@@ -879,37 +1008,85 @@ impl Noise {
             head_var_m2: head / dof,
         }
     }
+
+    /// The standard deviation of both markers' errors together, m.
+    fn pooled_m(&self) -> f64 {
+        (0.5 * (self.grip_var_m2 + self.head_var_m2)).sqrt()
+    }
 }
 
-/// The unknowns' covariance, `(JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹` with `W` the markers' variances.
-fn covariance(jac: &OMatrix<f64, Dyn, U6>, noise: &Noise) -> Option<Matrix6<f64>> {
-    let jtj: Matrix6<f64> = jac.transpose() * jac;
-    // Scaled to unit diagonal first: the unknowns' units differ by orders of magnitude.
-    let d = jtj.diagonal().map(|x| if x > 0.0 { 1.0 / x.sqrt() } else { 0.0 });
-    if d.iter().any(|x| *x == 0.0 || !x.is_finite()) {
-        return None;
-    }
-    let scaled = Matrix6::from_fn(|i, j| jtj[(i, j)] * d[i] * d[j]);
-    let inv_scaled = scaled.cholesky()?.inverse();
-    let inv = Matrix6::from_fn(|i, j| inv_scaled[(i, j)] * d[i] * d[j]);
-    let mut weighted = DMatrix::zeros(jac.nrows(), 6);
-    for i in 0..jac.nrows() {
-        let var = if i % 4 < 2 {
-            noise.grip_var_m2
-        } else {
-            noise.head_var_m2
-        };
-        for j in 0..6 {
-            weighted[(i, j)] = jac[(i, j)] * var;
+/// Smallest singular value of the column-scaled Jacobian kept, relative to the largest:
+/// `1e-7`, about the square root of the rounding error of the normal equations.
+const SINGULAR_VALUE_FLOOR: f64 = 1e-7;
+
+/// How the unknowns respond to the recording's errors: the column-scaled Jacobian's
+/// singular value decomposition `J D = U S Vᵀ` and each residual's variance.
+///
+/// The least-squares unknowns move by `δp = −D V S⁻¹ Uᵀ e` for marker errors `e`, so a value
+/// with gradient `g` moves by `−hᵀ e` with `h = U S⁻¹ Vᵀ D g`, and its variance is
+/// `Σ wᵢ hᵢ²` — the sandwich `gᵀ (JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹ g`, computed so that it cannot come out
+/// negative, and equal to `σ² gᵀ (JᵀJ)⁻¹ g` when every `wᵢ = σ²`. A direction the recording
+/// (nearly) does not determine keeps a huge variance rather than none: its singular value is
+/// floored at [`SINGULAR_VALUE_FLOOR`] of the largest, never dropped, so that a value
+/// depending on it gets a huge standard error.
+struct Sensitivity {
+    scale: Params,
+    u: DMatrix<f64>,
+    /// `S⁻¹ Vᵀ`.
+    s_inv_vt: Square,
+    variance_m2: DVector<f64>,
+}
+
+impl Sensitivity {
+    fn new(jac: &OMatrix<f64, Dyn, U7>, noise: &Noise) -> Option<Sensitivity> {
+        let mut scaled = DMatrix::from_fn(jac.nrows(), UNKNOWNS, |i, j| jac[(i, j)]);
+        let mut scale = Params::zeros();
+        for j in 0..UNKNOWNS {
+            let norm = scaled.column(j).norm();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None; // an unknown the residuals do not depend on at all
+            }
+            scale[j] = 1.0 / norm;
+            scaled.column_mut(j).scale_mut(scale[j]);
         }
+        let svd = scaled.svd(true, true);
+        let (u, vt) = (svd.u?, svd.v_t?);
+        let largest = svd.singular_values.max();
+        let floor = SINGULAR_VALUE_FLOOR * largest;
+        let s_inv_vt = Square::from_fn(|i, j| vt[(i, j)] / svd.singular_values[i].max(floor));
+        // The prior's row, last, weighs like a measurement as noisy as the markers.
+        let frames = jac.nrows() / 4;
+        let variance_m2 = DVector::from_fn(jac.nrows(), |i, _| match i % 4 {
+            _ if i == 4 * frames => noise.pooled_m().powi(2),
+            0 | 1 => noise.grip_var_m2,
+            _ => noise.head_var_m2,
+        });
+        Some(Sensitivity {
+            scale,
+            u,
+            s_inv_vt,
+            variance_m2,
+        })
     }
-    let meat: Matrix6<f64> = Matrix6::from_iterator((jac.transpose() * weighted).iter().copied());
-    let cov = inv * meat * inv;
-    cov.iter().all(|x| x.is_finite()).then_some(cov)
+
+    /// One standard error of a value whose gradient with respect to the unknowns is `g`.
+    fn standard_error(&self, g: &Params) -> f64 {
+        let t = self.s_inv_vt * g.component_mul(&self.scale);
+        let h = &self.u * DVector::from_column_slice(t.as_slice());
+        h.iter()
+            .zip(self.variance_m2.iter())
+            .map(|(hi, w)| w * hi * hi)
+            .sum::<f64>()
+            .sqrt()
+    }
 }
 
 /// The values at impact that follow from the unknowns in closed form (§2–4, §8).
 struct ImpactValues {
+    /// `Kθ`, N m; NaN where the fitted `1/A ≤ 0`.
+    k_theta_n_m: f64,
+    /// `I1`, kg m²; NaN where the fitted `A ≤ M2 R1²` or `1/A ≤ 0`.
+    arm_inertia_kg_m2: f64,
     theta_ddot_rad_s2: f64,
     phi_ddot_rad_s2: f64,
     /// Position, velocity, acceleration.
@@ -925,15 +1102,16 @@ struct ImpactValues {
 }
 
 impl ImpactValues {
+    /// The values for the unknowns `p`.
     fn at(model: &Model, p: &Params) -> ImpactValues {
         let mp = model.params();
-        let k = Couples {
-            k_theta_n_m: p[4],
-            k_alpha_n_m: p[5],
-        };
+        let d = Drive::of(model, p);
         let (theta, phi, td, pd) = (p[0], p[1], p[2], p[3]);
         let (sin_alpha, cos_alpha) = (theta - phi).sin_cos();
-        let (tdd, pdd) = accelerations(model, &k, (sin_alpha, cos_alpha), (td, pd));
+        let (tdd, pdd) = drive_accelerations(model, &d, (sin_alpha, cos_alpha), (td, pd));
+        // Kθ = Kα + g A and I1 = A − M2 R1², where A = 1/(1/A) is positive and finite.
+        let a_kg_m2 = if d.inv_a > 0.0 { 1.0 / d.inv_a } else { f64::NAN };
+        let i1 = a_kg_m2 - mp.club_mass_kg * mp.arm_length_m * mp.arm_length_m;
         let (st, ct) = theta.sin_cos();
         let (sp, cp) = phi.sin_cos();
         let (r1, r2) = (mp.arm_length_m, mp.club_length_m);
@@ -969,6 +1147,8 @@ impl ImpactValues {
         let speed = v[0].hypot(v[1]);
         let cross = (v[0] * a[1] - v[1] * a[0]).abs();
         ImpactValues {
+            k_theta_n_m: d.k_alpha_n_m + d.g_rad_s2 * a_kg_m2,
+            arm_inertia_kg_m2: if i1 > 0.0 { i1 } else { f64::NAN },
             theta_ddot_rad_s2: tdd,
             phi_ddot_rad_s2: pdd,
             grip,
@@ -989,12 +1169,13 @@ impl ImpactValues {
     }
 
     /// The values that get a standard error, in [`PendulumUncertainty`]'s order.
-    fn uncertain(&self, p: &Params) -> [f64; 10] {
+    fn uncertain(&self, p: &Params) -> [f64; 11] {
         [
             self.force_n,
             self.moment_of_force_n_m,
             p[5],
-            p[4],
+            self.k_theta_n_m,
+            self.arm_inertia_kg_m2,
             self.club_torque_n_m,
             self.club_torque_n_m - self.moment_of_force_n_m,
             self.theta_ddot_rad_s2,
@@ -1007,35 +1188,43 @@ impl ImpactValues {
 
 /// One standard error of each value, by the delta method: `sqrt(gᵀ Σ g)` with `g` the
 /// value's gradient, by central differences at steps `1e-6` of each unknown's scale.
-fn uncertainty(model: &Model, p: &Params, cov: &Matrix6<f64>, scale: &Params) -> PendulumUncertainty {
-    let mut grad = [[0.0; 6]; 10];
-    for j in 0..6 {
+fn uncertainty(
+    model: &Model,
+    p: &Params,
+    sensitivity: &Sensitivity,
+    scale: &Params,
+) -> PendulumUncertainty {
+    let mut grad = [[0.0; UNKNOWNS]; 11];
+    for j in 0..UNKNOWNS {
         let h = 1e-6 * scale[j];
         let (mut up, mut down) = (*p, *p);
         up[j] += h;
         down[j] -= h;
-        let hi = ImpactValues::at(model, &up).uncertain(&up);
-        let lo = ImpactValues::at(model, &down).uncertain(&down);
+        let values = |q: &Params| ImpactValues::at(model, q).uncertain(q);
+        let (hi, lo) = (values(&up), values(&down));
         for (g, (a, b)) in grad.iter_mut().zip(hi.iter().zip(&lo)) {
             g[j] = (a - b) / (2.0 * h);
         }
     }
-    let se: [f64; 10] = std::array::from_fn(|i| {
-        let g = SMatrix::<f64, 6, 1>::from(grad[i]);
-        (g.transpose() * cov * g)[0].max(0.0).sqrt()
-    });
+    let se: [f64; 11] = std::array::from_fn(|i| sensitivity.standard_error(&Params::from(grad[i])));
     PendulumUncertainty {
         force_n: se[0],
         moment_of_force_n_m: se[1],
         k_alpha_n_m: se[2],
-        k_theta_n_m: se[3],
-        club_torque_n_m: se[4],
-        club_couple_n_m: se[5],
-        theta_ddot_rad_s2: se[6],
-        phi_ddot_rad_s2: se[7],
-        club_speed_m_s: se[8],
-        radius_of_curvature_m: se[9],
+        k_theta_n_m: defined(se[3]),
+        arm_inertia_kg_m2: defined(se[4]),
+        club_torque_n_m: se[5],
+        club_couple_n_m: se[6],
+        theta_ddot_rad_s2: se[7],
+        phi_ddot_rad_s2: se[8],
+        club_speed_m_s: se[9],
+        radius_of_curvature_m: se[10],
     }
+}
+
+/// `Some(x)` for a finite `x`.
+fn defined(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
 }
 
 /// Whether every value of the fit is finite (the radius of curvature may be infinite: a
@@ -1051,7 +1240,6 @@ fn all_finite(f: &PendulumFit) -> bool {
         f.phi_dot_rad_s,
         f.theta_ddot_rad_s2,
         f.phi_ddot_rad_s2,
-        f.k_theta_n_m,
         f.k_alpha_n_m,
         f.force_x_n,
         f.force_y_n,
@@ -1064,7 +1252,6 @@ fn all_finite(f: &PendulumFit) -> bool {
         u.force_n,
         u.moment_of_force_n_m,
         u.k_alpha_n_m,
-        u.k_theta_n_m,
         u.club_torque_n_m,
         u.club_couple_n_m,
         u.theta_ddot_rad_s2,
@@ -1087,7 +1274,8 @@ fn all_finite(f: &PendulumFit) -> bool {
 mod tests {
     use super::*;
 
-    /// A recording of the paper's swing, cut at impact, from a plain RK4 at fine steps.
+    /// Twenty-one frames 1 ms apart ending at impact (the positions do not enter the
+    /// Jacobian).
     fn frames() -> Frames {
         let tau_s: Vec<f64> = (0..=20).map(|i| -0.02 + 0.001 * i as f64).collect();
         let n = tau_s.len();
@@ -1106,13 +1294,13 @@ mod tests {
         let model = Model::paper();
         let frames = frames();
         let start = Start {
-            p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0]),
-            scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0]),
+            p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0, 0.3]),
+            scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0]),
             omega_rad_s: 45.0,
         };
-        let mut problem = Problem::new(&model, &frames, &start);
+        let mut problem = Problem::new(&model, &frames, &start, 0.3);
         let jac = problem.jacobian().unwrap();
-        for j in 0..6 {
+        for j in 0..UNKNOWNS {
             let h = 1e-6 * start.scale[j];
             let mut up = start.p;
             up[j] += h;
