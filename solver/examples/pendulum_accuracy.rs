@@ -14,8 +14,8 @@ mod recordings;
 
 use nearimpact_solver::{fit_pendulum, Model, ModelParams, PendulumFit, PendulumOptions, Swing};
 use recordings::{
-    local_polynomial, paper_swing, quantile, record, relative_error, rng, swing, Capture,
-    Estimate, Recording,
+    local_polynomial, paper_swing, quantile, record, relative_error, rng, swing, Capture, Estimate,
+    Recording,
 };
 
 /// One row's set-up.
@@ -77,7 +77,11 @@ fn pendulum_row(case: Case, n: usize, seed: u64) -> [Stats; 3] {
         };
         let pairs = [
             couple,
-            (fit.moment_of_force_n_m, u.moment_of_force_n_m, truth.moment_of_force_n_m),
+            (
+                fit.moment_of_force_n_m,
+                u.moment_of_force_n_m,
+                truth.moment_of_force_n_m,
+            ),
             (fit.force_n, u.force_n, truth.force_n),
         ];
         for (k, (value, se, exact)) in pairs.into_iter().enumerate() {
@@ -111,7 +115,12 @@ const HEADER: &str = "| Kα median | Kα p90 | Kα 2-SE cov. | Mα median | Mα 
 const RULE: &str = "|---|---|---|---|---|---|---|---|---|";
 
 fn print_row(label: &str, s: &[Stats; 3]) {
-    println!("| {label} | {} | {} | {} |", cell(&s[0]), cell(&s[1]), cell(&s[2]));
+    println!(
+        "| {label} | {} | {} | {} |",
+        cell(&s[0]),
+        cell(&s[1]),
+        cell(&s[2])
+    );
 }
 
 fn main() {
@@ -236,12 +245,30 @@ fn main() {
                 sigma_m: 0.2e-3,
                 ..base
             };
-            print_row(&format!("{} | {name}", side(through)), &pendulum_row(case, n, 4));
+            print_row(
+                &format!("{} | {name}", side(through)),
+                &pendulum_row(case, n, 4),
+            );
         }
         let models = [
-            ("I1 = 0.71 kg m² recorded, 0.213 assumed, no noise", &heavy_arms, &paper, 0.0),
-            ("I1 = 0.71 kg m² recorded, 0.213 assumed", &heavy_arms, &paper, 0.2e-3),
-            ("Is = 0.1 kg m² (Kα: the club's Tα − Mα)", &squaring, &squaring, 0.2e-3),
+            (
+                "I1 = 0.71 kg m² recorded, 0.213 assumed, no noise",
+                &heavy_arms,
+                &paper,
+                0.0,
+            ),
+            (
+                "I1 = 0.71 kg m² recorded, 0.213 assumed",
+                &heavy_arms,
+                &paper,
+                0.2e-3,
+            ),
+            (
+                "Is = 0.1 kg m² (Kα: the club's Tα − Mα)",
+                &squaring,
+                &squaring,
+                0.2e-3,
+            ),
         ];
         for (name, truth, assumed, sigma_m) in models {
             let case = Case {
@@ -252,7 +279,10 @@ fn main() {
                 club_couple: truth.params().squaring_inertia_kg_m2 > 0.0,
                 ..base
             };
-            print_row(&format!("{} | {name}", side(through)), &pendulum_row(case, n, 5));
+            print_row(
+                &format!("{} | {name}", side(through)),
+                &pendulum_row(case, n, 5),
+            );
         }
     }
 }

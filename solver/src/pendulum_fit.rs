@@ -87,9 +87,7 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationRe
 use nalgebra::storage::Owned;
 use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, SMatrix, Vector3, Vector4, U7};
 
-use crate::dynamics::{
-    club_force, couples_for, moment_of_force_n_m, AngularMotion,
-};
+use crate::dynamics::{club_force, couples_for, moment_of_force_n_m, AngularMotion};
 use crate::error::{finite, Result, SolverError};
 use crate::geometry::Pose;
 use crate::model::{Model, ModelParams};
@@ -105,9 +103,11 @@ pub const MAX_PENDULUM_WINDOW_S: f64 = 0.1;
 pub const MIN_PENDULUM_FRAMES: usize = 5;
 /// Most frames one fit may use: `1000` (the largest window at 5000 Hz through impact).
 pub const MAX_PENDULUM_FRAMES: usize = 1000;
-/// Most evaluations of the residuals one fit may make, its two passes together: `160`. A
-/// clean fit takes fewer than 20.
-pub const MAX_EVALUATIONS: usize = 160;
+/// Passes of the minimiser: `3` (see [`fit_pendulum`]).
+const PASSES: usize = 3;
+/// Most evaluations of the residuals one fit may make, its passes together: `240`. A clean
+/// fit takes fewer than 25.
+pub const MAX_EVALUATIONS: usize = 240;
 /// Relative tolerance of the minimiser on the sum of squares, the unknowns and the
 /// gradient: `1e-10`.
 const TOLERANCE: f64 = 1e-10;
@@ -117,6 +117,10 @@ pub const ARM_INERTIA_PRIOR: f64 = 0.5;
 /// The prior's weight in the first pass, m per unit of `β`, which holds `A` at the model's:
 /// a metre of residual for a change of `β` of 1.
 const PINNED_PRIOR_M: f64 = 1.0;
+/// The least marker noise the prior is weighed against, m: `1e-9`, so that a noise-free
+/// recording still gets a (negligible) prior, and an unknown it does not determine (`β` of a
+/// club at rest) is still determined.
+const NOISE_FLOOR_M: f64 = 1e-9;
 /// Largest turn of either arm in one integration step at the initial guess's angular
 /// speeds, rad: `0.01` (at 40 rad/s, a step of 0.25 ms). The fourth-order error it leaves
 /// in the head's position is below a micrometre over a 30 ms window.
@@ -323,16 +327,21 @@ pub fn fit_pendulum(
     let frames = Frames::select(motion, impact_index, opts)?;
     let model = measured_model(model, &frames)?;
     let start = initial_guess(&model, &frames);
-    // Pass 1: A held at the model's, which gives the noise; pass 2: A free under the prior.
-    let pinned = minimize(Problem::new(&model, &frames, &start, PINNED_PRIOR_M))?;
-    let noise_m = Noise::from_residuals(&pinned.residuals, frames.len()).pooled_m();
-    let restart = Start {
-        p: pinned.problem.p,
-        ..start
-    };
-    let prior_m = noise_m / ARM_INERTIA_PRIOR;
-    let mut fitted = minimize(Problem::new(&model, &frames, &restart, prior_m))?;
-    fitted.evaluations += pinned.evaluations;
+    // Pass 1 holds A at the model's; each later pass frees it under the prior, weighed
+    // against the noise the pass before read off its residuals (the first estimate includes
+    // any misfit of the model's A, the second does not).
+    let mut fitted = minimize(Problem::new(&model, &frames, &start, PINNED_PRIOR_M))?;
+    for _ in 1..PASSES {
+        let noise_m = Noise::from_residuals(&fitted.residuals, frames.len()).pooled_m();
+        let prior_m = noise_m.max(NOISE_FLOOR_M) / ARM_INERTIA_PRIOR;
+        let restart = Start {
+            p: fitted.problem.p,
+            ..start
+        };
+        let done = fitted.evaluations;
+        fitted = minimize(Problem::new(&model, &frames, &restart, prior_m))?;
+        fitted.evaluations += done;
+    }
     let not_converged = |reason: &str| SolverError::NotConverged {
         field: "motion",
         evaluations: fitted.evaluations,
@@ -412,7 +421,7 @@ fn minimize(problem: Problem<'_>) -> Result<Minimum<'_>> {
         .with_ftol(TOLERANCE)
         .with_xtol(TOLERANCE)
         .with_gtol(TOLERANCE)
-        .with_patience(MAX_EVALUATIONS / (UNKNOWNS + 1) / 2)
+        .with_patience(MAX_EVALUATIONS / (UNKNOWNS + 1) / PASSES)
         .minimize(problem);
     let not_converged = |reason: String| SolverError::NotConverged {
         field: "motion",
@@ -463,7 +472,11 @@ impl Frames {
     /// Validates the recording and options and collects the frames within the window,
     /// looking only at those (and their neighbours), so that the work does not grow with
     /// the length of the recording.
-    fn select(motion: &InPlaneMotion<'_>, impact_index: usize, opts: &PendulumOptions) -> Result<Frames> {
+    fn select(
+        motion: &InPlaneMotion<'_>,
+        impact_index: usize,
+        opts: &PendulumOptions,
+    ) -> Result<Frames> {
         let invalid = |field: &'static str, value: f64, reason: String| {
             Err(SolverError::InvalidParameter {
                 field,
@@ -649,15 +662,7 @@ fn initial_guess(model: &Model, frames: &Frames) -> Start {
     let g_scale = g.abs().max(omega * omega);
     let k_scale = k.k_alpha_n_m.abs().max(model.b_kg_m2() * omega * omega);
     Start {
-        p: Params::from([
-            theta[0],
-            phi[0],
-            theta[1],
-            phi[1],
-            g,
-            k.k_alpha_n_m,
-            1.0,
-        ]),
+        p: Params::from([theta[0], phi[0], theta[1], phi[1], g, k.k_alpha_n_m, 1.0]),
         scale: Params::from([1.0, 1.0, omega, omega, g_scale, k_scale, 1.0]),
         omega_rad_s: omega,
     }
@@ -666,7 +671,8 @@ fn initial_guess(model: &Model, frames: &Frames) -> Start {
 /// The direction angle of `v(i)` at every frame, continuous from frame to frame (each turn
 /// taken in `(−π, π]`), starting from its `atan2` at the impact frame.
 fn unwrapped(frames: &Frames, v: impl Fn(usize) -> [f64; 2]) -> Vec<f64> {
-    let turn = |a: [f64; 2], b: [f64; 2]| (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
+    let turn =
+        |a: [f64; 2], b: [f64; 2]| (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
     let n = frames.len();
     let mut angle = vec![0.0; n];
     let i0 = frames.impact;
@@ -907,7 +913,13 @@ fn positions(model: &Model, y: &Vector4<f64>) -> ([f64; 2], [f64; 2]) {
     let (st, ct) = y[0].sin_cos();
     let (sp, cp) = y[1].sin_cos();
     let grip = [p.arm_length_m * ct, p.arm_length_m * st];
-    (grip, [grip[0] + p.club_length_m * cp, grip[1] + p.club_length_m * sp])
+    (
+        grip,
+        [
+            grip[0] + p.club_length_m * cp,
+            grip[1] + p.club_length_m * sp,
+        ],
+    )
 }
 
 impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
@@ -954,10 +966,7 @@ impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
         }
         let mut states = Vec::with_capacity(self.frames.len());
         self.propagate(x0, |x| rate_augmented(model, &d, x), &mut states);
-        let (r1, r2) = (
-            model.params().arm_length_m,
-            model.params().club_length_m,
-        );
+        let (r1, r2) = (model.params().arm_length_m, model.params().club_length_m);
         let n = self.frames.len();
         let mut jac = OMatrix::<f64, Dyn, U7>::zeros(4 * n + 1);
         jac[(4 * n, 6)] = self.prior_m;
@@ -1110,7 +1119,11 @@ impl ImpactValues {
         let (sin_alpha, cos_alpha) = (theta - phi).sin_cos();
         let (tdd, pdd) = drive_accelerations(model, &d, (sin_alpha, cos_alpha), (td, pd));
         // Kθ = Kα + g A and I1 = A − M2 R1², where A = 1/(1/A) is positive and finite.
-        let a_kg_m2 = if d.inv_a > 0.0 { 1.0 / d.inv_a } else { f64::NAN };
+        let a_kg_m2 = if d.inv_a > 0.0 {
+            1.0 / d.inv_a
+        } else {
+            f64::NAN
+        };
         let i1 = a_kg_m2 - mp.club_mass_kg * mp.arm_length_m * mp.arm_length_m;
         let (st, ct) = theta.sin_cos();
         let (sp, cp) = phi.sin_cos();
@@ -1266,7 +1279,10 @@ fn all_finite(f: &PendulumFit) -> bool {
         f.head_velocity_m_s,
         f.head_acceleration_m_s2,
     ];
-    scalars.iter().chain(vectors.iter().flatten()).all(|x| x.is_finite())
+    scalars
+        .iter()
+        .chain(vectors.iter().flatten())
+        .all(|x| x.is_finite())
         && !f.radius_of_curvature_m.is_nan()
 }
 

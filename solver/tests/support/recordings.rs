@@ -83,8 +83,16 @@ pub fn record(model: &Model, swing: &Swing, capture: Capture) -> Recording {
     let sim = simulate(model, swing, &opts).expect("the model's swing simulates");
     Recording {
         t_s: sim.samples.iter().map(|s| s.t_s).collect(),
-        grip_m: sim.samples.iter().map(|s| [s.hands_x_m, s.hands_y_m]).collect(),
-        head_m: sim.samples.iter().map(|s| [s.head_x_m, s.head_y_m]).collect(),
+        grip_m: sim
+            .samples
+            .iter()
+            .map(|s| [s.hands_x_m, s.hands_y_m])
+            .collect(),
+        head_m: sim
+            .samples
+            .iter()
+            .map(|s| [s.head_x_m, s.head_y_m])
+            .collect(),
         impact_index: sim
             .samples
             .iter()
@@ -139,7 +147,10 @@ pub fn local_polynomial(model: &Model, rec: &Recording, degree: usize, span_s: f
         .iter()
         .map(|&i| {
             let (g, u) = (rec.grip_m[i], shaft(i));
-            [g[0] + p.club_cm_distance_m * u[0], g[1] + p.club_cm_distance_m * u[1]]
+            [
+                g[0] + p.club_cm_distance_m * u[0],
+                g[1] + p.club_cm_distance_m * u[1],
+            ]
         })
         .collect();
     // Time in units of the span, for a well-conditioned basis.
