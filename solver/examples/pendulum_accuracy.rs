@@ -50,7 +50,16 @@ fn stats(errors: &[f64], within_2se: Option<&[bool]>) -> Stats {
 
 fn cell(s: &Stats) -> String {
     let coverage = s.coverage.map_or("–".into(), |c| format!("{c:.0}"));
-    format!("{:.3} | {:.3} | {coverage}", s.median, s.p90)
+    format!("{} | {} | {coverage}", percent(s.median), percent(s.p90))
+}
+
+/// Three decimals, or the order of magnitude of a smaller error.
+fn percent(x: f64) -> String {
+    if x >= 1e-3 {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.0e}")
+    }
 }
 
 /// The pendulum fit on `n` noisy copies (one when noise-free): `[Kα, Mα, F]`.

@@ -103,14 +103,17 @@ pub const MAX_PENDULUM_WINDOW_S: f64 = 0.1;
 pub const MIN_PENDULUM_FRAMES: usize = 5;
 /// Most frames one fit may use: `1000` (the largest window at 5000 Hz through impact).
 pub const MAX_PENDULUM_FRAMES: usize = 1000;
-/// Passes of the minimiser: `3` (see [`fit_pendulum`]).
+/// Most passes of the minimiser: `3` (see [`fit_pendulum`]).
 const PASSES: usize = 3;
+/// Relative change of the prior's weight below which another pass is not worth it: `0.2`
+/// (it moves the values by a small fraction of their standard errors).
+const REWEIGH: f64 = 0.2;
 /// Most evaluations of the residuals one fit may make, its passes together: `240`. A clean
 /// fit takes fewer than 25.
 pub const MAX_EVALUATIONS: usize = 240;
 /// Relative tolerance of the minimiser on the sum of squares, the unknowns and the
-/// gradient: `1e-10`.
-const TOLERANCE: f64 = 1e-10;
+/// gradient: `1e-9`.
+const TOLERANCE: f64 = 1e-9;
 /// One standard deviation of the prior on `β = A_model / A`: `0.5` (see the module
 /// documentation, "The arm's inertia").
 pub const ARM_INERTIA_PRIOR: f64 = 0.5;
@@ -330,10 +333,16 @@ pub fn fit_pendulum(
     // Pass 1 holds A at the model's; each later pass frees it under the prior, weighed
     // against the noise the pass before read off its residuals (the first estimate includes
     // any misfit of the model's A, the second does not).
+    // A pass is skipped when its weight would be within `REWEIGH` of the last pass's.
     let mut fitted = minimize(Problem::new(&model, &frames, &start, PINNED_PRIOR_M))?;
+    let mut last_prior_m = f64::INFINITY;
     for _ in 1..PASSES {
         let noise_m = Noise::from_residuals(&fitted.residuals, frames.len()).pooled_m();
         let prior_m = noise_m.max(NOISE_FLOOR_M) / ARM_INERTIA_PRIOR;
+        if (prior_m / last_prior_m - 1.0).abs() < REWEIGH {
+            break;
+        }
+        last_prior_m = prior_m;
         let restart = Start {
             p: fitted.problem.p,
             ..start
