@@ -7,11 +7,11 @@
 //! differences at the last frame of the model's own motion at 1000 Hz miss `Kα` by 9 %, a
 //! quartic over the last 20 ms by 0.5 %, and with 0.2 mm of marker noise by 6–15 %). The
 //! model's own idea does better: near impact the hub is (nearly) fixed and the couples `Kθ`
-//! and `Kα` are (nearly) constant, so six numbers — the state at impact `(θ, φ, θ̇, φ̇)` and
-//! the two couples — determine the whole motion of the window. [`fit_pendulum`] finds them by
-//! nonlinear least squares on every frame's grip and head positions at once, and reads
-//! everything at impact (accelerations, force, moment of force, couples, path curvature) off
-//! the fitted motion in closed form (§2–4).
+//! and `Kα` are (nearly) constant, so a handful of numbers — the state at impact `(θ, φ, θ̇,
+//! φ̇)`, the two couples and the arm's inertia — determine the whole motion of the window.
+//! [`fit_pendulum`] finds them by nonlinear least squares on every frame's grip and head
+//! positions at once, and reads everything at impact (accelerations, force, moment of force,
+//! couples, path curvature) off the fitted motion in closed form (§2–4).
 //!
 //! ## Method
 //!
@@ -20,45 +20,62 @@
 //!   after a contact). Times may be unevenly spaced: the integration steps to each frame's
 //!   own time.
 //! * **Lengths**: `R1` = mean `|G|` (the hub is the origin) and `R2` = mean `|H − G|` over the
-//!   window, overriding the model's; `M2`, `⟨R2⟩`, `I2,cm`, `I1` and `Is` are the model's.
-//! * **Motion**: the equations of motion of §3 (with the `Is` extension) under constant
-//!   couples, integrated from the impact frame backwards and forwards with the classical
-//!   fourth-order Runge–Kutta method, a few fixed steps per frame interval (each at most
-//!   [`STEP_ANGLE_RAD`] of turn at the initial guess's angular speeds), together with the
-//!   variational equations, which give the exact Jacobian of the positions with respect to the
-//!   six unknowns. It is hand-written rather than `ode_solvers`' because those integrators
-//!   output only on a uniform grid (the continuous output of 0.6 is not wired to them), and a
-//!   recording's frame times need not be; a fixed step also keeps the residuals a smooth
-//!   function of the unknowns, which adaptive step control does not.
+//!   window, overriding the model's; `M2`, `⟨R2⟩`, `I2,cm` and `Is` are the model's, and `I1`
+//!   is the start of its fit (below).
+//! * **Unknowns** (seven): `θ, φ, θ̇, φ̇` at the impact frame; `Kα`; the hub's drive
+//!   `g = (Kθ − Kα)/A`; and `β = A_model / A`. The equations of motion of §3 (with the `Is`
+//!   extension) are written with `θ`'s divided by `A`, so that `1/A` appears linearly and
+//!   `A → ∞` is a regular point rather than a boundary the fit could run away to.
+//! * **Motion**: integrated from the impact frame backwards and forwards under the constant
+//!   couples with the classical fourth-order Runge–Kutta method, a few fixed steps per frame
+//!   interval (each at most [`STEP_ANGLE_RAD`] of turn at the initial guess's angular
+//!   speeds), together with the variational equations, which give the exact Jacobian of the
+//!   positions with respect to the unknowns. It is hand-written rather than `ode_solvers`'
+//!   because those integrators output only on a uniform grid (the continuous output of 0.6 is
+//!   not wired to them), and a recording's frame times need not be; a fixed step also keeps
+//!   the residuals a smooth function of the unknowns, which adaptive step control does not.
 //! * **Fit**: Levenberg–Marquardt (the `levenberg-marquardt` crate, a port of MINPACK's
-//!   `lmder`) on the residuals `G_model(tᵢ) − Gᵢ` and `H_model(tᵢ) − Hᵢ`, from a start read off
-//!   the data: angles unwrapped frame to frame, a quadratic in time fitted to each, and the
-//!   couples that produce that motion (§3, "Solved for the couples"). At most
-//!   [`MAX_EVALUATIONS`] evaluations of the residuals.
+//!   `lmder`) on the residuals `G_model(tᵢ) − Gᵢ` and `H_model(tᵢ) − Hᵢ` and the prior's
+//!   below, from a start read off the data: angles unwrapped frame to frame, a quadratic in
+//!   time fitted to each, and the couples that produce that motion (§3, "Solved for the
+//!   couples"). At most [`MAX_EVALUATIONS`] evaluations of the residuals in all.
 //!
 //! ## The arm's inertia `A = I1 + M2 R1²`
 //!
-//! `A` appears only in `θ`'s equation of motion, where it divides `Kθ − Kα − C cos α φ̈ −
-//! C sin α φ̇²`: the recording fixes `θ̈` at impact, and `A` only through the small change of
-//! the coupling terms over the window. Fitting it as a seventh unknown makes the fit
-//! ill-conditioned with ordinary marker noise, and what it would buy is `Kθ` alone. It is
-//! therefore taken from the model (`I1` as given, `R1` as measured): `Kθ` is reported as
-//! **model-based**, proportional in effect to the `A` assumed. The club's values — `φ̈`, `F`,
-//! `Mα`, `Tα`, `Kα` — depend on `A` only through the shape it gives `θ(t)` over the window,
-//! and the study in `docs/recorded-accuracy-pendulum.md` measures that: fitting a recording
-//! of a motion with `I1` = 0.71 kg m² with the default 0.213 kg m² moves them by well under
-//! their noise.
+//! `A` appears only in `θ`'s equation of motion, and a recording of the club fixes `θ̈` at
+//! impact: it tells `A` apart from the hub's drive only through the way the coupling terms
+//! `C cos α φ̈ + C sin α φ̇²` change over the window. The paper's `I1` is "a stab in the dark"
+//! (model.md), so taking `A` from the model is not safe: a recording of arms with
+//! `I1` = 0.71 kg m² fitted with the printed 0.213 kg m² and `A` held at the model's misses
+//! `Mα` by up to 24 % and `|F|` by up to 6 % (30 ms windows, noise-free, `ξ` from 0.8 to
+//! 1.3). Fitting `A` freely is unbiased but, where the coupling terms hardly change (near
+//! `y = 0`, where `θ̈ = 0`), leaves it undetermined and the club's standard errors tens to
+//! hundreds of times larger.
+//!
+//! So `A` is fitted under a weak prior, `β = A_model / A = 1 ±` [`ARM_INERTIA_PRIOR`] (one
+//! standard deviation: `I1` between about 0.07 and 0.65 kg m² for the paper's arms), entered
+//! as one more residual `σ (β − 1) / 0.5` weighed against the markers' noise `σ`. The noise
+//! is not known before the fit, hence up to three passes: the first holds `A` at the model's
+//! and reads `σ` off its residuals; each later pass frees `A` under the prior weighed with
+//! the previous pass's `σ` (the first estimate includes any misfit of the model's `A`, the
+//! second does not), until the weight changes by less than 20 %. A noise-free recording
+//! thus gets a negligible prior and the exact values whatever the model's `I1`; a noisy one
+//! gets the data's `A` where they determine it and the model's where they do not.
+//! `Kθ = Kα + g A` and `I1` are reported where the fitted `A` is positive (and `I1` where it
+//! exceeds `M2 R1²`), with their standard errors; both rest on the prior where the data are
+//! silent, so read them as model-based.
 //!
 //! ## Uncertainty
 //!
 //! The noise is read off the residuals, one variance for the grip marker and one for the
 //! head, each `Σ r² / (dof)` with the degrees of freedom shared between them; the unknowns'
 //! covariance is the least-squares sandwich `(JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹` (which is `σ² (JᵀJ)⁻¹`
-//! when the two markers are equally noisy), propagated to each output by the delta method
-//! (gradients by central differences of the closed-form values at impact). This assumes the
-//! marker errors independent from frame to frame: pass positions that have not been smoothed.
-//! On repeated noisy recordings of one swing the true values lie within two standard errors
-//! in about 95 % of them (the tests check at least 80 %).
+//! when the two markers are equally noisy), the prior's row counted as one more measurement,
+//! propagated to each output by the delta method (gradients by central differences of the
+//! closed-form values at impact). This assumes the marker errors independent from frame to
+//! frame: pass positions that have not been smoothed. On repeated noisy recordings of one
+//! swing the true values lie within two standard errors in 92 to 100 % of them (the study in
+//! `docs/recorded-accuracy-pendulum.md`; the tests check at least 80 %).
 //!
 //! Everything here is model-based: the values are those of the pendulum that best matches the
 //! recording's positions, exact for a motion the model describes and biased where the
@@ -99,7 +116,7 @@ pub const DEFAULT_PENDULUM_WINDOW_S: f64 = 0.03;
 /// Largest accepted [`PendulumOptions::window_s`]: `0.1` s. Farther from impact the couples
 /// of a real swing are not constant, and the model does not describe the motion.
 pub const MAX_PENDULUM_WINDOW_S: f64 = 0.1;
-/// Fewest frames the fit accepts: `5`, twenty residuals for six unknowns and two lengths.
+/// Fewest frames the fit accepts: `5`, twenty residuals for seven unknowns and two lengths.
 pub const MIN_PENDULUM_FRAMES: usize = 5;
 /// Most frames one fit may use: `1000` (the largest window at 5000 Hz through impact).
 pub const MAX_PENDULUM_FRAMES: usize = 1000;
@@ -295,7 +312,13 @@ pub struct PendulumFit {
 }
 
 /// Fits the constant-couple double pendulum (§3) to the frames of `motion` within
-/// `opts.window_s` of frame `impact_index`, and returns the values at that frame.
+/// `opts.window_s` of frame `impact_index`, and returns the values at that frame with one
+/// standard error each (the method, the passes and the prior on the arm's inertia: the
+/// [module documentation](self)).
+///
+/// The work is bounded whatever the input: at most [`MAX_PENDULUM_FRAMES`] frames, 64
+/// integration steps per frame interval and [`MAX_EVALUATIONS`] evaluations of the residuals
+/// (each one integration over the window).
 ///
 /// # Errors
 /// * [`SolverError::InvalidParameter`] naming
@@ -305,12 +328,14 @@ pub struct PendulumFit {
 ///   * `t_s` when a time in the window is not finite or the times do not increase;
 ///   * `window_s` when it is not finite, not positive or above [`MAX_PENDULUM_WINDOW_S`], or
 ///     holds fewer than [`MIN_PENDULUM_FRAMES`] frames;
-///   * `arm_length_m` or `club_length_m` when the measured lengths make no valid [`Model`]
-///     with the model's other parameters (e.g. a club shorter than `⟨R2⟩`).
+///   * `arm_length_m`, `club_length_m`, `club_cm_distance_m` or `club_inertia_cm_kg_m2`
+///     when the measured lengths make no valid [`Model`] with the model's other parameters
+///     (a grip at the hub names `arm_length_m`; a club shorter than `⟨R2⟩`,
+///     `club_cm_distance_m`).
 /// * [`SolverError::LimitExceeded`] when the window holds more than [`MAX_PENDULUM_FRAMES`].
 /// * [`SolverError::NotConverged`] on `motion` when the fit does not converge within
 ///   [`MAX_EVALUATIONS`], the fitted motion is not finite, or the recording does not
-///   determine the six unknowns.
+///   determine the unknowns.
 ///
 /// # Example
 /// ```
@@ -1313,36 +1338,71 @@ mod tests {
         }
     }
 
+    /// The equations of motion in `1/A` are §3's: the same accelerations as
+    /// `dynamics::accelerations` for `g = (Kθ − Kα)/A`, with and without `Is`.
+    #[test]
+    fn the_drive_form_is_the_models_equations_of_motion() {
+        use crate::dynamics::{accelerations, Couples};
+        for is in [0.0, 0.1] {
+            let model = Model::new(ModelParams {
+                squaring_inertia_kg_m2: is,
+                ..ModelParams::default()
+            })
+            .unwrap();
+            let k = Couples {
+                k_theta_n_m: 250.0,
+                k_alpha_n_m: -45.0,
+            };
+            let a = model.a_kg_m2();
+            let d = Drive {
+                g_rad_s2: (k.k_theta_n_m - k.k_alpha_n_m) / a,
+                k_alpha_n_m: k.k_alpha_n_m,
+                inv_a: 1.0 / a,
+            };
+            let angles = 0.7f64.sin_cos();
+            let (t, p) = accelerations(&model, &k, angles, (21.0, 43.0));
+            let (td, pd) = drive_accelerations(&model, &d, angles, (21.0, 43.0));
+            assert!((t - td).abs() < 1e-9 * t.abs().max(1.0), "{t} vs {td}");
+            assert!((p - pd).abs() < 1e-9 * p.abs().max(1.0), "{p} vs {pd}");
+        }
+    }
+
     /// The variational equations against central differences of the plain integration.
     #[test]
     fn jacobian_matches_differences_of_the_residuals() {
-        let model = Model::paper();
-        let frames = frames();
-        let start = Start {
-            p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0, 0.3]),
-            scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0]),
-            omega_rad_s: 45.0,
-        };
-        let mut problem = Problem::new(&model, &frames, &start, 0.3);
-        let jac = problem.jacobian().unwrap();
-        for j in 0..UNKNOWNS {
-            let h = 1e-6 * start.scale[j];
-            let mut up = start.p;
-            up[j] += h;
-            problem.set_params(&up);
-            let r_up = problem.residuals().unwrap();
-            let mut down = start.p;
-            down[j] -= h;
-            problem.set_params(&down);
-            let r_down = problem.residuals().unwrap();
-            for i in 0..r_up.len() {
-                let numeric = (r_up[i] - r_down[i]) / (2.0 * h);
-                let tol = 1e-6 * jac.column(j).amax().max(1e-12);
-                assert!(
-                    (numeric - jac[(i, j)]).abs() <= tol,
-                    "row {i}, column {j}: {numeric} vs {}",
-                    jac[(i, j)]
-                );
+        for is in [0.0, 0.1] {
+            let model = Model::new(ModelParams {
+                squaring_inertia_kg_m2: is,
+                ..ModelParams::default()
+            })
+            .unwrap();
+            let frames = frames();
+            let start = Start {
+                p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0, 0.3]),
+                scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0]),
+                omega_rad_s: 45.0,
+            };
+            let mut problem = Problem::new(&model, &frames, &start, 0.3);
+            let jac = problem.jacobian().unwrap();
+            for j in 0..UNKNOWNS {
+                let h = 1e-6 * start.scale[j];
+                let mut up = start.p;
+                up[j] += h;
+                problem.set_params(&up);
+                let r_up = problem.residuals().unwrap();
+                let mut down = start.p;
+                down[j] -= h;
+                problem.set_params(&down);
+                let r_down = problem.residuals().unwrap();
+                for i in 0..r_up.len() {
+                    let numeric = (r_up[i] - r_down[i]) / (2.0 * h);
+                    let tol = 1e-6 * jac.column(j).amax().max(1e-12);
+                    assert!(
+                        (numeric - jac[(i, j)]).abs() <= tol,
+                        "row {i}, column {j}: {numeric} vs {}",
+                        jac[(i, j)]
+                    );
+                }
             }
         }
     }
