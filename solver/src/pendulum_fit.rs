@@ -131,6 +131,8 @@ pub const MAX_EVALUATIONS: usize = 240;
 /// Relative tolerance of the minimiser on the sum of squares, the unknowns and the
 /// gradient: `1e-9`.
 const TOLERANCE: f64 = 1e-9;
+/// The same for the first pass, which only gives the noise and a start: `1e-5`.
+const PINNED_TOLERANCE: f64 = 1e-5;
 /// One standard deviation of the prior on `β = A_model / A`: `0.5` (see the module
 /// documentation, "The arm's inertia").
 pub const ARM_INERTIA_PRIOR: f64 = 0.5;
@@ -359,7 +361,8 @@ pub fn fit_pendulum(
     // against the noise the pass before read off its residuals (the first estimate includes
     // any misfit of the model's A, the second does not).
     // A pass is skipped when its weight would be within `REWEIGH` of the last pass's.
-    let mut fitted = minimize(Problem::new(&model, &frames, &start, PINNED_PRIOR_M))?;
+    let pinned = Problem::new(&model, &frames, &start, PINNED_PRIOR_M);
+    let mut fitted = minimize(pinned, PINNED_TOLERANCE)?;
     let mut last_prior_m = f64::INFINITY;
     for _ in 1..PASSES {
         let noise_m = Noise::from_residuals(&fitted.residuals, frames.len()).pooled_m();
@@ -373,7 +376,7 @@ pub fn fit_pendulum(
             ..start
         };
         let done = fitted.evaluations;
-        fitted = minimize(Problem::new(&model, &frames, &restart, prior_m))?;
+        fitted = minimize(Problem::new(&model, &frames, &restart, prior_m), TOLERANCE)?;
         fitted.evaluations += done;
     }
     let not_converged = |reason: &str| SolverError::NotConverged {
@@ -449,12 +452,12 @@ struct Minimum<'a> {
     convergence: Convergence,
 }
 
-/// Levenberg–Marquardt on `problem` from its current unknowns.
-fn minimize(problem: Problem<'_>) -> Result<Minimum<'_>> {
+/// Levenberg–Marquardt on `problem` from its current unknowns, to relative `tolerance`.
+fn minimize(problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
     let (problem, report) = LevenbergMarquardt::new()
-        .with_ftol(TOLERANCE)
-        .with_xtol(TOLERANCE)
-        .with_gtol(TOLERANCE)
+        .with_ftol(tolerance)
+        .with_xtol(tolerance)
+        .with_gtol(tolerance)
         .with_patience(MAX_EVALUATIONS / (UNKNOWNS + 1) / PASSES)
         .minimize(problem);
     let not_converged = |reason: String| SolverError::NotConverged {
