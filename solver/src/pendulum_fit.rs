@@ -34,8 +34,8 @@
 //!   because those integrators output only on a uniform grid (the continuous output of 0.6 is
 //!   not wired to them), and a recording's frame times need not be; a fixed step also keeps
 //!   the residuals a smooth function of the unknowns, which adaptive step control does not.
-//! * **Fit**: Levenberg–Marquardt (the `levenberg-marquardt` crate, a port of MINPACK's
-//!   `lmder`) on the residuals `G_model(tᵢ) − Gᵢ` and `H_model(tᵢ) − Hᵢ` and the prior's
+//! * **Fit**: Levenberg–Marquardt (hand-written on the normal equations, see `minimize` for
+//!   the measurement that chose it over the `levenberg-marquardt` crate) on the residuals `G_model(tᵢ) − Gᵢ` and `H_model(tᵢ) − Hᵢ` and the prior's
 //!   below, from a start read off the data: angles unwrapped frame to frame, a quadratic in
 //!   time fitted to each, and the couples that produce that motion (§3, "Solved for the
 //!   couples"). At most [`MAX_EVALUATIONS`] evaluations of the residuals in all.
@@ -100,8 +100,6 @@
 //! # Ok::<(), nearimpact_solver::SolverError>(())
 //! ```
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
-use nalgebra::storage::Owned;
 use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, SMatrix, Vector3, Vector4, U7};
 
 use crate::dynamics::{club_force, couples_for, moment_of_force_n_m, AngularMotion};
@@ -147,6 +145,12 @@ const NOISE_FLOOR_M: f64 = 1e-9;
 /// speeds, rad: `0.01` (at 40 rad/s, a step of 0.25 ms). The fourth-order error it leaves
 /// in the head's position is below a micrometre over a 30 ms window.
 pub const STEP_ANGLE_RAD: f64 = 0.05;
+/// The minimiser's first damping, relative to the normal matrix's diagonal: `1e-6`, nearly
+/// Gauss–Newton, since the start read off the data is close.
+const INITIAL_DAMPING: f64 = 1e-6;
+/// The damping beyond which the minimiser gives up finding a step that lowers the misfit:
+/// `1e16` times the normal matrix's diagonal.
+const MAX_DAMPING: f64 = 1e16;
 /// The residual, m, of every coordinate where the trial motion is not finite: far larger
 /// than any recording's, and its squares sum to a finite number.
 const BLOWN_UP_M: f64 = 1e100;
@@ -195,10 +199,8 @@ pub enum Convergence {
     /// The relative changes of the sum of squares or of the unknowns fell below `1e-10`,
     /// or the residuals became orthogonal to the Jacobian: the minimum.
     Converged,
-    /// The residuals are zero to machine precision.
+    /// The residuals are zero.
     ExactFit,
-    /// No further improvement is possible at machine precision: the minimum to rounding.
-    MachinePrecision,
 }
 
 /// One standard error of each value at impact, from the recording's noise.
@@ -452,46 +454,139 @@ struct Minimum<'a> {
     convergence: Convergence,
 }
 
-/// Levenberg–Marquardt on `problem` from its current unknowns, to relative `tolerance`.
-fn minimize(problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_ftol(tolerance)
-        .with_xtol(tolerance)
-        .with_gtol(tolerance)
-        .with_patience(MAX_EVALUATIONS / (UNKNOWNS + 1) / PASSES)
-        .minimize(problem);
-    let not_converged = |reason: String| SolverError::NotConverged {
+/// Levenberg–Marquardt on `problem` from its current unknowns, to relative `tolerance`:
+/// Marquardt's scaling of the damping by the normal matrix's diagonal (never decreasing, as
+/// MINPACK's), Nielsen's update of the damping, and MINPACK's three tests — the relative
+/// reduction of the sum of squares, the relative size of the step, and the cosine between
+/// the residuals and the Jacobian's columns — each against `tolerance`.
+///
+/// Hand-written on the 7 × 7 normal equations rather than with the `levenberg-marquardt`
+/// crate (0.15, MINPACK's `lmder`), whose QR factorisation of the whole Jacobian at each step
+/// took 52 % of the fit's instructions (callgrind: 2.1 of 4.0 million per fit, 31 frames
+/// cut at impact, 0.2 mm of noise); the normal equations take about 4 thousand per step.
+/// They square the condition number, which the column scaling and the prior on `β` keep far
+/// from the rounding error (the accuracy study reaches 1e-8 of the values noise-free).
+fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
+    let budget = MAX_EVALUATIONS / PASSES;
+    let not_converged = |evaluations: usize, reason: String| SolverError::NotConverged {
         field: "motion",
-        evaluations: report.number_of_evaluations,
+        evaluations,
         reason,
     };
-    let convergence = match report.termination {
-        TerminationReason::Converged { .. } | TerminationReason::Orthogonal => {
-            Convergence::Converged
+    let non_finite =
+        |evaluations| not_converged(evaluations, "the fitted motion is not finite".into());
+    let mut residuals = problem.residuals();
+    let mut cost = residuals.norm_squared();
+    let mut evaluations = 1;
+    if !(cost < BLOWN_UP_M) {
+        return Err(non_finite(evaluations));
+    }
+    let mut diag = Params::zeros();
+    let mut damping = f64::NAN;
+    let mut growth = 2.0;
+    'accepted: loop {
+        if cost == 0.0 {
+            return Ok(Minimum {
+                problem,
+                residuals,
+                evaluations,
+                convergence: Convergence::ExactFit,
+            });
         }
-        TerminationReason::ResidualsZero => Convergence::ExactFit,
-        TerminationReason::NoImprovementPossible(_) => Convergence::MachinePrecision,
-        TerminationReason::LostPatience => {
-            return Err(not_converged(format!(
-                "the pendulum fit did not converge in {} evaluations: the recording is not a \
-                 swing the model describes near impact",
-                report.number_of_evaluations
-            )))
+        let jac = problem.jacobian().ok_or_else(|| non_finite(evaluations))?;
+        let normal: Square = jac.transpose() * &jac;
+        let gradient: Params = jac.transpose() * &residuals;
+        for j in 0..UNKNOWNS {
+            diag[j] = diag[j].max(normal[(j, j)]);
         }
-        other => {
-            return Err(not_converged(format!(
-                "the pendulum fit failed ({other:?}): the fitted motion is not finite"
-            )))
+        if diag.iter().any(|d| !(*d > 0.0 && d.is_finite())) {
+            return Err(not_converged(
+                evaluations,
+                "the recording does not determine the state at impact and the couples (the \
+                 positions do not depend on one of the unknowns)"
+                    .into(),
+            ));
         }
-    };
-    match problem.residuals() {
-        Some(residuals) if residuals.iter().all(|r| r.abs() < BLOWN_UP_M) => Ok(Minimum {
-            problem,
-            residuals,
-            evaluations: report.number_of_evaluations,
-            convergence,
-        }),
-        _ => Err(not_converged("the fitted motion is not finite".into())),
+        // gtol: every column of J nearly orthogonal to the residuals.
+        let cosine = (0..UNKNOWNS)
+            .map(|j| gradient[j].abs() / (normal[(j, j)] * cost).sqrt())
+            .fold(0.0, f64::max);
+        if cosine <= tolerance {
+            return Ok(Minimum {
+                problem,
+                residuals,
+                evaluations,
+                convergence: Convergence::Converged,
+            });
+        }
+        if damping.is_nan() {
+            damping = INITIAL_DAMPING;
+        }
+        let p = problem.p;
+        let scaled_norm = |v: &Params| v.component_mul(&diag.map(f64::sqrt)).norm();
+        loop {
+            let damped = normal + Square::from_diagonal(&(diag * damping));
+            let step = match damped.cholesky() {
+                Some(c) => -c.solve(&gradient),
+                None => Params::from_element(f64::NAN),
+            };
+            if step.iter().all(|x| x.is_finite()) {
+                // xtol: the step is negligible against the unknowns.
+                if scaled_norm(&step) <= tolerance * (scaled_norm(&p) + tolerance) {
+                    return Ok(Minimum {
+                        problem,
+                        residuals,
+                        evaluations,
+                        convergence: Convergence::Converged,
+                    });
+                }
+                if evaluations >= budget {
+                    return Err(not_converged(
+                        evaluations,
+                        format!(
+                            "the pendulum fit did not converge in {budget} evaluations: the \
+                             recording is not a swing the model describes near impact"
+                        ),
+                    ));
+                }
+                problem.set_params(&(p + step));
+                let trial = problem.residuals();
+                evaluations += 1;
+                let trial_cost = trial.norm_squared();
+                // The reduction the linear model predicts: −2 gᵀδ − δᵀ Jᵀ J δ.
+                let predicted = -(2.0 * gradient.dot(&step) + step.dot(&(normal * step)));
+                let ratio = (cost - trial_cost) / predicted;
+                if trial_cost < cost && ratio > 0.0 {
+                    // ftol: the sum of squares falls, and is predicted to fall, by a
+                    // negligible fraction.
+                    let negligible =
+                        (cost - trial_cost) <= tolerance * cost && predicted <= tolerance * cost;
+                    residuals = trial;
+                    cost = trial_cost;
+                    damping *= (1.0 - (2.0 * ratio - 1.0).powi(3)).max(0.1);
+                    growth = 2.0;
+                    if negligible {
+                        return Ok(Minimum {
+                            problem,
+                            residuals,
+                            evaluations,
+                            convergence: Convergence::Converged,
+                        });
+                    }
+                    continue 'accepted;
+                }
+            }
+            // Rejected (or not finite): back to p, more damping.
+            problem.set_params(&p);
+            damping *= growth;
+            growth *= 2.0;
+            if !(damping < MAX_DAMPING) {
+                return Err(not_converged(
+                    evaluations,
+                    "the pendulum fit found no step that lowers the misfit".into(),
+                ));
+            }
+        }
     }
 }
 
@@ -959,24 +1054,16 @@ fn positions(model: &Model, y: &Vector4<f64>) -> ([f64; 2], [f64; 2]) {
     )
 }
 
-impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, U7>;
-    type ParameterStorage = Owned<f64, U7>;
-
+impl Problem<'_> {
     fn set_params(&mut self, p: &Params) {
         self.p.copy_from(p);
         self.integrate_states();
     }
 
-    fn params(&self) -> Params {
-        self.p
-    }
-
     /// The residuals; where the trial unknowns make the motion blow up (not finite), a
     /// vector of [`BLOWN_UP_M`] instead, which the minimiser rejects as a step that made
-    /// things worse and retreats from (a `None` would end the fit).
-    fn residuals(&self) -> Option<DVector<f64>> {
+    /// things worse and retreats from.
+    fn residuals(&self) -> DVector<f64> {
         let n = self.frames.len();
         let mut r = DVector::zeros(4 * n + 1);
         for (i, y) in self.states.iter().enumerate() {
@@ -991,7 +1078,7 @@ impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
         if !r.iter().all(|x| x.is_finite()) {
             r.fill(BLOWN_UP_M);
         }
-        Some(r)
+        r
     }
 
     fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U7>> {
@@ -1392,11 +1479,11 @@ mod tests {
                 let mut up = start.p;
                 up[j] += h;
                 problem.set_params(&up);
-                let r_up = problem.residuals().unwrap();
+                let r_up = problem.residuals();
                 let mut down = start.p;
                 down[j] -= h;
                 problem.set_params(&down);
-                let r_down = problem.residuals().unwrap();
+                let r_down = problem.residuals();
                 for i in 0..r_up.len() {
                     let numeric = (r_up[i] - r_down[i]) / (2.0 * h);
                     let tol = 1e-6 * jac.column(j).amax().max(1e-12);

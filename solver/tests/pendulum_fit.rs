@@ -173,7 +173,7 @@ fn noise_free_fit_recovers_the_whole_impact_state() {
     assert!(f.evaluations <= nearimpact_solver::pendulum_fit::MAX_EVALUATIONS);
     assert!(matches!(
         f.convergence,
-        Convergence::Converged | Convergence::ExactFit | Convergence::MachinePrecision
+        Convergence::Converged | Convergence::ExactFit
     ));
 }
 
