@@ -478,7 +478,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
     let mut residuals = problem.residuals();
     let mut cost = residuals.norm_squared();
     let mut evaluations = 1;
-    if !(cost < BLOWN_UP_M) {
+    if cost.is_nan() || cost >= BLOWN_UP_M {
         return Err(non_finite(evaluations));
     }
     let mut diag = Params::zeros();
@@ -580,7 +580,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
             problem.set_params(&p);
             damping *= growth;
             growth *= 2.0;
-            if !(damping < MAX_DAMPING) {
+            if damping.is_nan() || damping >= MAX_DAMPING {
                 return Err(not_converged(
                     evaluations,
                     "the pendulum fit found no step that lowers the misfit".into(),
