@@ -768,18 +768,7 @@ fn initial_guess(model: &Model, frames: &Frames) -> Start {
     };
     let theta = quadratic_fit(frames, unwrapped(frames, grip_angle));
     let phi = quadratic_fit(frames, unwrapped(frames, shaft));
-    let (sin_theta, cos_theta) = theta[0].sin_cos();
-    let (sin_phi, cos_phi) = phi[0].sin_cos();
-    let (sin_alpha, cos_alpha) = (theta[0] - phi[0]).sin_cos();
-    let pose = Pose {
-        y_m: frames.head[frames.impact][1],
-        sin_theta,
-        cos_theta,
-        sin_phi,
-        cos_phi,
-        sin_alpha,
-        cos_alpha,
-    };
+    let pose = pose_at(theta[0], phi[0]);
     let motion = AngularMotion {
         theta_dot_rad_s: theta[1],
         phi_dot_rad_s: phi[1],
@@ -797,6 +786,23 @@ fn initial_guess(model: &Model, frames: &Frames) -> Start {
         p: Params::from([theta[0], phi[0], theta[1], phi[1], g, k.k_alpha_n_m, 1.0]),
         scale: Params::from([1.0, 1.0, omega, omega, g_scale, k_scale, 1.0]),
         omega_rad_s: omega,
+    }
+}
+
+/// The sines and cosines of the arms at angles `θ`, `φ` (the head's position along the line,
+/// which only [`crate::impact`] uses, is left at 0).
+fn pose_at(theta_rad: f64, phi_rad: f64) -> Pose {
+    let (sin_theta, cos_theta) = theta_rad.sin_cos();
+    let (sin_phi, cos_phi) = phi_rad.sin_cos();
+    let (sin_alpha, cos_alpha) = (theta_rad - phi_rad).sin_cos();
+    Pose {
+        y_m: 0.0,
+        sin_theta,
+        cos_theta,
+        sin_phi,
+        cos_phi,
+        sin_alpha,
+        cos_alpha,
     }
 }
 
@@ -1239,9 +1245,9 @@ impl ImpactValues {
     fn at(model: &Model, p: &Params) -> ImpactValues {
         let mp = model.params();
         let d = Drive::of(model, p);
-        let (theta, phi, td, pd) = (p[0], p[1], p[2], p[3]);
-        let (sin_alpha, cos_alpha) = (theta - phi).sin_cos();
-        let (tdd, pdd) = drive_accelerations(model, &d, (sin_alpha, cos_alpha), (td, pd));
+        let (td, pd) = (p[2], p[3]);
+        let pose = pose_at(p[0], p[1]);
+        let (tdd, pdd) = drive_accelerations(model, &d, (pose.sin_alpha, pose.cos_alpha), (td, pd));
         // Kθ = Kα + g A and I1 = A − M2 R1², where A = 1/(1/A) is positive and finite.
         let a_kg_m2 = if d.inv_a > 0.0 {
             1.0 / d.inv_a
@@ -1249,8 +1255,7 @@ impl ImpactValues {
             f64::NAN
         };
         let i1 = a_kg_m2 - mp.club_mass_kg * mp.arm_length_m * mp.arm_length_m;
-        let (st, ct) = theta.sin_cos();
-        let (sp, cp) = phi.sin_cos();
+        let (st, ct, sp, cp) = (pose.sin_theta, pose.cos_theta, pose.sin_phi, pose.cos_phi);
         let (r1, r2) = (mp.arm_length_m, mp.club_length_m);
         // A point at distance `r` along a unit vector at angle `(s, c)` turning at `w`, `dw`.
         let arm = |r: f64, (s, c): (f64, f64), w: f64, dw: f64| {
@@ -1264,15 +1269,6 @@ impl ImpactValues {
         let club = arm(r2, (sp, cp), pd, pdd);
         let head: [[f64; 2]; 3] =
             std::array::from_fn(|i| [grip[i][0] + club[i][0], grip[i][1] + club[i][1]]);
-        let pose = Pose {
-            y_m: head[0][1],
-            sin_theta: st,
-            cos_theta: ct,
-            sin_phi: sp,
-            cos_phi: cp,
-            sin_alpha,
-            cos_alpha,
-        };
         let motion = AngularMotion {
             theta_dot_rad_s: td,
             phi_dot_rad_s: pd,
