@@ -116,15 +116,15 @@ pub const DEFAULT_PENDULUM_WINDOW_S: f64 = 0.03;
 pub const MAX_PENDULUM_WINDOW_S: f64 = 0.1;
 /// Fewest frames the fit accepts: `5`, twenty residuals for seven unknowns and two lengths.
 pub const MIN_PENDULUM_FRAMES: usize = 5;
-/// Most frames one fit may use: `1000` (the largest window at 5000 Hz through impact).
+/// Most frames one fit may use: `1000` (the largest window, ±0.1 s, holds 801 at 4000 Hz).
 pub const MAX_PENDULUM_FRAMES: usize = 1000;
 /// Most passes of the minimiser: `3` (see [`fit_pendulum`]).
 const PASSES: usize = 3;
 /// Relative change of the prior's weight below which another pass is not worth it: `0.2`
 /// (it moves the values by a small fraction of their standard errors).
 const REWEIGH: f64 = 0.2;
-/// Most evaluations of the residuals one fit may make, its passes together: `240`. A clean
-/// fit takes fewer than 25.
+/// Most evaluations of the residuals one fit may make, its passes together: `240`, a third
+/// of them for each pass. A clean fit takes fewer than 20.
 pub const MAX_EVALUATIONS: usize = 240;
 /// Relative tolerance of the minimiser on the sum of squares, the unknowns and the
 /// gradient: `1e-9`.
@@ -142,8 +142,9 @@ const PINNED_PRIOR_M: f64 = 1.0;
 /// club at rest) is still determined.
 const NOISE_FLOOR_M: f64 = 1e-9;
 /// Largest turn of either arm in one integration step at the initial guess's angular
-/// speeds, rad: `0.01` (at 40 rad/s, a step of 0.25 ms). The fourth-order error it leaves
-/// in the head's position is below a micrometre over a 30 ms window.
+/// speeds, rad: `0.05` (at the paper's 40 rad/s, one step per frame at 1000 Hz). The
+/// fourth-order error it leaves is below 1e-10 m in the positions and 1e-8 of the values at
+/// impact over a 30 ms window (the accuracy study, noise-free rows).
 pub const STEP_ANGLE_RAD: f64 = 0.05;
 /// The minimiser's first damping, relative to the normal matrix's diagonal: `1e-6`, nearly
 /// Gauss–Newton, since the start read off the data is close.
@@ -196,8 +197,8 @@ pub struct InPlaneMotion<'a> {
 /// How the fit ended (a failure is an error instead).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Convergence {
-    /// The relative changes of the sum of squares or of the unknowns fell below `1e-10`,
-    /// or the residuals became orthogonal to the Jacobian: the minimum.
+    /// The relative change of the sum of squares or of the unknowns fell below `1e-9`, or
+    /// the residuals became orthogonal to the Jacobian's columns to `1e-9`: the minimum.
     Converged,
     /// The residuals are zero.
     ExactFit,
@@ -482,7 +483,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
         return Err(non_finite(evaluations));
     }
     let mut diag = Params::zeros();
-    let mut damping = f64::NAN;
+    let mut damping = INITIAL_DAMPING;
     let mut growth = 2.0;
     'accepted: loop {
         if cost == 0.0 {
@@ -518,9 +519,6 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
                 evaluations,
                 convergence: Convergence::Converged,
             });
-        }
-        if damping.is_nan() {
-            damping = INITIAL_DAMPING;
         }
         let p = problem.p;
         let scaled_norm = |v: &Params| v.component_mul(&diag.map(f64::sqrt)).norm();
