@@ -157,6 +157,9 @@ const MAX_DAMPING: f64 = 1e16;
 const BLOWN_UP_M: f64 = 1e100;
 /// Most integration steps per frame interval: `64`.
 const MAX_SUBSTEPS: usize = 64;
+/// Most integration steps over the whole window, unless it has more frame intervals: `2000`
+/// (a 30 ms window at 1000 Hz takes 30).
+const MAX_STEPS: usize = 2000;
 /// Relative slack on the window's ends, so that `0.03 / 0.001` frames count 30.
 const WINDOW_SLACK: f64 = 1e-9;
 
@@ -321,9 +324,9 @@ pub struct PendulumFit {
 /// standard error each (the method, the passes and the prior on the arm's inertia: the
 /// [module documentation](self)).
 ///
-/// The work is bounded whatever the input: at most [`MAX_PENDULUM_FRAMES`] frames, 64
-/// integration steps per frame interval and [`MAX_EVALUATIONS`] evaluations of the residuals
-/// (each one integration over the window).
+/// The work is bounded whatever the input: at most [`MAX_PENDULUM_FRAMES`] frames, 2000
+/// integration steps over the window (or one per frame interval, if more) and
+/// [`MAX_EVALUATIONS`] evaluations of the residuals, each one integration over the window.
 ///
 /// # Errors
 /// * [`SolverError::InvalidParameter`] naming
@@ -863,7 +866,7 @@ type Augmented = SMatrix<f64, 4, { UNKNOWNS + 1 }>;
 
 impl<'a> Problem<'a> {
     fn new(model: &'a Model, frames: &'a Frames, start: &Start, prior_m: f64) -> Problem<'a> {
-        let substeps = frames
+        let mut substeps: Vec<usize> = frames
             .tau_s
             .windows(2)
             .map(|w| {
@@ -871,6 +874,14 @@ impl<'a> Problem<'a> {
                 (turn.ceil() as usize).clamp(1, MAX_SUBSTEPS)
             })
             .collect();
+        // Past the cap on the whole integration, fewer steps everywhere (one at least).
+        let total: usize = substeps.iter().sum();
+        if total > MAX_STEPS {
+            let keep = MAX_STEPS as f64 / total as f64;
+            for m in &mut substeps {
+                *m = ((*m as f64 * keep).floor() as usize).max(1);
+            }
+        }
         let mut problem = Problem {
             model,
             frames,
