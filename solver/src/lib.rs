@@ -58,6 +58,7 @@ pub use model::{Model, ModelParams};
 pub use pendulum_fit::{
     fit_pendulum, Convergence, InPlaneMotion, PendulumFit, PendulumOptions, PendulumUncertainty,
     DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
+    PENDULUM_KINEMATICS_ORDER,
 };
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,

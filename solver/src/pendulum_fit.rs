@@ -163,6 +163,22 @@ const MAX_STEPS: usize = 2000;
 /// Relative slack on the window's ends, so that `0.03 / 0.001` frames count 30.
 const WINDOW_SLACK: f64 = 1e-9;
 
+/// The order of the variables in [`PendulumFit::kinematics_covariance`]:
+/// `[Gx, Ġx, G̈x, Gy, Ġy, G̈y, φ, φ̇, φ̈]`.
+pub const PENDULUM_KINEMATICS_ORDER: [&str; 9] = [
+    "grip_x_m",
+    "grip_vx_m_s",
+    "grip_ax_m_s2",
+    "grip_y_m",
+    "grip_vy_m_s",
+    "grip_ay_m_s2",
+    "phi_rad",
+    "phi_dot_rad_s",
+    "phi_ddot_rad_s2",
+];
+/// Values given an uncertainty: those of [`PendulumUncertainty`] and [`PENDULUM_KINEMATICS_ORDER`].
+const UNCERTAIN: usize = 11 + 9;
+
 /// Options of [`fit_pendulum`].
 ///
 /// # Example
@@ -300,6 +316,9 @@ pub struct PendulumFit {
     pub radius_of_curvature_m: f64,
     /// One standard error of each value.
     pub uncertainty: PendulumUncertainty,
+    /// The covariance of the grip's and the shaft's kinematics at impact, in the order of
+    /// [`PENDULUM_KINEMATICS_ORDER`], for a caller that derives further values from them.
+    pub kinematics_covariance: [[f64; 9]; 9],
     /// Root-mean-square distance between the fitted and recorded marker positions, both
     /// markers, per coordinate, m.
     pub residual_rms_m: f64,
@@ -405,7 +424,7 @@ pub fn fit_pendulum(
     let convergence = fitted.convergence;
     let evaluations = fitted.evaluations;
     let values = ImpactValues::at(&model, &p);
-    let uncertainty = uncertainty(&model, &p, &sensitivity, &start.scale);
+    let (uncertainty, kinematics_covariance) = uncertainty(&model, &p, &sensitivity, &start.scale);
     let fit = PendulumFit {
         t_s: frames.t_impact_s,
         arm_length_m: model.params().arm_length_m,
@@ -435,6 +454,7 @@ pub fn fit_pendulum(
         club_speed_m_s: values.club_speed_m_s,
         radius_of_curvature_m: values.radius_of_curvature_m,
         uncertainty,
+        kinematics_covariance,
         residual_rms_m: noise.rms_m,
         grip_residual_rms_m: noise.grip_rms_m,
         head_residual_rms_m: noise.head_rms_m,
@@ -1219,13 +1239,23 @@ impl Sensitivity {
 
     /// One standard error of a value whose gradient with respect to the unknowns is `g`.
     fn standard_error(&self, g: &Params) -> f64 {
+        let h = self.influence(g);
+        self.covariance(&h, &h).sqrt()
+    }
+
+    /// `h = U S⁻¹ Vᵀ D g`: how much each residual moves the value of gradient `g`.
+    fn influence(&self, g: &Params) -> DVector<f64> {
         let t = self.s_inv_vt * g.component_mul(&self.scale);
-        let h = &self.u * DVector::from_column_slice(t.as_slice());
+        &self.u * DVector::from_column_slice(t.as_slice())
+    }
+
+    /// The covariance `Σ wᵢ hᵢ kᵢ` of two values with influences `h` and `k`.
+    fn covariance(&self, h: &DVector<f64>, k: &DVector<f64>) -> f64 {
         h.iter()
+            .zip(k.iter())
             .zip(self.variance_m2.iter())
-            .map(|(hi, w)| w * hi * hi)
-            .sum::<f64>()
-            .sqrt()
+            .map(|((hi, ki), w)| w * hi * ki)
+            .sum()
     }
 }
 
@@ -1310,8 +1340,10 @@ impl ImpactValues {
         }
     }
 
-    /// The values that get a standard error, in [`PendulumUncertainty`]'s order.
-    fn uncertain(&self, p: &Params) -> [f64; 11] {
+    /// The values that get a standard error, in [`PendulumUncertainty`]'s order, then those
+    /// of [`PendulumFit::kinematics_covariance`] in [`PENDULUM_KINEMATICS_ORDER`].
+    fn uncertain(&self, p: &Params) -> [f64; UNCERTAIN] {
+        let [g, v, a] = self.grip;
         [
             self.force_n,
             self.moment_of_force_n_m,
@@ -1324,6 +1356,15 @@ impl ImpactValues {
             self.phi_ddot_rad_s2,
             self.club_speed_m_s,
             self.radius_of_curvature_m,
+            g[0],
+            v[0],
+            a[0],
+            g[1],
+            v[1],
+            a[1],
+            p[1],
+            p[3],
+            self.phi_ddot_rad_s2,
         ]
     }
 }
@@ -1335,8 +1376,8 @@ fn uncertainty(
     p: &Params,
     sensitivity: &Sensitivity,
     scale: &Params,
-) -> PendulumUncertainty {
-    let mut grad = [[0.0; UNKNOWNS]; 11];
+) -> (PendulumUncertainty, [[f64; 9]; 9]) {
+    let mut grad = [[0.0; UNKNOWNS]; UNCERTAIN];
     for j in 0..UNKNOWNS {
         let h = 1e-6 * scale[j];
         let (mut up, mut down) = (*p, *p);
@@ -1349,7 +1390,14 @@ fn uncertainty(
         }
     }
     let se: [f64; 11] = std::array::from_fn(|i| sensitivity.standard_error(&Params::from(grad[i])));
-    PendulumUncertainty {
+    let influence: Vec<DVector<f64>> = grad[11..]
+        .iter()
+        .map(|g| sensitivity.influence(&Params::from(*g)))
+        .collect();
+    let kinematics = std::array::from_fn(|a| {
+        std::array::from_fn(|b| sensitivity.covariance(&influence[a], &influence[b]))
+    });
+    let uncertainty = PendulumUncertainty {
         force_n: se[0],
         moment_of_force_n_m: se[1],
         k_alpha_n_m: se[2],
@@ -1361,7 +1409,8 @@ fn uncertainty(
         phi_ddot_rad_s2: se[8],
         club_speed_m_s: se[9],
         radius_of_curvature_m: se[10],
-    }
+    };
+    (uncertainty, kinematics)
 }
 
 /// `Some(x)` for a finite `x`.
@@ -1411,6 +1460,7 @@ fn all_finite(f: &PendulumFit) -> bool {
     scalars
         .iter()
         .chain(vectors.iter().flatten())
+        .chain(f.kinematics_covariance.iter().flatten())
         .all(|x| x.is_finite())
         && !f.radius_of_curvature_m.is_nan()
 }

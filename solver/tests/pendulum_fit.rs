@@ -622,3 +622,31 @@ proptest! {
         prop_assert!(relative_error(f.k_alpha_n_m, rec.truth.k_alpha_n_m) < 1e-4);
     }
 }
+
+/// The kinematics' covariance agrees with the standard errors given for the same values,
+/// and is symmetric.
+#[test]
+fn the_kinematics_covariance_matches_the_standard_errors() {
+    let model = Model::paper();
+    let clean = record(&model, &paper_swing(), capture(1000.0, false));
+    let f = fit(&model, &clean.noisy(SIGMA_M, &mut rng(5)));
+    let c = f.kinematics_covariance;
+    assert_eq!(
+        nearimpact_solver::PENDULUM_KINEMATICS_ORDER[8],
+        "phi_ddot_rad_s2"
+    );
+    let se = f.uncertainty.phi_ddot_rad_s2;
+    assert!(
+        relative_error(c[8][8].sqrt(), se) < 1e-9,
+        "{} vs {se}",
+        c[8][8].sqrt()
+    );
+    for a in 0..9 {
+        assert!(c[a][a] > 0.0);
+        for b in 0..9 {
+            assert!((c[a][b] - c[b][a]).abs() <= 1e-12 * (c[a][a] * c[b][b]).sqrt());
+            // Cauchy–Schwarz: a correlation is at most 1.
+            assert!(c[a][b].abs() <= (1.0 + 1e-9) * (c[a][a] * c[b][b]).sqrt());
+        }
+    }
+}
