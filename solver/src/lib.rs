@@ -28,6 +28,8 @@
 //! * [`impact`] — swings and the impact state (§2–4).
 //! * [`simulate`] — constant-couple simulation and inverse dynamics (§5).
 //! * [`fit`] — fitting to measured force and torques (§6).
+//! * [`pendulum_fit`] — the values at impact of a recording, by fitting the constant-couple
+//!   pendulum to its last frames (§3, §8).
 //! * [`hands`] — the section IX estimates (§7).
 //! * [`recorded`] — recorded motion: gaps, smoothing, swing plane, inverse dynamics,
 //!   identification (§8).
@@ -44,6 +46,7 @@ pub mod geometry;
 pub mod hands;
 pub mod impact;
 pub mod model;
+pub mod pendulum_fit;
 pub mod recorded;
 pub mod simulate;
 
@@ -57,6 +60,11 @@ pub use geometry::{Geometry, Pose, MIN_SIN_ALPHA};
 pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};
 pub use impact::{impact, impact_kinematics, ImpactState, LinePosition, Swing, SwingParams};
 pub use model::{Model, ModelParams};
+pub use pendulum_fit::{
+    fit_pendulum, Convergence, InPlaneMotion, PendulumFit, PendulumOptions, PendulumUncertainty,
+    DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
+    PENDULUM_KINEMATICS_ORDER,
+};
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,
     MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,
