@@ -63,7 +63,7 @@ async fn main() -> std::io::Result<()> {
     let stop = async {
         let _ = tokio::signal::ctrl_c().await;
     };
-    nearimpact::serve_router(listener, app, config, stop).await
+    nearimpact::serve_router(listener, app, config, futures_util::stream::once(stop)).await
 }
 
 /// The service's own answer to [`QUERY`], asked of the router in-process.

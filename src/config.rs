@@ -17,8 +17,11 @@ pub const DEFAULT_REQUEST_TIMEOUT_S: u64 = 30;
 pub const BODY_LIMIT_BYTES: usize = 8 * 1024 * 1024;
 /// Default time a client has to send a request's head, s.
 pub const DEFAULT_HEADER_READ_TIMEOUT_S: u64 = 10;
-/// Default time requests in flight have to finish after SIGTERM, s.
+/// Default time requests in flight have to finish once the listener is closed, s.
 pub const DEFAULT_SHUTDOWN_GRACE_S: u64 = 30;
+/// Default time between SIGTERM and closing the listener, s: the service goes on serving,
+/// with `/readyz` at 503, while load balancers take it out of their rotation.
+pub const DEFAULT_DRAIN_DELAY_S: u64 = 5;
 /// Default cap on open connections.
 pub const DEFAULT_MAX_CONNECTIONS: usize = 1024;
 
@@ -54,7 +57,15 @@ pub struct Config {
     pub heavy_queue: usize,
     /// Time a client has to send a request's head (default: 10 s).
     pub header_read_timeout: Duration,
-    /// Time the requests in flight have to finish after SIGTERM (default: 30 s).
+    /// Time from the first shutdown signal to closing the listener (default: 5 s). Meanwhile
+    /// `/readyz` answers 503 and every request is served as usual, so that a load balancer
+    /// that has not yet taken the service out of its rotation still finds it answering; each
+    /// HTTP/1 answer carries `Connection: close` and HTTP/2 connections are sent GOAWAY, so
+    /// that clients reconnect (through the balancer, to another replica). A second signal
+    /// ends the delay at once.
+    pub drain_delay: Duration,
+    /// Time the requests in flight have to finish once the listener is closed (default:
+    /// 30 s).
     pub shutdown_grace: Duration,
     /// Most connections open at once; past it, new connections wait in the listen backlog
     /// (default: 1024).
@@ -73,6 +84,7 @@ impl Default for Config {
             heavy_running: crate::overload::default_heavy_running(),
             heavy_queue: crate::overload::default_heavy_queue(),
             header_read_timeout: Duration::from_secs(DEFAULT_HEADER_READ_TIMEOUT_S),
+            drain_delay: Duration::from_secs(DEFAULT_DRAIN_DELAY_S),
             shutdown_grace: Duration::from_secs(DEFAULT_SHUTDOWN_GRACE_S),
             max_connections: DEFAULT_MAX_CONNECTIONS,
         }
@@ -153,7 +165,12 @@ pub struct Cli {
     #[arg(long, env = "NEARIMPACT_HEADER_READ_TIMEOUT_S", default_value_t = DEFAULT_HEADER_READ_TIMEOUT_S,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub header_read_timeout_s: u64,
-    /// Seconds the requests in flight have to finish after SIGTERM or Ctrl-C.
+    /// Seconds from SIGTERM or Ctrl-C to closing the listener, for load balancers to take the
+    /// service out of rotation: /readyz answers 503, requests are served as usual, answers
+    /// carry Connection: close. A second signal ends the delay at once.
+    #[arg(long, env = "NEARIMPACT_DRAIN_DELAY_S", default_value_t = DEFAULT_DRAIN_DELAY_S)]
+    pub drain_delay_s: u64,
+    /// Seconds the requests in flight have to finish once the listener is closed.
     #[arg(long, env = "NEARIMPACT_SHUTDOWN_GRACE_S", default_value_t = DEFAULT_SHUTDOWN_GRACE_S)]
     pub shutdown_grace_s: u64,
     /// Most connections open at once; more wait in the listen backlog.
@@ -201,6 +218,7 @@ impl Cli {
                 (None, None) => crate::overload::default_heavy_queue(),
             },
             header_read_timeout: Duration::from_secs(self.header_read_timeout_s),
+            drain_delay: Duration::from_secs(self.drain_delay_s),
             shutdown_grace: Duration::from_secs(self.shutdown_grace_s),
             max_connections: self.max_connections,
         }

@@ -16,7 +16,8 @@
 //! ```no_run
 //! # async fn serve() -> std::io::Result<()> {
 //! let listener = tokio::net::TcpListener::bind("127.0.0.1:8080").await?;
-//! nearimpact::run(listener, nearimpact::Config::default(), std::future::pending()).await
+//! let never = futures_util::stream::pending::<()>();
+//! nearimpact::run(listener, nearimpact::Config::default(), never).await
 //! # }
 //! ```
 //!
@@ -30,6 +31,7 @@
 //! * `negotiate` — the `Accept` header and `?figure=`: JSON, CSV tables, SVG and PNG figures.
 //! * `front` — the one layer every request and its answer go through: request id, timeout,
 //!   panics, gzip, problem details for bare errors, metrics and the log line.
+//! * `serve` — the connection loop: the limits on clients, and the drain on shutdown.
 //! * this file — the router, the OpenAPI document, and [`run`].
 
 pub mod config;
@@ -46,13 +48,13 @@ pub mod schema;
 mod serve;
 pub mod strict;
 
-use std::future::Future;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use axum::body::Bytes;
 use axum::http::{header, HeaderValue, Method, Uri};
 use axum::Router;
+use futures_util::Stream;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
@@ -303,12 +305,20 @@ async fn not_found(uri: Uri) -> ApiError {
     }
 }
 
-/// Serves [`app`] on `listener` until `shutdown` completes; then closes the listener, turns
-/// `/readyz` to 503, lets the requests in flight finish for up to `config.shutdown_grace`,
-/// and returns.
+/// Serves [`app`] on `listener` until `shutdown` says to stop, then drains in two steps so
+/// that a load balancer can follow:
 ///
-/// Each client has `config.header_read_timeout` to send a request's head, and at most
-/// `config.max_connections` connections are open at once.
+/// 1. at `shutdown`'s first item, `/readyz` turns 503 while, for `config.drain_delay`, the
+///    listener keeps accepting and every request is served as usual; HTTP/1 answers carry
+///    `Connection: close` and HTTP/2 connections are sent GOAWAY; a second item ends the
+///    delay at once;
+/// 2. then the listener closes, idle connections are closed, the requests in flight have
+///    `config.shutdown_grace` to finish, and `run` returns.
+///
+/// A `shutdown` stream that ends sends no more signals: before its first item the service
+/// serves on (`futures_util::stream::pending()` serves for ever); during the delay, the delay
+/// runs out. Each client has `config.header_read_timeout` to send a request's head, and at
+/// most `config.max_connections` connections are open at once.
 ///
 /// # Errors
 /// None today: a failed `accept` is logged and retried, since it is either one client's
@@ -318,17 +328,20 @@ async fn not_found(uri: Uri) -> ApiError {
 /// ```no_run
 /// # async fn serve() -> std::io::Result<()> {
 /// let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await?;
-/// let stop = async { let _ = tokio::signal::ctrl_c().await; };
-/// nearimpact::run(listener, nearimpact::Config::default(), stop).await
+/// // Every Ctrl-C is a signal: the first drains, a second ends the drain delay.
+/// let signals = futures_util::stream::unfold((), |()| async {
+///     tokio::signal::ctrl_c().await.ok().map(|()| ((), ()))
+/// });
+/// nearimpact::run(listener, nearimpact::Config::default(), signals).await
 /// # }
 /// ```
-pub async fn run<F>(
+pub async fn run<S>(
     listener: tokio::net::TcpListener,
     config: Config,
-    shutdown: F,
+    shutdown: S,
 ) -> std::io::Result<()>
 where
-    F: Future<Output = ()> + Send + 'static,
+    S: Stream + Send + 'static,
 {
     let ops = Ops::new(&config);
     let app = front_with_ops(&config, Arc::clone(&ops));
@@ -336,8 +349,8 @@ where
 }
 
 /// Serves `router`, as it is, on the service's connection loop (the one [`run`] uses: its
-/// header-read timeout, connection cap, write timeout and shutdown), with `config`'s limits.
-/// For comparison servers, which must be measured on the same set-up as the service.
+/// header-read timeout, connection cap, write timeout and drain on shutdown), with `config`'s
+/// limits. For comparison servers, which must be measured on the same set-up as the service.
 ///
 /// # Errors
 /// As [`run`]: none today.
@@ -348,17 +361,18 @@ where
 /// use axum::{routing::get, Router};
 /// let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await?;
 /// let bare = Router::new().route("/ping", get(|| async { "pong" }));
-/// nearimpact::serve_router(listener, bare, nearimpact::Config::default(), std::future::pending()).await
+/// let never = futures_util::stream::pending::<()>();
+/// nearimpact::serve_router(listener, bare, nearimpact::Config::default(), never).await
 /// # }
 /// ```
-pub async fn serve_router<F>(
+pub async fn serve_router<S>(
     listener: tokio::net::TcpListener,
     router: Router,
     config: Config,
-    shutdown: F,
+    shutdown: S,
 ) -> std::io::Result<()>
 where
-    F: Future<Output = ()> + Send + 'static,
+    S: Stream + Send + 'static,
 {
     serve::serve(listener, router, Ops::new(&config), &config, shutdown).await
 }

@@ -1,5 +1,5 @@
 //! The `nearimpact` binary: reads its configuration, sets up logging, binds, and serves until
-//! SIGTERM or Ctrl-C. Everything else is in the library.
+//! SIGTERM or Ctrl-C, then drains. Everything else is in the library.
 
 use std::io::{Read, Write};
 use std::net::{Ipv4Addr, Ipv6Addr, SocketAddr, TcpStream};
@@ -39,44 +39,51 @@ fn main() -> ExitCode {
 async fn serve(cli: Cli) -> std::io::Result<()> {
     // The handlers are installed before the listening line, so that a SIGTERM sent as soon
     // as a supervisor reads it still drains and exits 0 instead of killing the process.
-    let shutdown = shutdown_signal()?;
+    let signals = shutdown_signals()?;
     let listener = tokio::net::TcpListener::bind(cli.bind).await?;
     let addr = listener.local_addr()?;
     tracing::info!("listening on http://{addr}");
-    nearimpact::run(listener, cli.config(), shutdown).await?;
+    nearimpact::run(listener, cli.config(), signals).await?;
     tracing::info!("stopped");
     Ok(())
 }
 
-/// A future that completes on Ctrl-C or SIGTERM (what `docker stop` and orchestrators send),
-/// with both handlers already installed.
+/// Every Ctrl-C or SIGTERM (what `docker stop` and orchestrators send) as an item, with both
+/// handlers already installed: the first begins the drain, a second ends its delay.
 ///
 /// # Errors
 /// The operating system's, if a handler cannot be installed.
 #[cfg(unix)]
-fn shutdown_signal() -> std::io::Result<impl std::future::Future<Output = ()> + Send> {
+fn shutdown_signals() -> std::io::Result<impl futures_util::Stream<Item = ()> + Send> {
     use tokio::signal::unix::{signal, SignalKind};
-    let mut interrupt = signal(SignalKind::interrupt())?;
-    let mut terminate = signal(SignalKind::terminate())?;
-    Ok(async move {
-        tokio::select! {
-            _ = interrupt.recv() => {},
-            _ = terminate.recv() => {},
-        }
-        tracing::info!("shutting down");
-    })
+    let interrupt = signal(SignalKind::interrupt())?;
+    let terminate = signal(SignalKind::terminate())?;
+    Ok(futures_util::stream::unfold(
+        (interrupt, terminate),
+        |(mut interrupt, mut terminate)| async move {
+            let name = tokio::select! {
+                Some(()) = interrupt.recv() => "SIGINT",
+                Some(()) = terminate.recv() => "SIGTERM",
+                // Neither can be received any more: no more signals.
+                else => return None,
+            };
+            tracing::info!(signal = name, "shutting down");
+            Some(((), (interrupt, terminate)))
+        },
+    ))
 }
 
-/// A future that completes on Ctrl-C.
+/// Every Ctrl-C as an item.
 ///
 /// # Errors
-/// None here; the handler is installed when the future is first polled.
+/// None here; the handler is installed when the stream is first polled.
 #[cfg(not(unix))]
-fn shutdown_signal() -> std::io::Result<impl std::future::Future<Output = ()> + Send> {
-    Ok(async {
-        let _ = tokio::signal::ctrl_c().await;
-        tracing::info!("shutting down");
-    })
+fn shutdown_signals() -> std::io::Result<impl futures_util::Stream<Item = ()> + Send> {
+    Ok(futures_util::stream::unfold((), |()| async {
+        tokio::signal::ctrl_c().await.ok()?;
+        tracing::info!(signal = "Ctrl-C", "shutting down");
+        Some(((), ()))
+    }))
 }
 
 /// `GET /healthz` against a server on `bind`'s port, over a bare HTTP/1.1 connection: the

@@ -1,4 +1,4 @@
-//! The connection loop: accepting, the limits on clients, and graceful shutdown.
+//! The connection loop: accepting, the limits on clients, and the drain on shutdown.
 //!
 //! axum's own `serve` cannot bound the time a client takes to send a request's head, so the
 //! service accepts connections itself and serves each with hyper's connection builder:
@@ -8,13 +8,27 @@
 //!   are bounded by the request timeout inside the app;
 //! * a client that stops reading its answer for `request_timeout` is disconnected, which
 //!   frees the answer's memory and the admission place it holds;
-//! * at most `max_connections` are open at once; more wait in the kernel's listen backlog;
-//! * on shutdown the listener is closed at once, `/readyz` turns 503, idle connections are
-//!   closed, and requests in flight have `shutdown_grace` to finish.
+//! * at most `max_connections` are open at once; more wait in the kernel's listen backlog.
+//!
+//! Shutdown comes in two steps, so that a load balancer can follow it. A balancer takes a
+//! replica out of its rotation some time after the replica is told to stop (Kubernetes
+//! removes a terminating pod's endpoint asynchronously, seconds after its SIGTERM); a
+//! listener closed at once would meanwhile refuse the connections still sent to it.
+//!
+//! 1. **Draining**, from the first signal for `drain_delay`: `/readyz` answers 503, the
+//!    listener keeps accepting, and every request is served as usual. HTTP/1 answers carry
+//!    `Connection: close`, so that a connection pooled by a balancer or a client is closed
+//!    after its next answer instead of being reused into a server about to close; an HTTP/2
+//!    connection is sent GOAWAY (at once if it has carried a request, else at its first one),
+//!    after which its client opens a new one. Idle connections are left open: closing them
+//!    now would race with a request being sent on them. A second signal ends the delay.
+//! 2. **Closing**: the listener is closed (new connections are refused), idle connections are
+//!    closed, and requests in flight have `shutdown_grace` to finish; connections still open
+//!    then are dropped.
 
 use std::future::Future;
 use std::io;
-use std::pin::Pin;
+use std::pin::{pin, Pin};
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
 use std::task::{Context, Poll};
@@ -24,110 +38,89 @@ use std::convert::Infallible;
 
 use axum::body::Body;
 use axum::extract::Request;
+use axum::http::{header, HeaderValue, Version};
 use axum::response::Response;
+use futures_util::{Stream, StreamExt};
 use hyper::body::Incoming;
 use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
 use hyper_util::server::conn::auto;
-use hyper_util::server::graceful::GracefulShutdown;
 use hyper_util::service::TowerToHyperService;
 use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
-use tokio::net::TcpListener;
-use tokio::sync::Semaphore;
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{watch, Notify, OwnedSemaphorePermit, Semaphore};
 use tokio::time::Sleep;
 use tower::{Service, ServiceBuilder};
+use tower_http::set_header::SetResponseHeaderLayer;
 
 use crate::{Config, Ops};
 
 /// Most requests in flight on one HTTP/2 connection.
 const MAX_HTTP2_STREAMS: u32 = 64;
 
-/// Serves `app` on `listener` until `shutdown` completes, then drains.
-pub(crate) async fn serve<S, F>(
+/// Where the service is in its shutdown; every connection follows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Serving,
+    /// The drain delay: still accepting, `/readyz` 503, connections asked to close.
+    Draining,
+    /// The listener is closed; the requests in flight are finishing.
+    Closing,
+}
+
+/// Serves `app` on `listener`; at the first item of `shutdown` begins to drain, and at the
+/// end of `config.drain_delay` or at a second item closes the listener and lets the requests
+/// in flight finish (see the module's documentation). A stream that ends sends no more
+/// signals: before its first item the service serves on; during the delay, the delay runs out.
+pub(crate) async fn serve<S, T>(
     listener: TcpListener,
     app: S,
     ops: Arc<Ops>,
     config: &Config,
-    shutdown: F,
+    shutdown: T,
 ) -> std::io::Result<()>
 where
     S: Service<Request, Response = Response, Error = Infallible> + Clone + Send + Sync + 'static,
     S::Future: Send + 'static,
-    F: Future<Output = ()> + Send + 'static,
+    T: Stream + Send + 'static,
 {
-    let mut builder = auto::Builder::new(TokioExecutor::new());
-    builder
-        .http1()
-        .timer(TokioTimer::new())
-        .header_read_timeout(config.header_read_timeout);
-    builder
-        .http2()
-        .timer(TokioTimer::new())
-        .max_concurrent_streams(MAX_HTTP2_STREAMS)
-        // A client that stops answering pings is gone; its streams are dropped.
-        .keep_alive_interval(config.header_read_timeout)
-        .keep_alive_timeout(config.header_read_timeout);
-    let builder = Arc::new(builder);
-    let graceful = GracefulShutdown::new();
-    let connections = Arc::new(Semaphore::new(config.max_connections.max(1)));
-    let mut shutdown = std::pin::pin!(shutdown);
-    let write_timeout = config.request_timeout;
+    let acceptor = Acceptor::new(app, Arc::clone(&ops), config);
+    let mut signals = pin!(shutdown);
 
-    loop {
-        let slot = tokio::select! {
-            slot = Arc::clone(&connections).acquire_owned() => slot,
-            () = &mut shutdown => break,
-        };
-        // The semaphore is never closed.
-        let Ok(slot) = slot else { break };
-        let accepted = tokio::select! {
-            accepted = listener.accept() => accepted,
-            () = &mut shutdown => break,
-        };
-        let stream = match accepted {
-            Ok((stream, _peer)) => stream,
-            Err(err) => {
-                // Per-connection errors (the peer reset before we accepted) are the peer's
-                // business; running out of file descriptors passes with time.
-                if !is_connection_error(&err) {
-                    tracing::warn!(error = %err, "accept failed; retrying in 1 s");
-                    tokio::time::sleep(Duration::from_secs(1)).await;
-                }
-                continue;
+    acceptor
+        .accept_until(&listener, next_signal(signals.as_mut()))
+        .await;
+    ops.draining.store(true, Ordering::Release);
+    acceptor.phase.send_replace(Phase::Draining);
+    tracing::info!(
+        connections = acceptor.phase.receiver_count(),
+        drain_delay_s = config.drain_delay.as_secs_f64(),
+        "draining: /readyz answers 503, new connections are still served until the drain \
+         delay ends (a second signal ends it now)"
+    );
+    let cut_short = acceptor
+        .accept_until(&listener, async {
+            tokio::select! {
+                () = tokio::time::sleep(config.drain_delay) => false,
+                () = next_signal(signals.as_mut()) => true,
             }
-        };
-        // Responses are written whole; waiting to coalesce small packets only adds latency.
-        if let Err(err) = stream.set_nodelay(true) {
-            tracing::warn!(error = %err, "could not set TCP_NODELAY");
-        }
-        let service = TowerToHyperService::new(
-            ServiceBuilder::new()
-                .map_request(|req: axum::http::Request<Incoming>| req.map(Body::new))
-                .service(app.clone()),
-        );
-        let builder = Arc::clone(&builder);
-        let watcher = graceful.watcher();
-        tokio::spawn(async move {
-            let io = TokioIo::new(WriteTimeout::new(stream, write_timeout));
-            let connection = builder.serve_connection_with_upgrades(io, service);
-            if let Err(err) = watcher.watch(connection).await {
-                tracing::debug!(error = %err, "connection ended with an error");
-            }
-            drop(slot);
-        });
+        })
+        .await;
+    if cut_short {
+        tracing::info!("a second signal: the drain delay is cut short");
     }
 
     // Closing the listener now makes new connections fail at once rather than wait in a
     // backlog no one will read.
     drop(listener);
-    ops.draining.store(true, Ordering::Release);
-    let open = graceful.count();
+    acceptor.phase.send_replace(Phase::Closing);
     tracing::info!(
-        connections = open,
+        connections = acceptor.phase.receiver_count(),
         grace_s = config.shutdown_grace.as_secs_f64(),
-        "draining: the listener is closed, requests in flight are finishing"
+        "the listener is closed: idle connections are closed, requests in flight are finishing"
     );
     tokio::select! {
-        () = graceful.shutdown() => {
+        // Every connection holds a receiver of the phase until it ends.
+        () = acceptor.phase.closed() => {
             tracing::info!("drained: every request in flight was answered");
         }
         () = tokio::time::sleep(config.shutdown_grace) => {
@@ -136,7 +129,164 @@ where
             );
         }
     }
+    // Dropping the phase's sender (with `acceptor`) makes every connection still open end.
     Ok(())
+}
+
+/// Completes at the next item of `signals`; never, once the stream has ended.
+async fn next_signal<T: Stream>(mut signals: Pin<&mut T>) {
+    if signals.next().await.is_none() {
+        std::future::pending::<()>().await;
+    }
+}
+
+/// What every accepted connection is served with.
+struct Acceptor<S> {
+    app: S,
+    ops: Arc<Ops>,
+    builder: Arc<auto::Builder<TokioExecutor>>,
+    /// One permit per open connection.
+    connections: Arc<Semaphore>,
+    phase: watch::Sender<Phase>,
+    write_timeout: Duration,
+}
+
+impl<S> Acceptor<S>
+where
+    S: Service<Request, Response = Response, Error = Infallible> + Clone + Send + Sync + 'static,
+    S::Future: Send + 'static,
+{
+    fn new(app: S, ops: Arc<Ops>, config: &Config) -> Self {
+        let mut builder = auto::Builder::new(TokioExecutor::new());
+        builder
+            .http1()
+            .timer(TokioTimer::new())
+            .header_read_timeout(config.header_read_timeout);
+        builder
+            .http2()
+            .timer(TokioTimer::new())
+            .max_concurrent_streams(MAX_HTTP2_STREAMS)
+            // A client that stops answering pings is gone; its streams are dropped.
+            .keep_alive_interval(config.header_read_timeout)
+            .keep_alive_timeout(config.header_read_timeout);
+        Acceptor {
+            app,
+            ops,
+            builder: Arc::new(builder),
+            connections: Arc::new(Semaphore::new(config.max_connections.max(1))),
+            phase: watch::channel(Phase::Serving).0,
+            write_timeout: config.request_timeout,
+        }
+    }
+
+    /// Accepts and serves connections until `stop` completes; its output.
+    async fn accept_until<T>(&self, listener: &TcpListener, stop: impl Future<Output = T>) -> T {
+        let mut stop = pin!(stop);
+        loop {
+            let slot = tokio::select! {
+                slot = Arc::clone(&self.connections).acquire_owned() => slot,
+                stopped = &mut stop => return stopped,
+            };
+            // The semaphore is never closed.
+            let Ok(slot) = slot else {
+                return stop.await;
+            };
+            let accepted = tokio::select! {
+                accepted = listener.accept() => accepted,
+                stopped = &mut stop => return stopped,
+            };
+            match accepted {
+                Ok((stream, _peer)) => self.spawn_connection(stream, slot),
+                Err(err) => {
+                    // Per-connection errors (the peer reset before we accepted) are the peer's
+                    // business; running out of file descriptors passes with time.
+                    if !is_connection_error(&err) {
+                        tracing::warn!(error = %err, "accept failed; retrying in 1 s");
+                        tokio::time::sleep(Duration::from_secs(1)).await;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Serves `stream` on a task of its own, which holds `slot` until the connection ends.
+    fn spawn_connection(&self, stream: TcpStream, slot: OwnedSemaphorePermit) {
+        // Responses are written whole; waiting to coalesce small packets only adds latency.
+        if let Err(err) = stream.set_nodelay(true) {
+            tracing::warn!(error = %err, "could not set TCP_NODELAY");
+        }
+        // Told of every HTTP/2 request, so that the connection can be sent GOAWAY.
+        let http2_request = Arc::new(Notify::new());
+        let ops = Arc::clone(&self.ops);
+        let service = TowerToHyperService::new(
+            ServiceBuilder::new()
+                .map_request({
+                    let http2_request = Arc::clone(&http2_request);
+                    move |req: axum::http::Request<Incoming>| {
+                        if req.version() == Version::HTTP_2 {
+                            http2_request.notify_one();
+                        }
+                        req.map(Body::new)
+                    }
+                })
+                // hyper closes an HTTP/1 connection after an answer that says so, and strips
+                // the header from HTTP/2 answers, where connection headers are not allowed.
+                .layer(SetResponseHeaderLayer::overriding(
+                    header::CONNECTION,
+                    move |_: &Response| {
+                        ops.draining
+                            .load(Ordering::Acquire)
+                            .then_some(HeaderValue::from_static("close"))
+                    },
+                ))
+                .service(self.app.clone()),
+        );
+        let builder = Arc::clone(&self.builder);
+        let phase = self.phase.subscribe();
+        let write_timeout = self.write_timeout;
+        tokio::spawn(async move {
+            let io = TokioIo::new(WriteTimeout::new(stream, write_timeout));
+            let connection = pin!(builder.serve_connection_with_upgrades(io, service));
+            let ended = follow_phase(connection, phase, &http2_request, |c| c.graceful_shutdown());
+            if let Some(Err(err)) = ended.await {
+                tracing::debug!(error = %err, "connection ended with an error");
+            }
+            drop(slot);
+        });
+    }
+}
+
+/// Serves `connection` to its end while following the shutdown's `phase`: while draining, an
+/// HTTP/2 connection (one that has carried a request, as `http2_request` tells) is shut down
+/// gracefully, which sends GOAWAY; once closing, every connection is (idle HTTP/1 ones close
+/// at once). The connection's output, or `None` if it was dropped because the phase's sender
+/// is gone (the grace period is over).
+async fn follow_phase<C: Future>(
+    mut connection: Pin<&mut C>,
+    mut phase: watch::Receiver<Phase>,
+    http2_request: &Notify,
+    graceful_shutdown: impl Fn(Pin<&mut C>),
+) -> Option<C::Output> {
+    let mut told = false;
+    loop {
+        let now = *phase.borrow_and_update();
+        if now == Phase::Closing && !told {
+            graceful_shutdown(connection.as_mut());
+            told = true;
+        }
+        tokio::select! {
+            output = connection.as_mut() => return Some(output),
+            changed = phase.changed() => {
+                if changed.is_err() {
+                    return None;
+                }
+            }
+            () = http2_request.notified(), if now == Phase::Draining && !told => {
+                graceful_shutdown(connection.as_mut());
+                told = true;
+            }
+        }
+    }
 }
 
 /// Errors of one connection, not of the listener.

@@ -18,7 +18,7 @@ use crate::AppState;
 #[schema(example = json!({"status": "ready", "heavy_running": 1, "heavy_waiting": 0,
                           "heavy_running_places": 2, "heavy_queue_places": 4}))]
 pub struct Readiness {
-    /// `ready`, or `draining` once shutdown has begun.
+    /// `ready`, or `draining` from the first shutdown signal on.
     #[schema(example = "ready")]
     pub status: &'static str,
     /// Heavy computations (batches, sweeps, simulations, fits) computing now.
@@ -32,10 +32,11 @@ pub struct Readiness {
     pub heavy_queue_places: usize,
 }
 
-/// Readiness: 200 while the service takes new requests, 503 once shutdown has begun (the
-/// requests in flight are finishing and the listener is closed). A full admission gate does
-/// not make the service unready: light requests are still answered, and heavy ones get a 503
-/// of their own.
+/// Readiness: 200 while the service takes new requests, 503 from the first shutdown signal
+/// on. During the drain delay that follows (`--drain-delay-s`) the service still accepts
+/// connections and answers every request as usual, so that a load balancer has time to take
+/// it out of rotation before its listener closes. A full admission gate does not make the
+/// service unready: light requests are still answered, and heavy ones get a 503 of their own.
 #[utoipa::path(
     get,
     path = "/readyz",

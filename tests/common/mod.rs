@@ -30,7 +30,11 @@ pub async fn spawn_app_with(config: Config) -> TestApp {
         .await
         .expect("bind a free local port");
     let addr = listener.local_addr().expect("local address");
-    tokio::spawn(nearimpact::run(listener, config, std::future::pending()));
+    tokio::spawn(nearimpact::run(
+        listener,
+        config,
+        futures_util::stream::pending::<()>(),
+    ));
     let client = reqwest::Client::builder()
         .timeout(Duration::from_secs(120))
         .build()
@@ -223,8 +227,14 @@ pub fn listening_addr(first: &str) -> String {
 /// Sends SIGTERM to `child` (with `kill -TERM`, as a supervisor would).
 #[allow(dead_code)] // used by the tests of the compiled binary only
 pub fn sigterm(child: &Child) {
+    send_signal(child, "TERM");
+}
+
+/// Sends the signal `name` (`TERM`, `INT`) to `child` with `kill`.
+#[allow(dead_code)] // used by the tests of the compiled binary only
+pub fn send_signal(child: &Child, name: &str) {
     let kill = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args([&format!("-{name}"), &child.id().to_string()])
         .status()
         .expect("run kill");
     assert!(kill.success());
