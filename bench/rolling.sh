@@ -27,22 +27,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+. bench/common.sh
+
 duration=${DURATION:-20}
-for tool in haproxy wrk curl python3; do
-    command -v "$tool" >/dev/null || {
-        echo "$tool is not installed (Debian: apt-get install -y haproxy wrk curl)" >&2
-        exit 2
-    }
-done
+need_tools haproxy wrk curl python3
 if [ "$duration" -lt 16 ]; then
     echo "DURATION is at least 16 s: both restarts must fit inside the load" >&2
     exit 2
 fi
-
-cargo build --release --quiet --bin nearimpact
-target_dir=$(cargo metadata --format-version 1 --no-deps \
-    | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-bin="$target_dir/release/nearimpact"
+release_binary
 drain_args=()
 if [ -n "${DRAIN_DELAY_S:-}" ]; then
     drain_args=(--drain-delay-s "$DRAIN_DELAY_S")
@@ -62,10 +55,6 @@ trap cleanup EXIT
 # The interpreter itself, not a version manager's shim in front of it, which is slow to start.
 python=$(python3 -c 'import sys; print(sys.executable)')
 
-free_port() {
-    "$python" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
-}
-
 # Starts a replica on 127.0.0.1:$2 under the name $1; its pid in $replica_pid.
 start_replica() {
     # Only the drain's own lines, not a line per request.
@@ -73,15 +62,6 @@ start_replica() {
         >>"$work/$1.log" 2>&1 &
     replica_pid=$!
     pids+=("$replica_pid")
-}
-
-wait_ready() {
-    for _ in $(seq 200); do
-        [ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$1/readyz")" = 200 ] && return 0
-        sleep 0.05
-    done
-    echo "nothing ready on port $1" >&2
-    return 1
 }
 
 port_a=$(free_port)

@@ -77,25 +77,36 @@ impl Drop for Server {
     }
 }
 
+/// Writes one HTTP/1.1 request on `stream`, with `Connection: close` if `close`.
+fn send(stream: &mut TcpStream, method: &str, path: &str, body: Option<&Value>, close: bool) {
+    let body = body.map(Value::to_string).unwrap_or_default();
+    let connection = if close { "Connection: close\r\n" } else { "" };
+    write!(
+        stream,
+        "{method} {path} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\
+         Content-Length: {}\r\n{connection}\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+}
+
+/// The status code of an answer that starts with `answer`.
+fn status_of(answer: &str) -> u16 {
+    answer
+        .get(9..12)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("not an HTTP answer: {answer:?}"))
+}
+
 /// One HTTP/1.1 request on its own connection; the status and the body. Blocking, so that the
 /// tests need no runtime.
 fn request(addr: &str, method: &str, path: &str, body: Option<&Value>) -> (u16, String) {
     let mut stream = TcpStream::connect(addr).expect("connect");
     stream.set_read_timeout(Some(PATIENCE)).unwrap();
-    let body = body.map(Value::to_string).unwrap_or_default();
-    write!(
-        stream,
-        "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\n\
-         Content-Length: {}\r\nConnection: close\r\n\r\n{body}",
-        body.len()
-    )
-    .unwrap();
+    send(&mut stream, method, path, body, true);
     let mut answer = String::new();
     stream.read_to_string(&mut answer).expect("read the answer");
-    let status = answer
-        .get(9..12)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("not an HTTP answer: {answer}"));
+    let status = status_of(&answer);
     let body = answer
         .split_once("\r\n\r\n")
         .map(|(_, body)| body.to_string())
@@ -144,22 +155,12 @@ fn keep_alive(addr: &str) -> TcpStream {
 /// One HTTP/1.1 request on `stream`, asking nothing of the connection (HTTP/1.1 keeps it
 /// open by default), and its answer, whose body has a `Content-Length`.
 fn ask(stream: &mut TcpStream, method: &str, path: &str, body: Option<&Value>) -> Answer {
-    let body = body.map(Value::to_string).unwrap_or_default();
-    write!(
-        stream,
-        "{method} {path} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\
-         Content-Length: {}\r\n\r\n{body}",
-        body.len()
-    )
-    .unwrap();
+    send(stream, method, path, body, false);
     // The server sends nothing past this answer, so the reader buffers nothing of the next.
     let mut reader = BufReader::new(&*stream);
     let mut status_line = String::new();
     reader.read_line(&mut status_line).expect("a status line");
-    let status = status_line
-        .get(9..12)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("not an HTTP answer: {status_line:?}"));
+    let status = status_of(&status_line);
     let mut headers = Vec::new();
     loop {
         let mut line = String::new();
