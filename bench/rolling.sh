@@ -103,7 +103,7 @@ wait_ready "$front"
 base="http://127.0.0.1:$front"
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
-echo "replicas: $bin ${drain_args[*]:-(default drain delay)}, behind HAProxy $(haproxy -v | head -1 | cut -d' ' -f3) with retries 0"
+echo "replicas: the release build, ${drain_args[*]:-the default drain delay}, behind HAProxy $(haproxy -v | head -1 | cut -d' ' -f3) with retries 0"
 echo "load: ${duration} s of GET /couples (16 connections) and POST /fit (4 connections);"
 echo "      replica a replaced at 4 s, replica b 5 s later"
 echo
