@@ -24,6 +24,8 @@ docker_daemon_stop() {
             sleep 0.2
         done
         docker_daemon_pid=
+        # The network namespace it mounts and leaves behind.
+        umount "$docker_daemon_dir/exec/netns/default" 2>/dev/null || true
     fi
 }
 

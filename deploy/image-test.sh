@@ -28,10 +28,26 @@ docker_daemon || { echo "no Docker engine: the image was not tested" >&2; exit 2
 work=$(mktemp -d)
 cleanup() {
     docker rm -f "$name" >/dev/null 2>&1 || true
+    if [ -z "${IMAGE:-}" ]; then
+        # The image and the build's intermediate layers (its target directory, about 1 GB)
+        # are not kept; the base images are, for the next run.
+        docker image rm -f "$image" >/dev/null 2>&1 || true
+        docker image prune -f >/dev/null 2>&1 || true
+        docker builder prune -af >/dev/null 2>&1 || true
+    fi
     rm -rf "$work"
     docker_daemon_stop
 }
 trap cleanup EXIT
+
+# The base images, the build and the image take about 4 GB at their peak; on a disk with
+# less room than that and a margin, the build would fail half-way and starve everything else.
+root_dir=$(docker info -f '{{.DockerRootDir}}' 2>/dev/null || echo "${TMPDIR:-/tmp}")
+free_gb=$(df -P -BG "$root_dir" 2>/dev/null | awk 'NR == 2 {sub("G", "", $4); print $4}')
+if [ -n "$free_gb" ] && [ "$free_gb" -lt "${MIN_FREE_GB:-8}" ]; then
+    echo "only $free_gb GB free where the Docker engine keeps its data: the image was not tested" >&2
+    exit 2
+fi
 
 if [ -z "${IMAGE:-}" ]; then
     # Docker Hub's base images, or the local stand-ins of deploy/base-images.sh (which bring
