@@ -95,7 +95,8 @@ pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
         | SolverError::Singular { .. }
         | SolverError::Overflow { .. }
         | SolverError::NoFeasibleCell { .. }
-        | SolverError::Integration { .. } => true,
+        | SolverError::Integration { .. }
+        | SolverError::NotConverged { .. } => true,
     }
 }
 
