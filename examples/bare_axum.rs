@@ -55,7 +55,7 @@ async fn main() -> std::io::Result<()> {
     let app = if args.no_layers {
         router
     } else {
-        nearimpact::with_service_layers(router, &["/couples"], &config)
+        nearimpact::with_service_layers(router, &config)
     };
 
     let listener = tokio::net::TcpListener::bind(args.bind).await?;

@@ -28,18 +28,21 @@
 //! * [`error`] — the one error type, rendered as RFC 9457 problem details.
 //! * [`extract`] — JSON and query extractors whose rejections are that error type.
 //! * `negotiate` — the `Accept` header and `?figure=`: JSON, CSV tables, SVG and PNG figures.
-//! * `front` — the one layer every request and its answer go through: request id, timeout,
-//!   panics, gzip, problem details for bare errors, metrics and the log line.
-//! * this file — the router, the OpenAPI document, and [`run`].
+//! * this file — the router, the OpenAPI document, the middleware stack ([`with_service_layers`])
+//!   and [`run`]. The stack is tower-http's layers and, for what is the service's own, one small
+//!   middleware each: `request_log` (which client ids are kept, the span and the log line),
+//!   [`metrics`], `bare_errors` (problem details for answers no handler wrote) and
+//!   [`overload`] (the admission gate's scope).
 
+mod bare_errors;
 pub mod config;
 pub mod error;
 pub mod extract;
-mod front;
 pub mod logging;
 pub mod metrics;
 mod negotiate;
 pub mod overload;
+mod request_log;
 mod respond;
 pub mod routes;
 pub mod schema;
@@ -51,9 +54,16 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use axum::body::Bytes;
-use axum::http::{header, HeaderValue, Method, Uri};
+use axum::http::{header, HeaderValue, Method, StatusCode, Uri};
+use axum::middleware::{from_fn, from_fn_with_state};
 use axum::Router;
+use tower::ServiceBuilder;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::compression::CompressionLayer;
 use tower_http::cors::{AllowOrigin, CorsLayer};
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::TraceLayer;
 use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_swagger_ui::SwaggerUi;
@@ -76,7 +86,7 @@ pub struct AppState {
 /// connection loop.
 #[derive(Debug)]
 pub(crate) struct Ops {
-    pub(crate) metrics: metrics::Metrics,
+    pub(crate) metrics: Arc<metrics::Metrics>,
     pub(crate) gate: Arc<overload::Admission>,
     /// Set once shutdown has begun: `/readyz` then answers 503.
     pub(crate) draining: AtomicBool,
@@ -84,12 +94,13 @@ pub(crate) struct Ops {
 
 impl Ops {
     fn new(config: &Config) -> Arc<Self> {
+        let gate = Arc::new(overload::Admission::new(
+            config.heavy_running,
+            config.heavy_queue,
+        ));
         Arc::new(Ops {
-            metrics: metrics::Metrics::default(),
-            gate: Arc::new(overload::Admission::new(
-                config.heavy_running,
-                config.heavy_queue,
-            )),
+            metrics: Arc::new(metrics::Metrics::new(Arc::clone(&gate))),
+            gate,
             draining: AtomicBool::new(false),
         })
     }
@@ -213,70 +224,80 @@ fn render_openapi(doc: &utoipa::openapi::OpenApi) -> String {
 /// # let _ = app;
 /// ```
 pub fn app(config: &Config) -> Router {
-    Router::new().fallback_service(front_with_ops(config, Ops::new(config)))
+    service(config, &Ops::new(config))
 }
 
 /// The path of Swagger UI.
 const DOCS_PATH: &str = "/docs";
 
-/// The whole service as [`run`] serves it: the router inside the front.
-fn front_with_ops(config: &Config, ops: Arc<Ops>) -> front::Front {
+/// The whole service as [`run`] serves it, with its running state `ops`.
+fn service(config: &Config, ops: &Arc<Ops>) -> Router {
     let (router, doc) = documented();
-    // The router's templates: the documented routes, and the three of Swagger UI (the page
-    // redirects to itself with a slash; its assets are below it).
-    let templates = doc.paths.paths.keys().cloned().chain([
-        DOCS_PATH.to_string(),
-        format!("{DOCS_PATH}/"),
-        format!("{DOCS_PATH}/{{*rest}}"),
-    ]);
-    let templates = front::RouteTemplates::new(templates);
     let state = Arc::new(AppState {
         config: config.clone(),
         openapi_json: Bytes::from(render_openapi(&doc)),
-        ops: Arc::clone(&ops),
+        ops: Arc::clone(ops),
     });
     // The document is served by our own route, so the UI is only pointed at it; the
     // validator would send the document to an outside service.
     let docs = SwaggerUi::new(DOCS_PATH)
         .config(utoipa_swagger_ui::Config::new(["/openapi.json"]).validator_url("none"));
     let router = router.merge(docs).fallback(not_found).with_state(state);
-    front::Front::new(with_cors(router, config), templates, config, ops)
+    layered(router, config, ops)
 }
 
-/// Wraps `router`, whose routes are `templates` (as axum writes them: `/couples`,
-/// `/docs/{*rest}`), in what every response of the service goes through: the request id, the
-/// admission gate's scope, gzip, CORS, the request timeout, a catch for panics, problem
-/// details for errors produced outside the handlers, the metrics and one log line per request.
-/// [`app`] uses it; it is public so that a comparison server can be measured on exactly the
-/// same stack.
+/// Wraps `router` in what every response of the service goes through: the request id, a
+/// span and a log line per request, the metrics, problem details for errors produced outside
+/// the handlers, a catch for panics, the request timeout, the admission gate's scope, gzip
+/// and CORS. [`app`] uses it; it is public so that a comparison server can be measured on
+/// exactly the same stack.
 ///
 /// # Example
 /// ```
 /// use axum::{routing::get, Router};
 /// let config = nearimpact::Config::default();
 /// let bare = Router::new().route("/ping", get(|| async { "pong" }));
-/// let app = nearimpact::with_service_layers(bare, &["/ping"], &config);
+/// let app = nearimpact::with_service_layers(bare, &config);
 /// # let _ = app;
 /// ```
-pub fn with_service_layers(router: Router, templates: &[&str], config: &Config) -> Router {
-    let templates = front::RouteTemplates::new(templates.iter().copied());
-    let front = front::Front::new(
-        with_cors(router, config),
-        templates,
-        config,
-        Ops::new(config),
-    );
-    Router::new().fallback_service(front)
+pub fn with_service_layers(router: Router, config: &Config) -> Router {
+    layered(router, config, &Ops::new(config))
 }
 
-/// `router` with CORS, when origins are configured; without them there is nothing for CORS
-/// to say, and its layer is left out.
-fn with_cors(router: Router, config: &Config) -> Router {
-    if config.cors_origins.is_empty() {
-        router
-    } else {
-        router.layer(cors(&config.cors_origins))
-    }
+/// The middleware stack around `router`, outermost first. It wraps the router as a whole,
+/// so that it sees the 405s with their `Allow` and the fallback's 404s as sent; the route
+/// template for the metrics is left on each response from inside the router.
+fn layered(router: Router, config: &Config, ops: &Ops) -> Router {
+    let cors = (!config.cors_origins.is_empty()).then(|| cors(&config.cors_origins));
+    let stack = ServiceBuilder::new()
+        .map_request(request_log::drop_unusable_request_id)
+        .layer(SetRequestIdLayer::new(
+            request_log::REQUEST_ID,
+            MakeRequestUuid,
+        ))
+        .layer(PropagateRequestIdLayer::new(request_log::REQUEST_ID))
+        .layer(
+            TraceLayer::new_for_http()
+                .make_span_with(request_log::span_for)
+                .on_request(())
+                .on_response(request_log::log_answer)
+                .on_failure(()),
+        )
+        .layer(from_fn_with_state(Arc::clone(&ops.metrics), metrics::track))
+        .layer(from_fn_with_state(
+            bare_errors::Limits::new(config),
+            bare_errors::as_problems,
+        ))
+        .layer(CatchPanicLayer::custom(bare_errors::panicked))
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::SERVICE_UNAVAILABLE,
+            config.request_timeout,
+        ))
+        .layer(from_fn_with_state(Arc::clone(&ops.gate), overload::scope))
+        .layer(CompressionLayer::new())
+        .option_layer(cors);
+    let router = router.route_layer(from_fn(metrics::tag_route));
+    Router::new().fallback_service(stack.service(router))
 }
 
 /// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.
@@ -331,7 +352,7 @@ where
     F: Future<Output = ()> + Send + 'static,
 {
     let ops = Ops::new(&config);
-    let app = front_with_ops(&config, Arc::clone(&ops));
+    let app = service(&config, &ops);
     serve::serve(listener, app, ops, &config, shutdown).await
 }
 

@@ -437,7 +437,6 @@ fn render_error(err: &RenderError) -> ApiError {
         | RenderError::Drawing(_)
         | RenderError::Encoding(_) => {
             tracing::error!(
-                id = crate::overload::current_request_id(),
                 error = %err,
                 "rendering a table or figure failed"
             );

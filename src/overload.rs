@@ -10,22 +10,22 @@
 //! `/metrics`, `GET /couples`, a single-swing `POST /couples`) never go through the gate, so
 //! they stay fast while heavy work is shed.
 //!
-//! The gate reaches the handlers through a task-local set by the service's middleware, so that
-//! the one function that starts heavy work (`routes::run_blocking`) finds it without every
-//! handler passing it along.
+//! The gate reaches the handlers through a task-local set by [`scope`], a middleware of the
+//! service's own, so that the one function that starts heavy work (`routes::run_blocking`)
+//! finds it without every handler passing it along; no stock layer holds a place past the
+//! handler, until the response's body has been written, as this one must.
 
 use std::cell::RefCell;
-use std::future::Future;
 use std::pin::Pin;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::task::{Context, Poll};
 
 use axum::body::{Body, Bytes};
-use axum::http::HeaderValue;
+use axum::extract::{Request, State};
+use axum::middleware::Next;
 use axum::response::Response;
-use tokio::task::futures::TaskLocalFuture;
-
+use prometheus_client::metrics::counter::Counter;
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 
 use crate::error::ApiError;
@@ -78,7 +78,7 @@ pub struct Admission {
     admitted: Arc<AtomicUsize>,
     /// `running` + `queue`.
     places: usize,
-    shed: AtomicU64,
+    shed: Counter,
 }
 
 /// A place at the gate, held while the computation runs; dropping it lets the next one in.
@@ -110,7 +110,7 @@ impl Admission {
             running_places: running,
             admitted: Arc::new(AtomicUsize::new(0)),
             places: running.saturating_add(queue),
-            shed: AtomicU64::new(0),
+            shed: Counter::default(),
         }
     }
 
@@ -127,7 +127,7 @@ impl Admission {
         };
         if before >= self.places {
             drop(place);
-            self.shed.fetch_add(1, Ordering::Relaxed);
+            self.shed.inc();
             return Err(ApiError::Overloaded {
                 retry_after_s: RETRY_AFTER_S,
             });
@@ -168,53 +168,47 @@ impl Admission {
 
     /// Heavy requests answered with a 503 since the start.
     pub fn shed_total(&self) -> u64 {
-        self.shed.load(Ordering::Relaxed)
+        self.shed.get()
+    }
+
+    /// The counter of heavy requests shed, for the metrics' registry.
+    pub(crate) fn shed_counter(&self) -> &Counter {
+        &self.shed
     }
 }
 
-/// What a request's handling can reach: its id (for log lines written on its behalf), the
-/// gate, and the places its computations have finished with, kept until the response has
-/// been sent. Set by the service's front for the whole of a request's handling; one task
-/// reads it at a time, so the places need no lock.
+/// What a request's handling can reach: the gate, and the places its computations have
+/// finished with, kept until the response has been sent. One task reads it at a time, so the
+/// places need no lock.
 #[derive(Debug)]
-pub(crate) struct Scope {
-    id: HeaderValue,
+struct Scope {
     gate: Arc<Admission>,
     held: RefCell<Vec<Permit>>,
-}
-
-impl Scope {
-    /// The scope of the request `id`, whose heavy work goes through `gate`.
-    pub(crate) fn new(id: HeaderValue, gate: Arc<Admission>) -> Self {
-        Scope {
-            id,
-            gate,
-            held: RefCell::new(Vec::new()),
-        }
-    }
-
-    /// The request's id, and the places to hold until its response has been sent.
-    pub(crate) fn into_parts(self) -> (HeaderValue, Vec<Permit>) {
-        (self.id, self.held.into_inner())
-    }
 }
 
 tokio::task_local! {
     static SCOPE: Scope;
 }
 
-/// `request` (a request's whole handling) run within `scope`; once it is ready,
-/// [`TaskLocalFuture::take_value`] gives the scope back, with the places to hold.
-pub(crate) fn within<F: Future>(scope: Scope, request: F) -> TaskLocalFuture<Scope, F> {
-    SCOPE.scope(scope, request)
-}
-
-/// The id of the request being handled, for a log line written on its behalf; `-` outside
-/// the service's front.
-pub(crate) fn current_request_id() -> String {
-    SCOPE
-        .try_with(|scope| String::from_utf8_lossy(scope.id.as_bytes()).into_owned())
-        .unwrap_or_else(|_| "-".to_string())
+/// The middleware: runs the rest of the request's handling with the gate in reach, and gives
+/// its response a body that keeps the places its computations held until it has been sent.
+pub(crate) async fn scope(
+    State(gate): State<Arc<Admission>>,
+    req: Request,
+    next: Next,
+) -> Response {
+    let scope = Scope {
+        gate,
+        held: RefCell::new(Vec::new()),
+    };
+    let mut handling = std::pin::pin!(SCOPE.scope(scope, next.run(req)));
+    let response = handling.as_mut().await;
+    let held = handling
+        .as_mut()
+        .take_value()
+        .map(|scope| scope.held.into_inner())
+        .unwrap_or_default();
+    release_after_body(response, held)
 }
 
 /// A place at the gate of the request being handled; `None` outside the service's
@@ -246,7 +240,7 @@ const PIECE_BYTES: usize = 64 * 1024;
 
 /// `response` with `held` kept until its body has been written or dropped (the connection
 /// closed).
-pub(crate) fn release_after_body(response: Response, held: Vec<Permit>) -> Response {
+fn release_after_body(response: Response, held: Vec<Permit>) -> Response {
     if held.is_empty() {
         return response;
     }
@@ -366,20 +360,28 @@ mod tests {
 
     #[tokio::test]
     async fn without_a_gate_in_scope_work_is_admitted_and_within_one_its_place_is_held() {
+        use axum::body::Body;
+        use http_body_util::BodyExt;
+        use tower::ServiceExt;
         assert!(admit().await.unwrap().is_none());
         let gate = Arc::new(Admission::new(1, 0));
-        let id = HeaderValue::from_static("test-1");
-        let mut handling = std::pin::pin!(within(Scope::new(id, Arc::clone(&gate)), async {
-            assert_eq!(current_request_id(), "test-1");
+        async fn heavy() -> String {
             let permit = admit().await.unwrap().expect("a gate in scope");
             hold_until_sent(permit);
-        }));
-        handling.as_mut().await;
-        let (id, held) = handling.take_value().expect("the scope").into_parts();
-        assert_eq!(id, "test-1");
-        // The place is held past the request's handling, until `held` is dropped.
-        assert_eq!((held.len(), gate.running()), (1, 1));
-        drop(held);
+            "x".repeat(3 * PIECE_BYTES)
+        }
+        let app = axum::Router::new()
+            .route("/", axum::routing::get(heavy))
+            .layer(axum::middleware::from_fn_with_state(
+                Arc::clone(&gate),
+                scope,
+            ));
+        let request = axum::http::Request::new(Body::empty());
+        let response = app.oneshot(request).await.unwrap();
+        // The handler is done, but its place is held until its answer has been sent.
+        assert_eq!(gate.running(), 1);
+        let body = response.into_body().collect().await.unwrap().to_bytes();
+        assert_eq!(body.len(), 3 * PIECE_BYTES);
         assert_eq!(gate.running(), 0);
     }
 }

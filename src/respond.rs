@@ -19,7 +19,6 @@ pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
         Err(err) => {
             // The response types hold numbers, strings and booleans only; this is a bug.
             tracing::error!(
-                id = crate::overload::current_request_id(),
                 error = %err,
                 "could not serialise a response"
             );

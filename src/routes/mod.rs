@@ -45,13 +45,11 @@ where
     // The place goes with the computation: a request cut off by its timeout leaves its
     // computation running, and the place stays taken until it ends. Once it has ended, the
     // place is held until the response has been sent.
-    let work = move || (work(), permit);
+    // The request's span goes with it too, so that lines logged there carry the request's id.
+    let span = tracing::Span::current();
+    let work = move || (span.in_scope(work), permit);
     let (value, permit) = tokio::task::spawn_blocking(work).await.map_err(|err| {
-        tracing::error!(
-            id = crate::overload::current_request_id(),
-            error = %err,
-            "a blocking computation failed"
-        );
+        tracing::error!(error = %err, "a blocking computation failed");
         ApiError::Internal
     })?;
     if let Some(permit) = permit {

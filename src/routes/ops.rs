@@ -81,7 +81,7 @@ pub(crate) async fn metrics(State(state): State<Arc<AppState>>) -> Response {
             header::CONTENT_TYPE,
             HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
         )],
-        state.ops.metrics.render(&state.ops.gate),
+        state.ops.metrics.render(),
     )
         .into_response()
 }

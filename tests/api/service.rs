@@ -226,7 +226,7 @@ async fn a_panicking_handler_is_caught_and_answered_with_a_500_problem() {
         panic!("deliberate panic in a test handler")
     }
     let router = axum::Router::new().route("/panic", axum::routing::get(panics));
-    let app = nearimpact::with_service_layers(router, &["/panic"], &Config::default());
+    let app = nearimpact::with_service_layers(router, &Config::default());
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
     let addr = listener.local_addr().unwrap();
     tokio::spawn(async move { axum::serve(listener, app).await });
