@@ -26,7 +26,7 @@ use std::sync::OnceLock;
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
-use crate::respond::{json_response, respond};
+use crate::respond::respond;
 use crate::schema::ImpactState;
 
 /// `application/json`.
@@ -382,17 +382,11 @@ impl Choice {
         }
     }
 
-    /// One impact state in the chosen representation: its JSON written directly
-    /// ([`ImpactState::write_json`]), or a one-row table.
+    /// One impact state in the chosen representation: its JSON, or a one-row table.
     ///
     /// # Errors
     /// As [`Choice::answer`].
     pub(crate) fn answer_state(self, state: &ImpactState) -> Result<Response, ApiError> {
-        if let Choice::Json = self {
-            let mut body = Vec::with_capacity(1024);
-            state.write_json(&mut body);
-            return Ok(with_headers(json_response(body), None));
-        }
         self.answer_table(state, || impact_csv(std::slice::from_ref(state)))
     }
 

@@ -10,29 +10,18 @@ use serde::Serialize;
 
 use crate::error::ApiError;
 
-/// The response for `value`: today, its JSON serialisation as `application/json`.
+/// The response for `value`: its JSON serialisation as `application/json`. Unlike
+/// `axum::Json`'s, a failure is logged (it is a bug: the response types hold numbers, strings
+/// and booleans only) and answered with the service's problem document.
 pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
-    // An impact state is about 1 kB: start there rather than grow through eight reallocations.
-    let mut body = Vec::with_capacity(1024);
-    match serde_json::to_writer(&mut body, value) {
-        Ok(()) => json_response(body),
+    match serde_json::to_vec(value) {
+        Ok(body) => {
+            let json = HeaderValue::from_static("application/json");
+            ([(header::CONTENT_TYPE, json)], body).into_response()
+        }
         Err(err) => {
-            // The response types hold numbers, strings and booleans only; this is a bug.
-            tracing::error!(
-                error = %err,
-                "could not serialise a response"
-            );
+            tracing::error!(error = %err, "could not serialise a response");
             ApiError::Internal.into_response()
         }
     }
-}
-
-/// `body`, a JSON document, as an `application/json` response.
-pub(crate) fn json_response(body: Vec<u8>) -> Response {
-    let mut response = body.into_response();
-    response.headers_mut().insert(
-        header::CONTENT_TYPE,
-        HeaderValue::from_static("application/json"),
-    );
-    response
 }
