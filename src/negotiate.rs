@@ -17,6 +17,7 @@
 
 use axum::http::header::{self, HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Response};
+use mime::Mime;
 use nearimpact_render::{
     csv, Endpoint, Figure, ImageFormat, ImageSize, RenderError, DEFAULT_HEIGHT_PX,
     DEFAULT_WIDTH_PX, MAX_SIDE_PX, MIN_SIDE_PX,
@@ -115,98 +116,66 @@ fn choose(headers: &HeaderMap, offer: Offer) -> Result<&'static str, ApiError> {
     if accept.trim().is_empty() {
         return Ok(JSON);
     }
-    let ranges = parse_accept(&accept);
+    let ranges: Vec<(Mime, u16)> = accept.split(',').filter_map(media_range).collect();
     best_match(&ranges, offer.media_types()).ok_or_else(|| ApiError::NotAcceptable {
         accept,
         available: offer.media_types().to_vec(),
     })
 }
 
-/// One media range of an `Accept` header.
-#[derive(Debug, Clone, PartialEq)]
-struct MediaRange {
-    /// The type, lower case; `*` for any.
-    kind: String,
-    /// The subtype, lower case; `*` for any.
-    subtype: String,
-    /// The weight, in thousandths (`q=0.5` is 500).
-    q_milli: u16,
-}
-
-impl MediaRange {
-    /// How specifically this range names `media_type` (2 exact, 1 `type/*`, 0 `*/*`), or
-    /// `None` if it does not match it.
-    fn specificity(&self, media_type: &str) -> Option<u8> {
-        let (kind, subtype) = media_type.split_once('/')?;
-        match (self.kind.as_str(), self.subtype.as_str()) {
-            ("*", "*") => Some(0),
-            (k, "*") if k == kind => Some(1),
-            (k, s) if k == kind && s == subtype => Some(2),
-            _ => None,
-        }
+/// One media range of an `Accept` header and its weight in thousandths (`q=0.5` is 500), or
+/// `None` for a range that is not `type/subtype` (or the bare `*` some clients send) or whose
+/// `q` is not a number from 0 to 1: it cannot be matched.
+fn media_range(item: &str) -> Option<(Mime, u16)> {
+    let item = item.trim();
+    let range: Mime = match item.strip_prefix('*') {
+        Some(rest) if rest.is_empty() || rest.starts_with(';') => format!("*/*{rest}").parse(),
+        _ => item.parse(),
     }
+    .ok()?;
+    if range.type_() == mime::STAR && range.subtype() != mime::STAR {
+        return None;
+    }
+    let q_milli = match range.get_param("q") {
+        None => 1000,
+        Some(q) => {
+            let q: f64 = q.as_str().parse().ok()?;
+            // Three decimals at most (RFC 9110 §12.4.2); more are rounded.
+            (0.0..=1.0)
+                .contains(&q)
+                .then(|| (q * 1000.0).round() as u16)?
+        }
+    };
+    Some((range, q_milli))
 }
 
-/// The media ranges of an `Accept` header, in order. A range that is not `type/subtype`
-/// (or the bare `*` some clients send) or whose `q` is not a number from 0 to 1 is left
-/// out: it cannot be matched.
-fn parse_accept(accept: &str) -> Vec<MediaRange> {
-    accept
-        .split(',')
-        .filter_map(|item| {
-            let mut parts = item.split(';');
-            let range = parts.next()?.trim().to_ascii_lowercase();
-            let (kind, subtype) = match range.as_str() {
-                "*" => ("*", "*"),
-                other => other.split_once('/')?,
-            };
-            let token = |s: &str| !s.is_empty() && !s.contains(char::is_whitespace);
-            if !token(kind) || !token(subtype) || (kind == "*" && subtype != "*") {
-                return None;
-            }
-            let mut q_milli = 1000;
-            for param in parts {
-                let Some((name, value)) = param.split_once('=') else {
-                    continue;
-                };
-                if name.trim().eq_ignore_ascii_case("q") {
-                    q_milli = parse_q(value.trim())?;
-                }
-            }
-            Some(MediaRange {
-                kind: kind.to_string(),
-                subtype: subtype.to_string(),
-                q_milli,
-            })
-        })
-        .collect()
-}
-
-/// A `q` value (`0`, `0.5`, `1.000`), in thousandths.
-fn parse_q(value: &str) -> Option<u16> {
-    let q: f64 = value.parse().ok()?;
-    if (0.0..=1.0).contains(&q) {
-        // Three decimals at most (RFC 9110 §12.4.2); more are rounded.
-        Some((q * 1000.0).round() as u16)
-    } else {
-        None
+/// How specifically `range` names `media_type` (2 exact, 1 `type/*`, 0 `*/*`), or `None` if
+/// it does not match it.
+fn specificity(range: &Mime, media_type: &str) -> Option<u8> {
+    let kind = media_type.split('/').next()?;
+    match (range.type_().as_str(), range.subtype().as_str()) {
+        ("*", "*") => Some(0),
+        (k, "*") if k == kind => Some(1),
+        // The essence, since `mime` reads `svg+xml` as the subtype `svg` and a suffix.
+        _ if range.essence_str() == media_type => Some(2),
+        _ => None,
     }
 }
 
 /// The offered media type that `ranges` prefer, or `None` if they refuse every one.
-fn best_match(ranges: &[MediaRange], offered: &[&'static str]) -> Option<&'static str> {
+fn best_match(ranges: &[(Mime, u16)], offered: &[&'static str]) -> Option<&'static str> {
     // For each offered type: the most specific matching range decides its weight (the first
     // such range, if the header repeats one).
     let scored = offered
         .iter()
         .enumerate()
         .filter_map(|(order, &media_type)| {
-            let (position, range, specificity) = ranges
+            let (position, q_milli, specificity) = ranges
                 .iter()
                 .enumerate()
-                .filter_map(|(i, r)| r.specificity(media_type).map(|s| (i, r, s)))
+                .filter_map(|(i, (r, q))| specificity(r, media_type).map(|s| (i, *q, s)))
                 .min_by_key(|&(i, _, s)| (std::cmp::Reverse(s), i))?;
-            (range.q_milli > 0).then_some((range.q_milli, specificity, position, order, media_type))
+            (q_milli > 0).then_some((q_milli, specificity, position, order, media_type))
         });
     scored
         .max_by_key(|&(q, specificity, position, order, _)| {
