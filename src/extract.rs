@@ -14,7 +14,7 @@ use http_body_util::{BodyExt, Collected, LengthLimitError, Limited};
 use serde::de::DeserializeOwned;
 
 use crate::error::ApiError;
-use crate::strict::{count_objects, Strict, OBJECTS_BEYOND_BATCH};
+use crate::strict::{count_objects, Object, OBJECTS_BEYOND_BATCH};
 use crate::AppState;
 
 /// A JSON request body, deserialised into `T`.
@@ -107,16 +107,12 @@ fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
 pub fn from_json_slice<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
     // Tracking the path costs an allocation per key, so it is paid only when there is an
     // error to locate: the document is parsed a second time, with tracking, to find it.
-    // `Strict`: an object of the request must be sent as an object, not as an array of its
-    // fields in order.
-    let mut de = serde_json::Deserializer::from_slice(bytes);
-    if let Ok(value) = T::deserialize(Strict(&mut de)) {
-        if de.end().is_ok() {
-            return Ok(value);
-        }
+    // `Object`: the request must be sent as an object, not as an array of its fields in order.
+    if let Ok(Object(value)) = serde_json::from_slice(bytes) {
+        return Ok(value);
     }
     let mut de = serde_json::Deserializer::from_slice(bytes);
-    let value = serde_path_to_error::deserialize(Strict(&mut de)).map_err(|err| {
+    let Object(value) = serde_path_to_error::deserialize(&mut de).map_err(|err| {
         let path = known_path(&err.path().to_string());
         let inner = err.into_inner();
         json_error(&path, &inner)

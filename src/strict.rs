@@ -7,284 +7,91 @@
 //! array is almost always a mistake (a list sent where one item was meant), so it must be
 //! rejected like any other value of the wrong type.
 //!
-//! [`count_objects`] bounds the memory a body can take to parse, before it is parsed.
+//! [`Object`] reads a struct from a JSON object only, and answers anything else with serde's
+//! usual "invalid type" error (`invalid type: sequence, expected struct CouplesOverride`),
+//! which the extractor reports as a 422 naming the field. The extractor reads each request
+//! through it; a struct nested in a request says so on its field, with [`object`],
+//! [`optional`] or [`optional_list`] as `deserialize_with` (a test sends an array in the place
+//! of every object the OpenAPI document describes).
 //!
-//! [`Strict`] wraps a deserializer and every deserializer nested in it, and answers a struct
-//! asked for from anything but a map with serde's usual "invalid type" error, which the
-//! extractor reports as a 422 naming the field.
+//! [`count_objects`] bounds the memory a body can take to parse, before it is parsed.
 
 use std::fmt;
+use std::marker::PhantomData;
 
-use serde::de::{
-    self, DeserializeSeed, Deserializer, EnumAccess, MapAccess, SeqAccess, Unexpected,
-    VariantAccess, Visitor,
-};
+use serde::de::value::MapAccessDeserializer;
+use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 
-/// A deserializer that reads structs from maps only.
+/// A `T` read from a map only.
 ///
 /// # Example
 /// ```
+/// use nearimpact::strict::Object;
 /// #[derive(Debug, serde::Deserialize)]
 /// struct Point { x: f64, y: f64 }
-/// let mut json = serde_json::Deserializer::from_str("[1.0, 2.0]");
-/// let positional: Result<Point, _> = serde::Deserialize::deserialize(nearimpact::strict::Strict(&mut json));
-/// assert!(positional.is_err());
-/// let mut json = serde_json::Deserializer::from_str(r#"{"x": 1.0, "y": 2.0}"#);
-/// let named: Point = serde::Deserialize::deserialize(nearimpact::strict::Strict(&mut json)).unwrap();
+/// assert!(serde_json::from_str::<Object<Point>>("[1.0, 2.0]").is_err());
+/// let Object(named) = serde_json::from_str::<Object<Point>>(r#"{"x": 1.0, "y": 2.0}"#).unwrap();
 /// assert_eq!((named.x, named.y), (1.0, 2.0));
 /// ```
-#[derive(Debug)]
-pub struct Strict<D>(pub D);
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Object<T>(pub T);
 
-/// A visitor whose nested deserializers are [`Strict`] too; `struct_only` makes it refuse
-/// sequences, for the visitor of a struct.
-struct StrictVisitor<V> {
-    inner: V,
-    struct_only: bool,
-}
-
-impl<V> StrictVisitor<V> {
-    fn new(inner: V) -> Self {
-        StrictVisitor {
-            inner,
-            struct_only: false,
-        }
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Object<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer
+            .deserialize_map(ObjectVisitor(PhantomData))
+            .map(Object)
     }
 }
 
-/// Forwards each `deserialize_*` method that takes only a visitor.
-macro_rules! forward_visitor_only {
-    ($($method:ident)*) => {$(
-        fn $method<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Self::Error> {
-            self.0.$method(StrictVisitor::new(visitor))
-        }
-    )*};
-}
+struct ObjectVisitor<T>(PhantomData<T>);
 
-impl<'de, D: Deserializer<'de>> Deserializer<'de> for Strict<D> {
-    type Error = D::Error;
+impl<'de, T: Deserialize<'de>> Visitor<'de> for ObjectVisitor<T> {
+    type Value = T;
 
-    forward_visitor_only! {
-        deserialize_any deserialize_bool deserialize_i8 deserialize_i16 deserialize_i32
-        deserialize_i64 deserialize_i128 deserialize_u8 deserialize_u16 deserialize_u32
-        deserialize_u64 deserialize_u128 deserialize_f32 deserialize_f64 deserialize_char
-        deserialize_str deserialize_string deserialize_bytes deserialize_byte_buf
-        deserialize_option deserialize_unit deserialize_seq deserialize_map
-        deserialize_identifier deserialize_ignored_any
-    }
-
-    fn deserialize_unit_struct<V: Visitor<'de>>(
-        self,
-        name: &'static str,
-        visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        self.0
-            .deserialize_unit_struct(name, StrictVisitor::new(visitor))
-    }
-
-    fn deserialize_newtype_struct<V: Visitor<'de>>(
-        self,
-        name: &'static str,
-        visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        self.0
-            .deserialize_newtype_struct(name, StrictVisitor::new(visitor))
-    }
-
-    fn deserialize_tuple<V: Visitor<'de>>(
-        self,
-        len: usize,
-        visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        self.0.deserialize_tuple(len, StrictVisitor::new(visitor))
-    }
-
-    fn deserialize_tuple_struct<V: Visitor<'de>>(
-        self,
-        name: &'static str,
-        len: usize,
-        visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        self.0
-            .deserialize_tuple_struct(name, len, StrictVisitor::new(visitor))
-    }
-
-    fn deserialize_struct<V: Visitor<'de>>(
-        self,
-        name: &'static str,
-        fields: &'static [&'static str],
-        visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        let visitor = StrictVisitor {
-            inner: visitor,
-            struct_only: true,
-        };
-        self.0.deserialize_struct(name, fields, visitor)
-    }
-
-    fn deserialize_enum<V: Visitor<'de>>(
-        self,
-        name: &'static str,
-        variants: &'static [&'static str],
-        visitor: V,
-    ) -> Result<V::Value, Self::Error> {
-        self.0
-            .deserialize_enum(name, variants, StrictVisitor::new(visitor))
-    }
-
-    fn is_human_readable(&self) -> bool {
-        self.0.is_human_readable()
-    }
-}
-
-/// Forwards each `visit_*` method of a plain value.
-macro_rules! forward_visit {
-    ($($method:ident: $ty:ty)*) => {$(
-        fn $method<E: de::Error>(self, v: $ty) -> Result<V::Value, E> {
-            self.inner.$method(v)
-        }
-    )*};
-}
-
-impl<'de, V: Visitor<'de>> Visitor<'de> for StrictVisitor<V> {
-    type Value = V::Value;
-
+    /// As the derived visitor says it: `struct` and the type's name.
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        self.inner.expecting(f)
+        let name = std::any::type_name::<T>();
+        write!(f, "struct {}", name.rsplit("::").next().unwrap_or(name))
     }
 
-    forward_visit! {
-        visit_bool: bool visit_i8: i8 visit_i16: i16 visit_i32: i32 visit_i64: i64
-        visit_i128: i128 visit_u8: u8 visit_u16: u16 visit_u32: u32 visit_u64: u64
-        visit_u128: u128 visit_f32: f32 visit_f64: f64 visit_char: char visit_str: &str
-        visit_string: String visit_bytes: &[u8] visit_byte_buf: Vec<u8>
-    }
-
-    fn visit_borrowed_str<E: de::Error>(self, v: &'de str) -> Result<V::Value, E> {
-        self.inner.visit_borrowed_str(v)
-    }
-
-    fn visit_borrowed_bytes<E: de::Error>(self, v: &'de [u8]) -> Result<V::Value, E> {
-        self.inner.visit_borrowed_bytes(v)
-    }
-
-    fn visit_none<E: de::Error>(self) -> Result<V::Value, E> {
-        self.inner.visit_none()
-    }
-
-    fn visit_unit<E: de::Error>(self) -> Result<V::Value, E> {
-        self.inner.visit_unit()
-    }
-
-    fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<V::Value, D::Error> {
-        self.inner.visit_some(Strict(d))
-    }
-
-    fn visit_newtype_struct<D: Deserializer<'de>>(self, d: D) -> Result<V::Value, D::Error> {
-        self.inner.visit_newtype_struct(Strict(d))
-    }
-
-    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<V::Value, A::Error> {
-        if self.struct_only {
-            return Err(de::Error::invalid_type(Unexpected::Seq, &self));
-        }
-        self.inner.visit_seq(Strict(seq))
-    }
-
-    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<V::Value, A::Error> {
-        self.inner.visit_map(Strict(map))
-    }
-
-    fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> Result<V::Value, A::Error> {
-        self.inner.visit_enum(Strict(data))
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+        T::deserialize(MapAccessDeserializer::new(map))
     }
 }
 
-/// A seed whose deserializer is made [`Strict`].
-struct StrictSeed<S>(S);
-
-impl<'de, S: DeserializeSeed<'de>> DeserializeSeed<'de> for StrictSeed<S> {
-    type Value = S::Value;
-
-    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<S::Value, D::Error> {
-        self.0.deserialize(Strict(d))
-    }
+/// For `#[serde(deserialize_with = "...")]` on a struct field: the struct from an object only.
+///
+/// # Errors
+/// The deserializer's, for anything but an object of the struct's fields.
+pub fn object<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<T, D::Error> {
+    Object::deserialize(d).map(|Object(value)| value)
 }
 
-impl<'de, A: SeqAccess<'de>> SeqAccess<'de> for Strict<A> {
-    type Error = A::Error;
-
-    fn next_element_seed<T: DeserializeSeed<'de>>(
-        &mut self,
-        seed: T,
-    ) -> Result<Option<T::Value>, A::Error> {
-        self.0.next_element_seed(StrictSeed(seed))
-    }
-
-    fn size_hint(&self) -> Option<usize> {
-        self.0.size_hint()
-    }
+/// As [`object`], for an optional struct (with `#[serde(default)]`): `null` or an object.
+///
+/// # Errors
+/// As [`object`].
+pub fn optional<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    Option::<Object<T>>::deserialize(d).map(|o| o.map(|Object(value)| value))
 }
 
-impl<'de, A: MapAccess<'de>> MapAccess<'de> for Strict<A> {
-    type Error = A::Error;
-
-    fn next_key_seed<K: DeserializeSeed<'de>>(
-        &mut self,
-        seed: K,
-    ) -> Result<Option<K::Value>, A::Error> {
-        self.0.next_key_seed(StrictSeed(seed))
-    }
-
-    fn next_value_seed<T: DeserializeSeed<'de>>(&mut self, seed: T) -> Result<T::Value, A::Error> {
-        self.0.next_value_seed(StrictSeed(seed))
-    }
-
-    fn size_hint(&self) -> Option<usize> {
-        self.0.size_hint()
-    }
-}
-
-impl<'de, A: EnumAccess<'de>> EnumAccess<'de> for Strict<A> {
-    type Error = A::Error;
-    type Variant = Strict<A::Variant>;
-
-    fn variant_seed<T: DeserializeSeed<'de>>(
-        self,
-        seed: T,
-    ) -> Result<(T::Value, Self::Variant), A::Error> {
-        self.0
-            .variant_seed(StrictSeed(seed))
-            .map(|(value, variant)| (value, Strict(variant)))
-    }
-}
-
-impl<'de, A: VariantAccess<'de>> VariantAccess<'de> for Strict<A> {
-    type Error = A::Error;
-
-    fn unit_variant(self) -> Result<(), A::Error> {
-        self.0.unit_variant()
-    }
-
-    fn newtype_variant_seed<T: DeserializeSeed<'de>>(self, seed: T) -> Result<T::Value, A::Error> {
-        self.0.newtype_variant_seed(StrictSeed(seed))
-    }
-
-    fn tuple_variant<V: Visitor<'de>>(self, len: usize, visitor: V) -> Result<V::Value, A::Error> {
-        self.0.tuple_variant(len, StrictVisitor::new(visitor))
-    }
-
-    fn struct_variant<V: Visitor<'de>>(
-        self,
-        fields: &'static [&'static str],
-        visitor: V,
-    ) -> Result<V::Value, A::Error> {
-        let visitor = StrictVisitor {
-            inner: visitor,
-            struct_only: true,
-        };
-        self.0.struct_variant(fields, visitor)
-    }
+/// As [`object`], for an optional list of structs (with `#[serde(default)]`): `null` or an
+/// array of objects.
+///
+/// # Errors
+/// As [`object`].
+pub fn optional_list<'de, D, T>(d: D) -> Result<Option<Vec<T>>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    let list = Option::<Vec<Object<T>>>::deserialize(d)?;
+    Ok(list.map(|items| items.into_iter().map(|Object(value)| value).collect()))
 }
 
 /// How many more JSON objects than `max_batch` a body may hold: the objects around the batch
@@ -334,7 +141,7 @@ pub fn count_objects(json: &[u8], max: usize) -> Option<usize> {
 mod tests {
     use serde::Deserialize;
 
-    use super::Strict;
+    use super::{count_objects, Object};
 
     #[derive(Debug, PartialEq, Deserialize)]
     #[serde(deny_unknown_fields)]
@@ -346,41 +153,42 @@ mod tests {
     #[derive(Debug, PartialEq, Deserialize)]
     #[serde(deny_unknown_fields)]
     struct Outer {
+        #[serde(default, deserialize_with = "super::optional")]
         inner: Option<Inner>,
+        #[serde(default, deserialize_with = "super::optional_list")]
         list: Option<Vec<Inner>>,
         numbers: Option<Vec<f64>>,
     }
 
     fn parse(json: &str) -> Result<Outer, serde_json::Error> {
-        let mut de = serde_json::Deserializer::from_str(json);
-        Outer::deserialize(Strict(&mut de))
+        serde_json::from_str::<Object<Outer>>(json).map(|Object(outer)| outer)
     }
 
     #[test]
     fn a_struct_given_as_an_array_is_refused_at_any_depth() {
         // Plain serde takes the array's items as the fields, in order.
-        let lenient: Outer = serde_json::from_str(r#"{"inner": [1.0, null]}"#).unwrap();
+        let lenient: Inner = serde_json::from_str("[1.0, null]").unwrap();
         assert_eq!(
-            lenient.inner,
-            Some(Inner {
+            lenient,
+            Inner {
                 a: Some(1.0),
                 b: None
-            })
+            }
         );
-        for json in [
-            r#"[null, null, null]"#,
-            r#"{"inner": [1.0, null]}"#,
-            r#"{"list": [{"a": 1.0}, [2.0]]}"#,
+        for (json, expected) in [
+            (r#"[null, null, null]"#, "struct Outer"),
+            (r#"{"inner": [1.0, null]}"#, "struct Inner"),
+            (r#"{"list": [{"a": 1.0}, [2.0]]}"#, "struct Inner"),
         ] {
             let err = parse(json).unwrap_err();
             assert!(err.is_data(), "{json}: {err}");
-            assert!(err.to_string().contains("invalid type: sequence"), "{err}");
+            let message = format!("invalid type: sequence, expected {expected}");
+            assert!(err.to_string().starts_with(&message), "{err}");
         }
     }
 
     #[test]
     fn braces_inside_strings_and_after_escaped_quotes_are_not_objects() {
-        use super::count_objects;
         // One object: the brace after the escaped quote is still inside the string.
         assert_eq!(count_objects(br#"{"a": "\"{", "b": "\\"}"#, 9), Some(1));
         // The string ends at the quote after an escaped backslash, so this brace counts.
@@ -392,6 +200,11 @@ mod tests {
 
     #[test]
     fn objects_arrays_of_objects_and_arrays_of_numbers_still_parse() {
+        let parsed = parse(
+            r#"{"inner": {"a": 1.0}, "list": [{"b": 2.0}, {}], "numbers": [3.0, 4.5], "inner": null}"#,
+        );
+        // A repeated field is still refused, as serde refuses it.
+        assert!(parsed.is_err());
         let parsed =
             parse(r#"{"inner": {"a": 1.0}, "list": [{"b": 2.0}, {}], "numbers": [3.0, 4.5]}"#)
                 .unwrap();
@@ -411,6 +224,11 @@ mod tests {
                 ]),
                 numbers: Some(vec![3.0, 4.5]),
             }
+        );
+        assert_eq!(
+            parse(r#"{"inner": null}"#).unwrap(),
+            parse("{}").unwrap(),
+            "null is an absent struct"
         );
         // Unknown fields are still refused through the wrapper.
         assert!(parse(r#"{"inner": {"c": 1.0}}"#).is_err());

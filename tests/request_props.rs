@@ -440,3 +440,113 @@ fn a_struct_sent_as_an_array_is_a_422_naming_it() {
     let doc: Value = serde_json::from_slice(&answer.body).unwrap();
     assert_eq!(doc["errors"][0]["field"], "swing", "{doc}");
 }
+
+/// The object schema `schema` stands for, following a `$ref` and looking through
+/// `oneOf [null, ...]`, or `None` if it is not an object.
+fn object_schema<'a>(schema: &'a Value, doc: &'a Value) -> Option<&'a Value> {
+    if let Some(reference) = schema["$ref"].as_str() {
+        let name = reference.rsplit('/').next()?;
+        return object_schema(&doc["components"]["schemas"][name], doc);
+    }
+    if let Some(options) = schema["oneOf"].as_array() {
+        return options.iter().find_map(|o| object_schema(o, doc));
+    }
+    schema["properties"].is_object().then_some(schema)
+}
+
+/// The schema's fields as a positional array, in the schema's order: `example`'s value of
+/// each, or `null`. Plain serde would read it as the struct.
+fn positional(schema: &Value, example: &Value) -> Value {
+    let properties = schema["properties"].as_object().unwrap();
+    Value::Array(
+        properties
+            .keys()
+            .map(|key| example.get(key).cloned().unwrap_or(Value::Null))
+            .collect(),
+    )
+}
+
+#[test]
+fn every_object_of_every_request_sent_as_an_array_is_a_422_naming_it() {
+    // Driven by the OpenAPI document, so that an object added to a request is covered too:
+    // each request's example, with one of its objects (at the first or second level, or the
+    // first item of a list of objects) replaced by its fields as an array.
+    let runtime = tokio::runtime::Runtime::new().unwrap();
+    let app = nearimpact::app(&config());
+    let doc: Value = serde_json::from_str(&nearimpact::openapi_json()).unwrap();
+    let mut checked = Vec::new();
+    for (path, item) in doc["paths"].as_object().unwrap() {
+        let Some(body) = item["post"]["requestBody"].get("content") else {
+            continue;
+        };
+        let request = object_schema(&body["application/json"]["schema"], &doc).unwrap();
+        let example = request["examples"][0].clone();
+        let example = if example.is_null() {
+            request["example"].clone()
+        } else {
+            example
+        };
+        let mut variants = Vec::new();
+        for (key, property) in request["properties"].as_object().unwrap() {
+            let given = example.get(key).cloned().unwrap_or(json!({}));
+            if let Some(schema) = object_schema(property, &doc) {
+                variants.push((key.clone(), vec![key.clone()], positional(schema, &given)));
+                for (inner, inner_property) in schema["properties"].as_object().unwrap() {
+                    if let Some(inner_schema) = object_schema(inner_property, &doc) {
+                        let inner_given = given.get(inner).cloned().unwrap_or(json!({}));
+                        variants.push((
+                            format!("{key}.{inner}"),
+                            vec![key.clone(), inner.clone()],
+                            positional(inner_schema, &inner_given),
+                        ));
+                    }
+                }
+            } else if let Some(schema) = object_schema(&property["items"], &doc) {
+                let first = example.get(key).and_then(|list| list.get(0)).cloned();
+                let array = positional(schema, &first.unwrap_or(json!({})));
+                variants.push((format!("{key}[0]"), vec![key.clone()], json!([array])));
+            }
+        }
+        for (field, pointer, replacement) in variants {
+            let mut body = example.clone();
+            let mut slot = &mut body;
+            for key in &pointer {
+                if slot.get(key).is_none() {
+                    slot[key.as_str()] = json!({});
+                }
+                slot = &mut slot[key.as_str()];
+            }
+            *slot = replacement;
+            let answer = call(
+                &runtime,
+                &app,
+                post(path, "application/json", body.to_string().as_bytes()),
+            );
+            let doc: Value = serde_json::from_slice(&answer.body).unwrap();
+            let shown: String = doc.to_string().chars().take(300).collect();
+            assert_eq!(
+                answer.status,
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "{path} {body}: {shown}"
+            );
+            assert_eq!(
+                doc["errors"][0]["field"],
+                field.as_str(),
+                "{path} {body}: {shown}"
+            );
+            checked.push(format!("{path} {field}"));
+        }
+    }
+    // The objects of the four requests: their models, swings, ranges and the rest.
+    for expected in [
+        "/couples swings[0]",
+        "/simulate couples",
+        "/fit search.xi",
+        "/couples/sweep y_frac",
+    ] {
+        assert!(
+            checked.iter().any(|c| c == expected),
+            "{expected} not in {checked:?}"
+        );
+    }
+}

@@ -38,11 +38,14 @@ use crate::AppState;
 ))]
 pub struct CouplesRequest {
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub model: Option<ModelSpec>,
     /// One swing: the answer is one `ImpactState`.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub swing: Option<SwingSpec>,
     /// A batch of swings (at most `--max-batch`, default 10000): the answer has one entry per
     /// swing, in order.
+    #[serde(default, deserialize_with = "crate::strict::optional_list")]
     pub swings: Option<Vec<SwingSpec>>,
 }
 

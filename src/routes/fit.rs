@@ -36,10 +36,13 @@ use crate::AppState;
 }))]
 pub struct FitRequest {
     /// The force, moment and couple measured at impact (MacKenzie's golfer in the example).
+    #[serde(deserialize_with = "crate::strict::object")]
     pub measured: MeasuredSpec,
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub model: Option<ModelSpec>,
     /// The box searched over `δ`, `ξ` and `y / y_max` (default: the paper's, below).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub search: Option<FitSearchSpec>,
     /// Polish each `δ` panel's best grid cell with a bounded Nelder–Mead search inside the
     /// box (default: true).
@@ -94,9 +97,11 @@ pub struct FitSearchSpec {
     #[schema(example = json!([0.0508, 0.0762]), min_items = 1)]
     pub delta_m: Option<Vec<f64>>,
     /// `ξ` values searched, dimensionless (default: 0.6 to 1.4 in 81 steps).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub xi: Option<RangeSpec>,
     /// `y / y_max` values searched, dimensionless, within [0, 1] (default: 0 to 1 in 101
     /// steps).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub y_frac: Option<RangeSpec>,
 }
 

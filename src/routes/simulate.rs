@@ -31,8 +31,10 @@ use crate::AppState;
 }))]
 pub struct SimulateRequest {
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub model: Option<ModelSpec>,
     /// The swing whose impact state the motion passes through at `t = 0`.
+    #[serde(deserialize_with = "crate::strict::object")]
     pub swing: SwingSpec,
     /// Start of the window, s, ≤ 0 (default: -0.01).
     #[schema(example = -0.01, maximum = 0)]
@@ -48,6 +50,7 @@ pub struct SimulateRequest {
     pub sample_interval_s: Option<f64>,
     /// Constant couples to use instead of those required at impact (each omitted one keeps
     /// its impact value).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub couples: Option<CouplesOverride>,
 }
 

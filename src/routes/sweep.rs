@@ -31,14 +31,17 @@ use crate::AppState;
 }))]
 pub struct SweepRequest {
     /// The model; omitted parameters take the paper's defaults.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub model: Option<ModelSpec>,
     /// The speed and `δ` shared by every point.
+    #[serde(deserialize_with = "crate::strict::object")]
     pub swing: SweepSwingSpec,
     /// The `ξ` of each curve, dimensionless, each > 0; at least one.
     #[schema(example = json!([0.8, 1.0, 1.2]), min_items = 1)]
     pub xi: Vec<f64>,
     /// The points along the accessible line, `y / y_max` within [0, 1] (default: 0 to 1 in
     /// 101 steps). `xi` values × `steps` is at most `--max-batch` (default 10000).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     pub y_frac: Option<RangeSpec>,
 }
 
