@@ -281,6 +281,8 @@ fn layered(router: Router, config: &Config, ops: &Ops) -> Router {
                 .make_span_with(request_log::span_for)
                 .on_request(())
                 .on_response(request_log::log_answer)
+                .on_body_chunk(())
+                .on_eos(())
                 .on_failure(()),
         )
         .layer(from_fn_with_state(Arc::clone(&ops.metrics), metrics::track))

@@ -33,7 +33,10 @@ pub(crate) fn drop_unusable_request_id(mut req: Request) -> Request {
     req
 }
 
-/// The request's span: its id, method and path.
+/// The request's span: its id, method and path, written as they are (`Display`) rather than
+/// quoted and escaped (`Debug`), which costs more than the rest of the line: none of them can
+/// hold a character to escape (the id is visible ASCII, a path is URI characters, a method a
+/// token).
 pub(crate) fn span_for(req: &Request) -> Span {
     let id = req
         .extensions()
@@ -42,9 +45,9 @@ pub(crate) fn span_for(req: &Request) -> Span {
         .unwrap_or("-");
     tracing::info_span!(
         "request",
-        id,
-        method = req.method().as_str(),
-        path = req.uri().path()
+        id = %id,
+        method = %req.method(),
+        path = %req.uri().path()
     )
 }
 
