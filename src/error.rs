@@ -62,30 +62,41 @@ pub struct Problem {
     pub errors: Vec<FieldError>,
 }
 
-/// Everything that can go wrong with a request.
-#[derive(Debug, Clone, PartialEq)]
+/// Everything that can go wrong with a request; its `Display` is the problem's `detail`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ApiError {
     /// 400: the body is not well-formed JSON.
+    #[error("the body is not well-formed JSON: {detail}")]
     MalformedJson {
         /// Where and how the JSON broke (line and column).
         detail: String,
     },
     /// 415: the body is not declared as `application/json`.
+    #[error("{}", match .found {
+        Some(found) => format!("the body is declared as `{found}`; send it as `application/json`"),
+        None => "the request has no Content-Type; send the body as `application/json`".into(),
+    })]
     UnsupportedMediaType {
         /// The `Content-Type` the request declared, if any.
         found: Option<String>,
     },
     /// 413: the body is larger than the limit.
+    #[error("the body is larger than the limit of {limit_bytes} bytes")]
     PayloadTooLarge {
         /// The limit, bytes.
         limit_bytes: usize,
     },
     /// 422: well-formed but invalid or physically infeasible input.
+    #[error("{}", match .errors.len() {
+        1 => "1 input is invalid or physically infeasible".to_string(),
+        n => format!("{n} inputs are invalid or physically infeasible"),
+    })]
     InvalidInput {
         /// Each offending input.
         errors: Vec<FieldError>,
     },
     /// 422: the request asks for more work than a configured limit allows.
+    #[error("the request asks for more work than the limit {limit} allows")]
     LimitExceeded {
         /// The input that sets the amount of work.
         field: String,
@@ -95,6 +106,7 @@ pub enum ApiError {
         requested: String,
     },
     /// 406: the `Accept` header admits none of the media types the route can answer in.
+    #[error("this route answers in {}; the Accept header `{accept}` admits none of them", .available.join(", "))]
     NotAcceptable {
         /// The `Accept` header as sent.
         accept: String,
@@ -102,11 +114,13 @@ pub enum ApiError {
         available: Vec<&'static str>,
     },
     /// 404: no such route.
+    #[error("there is no route {path}; GET /docs lists them")]
     NotFound {
         /// The path asked for.
         path: String,
     },
     /// 405: the route exists but not with this method.
+    #[error("{path} does not take {method}{}", .allowed.as_ref().map(|a| format!("; it takes {a}")).unwrap_or_default())]
     MethodNotAllowed {
         /// The method used.
         method: String,
@@ -117,16 +131,22 @@ pub enum ApiError {
     },
     /// 503: every place for heavy work is taken; the client should retry after
     /// `retry_after_s` (sent as `Retry-After`).
+    #[error(
+        "the service is computing as much as it can at once and has no place left to queue \
+         this request; retry in {retry_after_s} s"
+    )]
     Overloaded {
         /// Seconds to wait before retrying.
         retry_after_s: u64,
     },
     /// 503: the request took longer than the configured timeout.
+    #[error("the request took longer than {} s; ask for less work", .after.as_secs_f64())]
     Timeout {
         /// The timeout.
         after: Duration,
     },
     /// 500: a bug. Its cause is logged where it happened and never sent to the client.
+    #[error("the service failed to answer; the cause has been logged")]
     Internal,
 }
 
@@ -188,118 +208,42 @@ impl ApiError {
 
     /// The problem details document of this error.
     pub fn problem(&self) -> Problem {
-        let (slug, title, detail, errors) = match self {
-            ApiError::MalformedJson { detail } => (
-                "malformed-json",
-                "Malformed JSON",
-                format!("the body is not well-formed JSON: {detail}"),
-                Vec::new(),
-            ),
-            ApiError::UnsupportedMediaType { found } => (
-                "unsupported-media-type",
-                "Unsupported media type",
-                match found {
-                    Some(found) => {
-                        format!("the body is declared as `{found}`; send it as `application/json`")
-                    }
-                    None => "the request has no Content-Type; send the body as \
-                             `application/json`"
-                        .to_string(),
-                },
-                Vec::new(),
-            ),
-            ApiError::PayloadTooLarge { limit_bytes } => (
-                "payload-too-large",
-                "Payload too large",
-                format!("the body is larger than the limit of {limit_bytes} bytes"),
-                Vec::new(),
-            ),
-            ApiError::InvalidInput { errors } => (
-                "invalid-input",
-                "Invalid input",
-                match errors.len() {
-                    1 => "1 input is invalid or physically infeasible".to_string(),
-                    n => format!("{n} inputs are invalid or physically infeasible"),
-                },
-                errors.clone(),
-            ),
+        let (slug, title) = match self {
+            ApiError::MalformedJson { .. } => ("malformed-json", "Malformed JSON"),
+            ApiError::UnsupportedMediaType { .. } => {
+                ("unsupported-media-type", "Unsupported media type")
+            }
+            ApiError::PayloadTooLarge { .. } => ("payload-too-large", "Payload too large"),
+            ApiError::InvalidInput { .. } => ("invalid-input", "Invalid input"),
+            ApiError::LimitExceeded { .. } => ("limit-exceeded", "Limit exceeded"),
+            ApiError::NotAcceptable { .. } => ("not-acceptable", "Not acceptable"),
+            ApiError::NotFound { .. } => ("not-found", "Not found"),
+            ApiError::MethodNotAllowed { .. } => ("method-not-allowed", "Method not allowed"),
+            ApiError::Overloaded { .. } => ("overloaded", "Overloaded"),
+            ApiError::Timeout { .. } => ("timeout", "Timeout"),
+            ApiError::Internal => ("internal", "Internal error"),
+        };
+        let errors = match self {
+            ApiError::InvalidInput { errors } => errors.clone(),
             ApiError::LimitExceeded {
                 field,
                 limit,
                 requested,
-            } => (
-                "limit-exceeded",
-                "Limit exceeded",
-                format!("the request asks for more work than the limit {limit} allows"),
-                vec![FieldError::new(
-                    field.clone(),
-                    format!("{requested}: over the limit {limit}"),
-                )],
-            ),
-            ApiError::NotAcceptable { accept, available } => {
-                let available = available.join(", ");
-                (
-                    "not-acceptable",
-                    "Not acceptable",
-                    format!(
-                        "this route answers in {available}; the Accept header `{accept}` admits \
-                         none of them"
-                    ),
-                    vec![FieldError::new(
-                        "Accept",
-                        format!("`{accept}`: ask for one of {available}"),
-                    )],
-                )
-            }
-            ApiError::NotFound { path } => (
-                "not-found",
-                "Not found",
-                format!("there is no route {path}; GET /docs lists them"),
-                Vec::new(),
-            ),
-            ApiError::MethodNotAllowed {
-                method,
-                path,
-                allowed,
-            } => (
-                "method-not-allowed",
-                "Method not allowed",
-                match allowed {
-                    Some(allowed) => format!("{path} does not take {method}; it takes {allowed}"),
-                    None => format!("{path} does not take {method}"),
-                },
-                Vec::new(),
-            ),
-            ApiError::Overloaded { retry_after_s } => (
-                "overloaded",
-                "Overloaded",
-                format!(
-                    "the service is computing as much as it can at once and has no place left \
-                     to queue this request; retry in {retry_after_s} s"
-                ),
-                Vec::new(),
-            ),
-            ApiError::Timeout { after } => (
-                "timeout",
-                "Timeout",
-                format!(
-                    "the request took longer than {} s; ask for less work",
-                    after.as_secs_f64()
-                ),
-                Vec::new(),
-            ),
-            ApiError::Internal => (
-                "internal",
-                "Internal error",
-                "the service failed to answer; the cause has been logged".to_string(),
-                Vec::new(),
-            ),
+            } => vec![FieldError::new(
+                field.clone(),
+                format!("{requested}: over the limit {limit}"),
+            )],
+            ApiError::NotAcceptable { accept, available } => vec![FieldError::new(
+                "Accept",
+                format!("`{accept}`: ask for one of {}", available.join(", ")),
+            )],
+            _ => Vec::new(),
         };
         Problem {
             type_uri: format!("urn:nearimpact:problem:{slug}"),
             title: title.to_string(),
             status: self.status().as_u16(),
-            detail,
+            detail: self.to_string(),
             errors,
         }
     }

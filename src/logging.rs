@@ -4,8 +4,10 @@
 //! hands its line to a channel, and a thread of its own writes them, each batch the channel
 //! holds with one system call (the buffer is flushed once per batch). The channel is not lossy:
 //! past its 128,000 lines a task that logs waits for the writer rather than drop a line.
+//! Lines are plain text, without colours even at a terminal: `tracing-subscriber` is built
+//! without its `ansi` feature, whose styling code costs every line (see `Cargo.toml`).
 
-use std::io::{BufWriter, IsTerminal};
+use std::io::BufWriter;
 
 use tracing_appender::non_blocking::{NonBlockingBuilder, WorkerGuard};
 use tracing_subscriber::EnvFilter;
@@ -31,16 +33,13 @@ pub type LogGuard = WorkerGuard;
 /// ```
 pub fn init(format: LogFormat) -> LogGuard {
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
-    // Colours only for a person at a terminal; a file or a collector gets plain text.
-    let ansi = std::io::stderr().is_terminal();
     let (writer, guard) = NonBlockingBuilder::default()
         .lossy(false)
         .thread_name("nearimpact-log")
         .finish(BufWriter::new(std::io::stderr()));
     let builder = tracing_subscriber::fmt()
         .with_env_filter(filter)
-        .with_writer(writer)
-        .with_ansi(ansi);
+        .with_writer(writer);
     let _ = match format {
         LogFormat::Json => builder.json().try_init(),
         LogFormat::Text => builder.try_init(),

@@ -247,19 +247,11 @@ impl Drop for InFlight<'_> {
 /// The method as a label: one of the standard methods, or `other`, so that a client sending
 /// made-up methods cannot grow the registry.
 fn method_label(method: &Method) -> &'static str {
-    const KNOWN: [(Method, &str); 9] = [
-        (Method::GET, "GET"),
-        (Method::POST, "POST"),
-        (Method::HEAD, "HEAD"),
-        (Method::PUT, "PUT"),
-        (Method::DELETE, "DELETE"),
-        (Method::PATCH, "PATCH"),
-        (Method::OPTIONS, "OPTIONS"),
-        (Method::TRACE, "TRACE"),
-        (Method::CONNECT, "CONNECT"),
+    const KNOWN: [&str; 9] = [
+        "GET", "POST", "HEAD", "PUT", "DELETE", "PATCH", "OPTIONS", "TRACE", "CONNECT",
     ];
     KNOWN
-        .iter()
-        .find(|(m, _)| m == method)
-        .map_or("other", |(_, label)| label)
+        .into_iter()
+        .find(|known| *known == method.as_str())
+        .unwrap_or("other")
 }

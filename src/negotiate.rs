@@ -24,7 +24,6 @@ use nearimpact_render::{
 };
 use serde::Serialize;
 use std::sync::OnceLock;
-use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
 use crate::respond::respond;
@@ -441,45 +440,6 @@ pub(crate) fn header_only(fields: &[String]) -> String {
     let mut line = fields.join(",");
     line.push_str("\r\n");
     line
-}
-
-/// A figure drawn from the rows of `POST /couples/sweep`.
-#[derive(Debug, Clone, Copy, ToSchema)]
-#[schema(rename_all = "snake_case")]
-#[allow(dead_code)] // a schema only: the names are parsed by `Figure::parse`
-pub(crate) enum SweepFigure {
-    /// Figs. 7–8: `Kα` and `Kθ` per `ξ`, unrealizable parts dashed (the default).
-    Couples,
-    /// Fig. 3: the poses of the double pendulum with the head on the target line.
-    Geometry,
-    /// Fig. 4: `θ̇` and `φ̇` against `y / y_max`.
-    AngularSpeeds,
-    /// Figs. 5–6: `φ̈` and `θ̈` per `ξ`, unrealizable parts dashed.
-    AngularAccelerations,
-    /// Fig. 9: the torques in the frame of the hands (eq. 51).
-    HandleTorques,
-}
-
-/// A figure drawn from the samples of `POST /simulate`.
-#[derive(Debug, Clone, Copy, ToSchema)]
-#[schema(rename_all = "snake_case")]
-#[allow(dead_code)] // a schema only
-pub(crate) enum SimulateFigure {
-    /// Figs. 10–12: the club's positions with the force arrows at the hands (the default).
-    Path,
-    /// Fig. 13: force components, theory against inverse dynamics.
-    Forces,
-    /// Fig. 14: `Mα`, `Kα`, `Tα`.
-    Torques,
-}
-
-/// A figure drawn from the error surface of `POST /fit`.
-#[derive(Debug, Clone, Copy, ToSchema)]
-#[schema(rename_all = "snake_case")]
-#[allow(dead_code)] // a schema only
-pub(crate) enum FitFigure {
-    /// Fig. 15: `log10 E` per `δ` panel, best cell marked (the default).
-    ErrorMap,
 }
 
 #[cfg(test)]

@@ -17,7 +17,6 @@
 
 use std::cell::RefCell;
 use std::pin::Pin;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::task::{Context, Poll};
 
@@ -72,44 +71,33 @@ pub fn default_heavy_queue() -> usize {
 /// ```
 #[derive(Debug)]
 pub struct Admission {
+    /// One permit per place, running or waiting: a request without one is shed.
+    places: Arc<Semaphore>,
+    /// One permit per place to compute.
     running: Arc<Semaphore>,
     running_places: usize,
-    /// Requests holding a place, running or waiting.
-    admitted: Arc<AtomicUsize>,
-    /// `running` + `queue`.
-    places: usize,
+    queue_places: usize,
     shed: Counter,
 }
 
 /// A place at the gate, held while the computation runs; dropping it lets the next one in.
+/// A waiting request cancelled by its timeout or by the client going away drops its place.
 #[derive(Debug)]
 pub struct Permit {
     _running: OwnedSemaphorePermit,
-    _place: Place,
-}
-
-/// A request's place in the gate (running or waiting), given back on drop, including when
-/// the waiting request is cancelled by its timeout or by the client going away.
-#[derive(Debug)]
-struct Place {
-    admitted: Arc<AtomicUsize>,
-}
-
-impl Drop for Place {
-    fn drop(&mut self) {
-        self.admitted.fetch_sub(1, Ordering::AcqRel);
-    }
+    _place: OwnedSemaphorePermit,
 }
 
 impl Admission {
     /// A gate with `running` places to compute (at least 1) and `queue` places to wait.
     pub fn new(running: usize, queue: usize) -> Self {
         let running = running.max(1);
+        let places = running.saturating_add(queue).min(Semaphore::MAX_PERMITS);
         Admission {
+            places: Arc::new(Semaphore::new(places)),
             running: Arc::new(Semaphore::new(running)),
             running_places: running,
-            admitted: Arc::new(AtomicUsize::new(0)),
-            places: running.saturating_add(queue),
+            queue_places: places - running,
             shed: Counter::default(),
         }
     }
@@ -119,19 +107,12 @@ impl Admission {
     /// # Errors
     /// [`ApiError::Overloaded`] at once when every place, running and waiting, is taken.
     pub async fn admit(&self) -> Result<Permit, ApiError> {
-        // Count first and check after: two requests racing for the last place cannot both
-        // get it.
-        let before = self.admitted.fetch_add(1, Ordering::AcqRel);
-        let place = Place {
-            admitted: Arc::clone(&self.admitted),
-        };
-        if before >= self.places {
-            drop(place);
+        let Ok(place) = Arc::clone(&self.places).try_acquire_owned() else {
             self.shed.inc();
             return Err(ApiError::Overloaded {
                 retry_after_s: RETRY_AFTER_S,
             });
-        }
+        };
         // The semaphore is never closed, so waiting on it cannot fail.
         let running = Arc::clone(&self.running)
             .acquire_owned()
@@ -150,10 +131,8 @@ impl Admission {
 
     /// Heavy requests waiting for a turn now.
     pub fn waiting(&self) -> usize {
-        self.admitted
-            .load(Ordering::Acquire)
-            .min(self.places)
-            .saturating_sub(self.running())
+        let admitted = self.running_places + self.queue_places - self.places.available_permits();
+        admitted.saturating_sub(self.running())
     }
 
     /// The places to compute.
@@ -163,7 +142,7 @@ impl Admission {
 
     /// The places to wait.
     pub fn queue_places(&self) -> usize {
-        self.places - self.running_places
+        self.queue_places
     }
 
     /// Heavy requests answered with a 503 since the start.

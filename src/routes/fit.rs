@@ -12,7 +12,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
-use crate::negotiate::{negotiate, FitFigure, Offer};
+use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::first_non_finite;
 use crate::schema::model::{model_from, MODEL_FIELDS};
@@ -438,4 +438,13 @@ fn locate_fit_error(err: &SolverError, names: &FitNames, search: &FitSearch) -> 
         _ if field == "search" => ApiError::from_solver(err, "search"),
         _ => ApiError::from_solver(err, format!("search.{field}")),
     }
+}
+
+/// A figure drawn from the error surface of `POST /fit`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only
+pub(crate) enum FitFigure {
+    /// Fig. 15: `log10 E` per `δ` panel, best cell marked (the default).
+    ErrorMap,
 }

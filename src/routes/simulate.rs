@@ -13,7 +13,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
 use crate::extract::Json;
-use crate::negotiate::{negotiate, Offer, SimulateFigure};
+use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_from;
@@ -304,4 +304,17 @@ fn locate_simulation_error(
         _ if OPTION_FIELDS.contains(&err.field()) => ApiError::from_solver(err, err.field()),
         _ => locate(err, swing, "swing"),
     }
+}
+
+/// A figure drawn from the samples of `POST /simulate`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only
+pub(crate) enum SimulateFigure {
+    /// Figs. 10–12: the club's positions with the force arrows at the hands (the default).
+    Path,
+    /// Fig. 13: force components, theory against inverse dynamics.
+    Forces,
+    /// Fig. 14: `Mα`, `Kα`, `Tα`.
+    Torques,
 }

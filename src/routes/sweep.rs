@@ -13,7 +13,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
-use crate::negotiate::{impact_csv, negotiate, Offer, SweepFigure};
+use crate::negotiate::{impact_csv, negotiate, Offer};
 use crate::routes::fit::RangeSpec;
 use crate::routes::run_blocking;
 use crate::schema::impact::locate;
@@ -299,4 +299,21 @@ fn compute(
         }
     }
     (states, skipped)
+}
+
+/// A figure drawn from the rows of `POST /couples/sweep`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only: the names are parsed by `Figure::parse`
+pub(crate) enum SweepFigure {
+    /// Figs. 7–8: `Kα` and `Kθ` per `ξ`, unrealizable parts dashed (the default).
+    Couples,
+    /// Fig. 3: the poses of the double pendulum with the head on the target line.
+    Geometry,
+    /// Fig. 4: `θ̇` and `φ̇` against `y / y_max`.
+    AngularSpeeds,
+    /// Figs. 5–6: `φ̈` and `θ̈` per `ξ`, unrealizable parts dashed.
+    AngularAccelerations,
+    /// Fig. 9: the torques in the frame of the hands (eq. 51).
+    HandleTorques,
 }
