@@ -23,7 +23,6 @@ use nearimpact_render::{
     DEFAULT_WIDTH_PX, MAX_SIDE_PX, MIN_SIDE_PX,
 };
 use serde::Serialize;
-use std::sync::OnceLock;
 
 use crate::error::{ApiError, FieldError};
 use crate::respond::respond;
@@ -411,32 +410,19 @@ fn render_field_error(err: &RenderError, field: &str) -> FieldError {
     FieldError::new(field, err.to_string())
 }
 
-/// The field names of an `ImpactState` record, in the order of its JSON form, from its
-/// OpenAPI schema (which utoipa builds in declaration order, as serde serialises).
-pub(crate) fn impact_state_fields() -> &'static [String] {
-    static FIELDS: OnceLock<Vec<String>> = OnceLock::new();
-    FIELDS.get_or_init(|| {
-        use utoipa::openapi::{RefOr, Schema};
-        match <ImpactState as utoipa::PartialSchema>::schema() {
-            RefOr::T(Schema::Object(object)) => object.properties.keys().cloned().collect(),
-            _ => Vec::new(),
-        }
-    })
-}
-
 /// A CSV table of impact states, one per row; the header alone when there are none.
 ///
 /// # Errors
 /// As [`csv::to_csv`].
 pub(crate) fn impact_csv(rows: &[ImpactState]) -> Result<String, RenderError> {
     if rows.is_empty() {
-        return Ok(header_only(impact_state_fields()));
+        return Ok(header_only(&ImpactState::FIELD_NAMES));
     }
     csv::to_csv(rows)
 }
 
 /// A CSV table of no rows: the header line alone.
-pub(crate) fn header_only(fields: &[String]) -> String {
+pub(crate) fn header_only(fields: &[&str]) -> String {
     let mut line = fields.join(",");
     line.push_str("\r\n");
     line
@@ -593,8 +579,7 @@ mod tests {
         let state = ImpactState::from(&impact(&Model::paper(), &swing).unwrap());
         let json = serde_json::to_value(state).unwrap();
         let keys: Vec<&String> = json.as_object().unwrap().keys().collect();
-        let fields: Vec<&String> = impact_state_fields().iter().collect();
-        assert_eq!(keys, fields);
+        assert_eq!(keys, ImpactState::FIELD_NAMES);
         assert!(impact_csv(&[])
             .unwrap()
             .starts_with("club_speed_m_s,delta_m,xi,"));

@@ -14,7 +14,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::{from_query_str, Json};
-use crate::negotiate::{header_only, impact_state_fields, negotiate, Offer};
+use crate::negotiate::{header_only, negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::impact_state;
 use crate::schema::model::model_from;
@@ -233,10 +233,9 @@ fn first_field_error(err: ApiError, path: &str) -> FieldError {
 /// `error_field` and `error_message`; a swing's state or its error leaves the other empty.
 fn batch_csv(results: &[BatchEntry]) -> Result<String, RenderError> {
     const ERROR_FIELDS: [&str; 2] = ["error_field", "error_message"];
-    let state_fields = impact_state_fields();
+    let state_fields = ImpactState::FIELD_NAMES;
     if results.is_empty() {
-        let mut header: Vec<String> = state_fields.to_vec();
-        header.extend(ERROR_FIELDS.map(String::from));
+        let header: Vec<&str> = state_fields.into_iter().chain(ERROR_FIELDS).collect();
         return Ok(header_only(&header));
     }
     let rows = results.iter().enumerate().map(|(row, entry)| {
@@ -259,7 +258,7 @@ fn batch_csv(results: &[BatchEntry]) -> Result<String, RenderError> {
             }
             BatchEntry::Error(BatchError { error }) => {
                 for name in state_fields {
-                    record.insert(name.clone(), Value::Null);
+                    record.insert(name.into(), Value::Null);
                 }
                 record.insert(ERROR_FIELDS[0].into(), Value::String(error.field.clone()));
                 record.insert(ERROR_FIELDS[1].into(), Value::String(error.message.clone()));

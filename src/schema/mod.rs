@@ -36,6 +36,12 @@ macro_rules! solver_record {
         }
 
         impl $name {
+            /// The JSON names of every field, in the record's order: a CSV table's header.
+            #[allow(dead_code)] // only the records that can make an empty table need it
+            pub(crate) const FIELD_NAMES: [&'static str;
+                [$(stringify!($field)),+ $(, stringify!($other))*].len()] =
+                [$(stringify!($field)),+ $(, stringify!($other))*];
+
             /// The JSON names of the numbers, in the record's order.
             pub(crate) const NUMBER_NAMES: [&'static str; [$(stringify!($field)),+].len()] =
                 [$(stringify!($field)),+];
