@@ -17,16 +17,15 @@
 
 use axum::http::header::{self, HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Response};
+use mime::Mime;
 use nearimpact_render::{
     csv, Endpoint, Figure, ImageFormat, ImageSize, RenderError, DEFAULT_HEIGHT_PX,
     DEFAULT_WIDTH_PX, MAX_SIDE_PX, MIN_SIDE_PX,
 };
 use serde::Serialize;
-use std::sync::OnceLock;
-use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
-use crate::respond::{json_response, respond};
+use crate::respond::respond;
 use crate::schema::ImpactState;
 
 /// `application/json`.
@@ -115,98 +114,66 @@ fn choose(headers: &HeaderMap, offer: Offer) -> Result<&'static str, ApiError> {
     if accept.trim().is_empty() {
         return Ok(JSON);
     }
-    let ranges = parse_accept(&accept);
+    let ranges: Vec<(Mime, u16)> = accept.split(',').filter_map(media_range).collect();
     best_match(&ranges, offer.media_types()).ok_or_else(|| ApiError::NotAcceptable {
         accept,
         available: offer.media_types().to_vec(),
     })
 }
 
-/// One media range of an `Accept` header.
-#[derive(Debug, Clone, PartialEq)]
-struct MediaRange {
-    /// The type, lower case; `*` for any.
-    kind: String,
-    /// The subtype, lower case; `*` for any.
-    subtype: String,
-    /// The weight, in thousandths (`q=0.5` is 500).
-    q_milli: u16,
-}
-
-impl MediaRange {
-    /// How specifically this range names `media_type` (2 exact, 1 `type/*`, 0 `*/*`), or
-    /// `None` if it does not match it.
-    fn specificity(&self, media_type: &str) -> Option<u8> {
-        let (kind, subtype) = media_type.split_once('/')?;
-        match (self.kind.as_str(), self.subtype.as_str()) {
-            ("*", "*") => Some(0),
-            (k, "*") if k == kind => Some(1),
-            (k, s) if k == kind && s == subtype => Some(2),
-            _ => None,
-        }
+/// One media range of an `Accept` header and its weight in thousandths (`q=0.5` is 500), or
+/// `None` for a range that is not `type/subtype` (or the bare `*` some clients send) or whose
+/// `q` is not a number from 0 to 1: it cannot be matched.
+fn media_range(item: &str) -> Option<(Mime, u16)> {
+    let item = item.trim();
+    let range: Mime = match item.strip_prefix('*') {
+        Some(rest) if rest.is_empty() || rest.starts_with(';') => format!("*/*{rest}").parse(),
+        _ => item.parse(),
     }
+    .ok()?;
+    if range.type_() == mime::STAR && range.subtype() != mime::STAR {
+        return None;
+    }
+    let q_milli = match range.get_param("q") {
+        None => 1000,
+        Some(q) => {
+            let q: f64 = q.as_str().parse().ok()?;
+            // Three decimals at most (RFC 9110 §12.4.2); more are rounded.
+            (0.0..=1.0)
+                .contains(&q)
+                .then(|| (q * 1000.0).round() as u16)?
+        }
+    };
+    Some((range, q_milli))
 }
 
-/// The media ranges of an `Accept` header, in order. A range that is not `type/subtype`
-/// (or the bare `*` some clients send) or whose `q` is not a number from 0 to 1 is left
-/// out: it cannot be matched.
-fn parse_accept(accept: &str) -> Vec<MediaRange> {
-    accept
-        .split(',')
-        .filter_map(|item| {
-            let mut parts = item.split(';');
-            let range = parts.next()?.trim().to_ascii_lowercase();
-            let (kind, subtype) = match range.as_str() {
-                "*" => ("*", "*"),
-                other => other.split_once('/')?,
-            };
-            let token = |s: &str| !s.is_empty() && !s.contains(char::is_whitespace);
-            if !token(kind) || !token(subtype) || (kind == "*" && subtype != "*") {
-                return None;
-            }
-            let mut q_milli = 1000;
-            for param in parts {
-                let Some((name, value)) = param.split_once('=') else {
-                    continue;
-                };
-                if name.trim().eq_ignore_ascii_case("q") {
-                    q_milli = parse_q(value.trim())?;
-                }
-            }
-            Some(MediaRange {
-                kind: kind.to_string(),
-                subtype: subtype.to_string(),
-                q_milli,
-            })
-        })
-        .collect()
-}
-
-/// A `q` value (`0`, `0.5`, `1.000`), in thousandths.
-fn parse_q(value: &str) -> Option<u16> {
-    let q: f64 = value.parse().ok()?;
-    if (0.0..=1.0).contains(&q) {
-        // Three decimals at most (RFC 9110 §12.4.2); more are rounded.
-        Some((q * 1000.0).round() as u16)
-    } else {
-        None
+/// How specifically `range` names `media_type` (2 exact, 1 `type/*`, 0 `*/*`), or `None` if
+/// it does not match it.
+fn specificity(range: &Mime, media_type: &str) -> Option<u8> {
+    let kind = media_type.split('/').next()?;
+    match (range.type_().as_str(), range.subtype().as_str()) {
+        ("*", "*") => Some(0),
+        (k, "*") if k == kind => Some(1),
+        // The essence, since `mime` reads `svg+xml` as the subtype `svg` and a suffix.
+        _ if range.essence_str() == media_type => Some(2),
+        _ => None,
     }
 }
 
 /// The offered media type that `ranges` prefer, or `None` if they refuse every one.
-fn best_match(ranges: &[MediaRange], offered: &[&'static str]) -> Option<&'static str> {
+fn best_match(ranges: &[(Mime, u16)], offered: &[&'static str]) -> Option<&'static str> {
     // For each offered type: the most specific matching range decides its weight (the first
     // such range, if the header repeats one).
     let scored = offered
         .iter()
         .enumerate()
         .filter_map(|(order, &media_type)| {
-            let (position, range, specificity) = ranges
+            let (position, q_milli, specificity) = ranges
                 .iter()
                 .enumerate()
-                .filter_map(|(i, r)| r.specificity(media_type).map(|s| (i, r, s)))
+                .filter_map(|(i, (r, q))| specificity(r, media_type).map(|s| (i, *q, s)))
                 .min_by_key(|&(i, _, s)| (std::cmp::Reverse(s), i))?;
-            (range.q_milli > 0).then_some((range.q_milli, specificity, position, order, media_type))
+            (q_milli > 0).then_some((q_milli, specificity, position, order, media_type))
         });
     scored
         .max_by_key(|&(q, specificity, position, order, _)| {
@@ -382,17 +349,11 @@ impl Choice {
         }
     }
 
-    /// One impact state in the chosen representation: its JSON written directly
-    /// ([`ImpactState::write_json`]), or a one-row table.
+    /// One impact state in the chosen representation: its JSON, or a one-row table.
     ///
     /// # Errors
     /// As [`Choice::answer`].
     pub(crate) fn answer_state(self, state: &ImpactState) -> Result<Response, ApiError> {
-        if let Choice::Json = self {
-            let mut body = Vec::with_capacity(1024);
-            state.write_json(&mut body);
-            return Ok(with_headers(json_response(body), None));
-        }
         self.answer_table(state, || impact_csv(std::slice::from_ref(state)))
     }
 
@@ -437,7 +398,6 @@ fn render_error(err: &RenderError) -> ApiError {
         | RenderError::Drawing(_)
         | RenderError::Encoding(_) => {
             tracing::error!(
-                id = crate::overload::current_request_id(),
                 error = %err,
                 "rendering a table or figure failed"
             );
@@ -450,74 +410,22 @@ fn render_field_error(err: &RenderError, field: &str) -> FieldError {
     FieldError::new(field, err.to_string())
 }
 
-/// The field names of an `ImpactState` record, in the order of its JSON form, from its
-/// OpenAPI schema (which utoipa builds in declaration order, as serde serialises).
-pub(crate) fn impact_state_fields() -> &'static [String] {
-    static FIELDS: OnceLock<Vec<String>> = OnceLock::new();
-    FIELDS.get_or_init(|| {
-        use utoipa::openapi::{RefOr, Schema};
-        match <ImpactState as utoipa::PartialSchema>::schema() {
-            RefOr::T(Schema::Object(object)) => object.properties.keys().cloned().collect(),
-            _ => Vec::new(),
-        }
-    })
-}
-
 /// A CSV table of impact states, one per row; the header alone when there are none.
 ///
 /// # Errors
 /// As [`csv::to_csv`].
 pub(crate) fn impact_csv(rows: &[ImpactState]) -> Result<String, RenderError> {
     if rows.is_empty() {
-        return Ok(header_only(impact_state_fields()));
+        return Ok(header_only(&ImpactState::FIELD_NAMES));
     }
     csv::to_csv(rows)
 }
 
 /// A CSV table of no rows: the header line alone.
-pub(crate) fn header_only(fields: &[String]) -> String {
+pub(crate) fn header_only(fields: &[&str]) -> String {
     let mut line = fields.join(",");
     line.push_str("\r\n");
     line
-}
-
-/// A figure drawn from the rows of `POST /couples/sweep`.
-#[derive(Debug, Clone, Copy, ToSchema)]
-#[schema(rename_all = "snake_case")]
-#[allow(dead_code)] // a schema only: the names are parsed by `Figure::parse`
-pub(crate) enum SweepFigure {
-    /// Figs. 7–8: `Kα` and `Kθ` per `ξ`, unrealizable parts dashed (the default).
-    Couples,
-    /// Fig. 3: the poses of the double pendulum with the head on the target line.
-    Geometry,
-    /// Fig. 4: `θ̇` and `φ̇` against `y / y_max`.
-    AngularSpeeds,
-    /// Figs. 5–6: `φ̈` and `θ̈` per `ξ`, unrealizable parts dashed.
-    AngularAccelerations,
-    /// Fig. 9: the torques in the frame of the hands (eq. 51).
-    HandleTorques,
-}
-
-/// A figure drawn from the samples of `POST /simulate`.
-#[derive(Debug, Clone, Copy, ToSchema)]
-#[schema(rename_all = "snake_case")]
-#[allow(dead_code)] // a schema only
-pub(crate) enum SimulateFigure {
-    /// Figs. 10–12: the club's positions with the force arrows at the hands (the default).
-    Path,
-    /// Fig. 13: force components, theory against inverse dynamics.
-    Forces,
-    /// Fig. 14: `Mα`, `Kα`, `Tα`.
-    Torques,
-}
-
-/// A figure drawn from the error surface of `POST /fit`.
-#[derive(Debug, Clone, Copy, ToSchema)]
-#[schema(rename_all = "snake_case")]
-#[allow(dead_code)] // a schema only
-pub(crate) enum FitFigure {
-    /// Fig. 15: `log10 E` per `δ` panel, best cell marked (the default).
-    ErrorMap,
 }
 
 #[cfg(test)]
@@ -671,8 +579,7 @@ mod tests {
         let state = ImpactState::from(&impact(&Model::paper(), &swing).unwrap());
         let json = serde_json::to_value(state).unwrap();
         let keys: Vec<&String> = json.as_object().unwrap().keys().collect();
-        let fields: Vec<&String> = impact_state_fields().iter().collect();
-        assert_eq!(keys, fields);
+        assert_eq!(keys, ImpactState::FIELD_NAMES);
         assert!(impact_csv(&[])
             .unwrap()
             .starts_with("club_speed_m_s,delta_m,xi,"));
