@@ -180,7 +180,7 @@ impl ApiError {
     /// `infeasible` when the input is within the bounds the document states for it alone,
     /// so that only its combination with others rules it out; `invalid-input` otherwise.
     pub fn from_solver(err: &SolverError, field: impl Into<String>) -> Self {
-        ApiError::from_solver_with(err, field, err.to_string(), None)
+        ApiError::from_solver_with(err, field, crate::schema::describe(err), None)
     }
 
     /// As [`ApiError::from_solver`], with `message` in place of the solver's; `sent` is the
@@ -196,6 +196,79 @@ impl ApiError {
             ApiError::infeasible(field, message)
         } else {
             ApiError::invalid(field, message)
+        }
+    }
+
+    /// This error and `other` as one answer, so that a request's errors come back together.
+    ///
+    /// The field errors of both (422s) are listed, first `self`'s, under the problem type of
+    /// the more basic: `invalid-input` (a rule of the document broken), then `infeasible`,
+    /// then `limit-exceeded` (two limits exceeded: the first). An error of another status —
+    /// a body that is not JSON, an `Accept` that admits nothing — stands alone, `self` first.
+    ///
+    /// # Example
+    /// ```
+    /// use nearimpact::ApiError;
+    /// let both = ApiError::infeasible("swing.y_m", "off the line")
+    ///     .and(ApiError::invalid("model.club_mass_kg", "must be greater than 0"));
+    /// assert_eq!(both.problem().type_uri, "urn:nearimpact:problem:invalid-input");
+    /// assert_eq!(both.problem().errors.len(), 2);
+    /// ```
+    #[must_use]
+    pub fn and(self, other: ApiError) -> ApiError {
+        let (Some(first), Some(second)) = (self.field_rank(), other.field_rank()) else {
+            return self;
+        };
+        if first == FieldRank::Limit && second == FieldRank::Limit {
+            return self;
+        }
+        let mut errors = self.problem().errors;
+        errors.extend(other.problem().errors);
+        match first.min(second) {
+            FieldRank::Invalid => ApiError::InvalidInput { errors },
+            FieldRank::Infeasible | FieldRank::Limit => ApiError::Infeasible { errors },
+        }
+    }
+
+    /// Where this error stands among the 422s about fields; `None` for the other errors.
+    fn field_rank(&self) -> Option<FieldRank> {
+        match self {
+            ApiError::InvalidInput { .. } => Some(FieldRank::Invalid),
+            ApiError::Infeasible { .. } => Some(FieldRank::Infeasible),
+            ApiError::LimitExceeded { .. } => Some(FieldRank::Limit),
+            _ => None,
+        }
+    }
+
+    /// The same error without its field errors at or under any of `fields` (`swing` covers
+    /// `swing.xi` and `swings` does not), or `None` if none is left: what a request's values
+    /// say once the errors of its shape at `fields` are already reported.
+    pub(crate) fn outside(self, fields: &[String]) -> Option<ApiError> {
+        let covered = |field: &str| covered(fields, field);
+        let keep = |errors: Vec<FieldError>| -> Vec<FieldError> {
+            errors.into_iter().filter(|e| !covered(&e.field)).collect()
+        };
+        let left = match self {
+            ApiError::InvalidInput { errors } => ApiError::InvalidInput {
+                errors: keep(errors),
+            },
+            ApiError::Infeasible { errors } => ApiError::Infeasible {
+                errors: keep(errors),
+            },
+            ApiError::LimitExceeded { ref field, .. } if covered(field) => return None,
+            other => return Some(other),
+        };
+        (!left.problem().errors.is_empty()).then_some(left)
+    }
+
+    /// This error and those of `other` at fields this one does not already name: the errors
+    /// of a request's values added to those of its shape.
+    #[must_use]
+    pub(crate) fn and_beyond(self, other: ApiError) -> ApiError {
+        let reported: Vec<String> = self.problem().errors.into_iter().map(|e| e.field).collect();
+        match other.outside(&reported) {
+            Some(more) => self.and(more),
+            None => self,
         }
     }
 
@@ -315,6 +388,99 @@ impl IntoResponse for ApiError {
         }
         response
     }
+}
+
+/// The kinds of 422 about fields, the more basic first: [`ApiError::and`] answers with the
+/// first of two.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum FieldRank {
+    Invalid,
+    Infeasible,
+    Limit,
+}
+
+/// Whether `field` is one of `fields` or under one (`swing` covers `swing.xi` and
+/// `swing[2]`, not `swings`).
+pub(crate) fn covered(fields: &[String], field: &str) -> bool {
+    fields.iter().any(|f| {
+        f == field
+            || field
+                .strip_prefix(f.as_str())
+                .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+    })
+}
+
+/// Both results, or the errors of either or both as one ([`ApiError::and`], `a`'s first).
+///
+/// # Errors
+/// `a`'s and `b`'s.
+///
+/// # Example
+/// ```
+/// use nearimpact::error::both;
+/// use nearimpact::ApiError;
+/// let xi: Result<f64, _> = Err(ApiError::invalid("swing.xi", "must be greater than 0"));
+/// let mass: Result<f64, _> = Err(ApiError::invalid("model.club_mass_kg", "must be greater than 0"));
+/// assert_eq!(both(xi, mass).unwrap_err().problem().errors.len(), 2);
+/// assert_eq!(both(Ok::<_, ApiError>(1), Ok::<_, ApiError>(2)).unwrap(), (1, 2));
+/// ```
+pub fn both<A, B>(a: Result<A, ApiError>, b: Result<B, ApiError>) -> Result<(A, B), ApiError> {
+    match (a, b) {
+        (Ok(a), Ok(b)) => Ok((a, b)),
+        (Err(err), Ok(_)) | (Ok(_), Err(err)) => Err(err),
+        (Err(a), Err(b)) => Err(a.and(b)),
+    }
+}
+
+/// A number as a message shows it: the shortest digits that read back as the same `f64`,
+/// written out between 0.00001 and 10¹⁶ and in scientific notation beyond (`1e200`, not 201
+/// digits; `5e-324`).
+///
+/// # Example
+/// ```
+/// use nearimpact::error::readable;
+/// assert_eq!(readable(0.0784), "0.0784");
+/// assert_eq!(readable(-0.44704), "-0.44704");
+/// assert_eq!(readable(44.704e200), "4.4704e201");
+/// assert_eq!(readable(1e-7), "1e-7");
+/// assert_eq!(readable(100.0), "100");
+/// ```
+pub fn readable(value: f64) -> String {
+    let magnitude = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-5..1e16).contains(&magnitude) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
+/// `text` with every number written out in more than 17 digits (as Rust's `{}` writes 1e200)
+/// rewritten by [`readable`]: the solver's messages name the values they were given, and a
+/// value of absurd size would otherwise fill a line.
+pub(crate) fn readable_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        let (before, from) = rest.split_at(start);
+        out.push_str(before);
+        let end = from
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(from.len());
+        let (number, after) = from.split_at(end);
+        // A trailing full stop ends the sentence, not the number.
+        let (number, after) = match number.strip_suffix('.') {
+            Some(trimmed) => (trimmed, &from[end - 1..]),
+            None => (number, after),
+        };
+        let digits = number.bytes().filter(u8::is_ascii_digit).count();
+        match number.parse::<f64>() {
+            Ok(value) if digits > 17 => out.push_str(&readable(value)),
+            _ => out.push_str(number),
+        }
+        rest = after;
+    }
+    out.push_str(rest);
+    out
 }
 
 /// "1 input is {what}", "3 inputs are {what}".

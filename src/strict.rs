@@ -9,7 +9,8 @@
 //!
 //! [`Object`] reads a struct from a JSON object only, and answers anything else with serde's
 //! usual "invalid type" error (`invalid type: sequence, expected struct CouplesOverride`),
-//! which the extractor reports as a 422 naming the field. The extractor reads each request
+//! which the extractor puts in words ("an object with `k_theta_n_m`, `k_alpha_n_m` or both")
+//! and reports as a 422 naming the field. The extractor reads each request
 //! through it; a struct nested in a request says so on its field, with [`object`],
 //! [`optional`] or [`optional_list`] as `deserialize_with` (a test sends an array in the place
 //! of every object the OpenAPI document describes).
@@ -20,7 +21,7 @@ use std::fmt;
 use std::marker::PhantomData;
 
 use serde::de::value::MapAccessDeserializer;
-use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
+use serde::de::{Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 
 /// A `T` read from a map only.
 ///
@@ -83,7 +84,8 @@ where
     object(d).map(Some)
 }
 
-/// As [`optional`], for an optional list of structs: absent, or an array of objects.
+/// As [`optional`], for an optional list of structs: absent, or an array of objects. Anything
+/// else is refused as not `a list of struct {name}`, which the extractor words for people.
 ///
 /// # Errors
 /// As [`object`].
@@ -92,8 +94,27 @@ where
     D: Deserializer<'de>,
     T: Deserialize<'de>,
 {
-    let list = Vec::<Object<T>>::deserialize(d)?;
-    Ok(Some(list.into_iter().map(|Object(value)| value).collect()))
+    d.deserialize_seq(ListVisitor(PhantomData)).map(Some)
+}
+
+struct ListVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>> Visitor<'de> for ListVisitor<T> {
+    type Value = Vec<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a list of ")?;
+        ObjectVisitor::<T>(PhantomData).expecting(f)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+        // Not the size the client claims: a hint of a few objects' worth at most.
+        let mut items = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(64));
+        while let Some(Object(item)) = seq.next_element::<Object<T>>()? {
+            items.push(item);
+        }
+        Ok(items)
+    }
 }
 
 /// How many more JSON objects than `max_batch` a body may hold: the objects around the batch

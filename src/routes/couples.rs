@@ -1,6 +1,7 @@
 //! `GET /couples` and `POST /couples`: the impact state of one swing or of a batch, as JSON
 //! or as a CSV table (one row per swing).
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use axum::extract::{RawQuery, Request, State};
@@ -12,13 +13,14 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
-use crate::error::{ApiError, FieldError, Problem};
-use crate::extract::{from_query_str, Json};
-use crate::negotiate::{header_only, negotiate, Offer};
+use crate::error::{both, ApiError, FieldError, Problem};
+use crate::extract::{checked, read_query, Check, Checked};
+use crate::negotiate::{header_only, impact_csv, negotiate, Choice, Offer};
 use crate::routes::run_blocking;
 use crate::schema::examples;
+use crate::schema::golf::Warning;
 use crate::schema::impact::impact_state;
-use crate::schema::model::model_from;
+use crate::schema::model::{model_from, model_warnings};
 use crate::schema::rules::Rule;
 use crate::schema::{BatchSwing, ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
@@ -57,7 +59,57 @@ pub struct CouplesRequest {
 /// The rule between the fields of [`CouplesRequest`].
 pub(crate) const COUPLES_RULES: &[Rule] = &[Rule::ExactlyOne(&["swing", "swings"])];
 
-/// The answer to `POST /couples`: an `ImpactState` for `swing`, a `CouplesBatch` for `swings`.
+/// A checked `CouplesRequest`: the model, and one swing or a batch.
+#[derive(Debug)]
+pub struct CouplesInput {
+    model: Model,
+    swings: Swings,
+    /// The model's parameters far outside real clubs.
+    warnings: Vec<Warning>,
+}
+
+/// One swing, checked, or a batch, whose swings are checked one by one as they are computed.
+#[derive(Debug)]
+enum Swings {
+    One(SwingInput),
+    Batch(Vec<SwingSpec>),
+}
+
+impl Check for CouplesRequest {
+    type Checked = CouplesInput;
+
+    fn check(self) -> Result<CouplesInput, ApiError> {
+        let warnings = model_warnings(self.model.as_ref());
+        let model = model_from(self.model.as_ref());
+        let swings = match (self.swing, self.swings) {
+            (Some(spec), None) => SwingInput::try_from(&spec)
+                .map(Swings::One)
+                .map_err(|e| e.within("swing")),
+            (None, Some(specs)) => Ok(Swings::Batch(specs)),
+            (Some(_), Some(_)) => Err(ApiError::InvalidInput {
+                errors: ["swing", "swings"]
+                    .into_iter()
+                    .map(|field| {
+                        FieldError::new(field, "give either `swing` or `swings`, not both")
+                    })
+                    .collect(),
+            }),
+            (None, None) => Err(ApiError::invalid(
+                "swing",
+                "required: give one swing as `swing` or a batch as `swings`",
+            )),
+        };
+        let (model, swings) = both(model, swings)?;
+        Ok(CouplesInput {
+            model,
+            swings,
+            warnings,
+        })
+    }
+}
+
+/// The answer to `POST /couples`: an `ImpactAnswer` for `swing`, a `CouplesBatch` for
+/// `swings`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(untagged)]
 #[schema(example = examples::impact_state)]
@@ -65,9 +117,22 @@ pub(crate) const COUPLES_RULES: &[Rule] = &[Rule::ExactlyOne(&["swing", "swings"
 #[allow(clippy::large_enum_variant)]
 pub enum CouplesResponse {
     /// The impact state of `swing`.
-    Single(ImpactState),
+    Single(ImpactAnswer),
     /// The results of `swings`.
     Batch(CouplesBatch),
+}
+
+/// The impact state of one swing, with the warnings of its inputs far outside golf.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = examples::impact_state)]
+pub struct ImpactAnswer {
+    /// The swing's impact state.
+    #[serde(flatten)]
+    pub state: ImpactState,
+    /// The inputs far outside real golf (a speed of 1000 mph, a club 5 m long), which are
+    /// computed all the same; absent when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<Warning>,
 }
 
 /// The results of a batch, one per swing in the order given.
@@ -76,6 +141,55 @@ pub enum CouplesResponse {
 pub struct CouplesBatch {
     /// One entry per swing: its impact state, or the error that made it infeasible.
     pub results: Vec<BatchEntry>,
+    /// The inputs far outside real golf, the model's and each swing's with a state
+    /// (`swings[3].club_speed_mph`), which are computed all the same; absent when there are
+    /// none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<Warning>,
+}
+
+/// What `GET` and `POST /couples` say of `?figure=`, `?width=` and `?height=`, which the routes
+/// that draw take.
+const DRAWS_NO_FIGURES: &str =
+    "this route draws no figures: it answers JSON or a CSV table, by `Accept`";
+
+/// The query parameters of the routes that draw figures.
+const PICTURE_PARAMETERS: [&str; 3] = ["figure", "width", "height"];
+
+/// `query`'s picture parameters, refused with the same words by `GET` and `POST` (this route
+/// draws nothing), and the rest of it, for the route's own reading.
+fn without_picture_parameters(query: &str) -> (Result<(), ApiError>, Cow<'_, str>) {
+    if !PICTURE_PARAMETERS.iter().any(|name| query.contains(name)) {
+        return (Ok(()), Cow::Borrowed(query));
+    }
+    let mut errors: Vec<FieldError> = Vec::new();
+    let mut rest = form_urlencoded::Serializer::new(String::new());
+    for (name, value) in form_urlencoded::parse(query.as_bytes()) {
+        if !PICTURE_PARAMETERS.contains(&name.as_ref()) {
+            rest.append_pair(&name, &value);
+        } else if !errors.iter().any(|e| e.field == name) {
+            errors.push(FieldError::new(name.as_ref(), DRAWS_NO_FIGURES));
+        }
+    }
+    let refused = match errors.is_empty() {
+        true => Ok(()),
+        false => Err(ApiError::InvalidInput { errors }),
+    };
+    (refused, Cow::Owned(rest.finish()))
+}
+
+/// One swing's answer in the chosen representation: its JSON (with its warnings), or a
+/// one-row table.
+fn answer_one(
+    choice: Choice,
+    state: ImpactState,
+    warnings: Vec<Warning>,
+) -> Result<Response, ApiError> {
+    if warnings.is_empty() {
+        return choice.answer_state(&state);
+    }
+    let answer = ImpactAnswer { state, warnings };
+    choice.answer_table(&answer, || impact_csv(std::slice::from_ref(&answer.state)))
 }
 
 /// The impact state of one swing of a batch, or why there is none.
@@ -122,7 +236,7 @@ const CSV_EXAMPLE: &str =
         (status = 200, description = "The impact state, by `Accept`: JSON (the default) or a one-row CSV \
             table with the JSON field names as header",
          content(
-            (ImpactState = "application/json"),
+            (ImpactAnswer = "application/json"),
             (String = "text/csv", example = json!(CSV_EXAMPLE)),
          )),
         (status = 406, description = "`Accept` admits neither JSON nor CSV", content_type = "application/problem+json", body = Problem),
@@ -134,14 +248,16 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
     // The request is taken whole rather than through extractors, which would copy its
     // headers. The query string is the swing: there are no picture parameters to read.
     let query = request.uri().query().unwrap_or_default();
-    let spec = match SwingSpec::from_simple_query(query) {
-        Some(spec) => spec,
-        None => from_query_str(query)?,
+    let swing = match SwingSpec::from_simple_query(query) {
+        Some(spec) => SwingInput::try_from(&spec),
+        None => {
+            let (refused, rest) = without_picture_parameters(query);
+            both(refused, checked(read_query::<SwingSpec>(&rest))).map(|((), swing)| swing)
+        }
     };
-    let choice = negotiate(request.headers(), None, Offer::Table)?;
-    let swing = SwingInput::try_from(&spec)?;
+    let (swing, choice) = both(swing, negotiate(request.headers(), None, Offer::Table))?;
     let state = impact_state(&Model::paper(), &swing, "")?;
-    choice.answer_state(&state)
+    answer_one(choice, state, swing.warnings(""))
 }
 
 /// The impact state of one swing or of a batch of swings.
@@ -181,16 +297,23 @@ pub(crate) async fn post_couples(
     State(state): State<Arc<AppState>>,
     headers: HeaderMap,
     RawQuery(query): RawQuery,
-    Json(request): Json<CouplesRequest>,
+    request: Result<Checked<CouplesRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
-    let choice = negotiate(&headers, query.as_deref(), Offer::Table)?;
-    let model = model_from(request.model.as_ref())?;
-    match (request.swing, request.swings) {
-        (Some(spec), None) => {
-            let swing = SwingInput::try_from(&spec).map_err(|e| e.within("swing"))?;
-            choice.answer_state(&impact_state(&model, &swing, "swing")?)
+    let (refused, rest) = without_picture_parameters(query.as_deref().unwrap_or_default());
+    let choice = both(refused, negotiate(&headers, Some(&rest), Offer::Table));
+    let (Checked(request), ((), choice)) = both(request, choice)?;
+    let CouplesInput {
+        model,
+        swings,
+        mut warnings,
+    } = request;
+    match swings {
+        Swings::One(swing) => {
+            let state = impact_state(&model, &swing, "swing")?;
+            warnings.extend(swing.warnings("swing"));
+            answer_one(choice, state, warnings)
         }
-        (None, Some(specs)) => {
+        Swings::Batch(specs) => {
             let max_batch = state.config.max_batch;
             if specs.len() > max_batch {
                 return Err(ApiError::LimitExceeded {
@@ -200,37 +323,33 @@ pub(crate) async fn post_couples(
                 });
             }
             run_blocking(move || {
-                let response = CouplesBatch {
-                    results: batch(&model, &specs),
-                };
+                let (results, swing_warnings) = batch(&model, &specs);
+                warnings.extend(swing_warnings);
+                let response = CouplesBatch { results, warnings };
                 // A batch serialises as `CouplesResponse::Batch` does: that enum is untagged.
                 choice.answer_table(&response, || batch_csv(&response.results))
             })
             .await?
         }
-        (Some(_), Some(_)) => Err(ApiError::InvalidInput {
-            errors: ["swing", "swings"]
-                .into_iter()
-                .map(|field| FieldError::new(field, "give either `swing` or `swings`, not both"))
-                .collect(),
-        }),
-        (None, None) => Err(ApiError::invalid(
-            "swing",
-            "required: give one swing as `swing` or a batch as `swings`",
-        )),
     }
 }
 
-/// Each swing's impact state or error, so that one bad shot does not sink a session of shots.
-fn batch(model: &Model, specs: &[SwingSpec]) -> Vec<BatchEntry> {
-    specs
+/// Each swing's impact state or error, so that one bad shot does not sink a session of shots;
+/// and the warnings of the swings with a state.
+fn batch(model: &Model, specs: &[SwingSpec]) -> (Vec<BatchEntry>, Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let results = specs
         .iter()
         .enumerate()
         .map(|(i, spec)| {
             let path = format!("swings[{i}]");
             let state = SwingInput::try_from(spec)
                 .map_err(|e| e.within(&path))
-                .and_then(|swing| impact_state(model, &swing, &path));
+                .and_then(|swing| {
+                    let state = impact_state(model, &swing, &path)?;
+                    warnings.extend(swing.warnings(&path));
+                    Ok(state)
+                });
             match state {
                 Ok(state) => BatchEntry::State(state),
                 Err(err) => BatchEntry::Error(BatchError {
@@ -238,7 +357,8 @@ fn batch(model: &Model, specs: &[SwingSpec]) -> Vec<BatchEntry> {
                 }),
             }
         })
-        .collect()
+        .collect();
+    (results, warnings)
 }
 
 /// The first offending field of `err` (for two fields of one unit group, whose messages

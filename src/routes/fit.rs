@@ -11,15 +11,20 @@ use serde::{Deserialize, Serialize};
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
-use crate::error::{ApiError, FieldError, Problem};
-use crate::extract::Json;
+use crate::error::{both, ApiError, FieldError, Problem};
+use crate::extract::{Check, Checked};
 use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
+use crate::schema::golf::{self, Warning};
 use crate::schema::impact::first_non_finite;
-use crate::schema::model::{model_from, MODEL_FIELDS};
+use crate::schema::model::{model_from, model_warnings, MODEL_FIELDS};
 use crate::schema::rules::Rule;
 use crate::schema::swing::one_of;
-use crate::schema::{present, whole_number, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH};
+use crate::schema::{
+    converted_message, described_as, every_error, is_infeasible, optional_numbers,
+    optional_whole_number, present, required, with_groups, ImpactState, ModelSpec, M_PER_IN,
+    M_S_PER_MPH,
+};
 use crate::AppState;
 
 /// A fit: what was measured at impact, the model, and the box to search.
@@ -38,8 +43,11 @@ use crate::AppState;
 }))]
 pub struct FitRequest {
     /// The force, moment and couple measured at impact (MacKenzie's golfer in the example).
-    #[serde(deserialize_with = "crate::strict::object")]
-    pub measured: MeasuredSpec,
+    // Optional to serde, required by the document: a missing `measured` is reported with the
+    // request's other errors, not alone.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
+    #[schema(required = true, nullable = false, value_type = MeasuredSpec)]
+    pub measured: Option<MeasuredSpec>,
     /// The model; omitted parameters take the paper's defaults.
     #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
@@ -72,22 +80,28 @@ fn default_refine() -> bool {
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"force_n": 456.0, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 116.5}))]
 pub struct MeasuredSpec {
+    // The three are optional to serde, required by the document: each one missing is
+    // reported, with the request's other errors.
     /// `F0`, the magnitude of the force on the club at the hands, N, > 0.
-    #[schema(example = 456.0, exclusive_minimum = 0)]
-    pub force_n: f64,
+    #[serde(default, deserialize_with = "present")]
+    #[schema(required = true, nullable = false, value_type = f64, example = 456.0, exclusive_minimum = 0)]
+    pub force_n: Option<f64>,
     /// `M0`, the moment of that force about the club's centre of mass, N m, ≠ 0.
-    #[schema(example = 55.8)]
-    pub moment_of_force_n_m: f64,
+    #[serde(default, deserialize_with = "present")]
+    #[schema(required = true, nullable = false, value_type = f64, example = 55.8)]
+    pub moment_of_force_n_m: Option<f64>,
     /// `K0`, the couple at the hands, N m, ≠ 0.
-    #[schema(example = -59.1)]
-    pub k_alpha_n_m: f64,
+    #[serde(default, deserialize_with = "present")]
+    #[schema(required = true, nullable = false, value_type = f64, example = -59.1)]
+    pub k_alpha_n_m: Option<f64>,
     /// Club-head speed at impact, m/s, > 0. Exactly one of `club_speed_m_s` and
-    /// `club_speed_mph` is required.
+    /// `club_speed_mph` is required. Real golf: about 20–70 m/s (45–157 mph); a speed
+    /// outside that is computed all the same, with a warning.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 52.08, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
     /// Club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0, instead of
-    /// `club_speed_m_s`.
+    /// `club_speed_m_s`. Real golf: about 20–70 m/s (45–157 mph).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 116.5, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
@@ -112,17 +126,19 @@ pub(crate) const MEASURED_RULES: &[Rule] = &[
 }))]
 pub struct FitSearchSpec {
     /// The `δ` panels, in inches, each > 0 (default: 2, 3, 4, 5). At most one of
-    /// `delta_in`, `delta_m`.
-    #[serde(default, deserialize_with = "present")]
+    /// `delta_in`, `delta_m`. Real golf: about 0.01–0.2 m (0.4–8 in).
+    #[serde(default, deserialize_with = "optional_numbers")]
     #[schema(nullable = false, example = json!([2.0, 3.0, 4.0, 5.0]), min_items = 1,
              max_items = 4000000, exclusive_minimum = 0)]
     pub delta_in: Option<Vec<f64>>,
-    /// The `δ` panels, m, each > 0, instead of `delta_in`.
-    #[serde(default, deserialize_with = "present")]
+    /// The `δ` panels, m, each > 0, instead of `delta_in`. Real golf: about 0.01–0.2 m
+    /// (0.4–8 in).
+    #[serde(default, deserialize_with = "optional_numbers")]
     #[schema(nullable = false, example = json!([0.0508, 0.0762]), min_items = 1,
              max_items = 4000000, exclusive_minimum = 0)]
     pub delta_m: Option<Vec<f64>>,
-    /// `ξ` values searched, dimensionless, > 0 (default: 0.6 to 1.4 in 81 steps).
+    /// `ξ` values searched, dimensionless, > 0 (default: 0.6 to 1.4 in 81 steps). Real golf:
+    /// about 0.5–2.
     #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false, value_type = XiRange)]
     pub xi: Option<RangeSpec>,
@@ -137,17 +153,21 @@ pub struct FitSearchSpec {
 pub(crate) const FIT_SEARCH_RULES: &[Rule] = &[Rule::AtMostOne(&["delta_in", "delta_m"])];
 
 /// `steps` evenly spaced values from `min` to `max`, both included. Its schema is one of
-/// [`XiRange`] and [`FractionRange`], by what it ranges over.
+/// [`XiRange`] and [`FractionRange`], by what it ranges over. The three are required; serde
+/// reads them as optional, so that each one missing is reported with the request's other
+/// errors.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RangeSpec {
     /// The first value.
-    pub min: f64,
+    #[serde(default, deserialize_with = "present")]
+    pub min: Option<f64>,
     /// The last value, ≥ `min`.
-    pub max: f64,
+    #[serde(default, deserialize_with = "present")]
+    pub max: Option<f64>,
     /// How many values, ≥ 1 (1 only when `min` = `max`).
-    #[serde(deserialize_with = "whole_number")]
-    pub steps: usize,
+    #[serde(default, deserialize_with = "optional_whole_number")]
+    pub steps: Option<usize>,
 }
 
 /// The schema of a [`RangeSpec`] whose ends are each within `bounds` (a JSON object of
@@ -220,13 +240,16 @@ impl PartialSchema for FractionRange {
     }
 }
 
-impl From<RangeSpec> for Range {
-    fn from(r: RangeSpec) -> Range {
-        Range {
-            min: r.min,
-            max: r.max,
-            steps: r.steps,
-        }
+impl TryFrom<RangeSpec> for Range {
+    type Error = ApiError;
+
+    /// The range, each of its three parts required (field paths relative to the range).
+    fn try_from(r: RangeSpec) -> Result<Range, ApiError> {
+        let min = required(r.min, "min", "the first value as `min`");
+        let max = required(r.max, "max", "the last value as `max`");
+        let steps = required(r.steps, "steps", "how many values as `steps`");
+        let ((min, max), steps) = both(both(min, max), steps)?;
+        Ok(Range { min, max, steps })
     }
 }
 
@@ -245,6 +268,10 @@ pub struct FitResponse {
     pub cells_evaluated: usize,
     /// Model evaluations made by the refinement, over all panels (0 without `refine`).
     pub refine_evaluations: usize,
+    /// The inputs far outside real golf (a measured speed of 1000 mph, a `δ` of 1 m), which
+    /// are computed all the same; absent when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<Warning>,
 }
 
 /// One fitted impact state and how far it is from the measurement.
@@ -328,9 +355,128 @@ impl From<&solver::ErrorGrid> for ErrorGrid {
 }
 
 /// The request's names for the inputs the solver may complain about.
+#[derive(Debug)]
 struct FitNames {
     speed: &'static str,
     delta: &'static str,
+}
+
+/// A checked `FitRequest`: everything of the fit but the limit on its cells.
+#[derive(Debug)]
+pub struct FitInput {
+    model: solver::Model,
+    measured: Measured,
+    names: FitNames,
+    delta_m: Vec<f64>,
+    xi: Range,
+    y_frac: Range,
+    refine: bool,
+    realizable_only: bool,
+    include_grid: bool,
+    warnings: Vec<Warning>,
+}
+
+impl Check for FitRequest {
+    type Checked = FitInput;
+
+    fn check(self) -> Result<FitInput, ApiError> {
+        let mut warnings = model_warnings(self.model.as_ref());
+        let model = model_from(self.model.as_ref());
+        let measured = required(
+            self.measured,
+            "measured",
+            "what was measured as `measured`: `force_n`, `moment_of_force_n_m`, `k_alpha_n_m` \
+             and a speed",
+        )
+        .and_then(|spec| measured_from(&spec, &mut warnings).map_err(|e| e.within("measured")));
+        let spec = self.search.unwrap_or_default();
+        let defaults = FitSearch::default();
+        let deltas = deltas(&spec, model.as_ref().ok(), &mut warnings);
+        let xi = spec.xi.map_or(Ok(defaults.xi), |r| {
+            Range::try_from(r).map_err(|e| e.within("search.xi"))
+        });
+        let y_frac = spec.y_frac.map_or(Ok(defaults.y_frac), |r| {
+            Range::try_from(r).map_err(|e| e.within("search.y_frac"))
+        });
+        if let Ok(xi) = &xi {
+            for (name, value) in [("min", xi.min), ("max", xi.max)] {
+                let field = format!("search.xi.{name}");
+                golf::XI.check(field, &format!("xi.{name}"), value, value, &mut warnings);
+            }
+        }
+        let ((model, (measured, speed)), ((delta_name, delta_m), (xi, y_frac))) =
+            both(both(model, measured), both(deltas, both(xi, y_frac)))?;
+        Ok(FitInput {
+            model,
+            measured,
+            names: FitNames {
+                speed,
+                delta: delta_name,
+            },
+            delta_m,
+            xi,
+            y_frac,
+            refine: self.refine,
+            realizable_only: self.realizable_only,
+            include_grid: self.include_grid,
+            warnings,
+        })
+    }
+}
+
+/// The `δ` panels of a search, in metres, and the name the request gave them: each checked
+/// by the constructor the fit uses, where its index in the list is known, against the
+/// request's `model` (or, when that is in error, the paper's: then only the errors of a `δ`
+/// alone are kept); and the warnings of those far outside golf.
+fn deltas(
+    spec: &FitSearchSpec,
+    model: Option<&solver::Model>,
+    warnings: &mut Vec<Warning>,
+) -> Result<(&'static str, Vec<f64>), ApiError> {
+    let (name, sent, scale) = match (&spec.delta_in, &spec.delta_m) {
+        (Some(_), Some(_)) => {
+            return Err(ApiError::InvalidInput {
+                errors: ["search.delta_in", "search.delta_m"]
+                    .into_iter()
+                    .map(|field| {
+                        FieldError::new(
+                            field,
+                            "give only one of `delta_in`, `delta_m`: they are the same \
+                             quantity in other units",
+                        )
+                    })
+                    .collect(),
+            })
+        }
+        (Some(inches), None) => ("delta_in", inches.clone(), M_PER_IN),
+        (None, Some(metres)) => ("delta_m", metres.clone(), 1.0),
+        (None, None) => return Ok(("delta_in", FitSearch::default().delta_m)),
+    };
+    let paper = solver::Model::paper();
+    let mut errors = Vec::new();
+    let delta_m: Vec<f64> = sent.iter().map(|d| d * scale).collect();
+    for (i, (&d, &sent)) in delta_m.iter().zip(&sent).enumerate() {
+        let field = format!("search.{name}[{i}]");
+        let leaf = format!("{name}[{i}]");
+        golf::DELTA.check(field.clone(), &leaf, sent, d, warnings);
+        let Err(err) = Geometry::new(model.unwrap_or(&paper), d) else {
+            continue;
+        };
+        // The document's bound is on the value sent, which may be in inches.
+        let sent = (scale != 1.0).then_some(sent);
+        if model.is_none() && is_infeasible(&err, sent) {
+            continue;
+        }
+        let message = match sent {
+            Some(sent) => converted_message(&err, &leaf, sent),
+            None => described_as(&err, &leaf),
+        };
+        errors.push(ApiError::from_solver_with(&err, field, message, sent));
+    }
+    match errors.into_iter().reduce(ApiError::and) {
+        None => Ok((name, delta_m)),
+        Some(err) => Err(err),
+    }
 }
 
 /// The impact state that best matches a measured force, moment and couple.
@@ -379,58 +525,30 @@ pub(crate) async fn fit(
     State(state): State<Arc<AppState>>,
     headers: HeaderMap,
     RawQuery(query): RawQuery,
-    Json(request): Json<FitRequest>,
+    request: Result<Checked<FitRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
-    let choice = negotiate(&headers, query.as_deref(), Offer::Figures(Endpoint::Fit))?;
-    let model = model_from(request.model.as_ref())?;
-    let (measured, speed) = measured_from(&request.measured).map_err(|e| e.within("measured"))?;
-    let spec = request.search.unwrap_or_default();
-    let defaults = FitSearch::default();
-    let (delta_name, delta_m) = match (&spec.delta_in, &spec.delta_m) {
-        (Some(_), Some(_)) => {
-            return Err(ApiError::InvalidInput {
-                errors: ["search.delta_in", "search.delta_m"]
-                    .into_iter()
-                    .map(|field| {
-                        FieldError::new(
-                            field,
-                            "give only one of `delta_in`, `delta_m`: they are the same \
-                             quantity in other units",
-                        )
-                    })
-                    .collect(),
-            })
-        }
-        (Some(inches), None) => ("delta_in", inches.iter().map(|d| d * M_PER_IN).collect()),
-        (None, Some(metres)) => ("delta_m", metres.clone()),
-        (None, None) => ("delta_in", defaults.delta_m.clone()),
-    };
-    // Each δ is checked here, where its index in the list is known, by the same
-    // constructor the fit uses.
-    for (i, &d) in delta_m.iter().enumerate() {
-        // The document's bound is on the value sent, which may be in inches.
-        let sent = spec
-            .delta_in
-            .as_ref()
-            .and_then(|inches| inches.get(i).copied());
-        Geometry::new(&model, d).map_err(|err| {
-            let field = format!("search.{delta_name}[{i}]");
-            ApiError::from_solver_with(&err, field, err.to_string(), sent)
-        })?;
-    }
+    let choice = negotiate(&headers, query.as_deref(), Offer::Figures(Endpoint::Fit));
+    let (Checked(request), choice) = both(request, choice)?;
+    let FitInput {
+        model,
+        measured,
+        names,
+        delta_m,
+        xi,
+        y_frac,
+        refine,
+        realizable_only,
+        include_grid,
+        warnings,
+    } = request;
     let search = FitSearch {
         delta_m,
-        xi: spec.xi.map_or(defaults.xi, Range::from),
-        y_frac: spec.y_frac.map_or(defaults.y_frac, Range::from),
-        refine: request.refine,
-        realizable_only: request.realizable_only,
-        include_grid: request.include_grid || !choice.is_json(),
+        xi,
+        y_frac,
+        refine,
+        realizable_only,
+        include_grid: include_grid || !choice.is_json(),
         max_cells: state.config.max_fit_cells,
-    };
-    let include_grid = request.include_grid;
-    let names = FitNames {
-        speed,
-        delta: delta_name,
     };
     let ops = Arc::clone(&state.ops);
     run_blocking(move || {
@@ -439,7 +557,7 @@ pub(crate) async fn fit(
         ops.metrics.count_fit_cells(result.cells_evaluated);
         // Only JSON shows the surface as nested lists; the table and the map read the
         // solver's own.
-        let response = fit_response(&result, include_grid && choice.is_json())?;
+        let response = fit_response(&result, include_grid && choice.is_json(), warnings)?;
         choice.answer(
             &response,
             || csv::grid_csv(result.grid.as_deref().unwrap_or_default()),
@@ -457,7 +575,11 @@ pub(crate) async fn fit(
 
 /// The response of a fit, with its error surface if `with_grid`, or an error if a number of
 /// it is not finite.
-fn fit_response(result: &solver::FitResult, with_grid: bool) -> Result<FitResponse, ApiError> {
+fn fit_response(
+    result: &solver::FitResult,
+    with_grid: bool,
+    warnings: Vec<Warning>,
+) -> Result<FitResponse, ApiError> {
     let response = FitResponse {
         best: Fit::from(&result.best),
         per_delta: result.per_delta.iter().map(Fit::from).collect(),
@@ -468,6 +590,7 @@ fn fit_response(result: &solver::FitResult, with_grid: bool) -> Result<FitRespon
             .map(|panels| panels.iter().map(ErrorGrid::from).collect()),
         cells_evaluated: result.cells_evaluated,
         refine_evaluations: result.refine_evaluations,
+        warnings,
     };
     let all_fits = std::iter::once(&response.best).chain(&response.per_delta);
     if let Some(field) = all_fits.into_iter().find_map(Fit::non_finite_field) {
@@ -482,8 +605,12 @@ fn fit_response(result: &solver::FitResult, with_grid: bool) -> Result<FitRespon
     Ok(response)
 }
 
-/// The solver's measurement, and the name of the speed field the request used.
-fn measured_from(spec: &MeasuredSpec) -> Result<(Measured, &'static str), ApiError> {
+/// The solver's measurement, and the name of the speed field the request used; with the
+/// warning of a speed far outside golf.
+fn measured_from(
+    spec: &MeasuredSpec,
+    warnings: &mut Vec<Warning>,
+) -> Result<(Measured, &'static str), ApiError> {
     let mut errors = Vec::new();
     let speed = one_of(
         &[
@@ -492,30 +619,81 @@ fn measured_from(spec: &MeasuredSpec) -> Result<(Measured, &'static str), ApiErr
         ],
         &mut errors,
     );
-    let Some((speed_name, speed_sent, club_speed_m_s)) = speed else {
-        if errors.is_empty() {
+    if speed.is_none() {
+        errors.push(FieldError::new(
+            "club_speed_m_s",
+            "required: give the club-head speed as `club_speed_m_s` or `club_speed_mph`",
+        ));
+    }
+    let mackenzie = Measured::MACKENZIE;
+    let mut given = |value: Option<f64>, name: &'static str, what: &str, stand_in: f64| {
+        value.unwrap_or_else(|| {
             errors.push(FieldError::new(
-                "club_speed_m_s",
-                "required: give the club-head speed as `club_speed_m_s` or `club_speed_mph`",
+                name,
+                format!("required: give {what} as `{name}`"),
             ));
-        }
-        return Err(ApiError::InvalidInput { errors });
+            stand_in
+        })
     };
+    // A missing value is named, and MacKenzie's stands in, so that the others are checked.
     let measured = Measured {
-        force_n: spec.force_n,
-        moment_of_force_n_m: spec.moment_of_force_n_m,
-        k_alpha_n_m: spec.k_alpha_n_m,
-        club_speed_m_s,
+        force_n: given(
+            spec.force_n,
+            "force_n",
+            "the measured force, N,",
+            mackenzie.force_n,
+        ),
+        moment_of_force_n_m: given(
+            spec.moment_of_force_n_m,
+            "moment_of_force_n_m",
+            "the measured moment of force, N m,",
+            mackenzie.moment_of_force_n_m,
+        ),
+        k_alpha_n_m: given(
+            spec.k_alpha_n_m,
+            "k_alpha_n_m",
+            "the measured couple, N m,",
+            mackenzie.k_alpha_n_m,
+        ),
+        club_speed_m_s: speed.map_or(mackenzie.club_speed_m_s, |(_, _, si)| si),
     };
-    let located = |err: SolverError| {
-        if err.field() == "club_speed_m_s" {
-            ApiError::from_solver_with(&err, speed_name, err.to_string(), Some(speed_sent))
-        } else {
-            ApiError::from_solver(&err, err.field())
-        }
-    };
-    measured.validate().map_err(located)?;
-    Ok((measured, speed_name))
+    let (speed_name, speed_sent) = speed.map_or(("club_speed_m_s", None), |(name, sent, _)| {
+        (name, (name != "club_speed_m_s").then_some(sent))
+    });
+    if let Some((name, sent, si)) = speed {
+        golf::CLUB_SPEED.check(golf::path("measured", name), name, sent, si, warnings);
+    }
+    let sent_of = |err: &SolverError| speed_sent.filter(|_| err.field() == "club_speed_m_s");
+    let checked = every_error(
+        measured,
+        |m: Measured| m.validate().map(|()| m),
+        reset_measured,
+        |err| !is_infeasible(err, sent_of(err)),
+        |err| match (err.field(), sent_of(err)) {
+            ("club_speed_m_s", Some(sent)) => ApiError::from_solver_with(
+                err,
+                speed_name,
+                converted_message(err, speed_name, sent),
+                Some(sent),
+            ),
+            ("club_speed_m_s", None) => ApiError::from_solver(err, speed_name),
+            (field, _) => ApiError::from_solver(err, field),
+        },
+    );
+    with_groups(errors, checked).map(|measured| (measured, speed_name))
+}
+
+/// The measurement's field `field` back to MacKenzie's value, for [`every_error`].
+fn reset_measured(measured: &mut Measured, field: &str) -> bool {
+    let m = Measured::MACKENZIE;
+    match field {
+        "force_n" => measured.force_n = m.force_n,
+        "moment_of_force_n_m" => measured.moment_of_force_n_m = m.moment_of_force_n_m,
+        "k_alpha_n_m" => measured.k_alpha_n_m = m.k_alpha_n_m,
+        "club_speed_m_s" => measured.club_speed_m_s = m.club_speed_m_s,
+        _ => return false,
+    }
+    true
 }
 
 /// The measurement's fields, as the solver names them.

@@ -11,13 +11,16 @@ use nearimpact_solver::{self as solver, Couples, SimOptions, SolverError};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::error::{ApiError, Problem};
-use crate::extract::Json;
+use crate::error::{both, ApiError, Problem};
+use crate::extract::{Check, Checked};
 use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
+use crate::schema::golf::Warning;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
-use crate::schema::model::model_from;
-use crate::schema::{present, solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::schema::model::{model_from, model_warnings};
+use crate::schema::{
+    present, required, solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec,
+};
 use crate::AppState;
 
 /// A simulation: a swing, a window of time around impact, and optionally the couples.
@@ -35,8 +38,11 @@ pub struct SimulateRequest {
     #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The swing whose impact state the motion passes through at `t = 0`.
-    #[serde(deserialize_with = "crate::strict::object")]
-    pub swing: SwingSpec,
+    // Optional to serde, required by the document: a missing `swing` is reported with the
+    // request's other errors, not alone.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
+    #[schema(required = true, nullable = false, value_type = SwingSpec)]
+    pub swing: Option<SwingSpec>,
     /// Start of the window, s, from −1 to 0 (default: -0.01).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = -0.01, minimum = -1, maximum = 0)]
@@ -87,6 +93,44 @@ pub struct SimulateResponse {
     pub k_alpha_n_m: f64,
     /// The samples, in time order; the one at `t_s` = 0 is the impact state.
     pub samples: Vec<Sample>,
+    /// The inputs far outside real golf (a speed of 1000 mph, a club 5 m long), which are
+    /// computed all the same; absent when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<Warning>,
+}
+
+/// A checked `SimulateRequest`.
+#[derive(Debug)]
+pub struct SimulateInput {
+    model: solver::Model,
+    swing: SwingInput,
+    t_start_s: Option<f64>,
+    t_end_s: Option<f64>,
+    sample_interval_s: Option<f64>,
+    couples: Option<CouplesOverride>,
+    warnings: Vec<Warning>,
+}
+
+impl Check for SimulateRequest {
+    type Checked = SimulateInput;
+
+    fn check(self) -> Result<SimulateInput, ApiError> {
+        let mut warnings = model_warnings(self.model.as_ref());
+        let model = model_from(self.model.as_ref());
+        let swing = required(self.swing, "swing", "the swing as `swing`")
+            .and_then(|spec| SwingInput::try_from(&spec).map_err(|e| e.within("swing")));
+        let (model, swing) = both(model, swing)?;
+        warnings.extend(swing.warnings("swing"));
+        Ok(SimulateInput {
+            model,
+            swing,
+            t_start_s: self.t_start_s,
+            t_end_s: self.t_end_s,
+            sample_interval_s: self.sample_interval_s,
+            couples: self.couples,
+            warnings,
+        })
+    }
 }
 
 solver_record! {
@@ -206,17 +250,25 @@ pub(crate) async fn simulate(
     State(state): State<Arc<AppState>>,
     headers: HeaderMap,
     RawQuery(query): RawQuery,
-    Json(request): Json<SimulateRequest>,
+    request: Result<Checked<SimulateRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
     let choice = negotiate(
         &headers,
         query.as_deref(),
         Offer::Figures(Endpoint::Simulate),
-    )?;
-    let model = model_from(request.model.as_ref())?;
-    let swing = SwingInput::try_from(&request.swing).map_err(|e| e.within("swing"))?;
+    );
+    let (Checked(request), choice) = both(request, choice)?;
+    let SimulateInput {
+        model,
+        swing,
+        t_start_s,
+        t_end_s,
+        sample_interval_s,
+        couples,
+        warnings,
+    } = request;
     let defaults = SimOptions::default();
-    let couples = match request.couples {
+    let couples = match couples {
         None => None,
         Some(CouplesOverride {
             k_theta_n_m: Some(k_theta_n_m),
@@ -235,11 +287,9 @@ pub(crate) async fn simulate(
         }
     };
     let options = SimOptions {
-        t_start_s: request.t_start_s.unwrap_or(defaults.t_start_s),
-        t_end_s: request.t_end_s.unwrap_or(defaults.t_end_s),
-        sample_interval_s: request
-            .sample_interval_s
-            .unwrap_or(defaults.sample_interval_s),
+        t_start_s: t_start_s.unwrap_or(defaults.t_start_s),
+        t_end_s: t_end_s.unwrap_or(defaults.t_end_s),
+        sample_interval_s: sample_interval_s.unwrap_or(defaults.sample_interval_s),
         couples,
         max_samples: state.config.max_samples,
         ..defaults
@@ -247,7 +297,7 @@ pub(crate) async fn simulate(
     run_blocking(move || {
         let simulation = solver::simulate(&model, &swing.swing, &options)
             .map_err(|err| locate_simulation_error(&err, &swing, &options))?;
-        let response = simulate_response(&simulation)?;
+        let response = simulate_response(&simulation, warnings)?;
         choice.answer(
             &response,
             || csv::to_csv(&response.samples),
@@ -260,7 +310,10 @@ pub(crate) async fn simulate(
 }
 
 /// The response of a simulation, or an error if a number of it is not finite.
-fn simulate_response(simulation: &solver::Simulation) -> Result<SimulateResponse, ApiError> {
+fn simulate_response(
+    simulation: &solver::Simulation,
+    warnings: Vec<Warning>,
+) -> Result<SimulateResponse, ApiError> {
     let impact = ImpactState::from(&simulation.impact);
     let samples: Vec<Sample> = simulation.samples.iter().map(Sample::from).collect();
     let non_finite = impact.non_finite_field().or_else(|| {
@@ -288,6 +341,7 @@ fn simulate_response(simulation: &solver::Simulation) -> Result<SimulateResponse
         k_theta_n_m: simulation.couples.k_theta_n_m,
         k_alpha_n_m: simulation.couples.k_alpha_n_m,
         samples,
+        warnings,
     })
 }
 

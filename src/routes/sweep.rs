@@ -11,15 +11,19 @@ use nearimpact_solver::{self as solver, Geometry, LinePosition, Model, Range, Sw
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::error::{ApiError, FieldError, Problem};
-use crate::extract::Json;
+use crate::error::{both, readable, ApiError, FieldError, Problem};
+use crate::extract::{Check, Checked};
 use crate::negotiate::{impact_csv, negotiate, Offer};
 use crate::routes::fit::{FractionRange, RangeSpec};
 use crate::routes::run_blocking;
+use crate::schema::golf::{self, Warning};
 use crate::schema::impact::{locate, solver_impact_state};
-use crate::schema::model::model_from;
+use crate::schema::model::{model_from, model_warnings};
 use crate::schema::rules::Rule;
-use crate::schema::{present, ImpactState, ModelSpec, SwingInput, SwingSpec};
+use crate::schema::{
+    describe, described_as, optional_numbers, present, required, with_groups, ImpactState,
+    ModelSpec, SwingInput, SwingSpec,
+};
 use crate::AppState;
 
 /// A sweep: one speed and one `δ`, a list of `ξ`, and the points along the target line.
@@ -36,12 +40,18 @@ pub struct SweepRequest {
     #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The speed and `δ` shared by every point.
-    #[serde(deserialize_with = "crate::strict::object")]
-    pub swing: SweepSwingSpec,
+    // Optional to serde, required by the document: a missing `swing` is reported with the
+    // request's other errors, not alone.
+    #[serde(default, deserialize_with = "crate::strict::optional")]
+    #[schema(required = true, nullable = false, value_type = SweepSwingSpec)]
+    pub swing: Option<SweepSwingSpec>,
     /// The `ξ` of each curve, dimensionless, each > 0; at least one, and `xi` values ×
-    /// `y_frac.steps` at most `--max-batch` (default 10000).
-    #[schema(example = json!([0.8, 1.0, 1.2]), min_items = 1, max_items = 10000, exclusive_minimum = 0)]
-    pub xi: Vec<f64>,
+    /// `y_frac.steps` at most `--max-batch` (default 10000). Real golf: about 0.5–2 (the
+    /// paper's figures span 0.6–1.4).
+    #[serde(default, deserialize_with = "optional_numbers")]
+    #[schema(required = true, nullable = false, value_type = Vec<f64>,
+             example = json!([0.8, 1.0, 1.2]), min_items = 1, max_items = 10000, exclusive_minimum = 0)]
+    pub xi: Option<Vec<f64>>,
     /// The points along the accessible line, `y / y_max` within [0, 1] (default: 0 to 1 in
     /// 101 steps). `xi` values × `steps` is at most `--max-batch` (default 10000).
     #[serde(default, deserialize_with = "crate::strict::optional")]
@@ -61,11 +71,13 @@ pub struct SweepRequest {
 #[schema(example = json!({"xi": 1.1, "y_frac": 0.3}))]
 pub struct SweepMark {
     /// The swing's `ξ`, dimensionless, > 0; it need not be one of the sweep's.
-    #[schema(example = 1.1)]
-    pub xi: f64,
+    #[serde(default, deserialize_with = "present")]
+    #[schema(required = true, nullable = false, value_type = f64, example = 1.1)]
+    pub xi: Option<f64>,
     /// The swing's `y / y_max`, dimensionless, from 0 to 1.
-    #[schema(example = 0.3)]
-    pub y_frac: f64,
+    #[serde(default, deserialize_with = "present")]
+    #[schema(required = true, nullable = false, value_type = f64, example = 0.3)]
+    pub y_frac: Option<f64>,
 }
 
 /// The speed and `δ` of a sweep, in the units of `swing` elsewhere; `ξ` and `y` are the
@@ -75,21 +87,24 @@ pub struct SweepMark {
 #[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784}))]
 pub struct SweepSwingSpec {
     /// `v`, club-head speed at impact, m/s, > 0. Exactly one of `club_speed_m_s` and
-    /// `club_speed_mph` is required.
+    /// `club_speed_mph` is required. Real golf: about 20–70 m/s (45–157 mph); a speed
+    /// outside that is computed all the same, with a warning.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 44.704, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
     /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0, instead of
-    /// `club_speed_m_s`.
+    /// `club_speed_m_s`. Real golf: about 20–70 m/s (45–157 mph).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 100.0, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
     /// `δ`, how far inside full extension the target line lies, m, > 0 and less than `2 R1`
-    /// (default: 0.0784). At most one of `delta_m`, `delta_in`.
+    /// (default: 0.0784). At most one of `delta_m`, `delta_in`. Real golf: about 0.01–0.2 m
+    /// (0.4–8 in); the paper fits 2–5 in.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 0.0784, exclusive_minimum = 0)]
     pub delta_m: Option<f64>,
-    /// `δ` in inches (1 in = 0.0254 m exactly), > 0, instead of `delta_m`.
+    /// `δ` in inches (1 in = 0.0254 m exactly), > 0, instead of `delta_m`. Real golf: about
+    /// 0.01–0.2 m (0.4–8 in).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 3.0, exclusive_minimum = 0)]
     pub delta_in: Option<f64>,
@@ -113,6 +128,118 @@ impl From<&SweepSwingSpec> for SwingSpec {
     }
 }
 
+/// A checked `SweepRequest`.
+#[derive(Debug)]
+pub struct SweepInput {
+    model: Model,
+    swing: SwingInput,
+    /// The swing of each curve, at the start of the line.
+    curves: Vec<SwingParams>,
+    y_frac: Range,
+    mark: Option<SwingInput>,
+    warnings: Vec<Warning>,
+}
+
+/// The mark's fields that are the sweep's swing's: their errors are the swing's, named there.
+const MARK_FROM_SWING: [&str; 4] = [
+    "mark.club_speed_m_s",
+    "mark.club_speed_mph",
+    "mark.delta_m",
+    "mark.delta_in",
+];
+
+impl Check for SweepRequest {
+    type Checked = SweepInput;
+
+    fn check(self) -> Result<SweepInput, ApiError> {
+        let mut warnings = model_warnings(self.model.as_ref());
+        let model = model_from(self.model.as_ref());
+        let swing = required(self.swing, "swing", "the sweep's speed and δ as `swing`");
+        // Without a swing (or a speed), the paper's speed stands in, so that the other values
+        // are checked.
+        let spec = swing.as_ref().map_or_else(
+            |_| SwingSpec {
+                club_speed_m_s: Some(SwingParams::default().club_speed_m_s),
+                ..SwingSpec::default()
+            },
+            SwingSpec::from,
+        );
+        let swing = swing.and_then(|_| SwingInput::try_from(&spec).map_err(|e| e.within("swing")));
+        let base = swing
+            .as_ref()
+            .map_or_else(|_| SwingParams::default(), |s| *s.swing.params());
+        let y_frac = self
+            .y_frac
+            .map_or(Ok(DEFAULT_Y_FRAC), |r| {
+                Range::try_from(r).map_err(|e| e.within("y_frac"))
+            })
+            .and_then(|range| check_y_frac(&range).map(|()| range));
+        let xi = required(
+            self.xi,
+            "xi",
+            "the `ξ` of each curve as `xi`, a list of numbers",
+        );
+        if let Ok(xi) = &xi {
+            for (i, &value) in xi.iter().enumerate() {
+                golf::XI.check(
+                    format!("xi[{i}]"),
+                    &format!("xi[{i}]"),
+                    value,
+                    value,
+                    &mut warnings,
+                );
+            }
+        }
+        let curves = xi.and_then(|xi| check_xi(&xi, &base));
+        let mark = self
+            .mark
+            .map(|mark| {
+                let mut missing = Vec::new();
+                let mut given = |value: Option<f64>, name: &str, what: &str, stand_in: f64| {
+                    value.unwrap_or_else(|| {
+                        let message = format!("required: give the marked swing's {what}");
+                        missing.push(FieldError::new(name, message));
+                        stand_in
+                    })
+                };
+                // A missing value is named, and the paper's stands in, so that the other is
+                // checked.
+                let xi = given(mark.xi, "xi", "`ξ` as `xi`", 1.0);
+                let y_frac = given(mark.y_frac, "y_frac", "`y / y_max` as `y_frac`", 0.5);
+                if mark.xi.is_some() {
+                    golf::XI.check("mark.xi".into(), "xi", xi, xi, &mut warnings);
+                }
+                let spec = SwingSpec {
+                    xi: Some(xi),
+                    y_frac: Some(y_frac),
+                    ..spec.clone()
+                };
+                let checked = with_groups(missing, SwingInput::try_from(&spec));
+                match checked.map_err(|e| e.within("mark")) {
+                    Ok(input) => Ok(Some(input)),
+                    // Errors of the sweep's speed and δ are the swing's, reported there.
+                    Err(err) => match err.outside(&MARK_FROM_SWING.map(String::from)) {
+                        Some(own) => Err(own),
+                        None => Ok(None),
+                    },
+                }
+            })
+            .transpose()
+            .map(Option::flatten);
+        let ((model, swing), ((y_frac, curves), mark)) =
+            both(both(model, swing), both(both(y_frac, curves), mark))?;
+        warnings.extend(swing.warnings("swing"));
+        Ok(SweepInput {
+            model,
+            swing,
+            curves,
+            y_frac,
+            mark,
+            warnings,
+        })
+    }
+}
+
 /// The rows of a sweep.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[schema(example = crate::schema::examples::sweep_response)]
@@ -128,6 +255,10 @@ pub struct SweepResponse {
     /// The impact state of the request's `mark`, absent without one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mark: Option<ImpactState>,
+    /// The inputs far outside real golf (a speed of 1000 mph, `ξ` = 50), which are computed
+    /// all the same; absent when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<Warning>,
 }
 
 /// A point of a sweep with no impact state.
@@ -189,44 +320,38 @@ pub(crate) async fn sweep(
     State(state): State<Arc<AppState>>,
     headers: HeaderMap,
     RawQuery(query): RawQuery,
-    Json(request): Json<SweepRequest>,
+    request: Result<Checked<SweepRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
-    let choice = negotiate(&headers, query.as_deref(), Offer::Figures(Endpoint::Sweep))?;
-    let model = model_from(request.model.as_ref())?;
-    let swing =
-        SwingInput::try_from(&SwingSpec::from(&request.swing)).map_err(|e| e.within("swing"))?;
-    let y_frac = request.y_frac.map_or(DEFAULT_Y_FRAC, Range::from);
-    check_y_frac(&y_frac)?;
+    let choice = negotiate(&headers, query.as_deref(), Offer::Figures(Endpoint::Sweep));
+    let (Checked(request), choice) = both(request, choice)?;
+    let SweepInput {
+        model,
+        swing,
+        curves,
+        y_frac,
+        mark,
+        warnings,
+    } = request;
     let max_rows = state.config.max_batch;
-    let rows = request.xi.len().checked_mul(y_frac.steps);
+    let rows = curves.len().checked_mul(y_frac.steps);
     if rows.is_none_or(|rows| rows > max_rows) {
         return Err(ApiError::LimitExceeded {
             field: "y_frac.steps".into(),
             limit: format!("max_batch = {max_rows}"),
             requested: format!(
                 "{} ξ values × {} y steps = {} rows",
-                request.xi.len(),
+                curves.len(),
                 y_frac.steps,
                 rows.map_or_else(|| "too many".to_string(), |r| r.to_string())
             ),
         });
     }
-    let base = *swing.swing.params();
-    let curves = check_xi(&request.xi, &base)?;
     // The line itself depends on the model and δ alone: a δ the model cannot reach is an
     // error of the request, not a gap in every curve.
-    Geometry::new(&model, base.delta_m).map_err(|err| locate(&err, &swing, "swing"))?;
-    let mark = request
-        .mark
-        .map(|mark| {
-            let spec = SwingSpec {
-                xi: Some(mark.xi),
-                y_frac: Some(mark.y_frac),
-                ..SwingSpec::from(&request.swing)
-            };
-            let input = SwingInput::try_from(&spec).map_err(|e| e.within("mark"))?;
-            solver_impact_state(&model, &input, "mark")
-        })
+    let delta_m = swing.swing.params().delta_m;
+    Geometry::new(&model, delta_m).map_err(|err| locate(&err, &swing, "swing"))?;
+    let mark = mark
+        .map(|input| solver_impact_state(&model, &input, "mark"))
         .transpose()?;
 
     run_blocking(move || {
@@ -246,6 +371,7 @@ pub(crate) async fn sweep(
             rows,
             skipped,
             mark: reported_mark,
+            warnings,
         };
         choice.answer(
             &response,
@@ -272,7 +398,10 @@ fn check_y_frac(range: &Range) -> Result<(), ApiError> {
         if !(0.0..=1.0).contains(&value) {
             errors.push(FieldError::new(
                 name,
-                format!("{name} = {value}: must be between 0 and 1 (y / y_max)"),
+                format!(
+                    "{name} = {}: must be between 0 and 1 (y / y_max)",
+                    readable(value)
+                ),
             ));
         }
     }
@@ -290,7 +419,8 @@ fn check_y_frac(range: &Range) -> Result<(), ApiError> {
             "y_frac.max",
             format!(
                 "y_frac.max = {} is below y_frac.min = {}: give min ≤ max",
-                range.max, range.min
+                readable(range.max),
+                readable(range.min)
             ),
         ));
     }
@@ -317,7 +447,11 @@ fn check_xi(xi: &[f64], base: &SwingParams) -> Result<Vec<SwingParams>, ApiError
         let params = SwingParams { xi, ..*base };
         match Swing::new(params) {
             Ok(_) => curves.push(params),
-            Err(err) => errors.push(FieldError::new(format!("xi[{i}]"), err.to_string())),
+            Err(err) => {
+                let name = format!("xi[{i}]");
+                let message = described_as(&err, &name);
+                errors.push(FieldError::new(name, message));
+            }
         }
     }
     match errors.is_empty() {
@@ -349,7 +483,7 @@ fn compute(
                          inputs are too large or too small for double precision"
                     )),
                 },
-                Err(err) => Err(err.to_string()),
+                Err(err) => Err(describe(&err)),
             };
             match outcome {
                 Ok(state) => states.push(state),

@@ -5,6 +5,7 @@
 //! validated type, and the solver's constructors are the one place the physics' rules live.
 
 pub(crate) mod examples;
+pub mod golf;
 pub mod impact;
 pub mod model;
 pub(crate) mod rules;
@@ -12,6 +13,8 @@ pub mod swing;
 
 use nearimpact_solver::SolverError;
 use serde::{Deserialize, Deserializer};
+
+use crate::error::{readable, readable_numbers, ApiError, FieldError};
 
 /// `deserialize_with` for an optional field of a request, with `#[serde(default)]`: absent is
 /// `None`, a value is `Some`, and `null` is refused as a value of the wrong type. The document
@@ -23,6 +26,166 @@ where
     T: Deserialize<'de>,
 {
     T::deserialize(deserializer).map(Some)
+}
+
+/// `deserialize_with` for a list of numbers, refusing anything else as not `a list of
+/// numbers` (serde's own says `a sequence`).
+pub(crate) fn numbers<'de, D>(deserializer: D) -> Result<Vec<f64>, D::Error>
+where
+    D: Deserializer<'de>,
+{
+    struct Numbers;
+
+    impl<'de> serde::de::Visitor<'de> for Numbers {
+        type Value = Vec<f64>;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a list of numbers")
+        }
+
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<f64>, A::Error> {
+            // Not the size the client claims: a hint of a few numbers' worth at most.
+            let mut values = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1024));
+            while let Some(value) = seq.next_element()? {
+                values.push(value);
+            }
+            Ok(values)
+        }
+    }
+
+    deserializer.deserialize_seq(Numbers)
+}
+
+/// [`numbers`] for an optional field, as [`present`]: absent is `None`, `null` refused.
+pub(crate) fn optional_numbers<'de, D>(deserializer: D) -> Result<Option<Vec<f64>>, D::Error>
+where
+    D: Deserializer<'de>,
+{
+    numbers(deserializer).map(Some)
+}
+
+/// [`whole_number`] for a field that is required, but whose absence is reported with the
+/// request's other errors rather than alone: absent is `None`, `null` refused.
+pub(crate) fn optional_whole_number<'de, D>(deserializer: D) -> Result<Option<usize>, D::Error>
+where
+    D: Deserializer<'de>,
+{
+    whole_number(deserializer).map(Some)
+}
+
+/// The value of a field the document requires, which serde reads as optional so that a
+/// request missing several reports them all: `required: give ...` naming `field` otherwise.
+///
+/// # Errors
+/// [`ApiError::InvalidInput`] naming `field` when `value` is `None`.
+pub(crate) fn required<T>(value: Option<T>, field: &str, what: &str) -> Result<T, ApiError> {
+    value.ok_or_else(|| ApiError::invalid(field, format!("required: give {what}")))
+}
+
+/// A solver error's message, its numbers written readably ([`readable`]: 1e200, not 201
+/// digits).
+pub(crate) fn describe(err: &SolverError) -> String {
+    match err {
+        SolverError::InvalidParameter {
+            field,
+            value,
+            reason,
+        } => format!(
+            "{field} = {}: {}",
+            readable(*value),
+            readable_numbers(reason)
+        ),
+        other => readable_numbers(&other.to_string()),
+    }
+}
+
+/// [`describe`], with the value's name as the request has it (`xi[2]` for the solver's `xi`).
+pub(crate) fn described_as(err: &SolverError, name: &str) -> String {
+    match err {
+        SolverError::InvalidParameter { value, reason, .. } => {
+            format!(
+                "{name} = {}: {}",
+                readable(*value),
+                readable_numbers(reason)
+            )
+        }
+        other => describe(other),
+    }
+}
+
+/// A solver error about a value the request sent as `name` = `sent`, which the solver saw
+/// converted to SI: the value as sent, then the conversion
+/// (`delta_in = -1: must be greater than 0 (delta_m = -0.0254 after conversion)`).
+pub(crate) fn converted_message(err: &SolverError, name: &str, sent: f64) -> String {
+    match err {
+        SolverError::InvalidParameter {
+            field,
+            value,
+            reason,
+        } => format!(
+            "{name} = {}: {} ({field} = {} after conversion)",
+            readable(sent),
+            readable_numbers(reason),
+            readable(*value)
+        ),
+        other => format!("{name} = {}: {}", readable(sent), describe(other)),
+    }
+}
+
+/// Every error a constructor that stops at its first finds in `params`, as the solver's do,
+/// each as the request words it (`to_api`): after each error, the offending field takes its
+/// default (`reset`, `false` for a field it has none for) and the constructor runs again.
+/// After the first, only errors about a value alone (`alone`) are kept, and the search ends at
+/// one about values together: its values may include a default that stood in.
+///
+/// # Errors
+/// Every error found, as one ([`ApiError::and`]), the first first.
+pub(crate) fn every_error<P: Copy, T>(
+    mut params: P,
+    build: impl Fn(P) -> Result<T, SolverError>,
+    reset: impl Fn(&mut P, &str) -> bool,
+    alone: impl Fn(&SolverError) -> bool,
+    to_api: impl Fn(&SolverError) -> ApiError,
+) -> Result<T, ApiError> {
+    let first = match build(params) {
+        Ok(value) => return Ok(value),
+        Err(err) => err,
+    };
+    let mut fields = vec![first.field()];
+    let mut error = to_api(&first);
+    let mut more = reset(&mut params, first.field());
+    while more {
+        match build(params) {
+            Err(err) if !fields.contains(&err.field()) && alone(&err) => {
+                fields.push(err.field());
+                error = error.and(to_api(&err));
+                more = reset(&mut params, err.field());
+            }
+            _ => break,
+        }
+    }
+    Err(error)
+}
+
+/// A checked value, or the errors of its unit groups (two fields of one group, a missing
+/// speed: `groups`) and of its values, which are checked with a value of each group standing
+/// in (the first given, or the default), and whose errors at a group's fields are already
+/// named there.
+///
+/// # Errors
+/// `groups`' and `checked`'s.
+pub(crate) fn with_groups<T>(
+    groups: Vec<FieldError>,
+    checked: Result<T, ApiError>,
+) -> Result<T, ApiError> {
+    match (
+        (!groups.is_empty()).then_some(ApiError::InvalidInput { errors: groups }),
+        checked,
+    ) {
+        (None, checked) => checked,
+        (Some(groups), Ok(_)) => Err(groups),
+        (Some(groups), Err(values)) => Err(groups.and_beyond(values)),
+    }
 }
 
 /// `deserialize_with` for a count: a JSON number that is a whole number, `81` or `81.0`, as

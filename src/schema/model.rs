@@ -5,7 +5,8 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::error::ApiError;
-use crate::schema::present;
+use crate::schema::golf::{self, Warning};
+use crate::schema::{describe, every_error, is_infeasible, present};
 
 /// The model's physical parameters. Every field is optional and defaults to the paper's
 /// Appendix A value (club from Nesbit). Values each within their bounds that cannot go
@@ -15,16 +16,17 @@ use crate::schema::present;
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"club_length_m": 1.092, "club_mass_kg": 0.382}))]
 pub struct ModelSpec {
-    /// `R2`, club length from the hands to the middle of the face, m (default: 1.092).
+    /// `R2`, club length from the hands to the middle of the face, m (default: 1.092). Real
+    /// clubs: about 0.7–1.3 m; outside that, the answer carries a warning.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 1.092, exclusive_minimum = 0)]
     pub club_length_m: Option<f64>,
-    /// `M2`, club mass, kg (default: 0.382).
+    /// `M2`, club mass, kg (default: 0.382). Real clubs: about 0.2–0.7 kg.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 0.382, exclusive_minimum = 0)]
     pub club_mass_kg: Option<f64>,
     /// `⟨R2⟩`, distance from the hands to the club's centre of mass, m; less than
-    /// `club_length_m` (default: 0.661).
+    /// `club_length_m` (default: 0.661). Real clubs: about 0.3–1.0 m.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 0.661, exclusive_minimum = 0)]
     pub club_cm_distance_m: Option<f64>,
@@ -34,6 +36,7 @@ pub struct ModelSpec {
     pub club_inertia_cm_kg_m2: Option<f64>,
     /// `R1`, proximal arm length from the hub (mid-sternum) to the hands, m (default: 0.7644,
     /// 0.7 times the default club length; it does not follow a `club_length_m` you give).
+    /// Real golfers: about 0.5–1.0 m.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 0.7644, exclusive_minimum = 0)]
     pub arm_length_m: Option<f64>,
@@ -63,7 +66,8 @@ pub(crate) const MODEL_FIELDS: [&str; 7] = [
 impl TryFrom<&ModelSpec> for Model {
     type Error = ApiError;
 
-    /// Fills in the defaults and validates (field paths relative to the `model` object).
+    /// Fills in the defaults and validates (field paths relative to the `model` object),
+    /// reporting every offending field.
     fn try_from(spec: &ModelSpec) -> Result<Model, ApiError> {
         let d = ModelParams::PAPER;
         let params = ModelParams {
@@ -79,8 +83,56 @@ impl TryFrom<&ModelSpec> for Model {
                 .squaring_inertia_kg_m2
                 .unwrap_or(d.squaring_inertia_kg_m2),
         };
-        Model::new(params).map_err(|err| ApiError::from_solver(&err, err.field()))
+        every_error(
+            params,
+            Model::new,
+            reset_model,
+            |err| !is_infeasible(err, None),
+            |err| ApiError::from_solver_with(err, err.field(), describe(err), None),
+        )
     }
+}
+
+/// The model's field `field` back to the paper's value, for [`every_error`].
+fn reset_model(params: &mut ModelParams, field: &str) -> bool {
+    let d = ModelParams::PAPER;
+    let slot = match field {
+        "club_length_m" => (&mut params.club_length_m, d.club_length_m),
+        "club_mass_kg" => (&mut params.club_mass_kg, d.club_mass_kg),
+        "club_cm_distance_m" => (&mut params.club_cm_distance_m, d.club_cm_distance_m),
+        "club_inertia_cm_kg_m2" => (&mut params.club_inertia_cm_kg_m2, d.club_inertia_cm_kg_m2),
+        "arm_length_m" => (&mut params.arm_length_m, d.arm_length_m),
+        "arm_inertia_kg_m2" => (&mut params.arm_inertia_kg_m2, d.arm_inertia_kg_m2),
+        "squaring_inertia_kg_m2" => (&mut params.squaring_inertia_kg_m2, d.squaring_inertia_kg_m2),
+        _ => return false,
+    };
+    *slot.0 = slot.1;
+    true
+}
+
+/// The parameters of an optional `model` object far outside real clubs and golfers (lengths
+/// and mass), named under `model`.
+pub(crate) fn model_warnings(spec: Option<&ModelSpec>) -> Vec<Warning> {
+    let Some(spec) = spec else {
+        return Vec::new();
+    };
+    let mut warnings = Vec::new();
+    let checks = [
+        (golf::CLUB_LENGTH, "club_length_m", spec.club_length_m),
+        (golf::CLUB_MASS, "club_mass_kg", spec.club_mass_kg),
+        (
+            golf::CLUB_CM_DISTANCE,
+            "club_cm_distance_m",
+            spec.club_cm_distance_m,
+        ),
+        (golf::ARM_LENGTH, "arm_length_m", spec.arm_length_m),
+    ];
+    for (range, name, value) in checks {
+        if let Some(value) = value {
+            range.check(golf::path("model", name), name, value, value, &mut warnings);
+        }
+    }
+    warnings
 }
 
 /// The model of an optional `model` object, with errors placed under `model`.

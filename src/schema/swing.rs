@@ -6,8 +6,10 @@ use utoipa::openapi::{RefOr, Schema};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
-use crate::schema::present;
+use crate::extract::Check;
+use crate::schema::golf::{self, Warning};
 use crate::schema::rules::Rule;
+use crate::schema::{converted_message, describe, every_error, present, with_groups};
 
 /// Metres per second in one mile per hour (exact: 1609.344 m / 3600 s).
 pub const M_S_PER_MPH: f64 = 0.44704;
@@ -26,26 +28,30 @@ pub const M_PER_IN: f64 = 0.0254;
 #[schema(example = json!({"club_speed_mph": 100.0, "delta_m": 0.0784, "xi": 1.0, "y_frac": 0.5}))]
 pub struct SwingSpec {
     /// `v`, club-head speed at impact, m/s, > 0. Exactly one of `club_speed_m_s` and
-    /// `club_speed_mph` is required.
+    /// `club_speed_mph` is required. Real golf: about 20–70 m/s (45–157 mph); a speed
+    /// outside that is computed all the same, with a warning.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 44.704, exclusive_minimum = 0)]
     pub club_speed_m_s: Option<f64>,
     /// `v`, club-head speed at impact, mph (1 mph = 0.44704 m/s exactly), > 0, instead of
-    /// `club_speed_m_s`.
+    /// `club_speed_m_s`. Real golf: about 20–70 m/s (45–157 mph).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 100.0, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
     /// `δ`, how far inside full extension (`R1 + R2`) the target line lies, m, > 0 and less
     /// than `2 R1` (default: 0.0784, about 3.09 in). At most one of `delta_m`, `delta_in`.
+    /// Real golf: about 0.01–0.2 m (0.4–8 in); the paper fits 2–5 in.
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 0.0784, exclusive_minimum = 0)]
     pub delta_m: Option<f64>,
-    /// `δ` in inches (1 in = 0.0254 m exactly), > 0, instead of `delta_m`.
+    /// `δ` in inches (1 in = 0.0254 m exactly), > 0, instead of `delta_m`. Real golf: about
+    /// 0.01–0.2 m (0.4–8 in).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 3.0, exclusive_minimum = 0)]
     pub delta_in: Option<f64>,
     /// `ξ = R_c / x_L`, the head path's radius of curvature at impact in units of the
     /// hub-to-line distance; 1 is a circle about the hub; dimensionless, > 0 (default: 1).
+    /// Real golf: about 0.5–2 (the paper's figures span 0.6–1.4).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 1.0, exclusive_minimum = 0)]
     pub xi: Option<f64>,
@@ -116,9 +122,10 @@ pub struct SwingInput {
     names: SwingNames,
 }
 
-/// Which unit of each group the request used, and the speed and `δ` as it sent them: the
-/// document's bounds are on the values sent, and a positive value so small that it is 0 once
-/// converted to SI is beyond double precision (`infeasible`), not out of bounds.
+/// Which unit of each group the request used, and the values as it sent them: messages say
+/// the value as sent, then its conversion; the document's bounds are on the values sent, and
+/// a positive value so small that it is 0 once converted to SI is beyond double precision
+/// (`infeasible`), not out of bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct SwingNames {
     speed: &'static str,
@@ -126,6 +133,7 @@ struct SwingNames {
     position: &'static str,
     speed_sent: f64,
     delta_sent: f64,
+    position_sent: f64,
 }
 
 impl SwingSpec {
@@ -164,6 +172,15 @@ impl SwingSpec {
     }
 }
 
+/// A query string's swing (`GET /couples`): its fields are named bare.
+impl Check for SwingSpec {
+    type Checked = SwingInput;
+
+    fn check(self) -> Result<SwingInput, ApiError> {
+        SwingInput::try_from(&self)
+    }
+}
+
 impl SwingInput {
     /// The request's name for the solver's field `solver_field`, if it is a swing field.
     pub fn name_of(&self, solver_field: &str) -> Option<&'static str> {
@@ -175,6 +192,23 @@ impl SwingInput {
     /// keep the solver's name.
     pub fn error(&self, err: &SolverError) -> ApiError {
         self.names.error(err)
+    }
+
+    /// The inputs of this swing far outside golf (speed, `δ`, `ξ`), named under `prefix`
+    /// (`swing`, `swings[3]`, or empty for a query string) as the request sent them.
+    pub fn warnings(&self, prefix: &str) -> Vec<Warning> {
+        let p = self.swing.params();
+        let n = &self.names;
+        let mut warnings = Vec::new();
+        let checks = [
+            (golf::CLUB_SPEED, n.speed, n.speed_sent, p.club_speed_m_s),
+            (golf::DELTA, n.delta, n.delta_sent, p.delta_m),
+            (golf::XI, "xi", p.xi, p.xi),
+        ];
+        for (range, name, sent, si) in checks {
+            range.check(golf::path(prefix, name), name, sent, si, &mut warnings);
+        }
+        warnings
     }
 }
 
@@ -189,31 +223,43 @@ impl SwingNames {
         }
     }
 
+    /// The value the request sent for the solver's field `solver_field`, when the solver saw
+    /// it converted.
+    fn sent(&self, solver_field: &str) -> Option<f64> {
+        let sent = match solver_field {
+            "club_speed_m_s" => self.speed_sent,
+            "delta_m" => self.delta_sent,
+            "y_m" | "y_frac" => self.position_sent,
+            _ => return None,
+        };
+        (self.name_of(solver_field) != Some(solver_field)).then_some(sent)
+    }
+
+    /// Whether `err` is about one value alone (out of its own bounds), not about values
+    /// together.
+    fn alone(&self, err: &SolverError) -> bool {
+        !crate::schema::is_infeasible(err, self.sent(err.field()))
+    }
+
     fn error(&self, err: &SolverError) -> ApiError {
         let field = err.field();
-        let sent = match field {
-            "club_speed_m_s" => Some(self.speed_sent),
-            "delta_m" => Some(self.delta_sent),
-            _ => None,
-        };
-        match self.name_of(field) {
-            Some(name) if name != field => ApiError::from_solver_with(
+        match (self.name_of(field), self.sent(field)) {
+            (Some(name), Some(sent)) => ApiError::from_solver_with(
                 err,
                 name,
-                format!("{err} (after conversion to {field})"),
-                sent,
+                converted_message(err, name, sent),
+                Some(sent),
             ),
-            Some(name) => ApiError::from_solver(err, name),
-            None => ApiError::from_solver(err, field),
+            (Some(name), None) => ApiError::from_solver_with(err, name, describe(err), None),
+            (None, _) => ApiError::from_solver_with(err, field, describe(err), None),
         }
     }
 }
 
 /// The one value given of a unit group: its field name, the value as sent, and the value
-/// converted to SI by `scale`.
-///
-/// # Errors
-/// Every field of the group, when more than one is given.
+/// converted to SI by `scale`. When more than one is given, every field of the group is
+/// named in `errors` and the first is still answered, so that the swing's other values are
+/// checked too.
 pub(crate) fn one_of(
     group: &[(&'static str, Option<f64>, f64)],
     errors: &mut Vec<FieldError>,
@@ -231,18 +277,31 @@ pub(crate) fn one_of(
                 format!("give only one of {names}: they are the same quantity in other units"),
             ));
         }
-        return None;
     }
     given
         .first()
         .and_then(|(name, value, scale)| value.map(|v| (*name, v, v * scale)))
 }
 
+/// The swing's fields the solver names in its errors, back to their defaults, for
+/// [`every_error`].
+fn reset_swing(params: &mut SwingParams, field: &str) -> bool {
+    let defaults = SwingParams::default();
+    match field {
+        "club_speed_m_s" => params.club_speed_m_s = defaults.club_speed_m_s,
+        "delta_m" => params.delta_m = defaults.delta_m,
+        "xi" => params.xi = defaults.xi,
+        "y_m" | "y_frac" => params.position = defaults.position,
+        _ => return false,
+    }
+    true
+}
+
 impl TryFrom<&SwingSpec> for SwingInput {
     type Error = ApiError;
 
     /// Converts golfers' units to SI, fills in the defaults and validates (field paths
-    /// relative to the swing object).
+    /// relative to the swing object), reporting every offending field.
     fn try_from(spec: &SwingSpec) -> Result<SwingInput, ApiError> {
         let defaults = SwingParams::default();
         let mut errors = Vec::new();
@@ -268,23 +327,24 @@ impl TryFrom<&SwingSpec> for SwingInput {
             ],
             &mut errors,
         );
-        let speed_given = spec.club_speed_m_s.is_some() || spec.club_speed_mph.is_some();
-        if !speed_given {
+        if speed.is_none() {
             errors.push(FieldError::new(
                 "club_speed_m_s",
                 "required: give the club-head speed as `club_speed_m_s` or `club_speed_mph`",
             ));
         }
-        let (Some((speed_name, speed_sent, club_speed_m_s)), true) = (speed, errors.is_empty())
-        else {
-            return Err(ApiError::InvalidInput { errors });
-        };
+        // Without a speed, the paper's stands in, so that the other values are checked.
+        let (speed_name, speed_sent, club_speed_m_s) = speed.unwrap_or((
+            "club_speed_m_s",
+            defaults.club_speed_m_s,
+            defaults.club_speed_m_s,
+        ));
         let (delta_name, delta_sent, delta_m) =
             delta.unwrap_or(("delta_m", defaults.delta_m, defaults.delta_m));
-        let (position_name, position) = match position {
-            Some(("y_frac", f, _)) => ("y_frac", LinePosition::Fraction(f)),
-            Some((name, _, y)) => (name, LinePosition::Metres(y)),
-            None => ("y_frac", defaults.position),
+        let (position_name, position_sent, position) = match position {
+            Some(("y_frac", f, _)) => ("y_frac", f, LinePosition::Fraction(f)),
+            Some((name, sent, y)) => (name, sent, LinePosition::Metres(y)),
+            None => ("y_frac", 0.5, defaults.position),
         };
         let names = SwingNames {
             speed: speed_name,
@@ -292,6 +352,7 @@ impl TryFrom<&SwingSpec> for SwingInput {
             position: position_name,
             speed_sent,
             delta_sent,
+            position_sent,
         };
         let params = SwingParams {
             club_speed_m_s,
@@ -299,8 +360,14 @@ impl TryFrom<&SwingSpec> for SwingInput {
             xi: spec.xi.unwrap_or(defaults.xi),
             position,
         };
-        let swing = Swing::new(params).map_err(|err| names.error(&err))?;
-        Ok(SwingInput { swing, names })
+        let checked = every_error(
+            params,
+            Swing::new,
+            reset_swing,
+            |err| names.alone(err),
+            |err| names.error(err),
+        );
+        with_groups(errors, checked).map(|swing| SwingInput { swing, names })
     }
 }
 
