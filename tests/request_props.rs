@@ -534,6 +534,12 @@ fn every_object_of_every_request_sent_as_an_array_is_a_422_naming_it() {
                 field.as_str(),
                 "{path} {body}: {shown}"
             );
+            // In words: what the object must be, not serde's name for its Rust type.
+            let message = doc["errors"][0]["message"].as_str().unwrap_or_default();
+            assert!(
+                message.contains(": must be an object with ") && !message.contains("struct"),
+                "{path} {field}: {message}"
+            );
             checked.push(format!("{path} {field}"));
         }
     }

@@ -11,6 +11,8 @@ mod couples;
 mod docs;
 mod errors;
 mod fit;
+mod messages;
 mod openapi;
 mod service;
 mod simulate;
+mod warnings;
