@@ -1,6 +1,5 @@
 //! The service's configuration: what the binary reads from its command line and environment.
 
-use std::net::SocketAddr;
 use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
@@ -122,9 +121,10 @@ pub enum LogFormat {
     long_about = None
 )]
 pub struct Cli {
-    /// Address and port to listen on.
+    /// Host and port to listen on: an IP address or a name (`localhost:8080`, resolved at
+    /// start; the first of its addresses that can be bound).
     #[arg(long, env = "NEARIMPACT_BIND", default_value = "127.0.0.1:8080")]
-    pub bind: SocketAddr,
+    pub bind: crate::bind::BindAddr,
     /// Log line format.
     #[arg(
         long,

@@ -37,6 +37,7 @@
 //!   [`overload`] (the admission gate's scope).
 
 mod bare_errors;
+pub mod bind;
 pub mod config;
 pub mod error;
 pub mod extract;

@@ -7,12 +7,13 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Parser;
+use nearimpact::bind::BindAddr;
 use nearimpact::Cli;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if cli.healthcheck {
-        return healthcheck(cli.bind);
+        return healthcheck(&cli.bind);
     }
     // Held to the end of `main`, so that the last lines ("stopped") are written.
     let _log = nearimpact::logging::init(cli.log_format);
@@ -29,21 +30,38 @@ fn main() -> ExitCode {
     runtime.shutdown_timeout(Duration::from_millis(100));
     match served {
         Ok(()) => ExitCode::SUCCESS,
-        Err(err) => {
+        Err(Failure::Start(message)) => {
+            tracing::error!("{message}");
+            ExitCode::FAILURE
+        }
+        Err(Failure::Serve(err)) => {
             tracing::error!(error = %err, "the server stopped");
             ExitCode::FAILURE
         }
     }
 }
 
-async fn serve(cli: Cli) -> std::io::Result<()> {
+/// How the binary fails: before it served (it never started), or while it served.
+enum Failure {
+    Start(String),
+    Serve(std::io::Error),
+}
+
+async fn serve(cli: Cli) -> Result<(), Failure> {
     // The handlers are installed before the listening line, so that a SIGTERM sent as soon
     // as a supervisor reads it still drains and exits 0 instead of killing the process.
-    let signals = shutdown_signals()?;
-    let listener = tokio::net::TcpListener::bind(cli.bind).await?;
-    let addr = listener.local_addr()?;
+    let signals = shutdown_signals()
+        .map_err(|err| Failure::Start(format!("could not install the signal handlers: {err}")))?;
+    let listener = cli
+        .bind
+        .listen()
+        .await
+        .map_err(|err| Failure::Start(err.to_string()))?;
+    let addr = listener.local_addr().map_err(Failure::Serve)?;
     tracing::info!("listening on http://{addr}");
-    nearimpact::run(listener, cli.config(), signals).await?;
+    nearimpact::run(listener, cli.config(), signals)
+        .await
+        .map_err(Failure::Serve)?;
     tracing::info!("stopped");
     Ok(())
 }
@@ -88,7 +106,19 @@ fn shutdown_signals() -> std::io::Result<impl futures_util::Stream<Item = ()> + 
 
 /// `GET /healthz` against a server on `bind`'s port, over a bare HTTP/1.1 connection: the
 /// container image has no HTTP client, and this is all a health check needs.
-fn healthcheck(bind: SocketAddr) -> ExitCode {
+fn healthcheck(bind: &BindAddr) -> ExitCode {
+    let first = bind.resolve_now().map(|addrs| addrs.into_iter().next());
+    let bind = match first {
+        Ok(Some(addr)) => addr,
+        Ok(None) => {
+            eprintln!("unhealthy: `{}` resolves to no address", bind.host());
+            return ExitCode::FAILURE;
+        }
+        Err(err) => {
+            eprintln!("unhealthy: `{}` does not resolve: {err}", bind.host());
+            return ExitCode::FAILURE;
+        }
+    };
     // A server bound to every interface is reached on loopback.
     let target = match bind {
         SocketAddr::V4(a) if a.ip().is_unspecified() => {

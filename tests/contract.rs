@@ -986,7 +986,8 @@ fn the_document_carries_the_version_a_server_and_readable_operation_ids() {
             "post_couples",
             "readyz",
             "simulate",
-            "sweep_couples"
+            "sweep_couples",
+            "version"
         ]
     );
 }

@@ -1,4 +1,4 @@
-//! `GET /healthz`, `GET /model` and `GET /openapi.json`.
+//! `GET /healthz`, `GET /version`, `GET /model` and `GET /openapi.json`.
 
 use std::sync::Arc;
 
@@ -32,6 +32,40 @@ pub struct Health {
 )]
 pub(crate) async fn healthz() -> Response {
     respond(&Health { status: "ok" })
+}
+
+/// What is running: the package and its version, and the commit it was built from.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"name": "nearimpact", "version": env!("CARGO_PKG_VERSION")}))]
+pub struct Version {
+    /// Always `nearimpact`.
+    #[schema(example = "nearimpact")]
+    pub name: &'static str,
+    /// The package's version (`Cargo.toml`; the OpenAPI document's `info.version`).
+    pub version: &'static str,
+    /// The git commit the binary was built from, 40 hexadecimal digits; absent when the
+    /// build had no git repository and was not told (`NEARIMPACT_GIT_COMMIT` at build time).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub commit: Option<&'static str>,
+}
+
+/// This build's [`Version`].
+pub const VERSION: Version = Version {
+    name: env!("CARGO_PKG_NAME"),
+    version: env!("CARGO_PKG_VERSION"),
+    commit: option_env!("NEARIMPACT_GIT_COMMIT"),
+};
+
+/// What is running: the version, and the git commit the binary was built from.
+#[utoipa::path(
+    get,
+    path = "/version",
+    operation_id = "version",
+    tag = "service",
+    responses((status = 200, description = "The running build", body = Version))
+)]
+pub(crate) async fn version() -> Response {
+    respond(&VERSION)
 }
 
 /// The default model parameters and the derived inertial constants `A`, `B`, `C`.

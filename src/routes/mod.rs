@@ -22,6 +22,7 @@ use crate::AppState;
 pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
     OpenApiRouter::new()
         .routes(routes!(meta::healthz))
+        .routes(routes!(meta::version))
         .routes(routes!(meta::openapi_json))
         .routes(routes!(meta::model))
         .routes(routes!(ops::readyz))

@@ -185,15 +185,22 @@ pub fn num(value: &Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("`{key}` is not a number in {value}"))
 }
 
-/// The compiled `nearimpact` binary, started with `--bind 127.0.0.1:0 --log-format
-/// {log_format}`, `RUST_LOG=info` and then `args`; and its log (stderr) lines as they come.
+/// The compiled `nearimpact` binary, started with `--bind 127.0.0.1:0` (unless `args` binds
+/// elsewhere), `--log-format {log_format}`, `RUST_LOG=info` and then `args`; and its log
+/// (stderr) lines as they come.
 ///
 /// The log is read on a thread, so that a test waiting with `recv_timeout` fails on a silent
 /// binary instead of hanging.
 #[allow(dead_code)] // used by the tests of the compiled binary only
 pub fn start_binary(log_format: &str, args: &[&str]) -> (Child, Receiver<String>) {
+    // `args` may give its own `--bind`, which may be given once.
+    let bind: &[&str] = match args.contains(&"--bind") {
+        true => &[],
+        false => &["--bind", "127.0.0.1:0"],
+    };
     let mut child = Command::new(env!("CARGO_BIN_EXE_nearimpact"))
-        .args(["--bind", "127.0.0.1:0", "--log-format", log_format])
+        .args(bind)
+        .args(["--log-format", log_format])
         .args(args)
         .env("RUST_LOG", "info")
         .stdout(Stdio::null())
