@@ -11,7 +11,16 @@
 //! * `POST /simulate` — the motion near impact under constant couples, with the forces
 //!   recovered from the motion by inverse dynamics.
 //! * `POST /fit` — the impact state that best matches a measured force, moment and couple.
-//! * `GET /model`, `GET /healthz`, `GET /openapi.json`, `GET /docs`.
+//! * `GET /model` — the default model and its derived constants.
+//! * `GET /` — a page for coaches and players (`web/`, compiled in; not in the OpenAPI
+//!   document).
+//! * `GET /healthz` (alive), `GET /readyz` (taking requests; 503 once shutdown has begun, and
+//!   how busy the admission gate is), `GET /metrics` (Prometheus), `GET /version` (the
+//!   package's version and the git commit of the build).
+//! * `GET /openapi.json` (the document) and `GET /docs` (Swagger UI).
+//!
+//! Bad input is a 422 naming each offending field as it was sent, in words, all at once
+//! ([`extract`]); an input far outside golf is answered with a warning ([`schema::golf`]).
 //!
 //! ```no_run
 //! # async fn serve() -> std::io::Result<()> {
@@ -23,11 +32,15 @@
 //!
 //! ## Layout
 //!
-//! * [`config`] — the configuration and the binary's command line.
+//! * [`config`] — the configuration and the binary's command line; [`bind`] — `--bind`'s
+//!   host and port, and listening on it.
 //! * [`routes`] — one file per endpoint: its request and response types and its handler.
-//! * [`schema`] — the types several routes share: `model`, `swing`, `ImpactState`.
+//! * [`schema`] — the types several routes share: `model`, `swing`, `ImpactState`, and the
+//!   ranges of real golf behind the answers' `warnings`.
 //! * [`error`] — the one error type, rendered as RFC 9457 problem details.
-//! * [`extract`] — JSON and query extractors whose rejections are that error type.
+//! * [`extract`] — JSON and query extractors whose rejections are that error type, in words,
+//!   every error of a request at once; [`strict`] — objects read from objects only, and the
+//!   cap on a body's objects.
 //! * `negotiate` — the `Accept` header and `?figure=`: JSON, CSV tables, SVG and PNG figures.
 //! * `serve` — the connection loop: the limits on clients, and the drain on shutdown.
 //! * this file — the router, the OpenAPI document, the middleware stack ([`with_service_layers`])
