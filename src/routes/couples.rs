@@ -20,7 +20,7 @@ use crate::routes::run_blocking;
 use crate::schema::examples;
 use crate::schema::golf::Warning;
 use crate::schema::impact::impact_state;
-use crate::schema::model::{model_from, model_warnings};
+use crate::schema::model::model_with_warnings;
 use crate::schema::rules::Rule;
 use crate::schema::{BatchSwing, ImpactState, ModelSpec, SwingInput, SwingSpec};
 use crate::AppState;
@@ -79,8 +79,7 @@ impl Check for CouplesRequest {
     type Checked = CouplesInput;
 
     fn check(self) -> Result<CouplesInput, ApiError> {
-        let warnings = model_warnings(self.model.as_ref());
-        let model = model_from(self.model.as_ref());
+        let (model, warnings) = model_with_warnings(self.model.as_ref());
         let swings = match (self.swing, self.swings) {
             (Some(spec), None) => SwingInput::try_from(&spec)
                 .map(Swings::One)

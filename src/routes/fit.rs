@@ -17,13 +17,13 @@ use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::golf::{self, Warning};
 use crate::schema::impact::first_non_finite;
-use crate::schema::model::{model_from, model_warnings, MODEL_FIELDS};
+use crate::schema::model::{model_with_warnings, MODEL_FIELDS};
 use crate::schema::rules::Rule;
 use crate::schema::swing::one_of;
 use crate::schema::{
     converted_message, described_as, every_error, is_infeasible, optional_numbers,
-    optional_whole_number, present, required, with_groups, ImpactState, ModelSpec, M_PER_IN,
-    M_S_PER_MPH,
+    optional_whole_number, or_stand_in, present, required, with_groups, ImpactState, ModelSpec,
+    M_PER_IN, M_S_PER_MPH,
 };
 use crate::AppState;
 
@@ -380,8 +380,7 @@ impl Check for FitRequest {
     type Checked = FitInput;
 
     fn check(self) -> Result<FitInput, ApiError> {
-        let mut warnings = model_warnings(self.model.as_ref());
-        let model = model_from(self.model.as_ref());
+        let (model, mut warnings) = model_with_warnings(self.model.as_ref());
         let measured = required(
             self.measured,
             "measured",
@@ -626,34 +625,28 @@ fn measured_from(
         ));
     }
     let mackenzie = Measured::MACKENZIE;
-    let mut given = |value: Option<f64>, name: &'static str, what: &str, stand_in: f64| {
-        value.unwrap_or_else(|| {
-            errors.push(FieldError::new(
-                name,
-                format!("required: give {what} as `{name}`"),
-            ));
-            stand_in
-        })
-    };
     // A missing value is named, and MacKenzie's stands in, so that the others are checked.
     let measured = Measured {
-        force_n: given(
+        force_n: or_stand_in(
             spec.force_n,
             "force_n",
             "the measured force, N,",
             mackenzie.force_n,
+            &mut errors,
         ),
-        moment_of_force_n_m: given(
+        moment_of_force_n_m: or_stand_in(
             spec.moment_of_force_n_m,
             "moment_of_force_n_m",
             "the measured moment of force, N m,",
             mackenzie.moment_of_force_n_m,
+            &mut errors,
         ),
-        k_alpha_n_m: given(
+        k_alpha_n_m: or_stand_in(
             spec.k_alpha_n_m,
             "k_alpha_n_m",
             "the measured couple, N m,",
             mackenzie.k_alpha_n_m,
+            &mut errors,
         ),
         club_speed_m_s: speed.map_or(mackenzie.club_speed_m_s, |(_, _, si)| si),
     };

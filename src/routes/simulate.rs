@@ -17,7 +17,7 @@ use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::golf::Warning;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
-use crate::schema::model::{model_from, model_warnings};
+use crate::schema::model::model_with_warnings;
 use crate::schema::{
     present, required, solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec,
 };
@@ -115,8 +115,7 @@ impl Check for SimulateRequest {
     type Checked = SimulateInput;
 
     fn check(self) -> Result<SimulateInput, ApiError> {
-        let mut warnings = model_warnings(self.model.as_ref());
-        let model = model_from(self.model.as_ref());
+        let (model, mut warnings) = model_with_warnings(self.model.as_ref());
         let swing = required(self.swing, "swing", "the swing as `swing`")
             .and_then(|spec| SwingInput::try_from(&spec).map_err(|e| e.within("swing")));
         let (model, swing) = both(model, swing)?;

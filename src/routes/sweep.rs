@@ -18,11 +18,11 @@ use crate::routes::fit::{FractionRange, RangeSpec};
 use crate::routes::run_blocking;
 use crate::schema::golf::{self, Warning};
 use crate::schema::impact::{locate, solver_impact_state};
-use crate::schema::model::{model_from, model_warnings};
+use crate::schema::model::model_with_warnings;
 use crate::schema::rules::Rule;
 use crate::schema::{
-    describe, described_as, optional_numbers, present, required, with_groups, ImpactState,
-    ModelSpec, SwingInput, SwingSpec,
+    describe, described_as, optional_numbers, or_stand_in, present, required, with_groups,
+    ImpactState, ModelSpec, SwingInput, SwingSpec,
 };
 use crate::AppState;
 
@@ -152,8 +152,7 @@ impl Check for SweepRequest {
     type Checked = SweepInput;
 
     fn check(self) -> Result<SweepInput, ApiError> {
-        let mut warnings = model_warnings(self.model.as_ref());
-        let model = model_from(self.model.as_ref());
+        let (model, mut warnings) = model_with_warnings(self.model.as_ref());
         let swing = required(self.swing, "swing", "the sweep's speed and δ as `swing`");
         // Without a swing (or a speed), the paper's speed stands in, so that the other values
         // are checked.
@@ -195,17 +194,16 @@ impl Check for SweepRequest {
             .mark
             .map(|mark| {
                 let mut missing = Vec::new();
-                let mut given = |value: Option<f64>, name: &str, what: &str, stand_in: f64| {
-                    value.unwrap_or_else(|| {
-                        let message = format!("required: give the marked swing's {what}");
-                        missing.push(FieldError::new(name, message));
-                        stand_in
-                    })
-                };
                 // A missing value is named, and the paper's stands in, so that the other is
                 // checked.
-                let xi = given(mark.xi, "xi", "`ξ` as `xi`", 1.0);
-                let y_frac = given(mark.y_frac, "y_frac", "`y / y_max` as `y_frac`", 0.5);
+                let xi = or_stand_in(mark.xi, "xi", "the marked swing's `ξ`", 1.0, &mut missing);
+                let y_frac = or_stand_in(
+                    mark.y_frac,
+                    "y_frac",
+                    "the marked swing's `y / y_max`",
+                    0.5,
+                    &mut missing,
+                );
                 if mark.xi.is_some() {
                     golf::XI.check("mark.xi".into(), "xi", xi, xi, &mut warnings);
                 }

@@ -85,18 +85,7 @@ pub(crate) fn required<T>(value: Option<T>, field: &str, what: &str) -> Result<T
 /// A solver error's message, its numbers written readably ([`readable`]: 1e200, not 201
 /// digits).
 pub(crate) fn describe(err: &SolverError) -> String {
-    match err {
-        SolverError::InvalidParameter {
-            field,
-            value,
-            reason,
-        } => format!(
-            "{field} = {}: {}",
-            readable(*value),
-            readable_numbers(reason)
-        ),
-        other => readable_numbers(&other.to_string()),
-    }
+    described_as(err, err.field())
 }
 
 /// [`describe`], with the value's name as the request has it (`xi[2]` for the solver's `xi`).
@@ -109,8 +98,27 @@ pub(crate) fn described_as(err: &SolverError, name: &str) -> String {
                 readable_numbers(reason)
             )
         }
-        other => describe(other),
+        other => readable_numbers(&other.to_string()),
     }
+}
+
+/// A required value of a request, or, when it is missing, a stand-in after naming it in
+/// `missing` (`required: give {what} as `{name}``), so that the request's other values are
+/// checked too.
+pub(crate) fn or_stand_in(
+    value: Option<f64>,
+    name: &str,
+    what: &str,
+    stand_in: f64,
+    missing: &mut Vec<FieldError>,
+) -> f64 {
+    value.unwrap_or_else(|| {
+        missing.push(FieldError::new(
+            name,
+            format!("required: give {what} as `{name}`"),
+        ));
+        stand_in
+    })
 }
 
 /// A solver error about a value the request sent as `name` = `sent`, which the solver saw

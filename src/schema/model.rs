@@ -110,9 +110,17 @@ fn reset_model(params: &mut ModelParams, field: &str) -> bool {
     true
 }
 
+/// The model of an optional `model` object, with errors placed under `model`, and the
+/// warnings of its parameters far outside real clubs and golfers.
+pub(crate) fn model_with_warnings(
+    spec: Option<&ModelSpec>,
+) -> (Result<Model, ApiError>, Vec<Warning>) {
+    (model_from(spec), model_warnings(spec))
+}
+
 /// The parameters of an optional `model` object far outside real clubs and golfers (lengths
 /// and mass), named under `model`.
-pub(crate) fn model_warnings(spec: Option<&ModelSpec>) -> Vec<Warning> {
+fn model_warnings(spec: Option<&ModelSpec>) -> Vec<Warning> {
     let Some(spec) = spec else {
         return Vec::new();
     };
