@@ -15,9 +15,12 @@
 //! request so read is then checked as every request is ([`Check`]), and its errors are added,
 //! but for those at the fields already reported: so a request's errors come back together.
 //! Each reading costs a pass over the tree, so this is done for bodies up to
-//! [`REPAIR_LIMIT_BYTES`] and for at most [`MAX_ERRORS`] errors; a larger body with a wrong
-//! shape gets its first error alone (the body limit is 8 MiB, and a tree of it could take
-//! hundreds of MB where the typed request takes tens).
+//! [`REPAIR_LIMIT_BYTES`], for at most [`MAX_ERRORS`] errors, and for as many passes as make
+//! [`REPAIR_BUDGET_BYTES`] read in all (100 over a body of 10 KiB, 16 over one of 64 KiB: about
+//! 10 ms of CPU at most, measured in BENCHMARKS.md); a larger body with a wrong shape gets its
+//! first error alone (the body limit is 8 MiB, and a tree of it could take hundreds of MB
+//! where the typed request takes tens). The query string of `GET /couples` is read again the
+//! same way, within the same budget.
 
 use std::collections::HashSet;
 use std::fmt;
@@ -45,6 +48,15 @@ pub const MAX_ERRORS: usize = 50;
 
 /// The most readings of a request with its values set aside, one per value.
 const MAX_PASSES: usize = 2 * MAX_ERRORS;
+
+/// How much the readings of one request with its values set aside may read in all, bytes: a
+/// pass over a body or query costs about its length.
+pub const REPAIR_BUDGET_BYTES: usize = 1024 * 1024;
+
+/// The readings a request of `len` bytes may have within [`REPAIR_BUDGET_BYTES`].
+fn passes_for(len: usize) -> usize {
+    (REPAIR_BUDGET_BYTES / len.max(1)).clamp(1, MAX_PASSES)
+}
 
 /// The message for a key given twice in a JSON object.
 const GIVEN_TWICE: &str = "given more than once: give each field once";
@@ -245,7 +257,7 @@ pub(crate) fn read_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, Shape<T>
         return Err(Shape::alone(json_error(&path, &inner)));
     }
     match read_tree(bytes) {
-        Ok((tree, repeated)) => Err(repair(tree, repeated)),
+        Ok((tree, repeated)) => Err(repair(tree, repeated, passes_for(bytes.len()))),
         // Well-formed as far as the first error, broken after it.
         Err(err) => Err(Shape::alone(json_error(".", &err))),
     }
@@ -269,16 +281,17 @@ fn json_error(path: &str, err: &serde_json::Error) -> ApiError {
 }
 
 /// Reads `tree` into a `T` again and again, each error in words and its value set aside, until
-/// it reads, or an error cannot be set aside, or [`MAX_ERRORS`] are found; `repeated` are the
-/// paths of the keys the document gives twice (the tree keeps the first).
-fn repair<T: DeserializeOwned>(mut tree: Value, repeated: Vec<String>) -> Shape<T> {
+/// it reads, or an error cannot be set aside, or [`MAX_ERRORS`] are found, or `passes` are
+/// made; `repeated` are the paths of the keys the document gives twice (the tree keeps the
+/// first).
+fn repair<T: DeserializeOwned>(mut tree: Value, repeated: Vec<String>, passes: usize) -> Shape<T> {
     let mut errors: Vec<FieldError> = repeated
         .into_iter()
         .map(|field| FieldError::new(field, GIVEN_TWICE))
         .collect();
     let mut repaired = None;
     let mut set_aside_at: Vec<String> = Vec::new();
-    for _ in 0..MAX_PASSES {
+    for _ in 0..passes {
         if errors.len() >= MAX_ERRORS {
             break;
         }
@@ -773,7 +786,8 @@ pub(crate) fn read_query<T: DeserializeOwned>(query: &str) -> Result<T, Shape<T>
     }
     let mut repaired = None;
     let mut set_aside_at: Vec<String> = Vec::new();
-    while errors.len() < MAX_ERRORS && set_aside_at.len() < MAX_PASSES {
+    let passes = passes_for(query.len());
+    while errors.len() < MAX_ERRORS && set_aside_at.len() < passes {
         let text = form_urlencoded::Serializer::new(String::new())
             .extend_pairs(&pairs)
             .finish();
@@ -971,6 +985,19 @@ mod tests {
             messages(err),
             [r#"xi = "1": must be a number, written without quotes"#]
         );
+    }
+
+    #[test]
+    fn the_readings_of_a_large_body_stay_within_the_budget() {
+        assert_eq!(passes_for(10 * 1024), MAX_PASSES);
+        assert_eq!(passes_for(64 * 1024), 16);
+        let valid = vec![r#"{"xi": 1}"#; 5000].join(",");
+        let wrong = vec![r#"{"xi": "x"}"#; 100].join(",");
+        let body = format!(r#"{{"swing": {{"xi": 1}}, "swings": [{valid}, {wrong}]}}"#);
+        assert!(body.len() < REPAIR_LIMIT_BYTES, "{}", body.len());
+        let err = from_json_slice::<Outer>(body.as_bytes()).unwrap_err();
+        // One error found per reading, each a pass over the body.
+        assert_eq!(fields(err).len(), passes_for(body.len()));
     }
 
     #[test]

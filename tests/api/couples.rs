@@ -303,3 +303,28 @@ async fn the_model_endpoint_gives_the_papers_parameters_and_derived_constants() 
     assert_relative_eq!(num(&m, "b_kg_m2"), 0.23790, epsilon = 5e-6);
     assert_relative_eq!(num(&m, "c_kg_m2"), 0.19301, epsilon = 5e-6);
 }
+
+#[tokio::test]
+async fn a_number_is_read_as_the_nearest_double_and_comes_back_as_sent() {
+    // Numbers of 17 significant digits, as the service writes them (`0.9141339341835767` is a
+    // `xi` of the fit's example), that serde_json reads one ulp away without
+    // `float_roundtrip`: each must come back as sent.
+    let app = spawn_app().await;
+    let body = r#"{"swing": {"club_speed_mph": 100, "xi": 0.9141339341835767, "y_frac": 0.42625923349075956}}"#;
+    let response = app
+        .send_raw(
+            reqwest::Method::POST,
+            "/couples",
+            Some("application/json"),
+            body,
+        )
+        .await;
+    assert_eq!(response.status(), StatusCode::OK);
+    let text = response.text().await.expect("a body");
+    for echoed in [
+        r#""xi":0.9141339341835767"#,
+        r#""y_frac":0.42625923349075956"#,
+    ] {
+        assert!(text.contains(echoed), "{echoed} in {text}");
+    }
+}
