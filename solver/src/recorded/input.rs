@@ -3,6 +3,7 @@
 use crate::model::Model;
 
 use super::estimate::LocalPolynomial;
+use super::pendulum::PendulumEstimator;
 
 /// One marker position: in the swing plane already (2 coordinates) or in the lab (3).
 ///
@@ -81,6 +82,32 @@ pub enum FilterChoice {
     CutoffHz(f64),
 }
 
+/// Which estimator gives the values at impact in [`super::analyze`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EstimatorChoice {
+    /// The pendulum fit ([`PendulumEstimator`]) when the recording has a hub, falling back to
+    /// the local polynomial (and saying why) where the fit cannot be used; the local
+    /// polynomial without a hub (default).
+    #[default]
+    Auto,
+    /// The model-free [`LocalPolynomial`], with a hub or without.
+    LocalPolynomial,
+    /// The model-based [`PendulumEstimator`]; its failure is the analysis's error (no
+    /// fallback), and a recording without a hub is refused.
+    PendulumFit,
+}
+
+impl EstimatorChoice {
+    /// The API's name: `auto`, `local_polynomial`, `pendulum_fit`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            EstimatorChoice::Auto => "auto",
+            EstimatorChoice::LocalPolynomial => "local_polynomial",
+            EstimatorChoice::PendulumFit => "pendulum_fit",
+        }
+    }
+}
+
 /// How the recording is analysed.
 ///
 /// # Example
@@ -114,9 +141,15 @@ pub struct InverseOptions {
     /// The swing plane is fitted to the frames within this time of impact, s (default:
     /// [`DEFAULT_PLANE_WINDOW_S`]).
     pub plane_window_s: f64,
-    /// The model-free estimator of the values at impact (default:
-    /// [`LocalPolynomial::default`]).
+    /// The model-free estimator of the values at impact, and its settings wherever it is
+    /// used: without a hub, when chosen, as the fallback of the pendulum fit, and (always) to
+    /// set the `y` axis (default: [`LocalPolynomial::default`]).
     pub estimator: LocalPolynomial,
+    /// Which estimator gives the values at impact (default: [`EstimatorChoice::Auto`], the
+    /// pendulum fit with a hub, the local polynomial without).
+    pub impact_estimator: EstimatorChoice,
+    /// The settings of the model-based estimator (default: [`PendulumEstimator::default`]).
+    pub pendulum: PendulumEstimator,
 }
 
 /// Default [`InverseOptions::max_frames`]: `200_000`.
@@ -145,6 +178,8 @@ impl Default for InverseOptions {
             max_length_range_m: DEFAULT_MAX_LENGTH_RANGE_M,
             plane_window_s: DEFAULT_PLANE_WINDOW_S,
             estimator: LocalPolynomial::default(),
+            impact_estimator: EstimatorChoice::Auto,
+            pendulum: PendulumEstimator::default(),
         }
     }
 }

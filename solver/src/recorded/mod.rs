@@ -19,16 +19,25 @@
 //!    model's axes in it (hub at the origin, `y` along the head's velocity at impact).
 //! 7. **Per frame** ([`club`]): `φ`, `φ̇`, `φ̈`, `F`, `Mα`, `Tα`, `Kα`, speed, path radius
 //!    from differences of the filtered paths (and `θ`, `α` with a hub).
-//! 8. **At impact** ([`estimate`]): an [`ImpactEstimator`] (by default the model-free
-//!    [`LocalPolynomial`] on the raw paths) gives the kinematics and their covariance, and
-//!    §8 the loads with a standard error each.
+//! 8. **At impact** ([`estimate`], [`pendulum`]): an [`ImpactEstimator`] gives the kinematics
+//!    and their covariance from the raw (unfiltered) paths, and §8 the loads with a standard
+//!    error each. By default ([`EstimatorChoice::Auto`]) it is the model-based
+//!    [`PendulumEstimator`] — the constant-couple pendulum fitted to the frames within 30 ms
+//!    of impact — when the recording has a hub, and the model-free [`LocalPolynomial`]
+//!    without one (the pendulum needs the hub as its pivot). Where the pendulum cannot be
+//!    used (the hub moves too fast, the fit does not converge, too few frames), the default
+//!    falls back to the local polynomial and [`Provenance::fallback`] says why.
 //! 9. **Identification** ([`identify`], with a hub): `R1`, `R2`, `x_L`, `δ`, `y`, `ξ`, the
 //!    model's [`crate::ImpactState`] for them and the agreement (`E` of §6).
 //!
-//! **Model-free and model-based.** The frames, the values at impact of the default estimator
-//! and the identified inputs rest on the recording and rigid-body mechanics alone;
-//! [`ImpactValues::basis`] says which kind of estimator gave the values at impact, and
-//! [`Identification::model`] is the model's own answer for the identified swing.
+//! **Model-free and model-based** ([`Provenance`]). The frames, the plane, the club check,
+//! the filter, the gaps and the hub's motion rest on the recording and rigid-body mechanics
+//! alone. The values at impact and the identified inputs (read off the estimator's kinematics
+//! at impact) are model-free from the local polynomial and model-based from the pendulum fit,
+//! whose other values ([`Analysis::pendulum`]: `Kθ`, the arm's inertia `I1`, `θ̈`, …) come
+//! from the pendulum's equations of motion and are model-based always, as is
+//! [`Identification::model`], the model's own answer for the identified swing. The accuracy
+//! of each estimator is measured in `docs/recorded-accuracy.md`.
 //!
 //! ```
 //! use nearimpact_solver::recorded::{analyze, InverseOptions, Point, Recording, Timebase};
@@ -57,8 +66,9 @@
 //! * [`input`] — [`Recording`], [`Point`], [`Timebase`], [`HubTrack`], [`InverseOptions`].
 //! * [`error`] — [`RecordingError`], each variant naming the field and the frames.
 //! * `validate` — the checks of step 1.
-//! * [`gaps`], [`detect`], [`smooth`], [`plane`], [`club`], [`estimate`], [`identify`] —
-//!   steps 2–9.
+//! * [`gaps`], [`detect`], [`smooth`], [`plane`], [`club`], [`estimate`] (the trait and the
+//!   local polynomial), [`pendulum`] (the pendulum fit as an estimator, the hub's motion),
+//!   [`identify`] — steps 2–9.
 //! * `poly` — the least-squares polynomials shared by the gap filler and the estimator.
 //! * `testing` (feature `testing`) — recordings made from the model's own motion.
 
@@ -69,6 +79,7 @@ pub mod estimate;
 pub mod gaps;
 pub mod identify;
 pub mod input;
+pub mod pendulum;
 pub mod plane;
 mod poly;
 pub mod smooth;
@@ -86,8 +97,11 @@ pub use estimate::{
 pub use gaps::{FilledGap, GapReport};
 pub use identify::{Agreement, Identification, Identified, ModelComparison};
 pub use input::{
-    FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase, DEFAULT_MAX_FRAMES,
-    DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
+    EstimatorChoice, FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase,
+    DEFAULT_MAX_FRAMES, DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
+};
+pub use pendulum::{
+    hub_motion, HubMotion, PendulumEstimate, PendulumEstimator, DEFAULT_MAX_HUB_SPEED_M_S,
 };
 pub use plane::{Axes, PlaneFit};
 pub use smooth::{CutoffSource, FilterReport};
@@ -95,6 +109,7 @@ pub use validate::{
     MAX_COORDINATE_M, MAX_FRAME_INTERVAL_S, MIN_FRAMES, MIN_FRAME_INTERVAL_S, SAMPLING_TOLERANCE,
 };
 
+use crate::pendulum_fit::PendulumFit;
 use poly::PolyDesign;
 use smooth::ZeroLag;
 use validate::Hub;
@@ -219,6 +234,36 @@ pub struct ClubCheck {
     pub max_length_range_m: f64,
 }
 
+/// Why the default estimator did not give the values at impact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EstimatorFallback {
+    /// The estimator that could not be used: `pendulum_fit`.
+    pub from: &'static str,
+    /// The input its error named (e.g. `motion.hub_m` for a hub that moves too fast).
+    pub field: &'static str,
+    /// Its error, in words.
+    pub reason: String,
+}
+
+/// Which values of an [`Analysis`] rest on the model's equations of motion and which on the
+/// recording and rigid-body mechanics alone.
+///
+/// Always model-free: [`Analysis::frames`], `plane`, `axes`, `club`, `filter`, `gaps`,
+/// `hub_motion`. Always model-based: [`Analysis::pendulum`] and
+/// [`Identification::model`] (the model's own state for the identified swing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Provenance {
+    /// The estimator that gave the values at impact (as [`ImpactValues::estimator`]).
+    pub estimator: &'static str,
+    /// The basis of [`Analysis::impact`] and [`Analysis::estimate`].
+    pub impact: Basis,
+    /// The basis of [`Identification::identified`], read off the estimator's kinematics.
+    pub identified: Basis,
+    /// Where the default (the pendulum fit, with a hub) could not be used and the local
+    /// polynomial stood in: why.
+    pub fallback: Option<EstimatorFallback>,
+}
+
 /// Everything [`analyze`] finds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
@@ -243,17 +288,84 @@ pub struct Analysis {
     pub frames_after_contact: usize,
     /// With a hub: the model's inputs, its state and the agreement.
     pub identification: Option<Identification>,
+    /// Where the pendulum fit gave the values at impact: the whole fit (model-based), in the
+    /// model's axes of [`Analysis::axes`] — `Kθ`, the arm's inertia `I1`, `θ`, `θ̇`, `θ̈`, the
+    /// club's couple `Tα − Mα` beside the model's `Kα`, the residuals, with standard errors.
+    pub pendulum: Option<PendulumFit>,
+    /// With a hub: how it moved over the pendulum's window around impact (model-free; a
+    /// fixed hub does not move).
+    pub hub_motion: Option<HubMotion>,
+    /// Which estimator gave the values at impact, which values are model-based and which
+    /// model-free, and why the default was not used where it was not.
+    pub provenance: Provenance,
 }
 
-/// Analyses a recording with the options' [`LocalPolynomial`] estimator at impact.
+/// Analyses a recording with the options' estimator at impact
+/// ([`InverseOptions::impact_estimator`]: by default the [`PendulumEstimator`] with a hub,
+/// falling back to the [`LocalPolynomial`] where it cannot be used, and the
+/// [`LocalPolynomial`] without a hub).
 ///
 /// # Errors
 /// The [`RecordingError`] of the first problem found: the checks, a gap too long, a club
 /// that is not rigid, too few frames before a contact, `impact_t_s` after a contact or
 /// outside the frames every marker spans, a degenerate motion (no plane, a head that does
-/// not move at impact, or a result that is not finite).
+/// not move at impact, or a result that is not finite); with
+/// [`EstimatorChoice::PendulumFit`], those of [`PendulumEstimator::fit`].
 pub fn analyze(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Analysis, RecordingError> {
-    analyze_with(rec, opts, &opts.estimator)
+    run(rec, opts, None)
+}
+
+/// The estimate at impact and what to say about it.
+struct AtImpact {
+    estimate: ClubEstimate,
+    estimator: &'static str,
+    basis: Basis,
+    pendulum: Option<PendulumFit>,
+    fallback: Option<EstimatorFallback>,
+}
+
+/// Step 8's estimator: the caller's, or the options' choice.
+fn estimate_at_impact(
+    input: &EstimatorInput<'_>,
+    opts: &InverseOptions,
+    given: Option<&dyn ImpactEstimator>,
+) -> Result<AtImpact, RecordingError> {
+    let plain = |e: &dyn ImpactEstimator, fallback| -> Result<AtImpact, RecordingError> {
+        Ok(AtImpact {
+            estimate: e.estimate(input)?,
+            estimator: e.name(),
+            basis: e.basis(),
+            pendulum: None,
+            fallback,
+        })
+    };
+    let fitted = |p: PendulumEstimate| AtImpact {
+        estimate: p.estimate,
+        estimator: opts.pendulum.name(),
+        basis: opts.pendulum.basis(),
+        pendulum: Some(p.fit),
+        fallback: None,
+    };
+    if let Some(e) = given {
+        return plain(e, None);
+    }
+    match (opts.impact_estimator, input.hub_m.is_some()) {
+        (EstimatorChoice::LocalPolynomial, _) | (EstimatorChoice::Auto, false) => {
+            plain(&opts.estimator, None)
+        }
+        (EstimatorChoice::PendulumFit, _) => opts.pendulum.fit(input).map(fitted),
+        (EstimatorChoice::Auto, true) => match opts.pendulum.fit(input) {
+            Ok(p) => Ok(fitted(p)),
+            Err(e) => plain(
+                &opts.estimator,
+                Some(EstimatorFallback {
+                    from: opts.pendulum.name(),
+                    field: e.field(),
+                    reason: e.to_string(),
+                }),
+            ),
+        },
+    }
 }
 
 /// The frames `[a, b]` within `reach` frames of `centre` and not past `end`, widened to at
@@ -447,7 +559,8 @@ fn filter_path(path: &[[f64; 3]], filter: Option<&ZeroLag>) -> Vec<[f64; 3]> {
     filter.map_or_else(|| path.to_vec(), |f| f.apply_path(path))
 }
 
-/// Analyses a recording with a caller's estimator at impact (e.g. a model-based one).
+/// Analyses a recording with a caller's estimator at impact (it replaces the options'
+/// choice; [`Analysis::pendulum`] is then empty, whatever the estimator).
 ///
 /// # Errors
 /// Those of [`analyze`], and the estimator's own.
@@ -455,6 +568,14 @@ pub fn analyze_with(
     rec: &Recording<'_>,
     opts: &InverseOptions,
     estimator: &dyn ImpactEstimator,
+) -> Result<Analysis, RecordingError> {
+    run(rec, opts, Some(estimator))
+}
+
+fn run(
+    rec: &Recording<'_>,
+    opts: &InverseOptions,
+    caller: Option<&dyn ImpactEstimator>,
 ) -> Result<Analysis, RecordingError> {
     let c = validate::check(rec, opts)?;
     let (paths, gap_report) = fill_gaps(&c, opts)?;
@@ -646,7 +767,16 @@ pub fn analyze_with(
         impact_index,
         model: &opts.model,
     };
-    let estimate = estimator.estimate(&input)?;
+    let hub_motion = input
+        .hub_m
+        .and_then(|_| pendulum::hub_motion(&input, opts.pendulum.window_s));
+    let AtImpact {
+        estimate,
+        estimator,
+        basis,
+        pendulum,
+        fallback,
+    } = estimate_at_impact(&input, opts, caller)?;
     let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
     let k = &estimate.kinematics;
     let impact = ImpactValues {
@@ -669,8 +799,8 @@ pub fn analyze_with(
         head_x_m: loads.head_m[0],
         head_y_m: loads.head_m[1],
         uncertainty,
-        estimator: estimator.name(),
-        basis: estimator.basis(),
+        estimator,
+        basis,
     };
 
     // Step 7: per frame.
@@ -743,6 +873,14 @@ pub fn analyze_with(
         gaps: gap_report,
         frames_after_contact: m - 1 - end,
         identification,
+        pendulum,
+        hub_motion,
+        provenance: Provenance {
+            estimator,
+            impact: basis,
+            identified: basis,
+            fallback,
+        },
     };
     if !is_finite(&analysis) {
         return Err(RecordingError::Degenerate {

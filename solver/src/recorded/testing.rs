@@ -1,7 +1,10 @@
 //! Recordings made from the model's own motion (feature `testing`), for tests, examples and
-//! benches: [`crate::simulate()`] sampled at a frame rate, embedded in a tilted lab frame with
-//! the hub away from the origin (or in a plane, rotated and optionally mirrored), with seeded
-//! Gaussian marker noise, through impact or cut at it, and optionally with a ball contact.
+//! benches of the recorded-motion pipeline and of the pendulum fit alike: [`crate::simulate()`]
+//! sampled at a frame rate, embedded in a tilted lab frame with the hub away from the origin
+//! (or in a plane, rotated and optionally mirrored), with seeded Gaussian marker noise (one
+//! level for every marker, or another for the grip), through impact or cut at it, optionally
+//! with a ball contact or a hub moving at a constant velocity; and read back in the model's
+//! own plane ([`SyntheticRecording::in_plane`]) for [`crate::fit_pendulum`].
 //!
 //! ```
 //! use nearimpact_solver::recorded::testing::SyntheticSwing;
@@ -16,8 +19,9 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
 use crate::error::{Result, SolverError};
-use crate::impact::{ImpactState, Swing, SwingParams};
+use crate::impact::{ImpactState, LinePosition, Swing, SwingParams};
 use crate::model::Model;
+use crate::pendulum_fit::InPlaneMotion;
 use crate::simulate::{simulate, Sample, SimOptions, DEFAULT_MAX_SAMPLES};
 
 use super::input::{HubTrack, Point, Recording, Timebase};
@@ -59,6 +63,42 @@ impl Embedding {
         Embedding::Lab {
             rotation,
             hub_m: [0.35, -0.2, 1.25],
+        }
+    }
+
+    /// The model's own plane: a model point `(x, y)` is the planar point `(x, y)`.
+    pub fn model_plane() -> Embedding {
+        Embedding::Plane {
+            angle_rad: 0.0,
+            mirrored: false,
+            hub_m: [0.0, 0.0],
+        }
+    }
+
+    /// The model-plane coordinates of a point placed by [`Self::place`] (of a lab point, its
+    /// projection onto the plane: what is out of it is dropped).
+    pub fn model_point(&self, p: Point) -> [f64; 2] {
+        match (*self, p) {
+            (Embedding::Lab { rotation: r, hub_m }, p) => {
+                let q = p.lab();
+                let d = [q[0] - hub_m[0], q[1] - hub_m[1], q[2] - hub_m[2]];
+                // The rotation's inverse is its transpose.
+                [0, 1].map(|j| r[0][j] * d[0] + r[1][j] * d[1] + r[2][j] * d[2])
+            }
+            (
+                Embedding::Plane {
+                    angle_rad,
+                    mirrored,
+                    hub_m,
+                },
+                p,
+            ) => {
+                let q = p.lab();
+                let (s, c) = angle_rad.sin_cos();
+                let (dx, dy) = (q[0] - hub_m[0], q[1] - hub_m[1]);
+                let (x, y) = (c * dx + s * dy, -s * dx + c * dy);
+                [x, if mirrored { -y } else { y }]
+            }
         }
     }
 
@@ -125,6 +165,9 @@ pub struct SyntheticSwing {
     pub after_s: f64,
     /// RMS Gaussian noise per coordinate of every marker, m (default: `0`).
     pub noise_m: f64,
+    /// RMS Gaussian noise per coordinate of the grip marker, m, where it differs from
+    /// `noise_m` (default: `None`, the grip as noisy as the others).
+    pub hands_noise_m: Option<f64>,
     /// Seed of the noise (default: `1`).
     pub seed: u64,
     /// Where the plane goes (default: [`Embedding::tilted_lab`]).
@@ -134,6 +177,12 @@ pub struct SyntheticSwing {
     /// A ball contact at impact: after `t = 0` the motion runs at this fraction of its speed
     /// (the model's motion at time `c t`) (default: `None`).
     pub contact_speed_factor: Option<f64>,
+    /// The hub, and with it the arms and the club, moves at this constant velocity in the
+    /// model's plane, m/s: every point at time `t` is the model's plus `v t` (default: `[0,
+    /// 0]`). A uniform motion changes no force or torque (the frame stays inertial), so the
+    /// model's loads at impact stay the truth; its speeds and path radius are the moving
+    /// hub's, not the lab's.
+    pub hub_velocity_m_s: [f64; 2],
 }
 
 impl Default for SyntheticSwing {
@@ -149,6 +198,8 @@ impl Default for SyntheticSwing {
             embedding: Embedding::tilted_lab(),
             hub: SyntheticHub::PerFrame,
             contact_speed_factor: None,
+            hands_noise_m: None,
+            hub_velocity_m_s: [0.0, 0.0],
         }
     }
 }
@@ -175,7 +226,49 @@ pub struct SyntheticRecording {
     pub samples: Vec<Sample>,
 }
 
+/// A recording in the model's plane and axes (hub at impact at the origin, `y` along the
+/// head's velocity at impact), as [`crate::fit_pendulum`] takes it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InPlaneRecording {
+    /// Frame times, s.
+    pub t_s: Vec<f64>,
+    /// Grip per frame, m.
+    pub grip_m: Vec<[f64; 2]>,
+    /// Head per frame, m.
+    pub head_m: Vec<[f64; 2]>,
+    /// The impact frame.
+    pub impact_index: usize,
+}
+
+impl InPlaneRecording {
+    /// The recording as [`crate::fit_pendulum`] takes it.
+    pub fn motion(&self) -> InPlaneMotion<'_> {
+        InPlaneMotion {
+            t_s: &self.t_s,
+            grip_m: &self.grip_m,
+            head_m: &self.head_m,
+        }
+    }
+}
+
 impl SyntheticRecording {
+    /// The markers in the model's plane and axes: each point taken back through the
+    /// embedding (a lab point's component out of the plane, noise included, is dropped).
+    pub fn in_plane(&self, embedding: &Embedding) -> InPlaneRecording {
+        let back = |points: &[Option<Point>]| -> Vec<[f64; 2]> {
+            points
+                .iter()
+                .map(|p| p.map_or([f64::NAN; 2], |p| embedding.model_point(p)))
+                .collect()
+        };
+        InPlaneRecording {
+            t_s: self.t_s.clone(),
+            grip_m: back(&self.hands_m),
+            head_m: back(&self.head_m),
+            impact_index: self.impact_index,
+        }
+    }
+
     /// The recording as [`super::analyze`] takes it.
     pub fn recording(&self) -> Recording<'_> {
         Recording {
@@ -226,11 +319,34 @@ impl SyntheticSwing {
         }
     }
 
+    /// The paper's section VII swing with another `ξ`, `y / y_max` and speed, the rest
+    /// [`SyntheticSwing::default`].
+    ///
+    /// # Example
+    /// ```
+    /// use nearimpact_solver::recorded::testing::SyntheticSwing;
+    /// let rec = SyntheticSwing::swing(0.8, 0.2, 40.0).record()?;
+    /// assert!((rec.truth.club_speed_m_s - 40.0).abs() < 1e-12);
+    /// # Ok::<(), nearimpact_solver::SolverError>(())
+    /// ```
+    pub fn swing(xi: f64, y_frac: f64, club_speed_m_s: f64) -> SyntheticSwing {
+        SyntheticSwing {
+            swing: SwingParams {
+                xi,
+                position: LinePosition::Fraction(y_frac),
+                club_speed_m_s,
+                ..SwingParams::default()
+            },
+            ..SyntheticSwing::default()
+        }
+    }
+
     /// Makes the recording.
     ///
     /// # Errors
-    /// Those of [`crate::simulate()`]; [`SolverError::InvalidParameter`] on `noise_m` when
-    /// it is negative or not finite, and on `contact_speed_factor` outside `(0, 1]`.
+    /// Those of [`crate::simulate()`]; [`SolverError::InvalidParameter`] on `noise_m` or
+    /// `hands_noise_m` when it is negative or not finite, on `contact_speed_factor` outside
+    /// `(0, 1]`, and on `hub_velocity_m_s` when not finite.
     pub fn record(&self) -> Result<SyntheticRecording> {
         let swing = Swing::new(self.swing)?;
         let h = 1.0 / self.rate_hz;
@@ -248,11 +364,25 @@ impl SyntheticSwing {
                 },
             )
         };
-        let noise = Normal::new(0.0, self.noise_m).map_err(|_| SolverError::InvalidParameter {
-            field: "noise_m",
-            value: self.noise_m,
-            reason: "must be a finite number, 0 or more".into(),
-        })?;
+        let normal = |field: &'static str, sigma: f64| {
+            Normal::new(0.0, sigma)
+                .ok()
+                .filter(|_| sigma.is_finite())
+                .ok_or_else(|| SolverError::InvalidParameter {
+                    field,
+                    value: sigma,
+                    reason: "must be a finite number, 0 or more".into(),
+                })
+        };
+        let noise = normal("noise_m", self.noise_m)?;
+        let hands_noise = normal("hands_noise_m", self.hands_noise_m.unwrap_or(self.noise_m))?;
+        if let Some(v) = self.hub_velocity_m_s.iter().find(|v| !v.is_finite()) {
+            return Err(SolverError::InvalidParameter {
+                field: "hub_velocity_m_s",
+                value: *v,
+                reason: "must be finite".into(),
+            });
+        }
         // A window of at least the 4 samples the simulation needs, cut back afterwards.
         let sim = run(-self.before_s, self.after_s.max(4.0 * h), h)?;
         let mut samples: Vec<Sample> = sim
@@ -283,9 +413,10 @@ impl SyntheticSwing {
         }
         let impact_index = samples.iter().position(|s| s.t_s == 0.0).unwrap_or(0);
         let mut rng = StdRng::seed_from_u64(self.seed);
-        let mut jitter = |p: [f64; 2]| -> Point {
-            let placed = self.embedding.place(p);
-            if self.noise_m == 0.0 {
+        let mut jitter = |p: [f64; 2], t: f64, noise: &Normal<f64>| -> Point {
+            let [vx, vy] = self.hub_velocity_m_s;
+            let placed = self.embedding.place([p[0] + vx * t, p[1] + vy * t]);
+            if noise.std_dev() == 0.0 {
                 return placed;
             }
             match placed {
@@ -297,10 +428,14 @@ impl SyntheticSwing {
         let mut head_m = Vec::with_capacity(samples.len());
         let mut hub = Vec::with_capacity(samples.len());
         for s in &samples {
-            hands_m.push(Some(jitter([s.hands_x_m, s.hands_y_m])));
-            head_m.push(Some(jitter([s.head_x_m, s.head_y_m])));
+            hands_m.push(Some(jitter(
+                [s.hands_x_m, s.hands_y_m],
+                s.t_s,
+                &hands_noise,
+            )));
+            head_m.push(Some(jitter([s.head_x_m, s.head_y_m], s.t_s, &noise)));
             if self.hub == SyntheticHub::PerFrame {
-                hub.push(Some(jitter([0.0, 0.0])));
+                hub.push(Some(jitter([0.0, 0.0], s.t_s, &noise)));
             }
         }
         Ok(SyntheticRecording {
@@ -315,4 +450,28 @@ impl SyntheticSwing {
             samples,
         })
     }
+}
+
+/// `|estimate / truth − 1|`.
+pub fn relative_error(estimate: f64, truth: f64) -> f64 {
+    (estimate / truth - 1.0).abs()
+}
+
+/// The `q`-quantile (0 to 1) of `values` by the nearest rank (the median of 20 is the 10th
+/// smallest); NaN for no values.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::recorded::testing::quantile;
+/// assert_eq!(quantile(&[3.0, 1.0, 2.0, 4.0], 0.5), 2.0);
+/// assert_eq!(quantile(&[3.0, 1.0, 2.0, 4.0], 0.9), 4.0);
+/// ```
+pub fn quantile(values: &[f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[rank - 1]
 }

@@ -168,7 +168,8 @@ fn check_options(opts: &InverseOptions) -> Result<(), RecordingError> {
             "must be a number greater than 0",
         );
     }
-    opts.estimator.check()
+    opts.estimator.check()?;
+    opts.pendulum.check()
 }
 
 /// The frame times and the mean interval.
