@@ -25,7 +25,7 @@
 //!    [`PendulumEstimator`] — the constant-couple pendulum fitted to the frames within 30 ms
 //!    of impact — when the recording has a hub, and the model-free [`LocalPolynomial`]
 //!    without one (the pendulum needs the hub as its pivot). Where the pendulum cannot be
-//!    used (the hub moves too fast, the fit does not converge, too few frames), the default
+//!    used (the hub accelerates too fast, the fit does not converge, too few frames), the default
 //!    falls back to the local polynomial and [`Provenance::fallback`] says why.
 //! 9. **Identification** ([`identify`], with a hub): `R1`, `R2`, `x_L`, `δ`, `y`, `ξ`, the
 //!    model's [`crate::ImpactState`] for them and the agreement (`E` of §6).
@@ -101,7 +101,7 @@ pub use input::{
     DEFAULT_MAX_FRAMES, DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
 };
 pub use pendulum::{
-    hub_motion, HubMotion, PendulumEstimate, PendulumEstimator, DEFAULT_MAX_HUB_SPEED_M_S,
+    hub_motion, HubMotion, PendulumEstimate, PendulumEstimator, DEFAULT_MAX_HUB_ACCELERATION_M_S2,
 };
 pub use plane::{Axes, PlaneFit};
 pub use smooth::{CutoffSource, FilterReport};
@@ -289,8 +289,10 @@ pub struct Analysis {
     /// With a hub: the model's inputs, its state and the agreement.
     pub identification: Option<Identification>,
     /// Where the pendulum fit gave the values at impact: the whole fit (model-based), in the
-    /// model's axes of [`Analysis::axes`] — `Kθ`, the arm's inertia `I1`, `θ`, `θ̇`, `θ̈`, the
-    /// club's couple `Tα − Mα` beside the model's `Kα`, the residuals, with standard errors.
+    /// model's axes of [`Analysis::axes`] moving with the hub's uniform motion
+    /// ([`HubMotion::velocity_m_s`]; velocities, speeds and the path radius are about the
+    /// hub) — `Kθ`, the arm's inertia `I1`, `θ`, `θ̇`, `θ̈`, the club's couple `Tα − Mα`
+    /// beside the model's `Kα`, the residuals, with standard errors.
     pub pendulum: Option<PendulumFit>,
     /// With a hub: how it moved over the pendulum's window around impact (model-free; a
     /// fixed hub does not move).

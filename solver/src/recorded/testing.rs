@@ -177,12 +177,18 @@ pub struct SyntheticSwing {
     /// A ball contact at impact: after `t = 0` the motion runs at this fraction of its speed
     /// (the model's motion at time `c t`) (default: `None`).
     pub contact_speed_factor: Option<f64>,
-    /// The hub, and with it the arms and the club, moves at this constant velocity in the
-    /// model's plane, m/s: every point at time `t` is the model's plus `v t` (default: `[0,
-    /// 0]`). A uniform motion changes no force or torque (the frame stays inertial), so the
-    /// model's loads at impact stay the truth; its speeds and path radius are the moving
-    /// hub's, not the lab's.
+    /// The hub, and with it the arms and the club, moves at this velocity at impact in the
+    /// model's plane, m/s (default: `[0, 0]`): every point at time `t` is the model's plus
+    /// `v t + ½ a t²` (with [`Self::hub_acceleration_m_s2`]). A uniform motion changes no
+    /// force or torque (the frame stays inertial), so the model's loads stay the truth; the
+    /// truth's speeds, angles and path radius are those about the moving hub, not the lab's.
     pub hub_velocity_m_s: [f64; 2],
+    /// The hub's constant acceleration in the model's plane, m/s² (default: `[0, 0]`). The
+    /// motion about the hub stays the model's, so the lab's loads differ from the model's by
+    /// the club's share of the hub's acceleration, and the truth's loads are the lab's: `F`
+    /// plus `M2 a`, `Mα` plus its moment `−⟨R2⟩ u × M2 a`, `Kα` minus that moment (`Tα` is
+    /// unchanged; model.md §8). The [`SyntheticRecording::samples`] stay the model's.
+    pub hub_acceleration_m_s2: [f64; 2],
 }
 
 impl Default for SyntheticSwing {
@@ -200,6 +206,7 @@ impl Default for SyntheticSwing {
             contact_speed_factor: None,
             hands_noise_m: None,
             hub_velocity_m_s: [0.0, 0.0],
+            hub_acceleration_m_s2: [0.0, 0.0],
         }
     }
 }
@@ -346,7 +353,7 @@ impl SyntheticSwing {
     /// # Errors
     /// Those of [`crate::simulate()`]; [`SolverError::InvalidParameter`] on `noise_m` or
     /// `hands_noise_m` when it is negative or not finite, on `contact_speed_factor` outside
-    /// `(0, 1]`, and on `hub_velocity_m_s` when not finite.
+    /// `(0, 1]`, and on `hub_velocity_m_s` or `hub_acceleration_m_s2` when not finite.
     pub fn record(&self) -> Result<SyntheticRecording> {
         let swing = Swing::new(self.swing)?;
         let h = 1.0 / self.rate_hz;
@@ -376,12 +383,17 @@ impl SyntheticSwing {
         };
         let noise = normal("noise_m", self.noise_m)?;
         let hands_noise = normal("hands_noise_m", self.hands_noise_m.unwrap_or(self.noise_m))?;
-        if let Some(v) = self.hub_velocity_m_s.iter().find(|v| !v.is_finite()) {
-            return Err(SolverError::InvalidParameter {
-                field: "hub_velocity_m_s",
-                value: *v,
-                reason: "must be finite".into(),
-            });
+        for (field, v) in [
+            ("hub_velocity_m_s", self.hub_velocity_m_s),
+            ("hub_acceleration_m_s2", self.hub_acceleration_m_s2),
+        ] {
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(SolverError::InvalidParameter {
+                    field,
+                    value: *x,
+                    reason: "must be finite".into(),
+                });
+            }
         }
         // A window of at least the 4 samples the simulation needs, cut back afterwards.
         let sim = run(-self.before_s, self.after_s.max(4.0 * h), h)?;
@@ -414,8 +426,11 @@ impl SyntheticSwing {
         let impact_index = samples.iter().position(|s| s.t_s == 0.0).unwrap_or(0);
         let mut rng = StdRng::seed_from_u64(self.seed);
         let mut jitter = |p: [f64; 2], t: f64, noise: &Normal<f64>| -> Point {
-            let [vx, vy] = self.hub_velocity_m_s;
-            let placed = self.embedding.place([p[0] + vx * t, p[1] + vy * t]);
+            let ([vx, vy], [ax, ay]) = (self.hub_velocity_m_s, self.hub_acceleration_m_s2);
+            let drift = |v: f64, a: f64| v * t + 0.5 * a * t * t;
+            let placed = self
+                .embedding
+                .place([p[0] + drift(vx, ax), p[1] + drift(vy, ay)]);
             if noise.std_dev() == 0.0 {
                 return placed;
             }
@@ -445,10 +460,28 @@ impl SyntheticSwing {
             hub_per_frame_m: (self.hub == SyntheticHub::PerFrame).then_some(hub),
             hub_fixed_m: (self.hub == SyntheticHub::Fixed)
                 .then(|| self.embedding.place([0.0, 0.0])),
-            truth: sim.impact,
+            truth: self.lab_truth(sim.impact),
             impact_index,
             samples,
         })
+    }
+
+    /// The model's impact state with the loads the lab sees under the hub's acceleration
+    /// (model.md §8: `F = M2 a_C`, `Mα = (G − C) × F`, `Kα = Tα − Mα`).
+    fn lab_truth(&self, mut s: ImpactState) -> ImpactState {
+        let [ax, ay] = self.hub_acceleration_m_s2;
+        let p = self.model.params();
+        let (fx, fy) = (p.club_mass_kg * ax, p.club_mass_kg * ay);
+        let (sin, cos) = s.phi_rad.sin_cos();
+        // G − C = −⟨R2⟩ u
+        let moment = -p.club_cm_distance_m * (cos * fy - sin * fx);
+        s.force_x_n += fx;
+        s.force_y_n += fy;
+        s.force_n = s.force_x_n.hypot(s.force_y_n);
+        s.moment_of_force_n_m += moment;
+        // Tα is unchanged, so Kα = Tα − Mα takes the opposite of the moment's change.
+        s.k_alpha_n_m -= moment;
+        s
     }
 }
 
