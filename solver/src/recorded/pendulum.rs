@@ -15,28 +15,29 @@
 //!
 //! ## A moving hub
 //!
-//! The model's hub is fixed. A recorded one (the mid-sternum) is not, and a fit that held it
-//! fixed would be biased: on the model's own motion drifting at 0.1 m/s across the target
-//! line, by 1.7–2 % in `Kα`, about 20 % per m/s (the accuracy study,
-//! `docs/recorded-accuracy.md`, "A moving hub"); a real sternum moves at about 1 m/s near
-//! impact. So the hub's track over the window is measured first ([`hub_motion`]: least-squares
-//! lines and quadratics in time through its in-plane points, model-free), and the fit is made
-//! in the frame that moves with the hub's **uniform** motion: every grip and head point less
-//! `v τ`, the line's velocity times the time from impact. That frame is inertial, so the
-//! model's equations hold in it unchanged (Galilean invariance: a uniform motion changes no
-//! force or torque); the hub's velocity is added back to the grip's at impact, and its
-//! covariance to the grip velocity's (the fit's own response to that error is left out: it
-//! is below a tenth of the standard errors at 0.2 mm). A fixed hub (one point) moves at 0.
+//! The model's hub is fixed; a recorded one (the mid-sternum) is not. A fit that held it
+//! fixed at its position at impact would be biased by about 20 % of `Kα` per m/s of hub
+//! speed across the target line (measured on the model's own motion drifting uniformly, 1000
+//! Hz, through or cut at impact, noise-free), and a real sternum moves at about 1 m/s near
+//! impact. So the hub's track over the window is measured first ([`hub_motion`]: a
+//! least-squares quadratic in time through each of its in-plane coordinates, model-free; a
+//! fixed hub does not move) and the pendulum is fitted to the motion **about the hub**: every
+//! grip and head point less the hub's fitted displacement since impact, `v τ + ½ a τ²`. The
+//! hub's velocity and acceleration at impact are added back to the grip's, and their
+//! covariance to the grip's (the fit's own response to their errors is left out; the study's
+//! coverage includes it). On the model's motion about a hub moving uniformly or accelerating
+//! up to 20 m/s² this gives back the loads exactly (`docs/recorded-accuracy.md`, "A moving
+//! hub"); 0.2 mm of noise on a hub tracked per frame costs a little over a fixed hub's.
 //!
-//! An **accelerating** hub has no such frame: about it the club feels a uniform field `−a`
-//! that the model (which has no gravity either) leaves out, and in the moving frame the
-//! positions keep `½ a τ²`. The estimator refuses a hub whose acceleration over the window
-//! exceeds [`PendulumEstimator::max_hub_acceleration_m_s2`] by more than two standard errors
-//! (an error naming `motion.hub_m`), and [`super::analyze`]'s default then falls back to the
-//! local polynomial and says why ([`super::EstimatorFallback`]). The default limit,
-//! [`DEFAULT_MAX_HUB_ACCELERATION_M_S2`], is where the study's `Kα` error reaches 1 % (the
-//! model's motion about a hub accelerating along the target line, 1000 Hz, cut at impact,
-//! noise-free).
+//! What the fit leaves out is dynamic: about an accelerating hub the arms and the club feel a
+//! uniform field `−a`, as they feel gravity, which the model (and so the fit) has neither of.
+//! The estimator therefore refuses a hub whose acceleration over the window exceeds
+//! [`PendulumEstimator::max_hub_acceleration_m_s2`] by more than two standard errors (an
+//! error naming `motion.hub_m`), by default one `g` ([`DEFAULT_MAX_HUB_ACCELERATION_M_S2`]):
+//! past it the field left out is larger than the gravity every recording already carries.
+//! [`super::analyze`]'s default then falls back to the local polynomial and says why
+//! ([`super::EstimatorFallback`]). How much a field of one `g` biases the fit is not
+//! measured here: the study's recordings are the model's motion, which has none.
 
 use crate::pendulum_fit::{
     fit_pendulum, InPlaneMotion, PendulumFit, PendulumOptions, DEFAULT_PENDULUM_WINDOW_S,
@@ -50,9 +51,9 @@ use super::estimate::COVARIANCE_ORDER;
 use super::estimate::{Basis, ClubEstimate, EstimatorInput, ImpactEstimator};
 use super::poly::PolyDesign;
 
-/// Default [`PendulumEstimator::max_hub_acceleration_m_s2`], m/s² (the accuracy study, "A
-/// moving hub").
-pub const DEFAULT_MAX_HUB_ACCELERATION_M_S2: f64 = 5.0;
+/// Default [`PendulumEstimator::max_hub_acceleration_m_s2`]: `9.81` m/s², one `g` (see the
+/// module documentation, "A moving hub").
+pub const DEFAULT_MAX_HUB_ACCELERATION_M_S2: f64 = 9.81;
 
 /// Relative slack on the window's ends, so that `0.03 / 0.001` frames count 30 (as the fit's).
 const WINDOW_SLACK: f64 = 1e-9;
@@ -86,26 +87,26 @@ impl Default for PendulumEstimator {
     }
 }
 
-/// How the hub moves over the pendulum's window, from least-squares polynomials in time
-/// through its in-plane points. Model-free.
+/// How the hub moves over the pendulum's window: a least-squares quadratic in time through
+/// each of its in-plane coordinates, at the impact frame. Model-free.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HubMotion {
     /// First frame of the window (an index into [`super::Analysis::frames`]).
     pub first_frame: usize,
     /// Last frame of the window.
     pub last_frame: usize,
-    /// The hub's uniform motion over the window, the slope of a straight line through its
-    /// points, m/s: what the pendulum fit's frame moves with.
+    /// The hub's velocity at impact, m/s.
     pub velocity_m_s: [f64; 2],
     /// Its magnitude, m/s.
     pub speed_m_s: f64,
-    /// One standard error of each velocity component, m/s, from the line's residuals.
+    /// One standard error of each velocity component, m/s, from the residuals.
     pub velocity_se_m_s: f64,
-    /// The hub's acceleration, the second derivative of a quadratic through its points, m/s².
+    /// The hub's acceleration, m/s².
     pub acceleration_m_s2: [f64; 2],
-    /// One standard error of each acceleration component, m/s², from the quadratic's
-    /// residuals.
+    /// One standard error of each acceleration component, m/s², from the residuals.
     pub acceleration_se_m_s2: f64,
+    /// The covariance of a velocity component with the same acceleration component, m²/s³.
+    pub velocity_acceleration_covariance: f64,
 }
 
 impl HubMotion {
@@ -123,6 +124,7 @@ impl HubMotion {
             velocity_se_m_s: 0.0,
             acceleration_m_s2: [0.0; 2],
             acceleration_se_m_s2: 0.0,
+            velocity_acceleration_covariance: 0.0,
         }
     }
 }
@@ -162,32 +164,28 @@ pub fn hub_motion(input: &EstimatorInput<'_>, window_s: f64) -> Option<HubMotion
     }
     let t0 = input.t_s[i0];
     let offsets: Vec<f64> = input.t_s[first..=last].iter().map(|t| t - t0).collect();
-    // The rate (line) or acceleration (quadratic) of both coordinates, and its standard
-    // error from the residuals of the two together.
-    let derivative = |degree: usize| -> Option<([f64; 2], f64)> {
-        let design = PolyDesign::new(&offsets, degree)?;
-        let mut value = [0.0; 2];
-        let mut residual_m2 = 0.0;
-        for (k, v) in value.iter_mut().enumerate() {
-            let y: Vec<f64> = hub[first..=last].iter().map(|p| p[k]).collect();
-            let (c, r) = design.fit(&y);
-            *v = design.derivatives_at_origin(&c)[degree];
-            residual_m2 += r.norm_squared();
-        }
-        let variance_m2 = residual_m2 / (2 * (frames - design.terms())) as f64;
-        let unit = design.derivative_covariance()[degree][degree];
-        Some((value, (variance_m2 * unit).sqrt()))
-    };
-    let (velocity_m_s, velocity_se_m_s) = derivative(1)?;
-    let (acceleration_m_s2, acceleration_se_m_s2) = derivative(2)?;
+    // A quadratic through each coordinate; the noise from the residuals of the two together.
+    let design = PolyDesign::new(&offsets, 2)?;
+    let mut d = [[0.0; 3]; 2];
+    let mut residual_m2 = 0.0;
+    for (k, dk) in d.iter_mut().enumerate() {
+        let y: Vec<f64> = hub[first..=last].iter().map(|p| p[k]).collect();
+        let (c, r) = design.fit(&y);
+        *dk = design.derivatives_at_origin(&c);
+        residual_m2 += r.norm_squared();
+    }
+    let variance_m2 = residual_m2 / (2 * (frames - design.terms())) as f64;
+    let unit = design.derivative_covariance();
+    let velocity_m_s = [d[0][1], d[1][1]];
     Some(HubMotion {
         first_frame: first,
         last_frame: last,
         velocity_m_s,
         speed_m_s: velocity_m_s[0].hypot(velocity_m_s[1]),
-        velocity_se_m_s,
-        acceleration_m_s2,
-        acceleration_se_m_s2,
+        velocity_se_m_s: (variance_m2 * unit[1][1]).sqrt(),
+        acceleration_m_s2: [d[0][2], d[1][2]],
+        acceleration_se_m_s2: (variance_m2 * unit[2][2]).sqrt(),
+        velocity_acceleration_covariance: variance_m2 * unit[1][2],
     })
 }
 
@@ -249,33 +247,36 @@ impl PendulumEstimator {
                 field: "motion.hub_m",
                 reason: format!(
                     "the hub accelerates at {a:.2} ± {:.2} m/s² over the {} ms around impact, \
-                     more than the {} m/s² the pendulum fit (whose hub moves uniformly) accepts",
+                     more than the {} m/s² the pendulum fit accepts (it leaves out the field \
+                     this puts on the arms and club about the hub)",
                     hub.acceleration_se_m_s2,
                     self.window_s * 1e3,
                     self.max_hub_acceleration_m_s2
                 ),
             });
         }
-        // The frame moving with the hub's uniform motion: each point less v τ.
+        // The motion about the hub: each point less the hub's fitted track since impact,
+        // v τ + ½ a τ².
         let n = input
             .t_s
             .len()
             .min(input.grip_m.len())
             .min(input.head_m.len());
         let t0 = input.t_s.get(input.impact_index).copied().unwrap_or(0.0);
-        let v = hub.velocity_m_s;
-        let moving = |points: &[[f64; 2]]| -> Vec<[f64; 2]> {
+        let (v, a) = (hub.velocity_m_s, hub.acceleration_m_s2);
+        let about_hub = |points: &[[f64; 2]]| -> Vec<[f64; 2]> {
             points[..n]
                 .iter()
                 .zip(input.t_s)
-                .map(|(p, t)| [p[0] - v[0] * (t - t0), p[1] - v[1] * (t - t0)])
+                .map(|(p, t)| {
+                    let tau = t - t0;
+                    let track = |k: usize| v[k] * tau + 0.5 * a[k] * tau * tau;
+                    [p[0] - track(0), p[1] - track(1)]
+                })
                 .collect()
         };
-        let (grip, head) = if v == [0.0, 0.0] {
-            (input.grip_m[..n].to_vec(), input.head_m[..n].to_vec())
-        } else {
-            (moving(input.grip_m), moving(input.head_m))
-        };
+        let grip = about_hub(input.grip_m);
+        let head = about_hub(input.head_m);
         let motion = InPlaneMotion {
             t_s: &input.t_s[..n],
             grip_m: &grip,
@@ -298,14 +299,28 @@ impl PendulumEstimator {
 }
 
 /// The fit's kinematics at impact and their covariance (already in [`COVARIANCE_ORDER`]),
-/// back in the analysis's axes: the hub's uniform velocity added to the grip's, and its
-/// variance to the grip velocity's.
+/// back in the analysis's axes: the hub's velocity and acceleration added to the grip's,
+/// and their covariance to the grip's.
 fn estimate_of(fit: &PendulumFit, hub: &HubMotion, impact_index: usize) -> ClubEstimate {
-    let v = hub.velocity_m_s;
+    let (v, a) = (hub.velocity_m_s, hub.acceleration_m_s2);
     let mut covariance = fit.kinematics_covariance;
-    // Ġx and Ġy, the second and fifth of the order.
-    for i in [1, 4] {
-        covariance[i][i] += hub.velocity_se_m_s.powi(2);
+    // (Ġx, G̈x) and (Ġy, G̈y): the second and third, and the fifth and sixth of the order.
+    let hub_block = [
+        [
+            hub.velocity_se_m_s.powi(2),
+            hub.velocity_acceleration_covariance,
+        ],
+        [
+            hub.velocity_acceleration_covariance,
+            hub.acceleration_se_m_s2.powi(2),
+        ],
+    ];
+    for start in [1, 4] {
+        for (i, row) in hub_block.iter().enumerate() {
+            for (j, c) in row.iter().enumerate() {
+                covariance[start + i][start + j] += c;
+            }
+        }
     }
     ClubEstimate {
         kinematics: ClubKinematics {
@@ -314,7 +329,10 @@ fn estimate_of(fit: &PendulumFit, hub: &HubMotion, impact_index: usize) -> ClubE
                 fit.grip_velocity_m_s[0] + v[0],
                 fit.grip_velocity_m_s[1] + v[1],
             ],
-            grip_acceleration_m_s2: fit.grip_acceleration_m_s2,
+            grip_acceleration_m_s2: [
+                fit.grip_acceleration_m_s2[0] + a[0],
+                fit.grip_acceleration_m_s2[1] + a[1],
+            ],
             phi_rad: fit.phi_rad,
             phi_dot_rad_s: fit.phi_dot_rad_s,
             phi_ddot_rad_s2: fit.phi_ddot_rad_s2,
