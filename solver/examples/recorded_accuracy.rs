@@ -1,26 +1,29 @@
-//! The accuracy study of the recorded-motion analysis (model.md §8): how well `|F|`, `Mα`
-//! and `Kα` at impact come back from recordings of the model's own motion, against frame
-//! rate, marker noise and filter cutoff, through impact and cut at impact, for each method of
-//! reading them off; printed as Markdown (the tables of `docs/recorded-accuracy.md`).
+//! The accuracy study of the values at impact from recorded motion (model.md §8), printed
+//! as Markdown: the tables of `docs/recorded-accuracy.md`.
 //!
 //! ```sh
-//! cargo run --release -p nearimpact-solver --example recorded_accuracy > docs/recorded-accuracy.md
+//! cargo run --release -p nearimpact-solver --example recorded_accuracy [-- RECORDINGS]
 //! ```
 //!
-//! A method is anything that turns a recording into the three values (and, if it can, their
-//! standard errors): every [`ImpactEstimator`] is one through [`Method::estimator`], so a
-//! new estimator is one more line in `methods()`.
+//! How well `|F|`, `Mα` and `Kα` at impact come back from recordings of the model's own
+//! motion (`recorded::testing`), against frame rate, marker noise, filter cutoff, the
+//! estimator's window and the hub's motion, through impact and cut at impact, for the three
+//! ways of reading them off: the pendulum fit (the default with a hub), the local polynomial
+//! (the default without one) and plain filtered central differences. `RECORDINGS` (default
+//! 200) noisy recordings per row, seeds 0, 1, …
 
-use nearimpact_solver::recorded::testing::{Capture, SyntheticRecording, SyntheticSwing};
+use nearimpact_solver::recorded::testing::{quantile, Capture, SyntheticRecording, SyntheticSwing};
 use nearimpact_solver::recorded::{
-    analyze, analyze_with, FilterChoice, ImpactEstimator, InverseOptions, LocalPolynomial,
+    analyze, analyze_with, ClubEstimate, EstimatorChoice, EstimatorInput, FilterChoice,
+    ImpactEstimator, InverseOptions, LocalPolynomial, PendulumEstimator, RecordingError,
 };
-use nearimpact_solver::{LinePosition, SwingParams};
+use nearimpact_solver::recorded::{testing::SyntheticHub, Basis};
+use nearimpact_solver::{ImpactState, LinePosition, Model, ModelParams, SwingParams};
 
-/// Recordings per noisy row (seeds 0, 1, …).
-const RECORDINGS: u64 = 20;
 const RATES_HZ: [f64; 3] = [500.0, 1000.0, 2000.0];
 const NOISE_M: [f64; 4] = [0.0, 1e-4, 2e-4, 5e-4];
+/// Through impact (50 ms after it) and cut at impact.
+const WINDOWS: [(&str, f64); 2] = [("through impact", 0.05), ("cut at impact", 0.0)];
 
 /// The values at impact a method reads off one recording.
 #[derive(Debug, Clone, Copy)]
@@ -29,98 +32,143 @@ struct Reading {
     values: [f64; 3],
     /// Their standard errors, where the method gives them.
     se: Option<[f64; 3]>,
+    /// Whether the default estimator fell back to the local polynomial.
+    fell_back: bool,
 }
 
 /// Reads the values at impact off one recording, or `None` where the analysis fails.
-type Reader = Box<dyn Fn(&SyntheticRecording, &InverseOptions) -> Option<Reading>>;
+type Reader = Box<dyn Fn(&SyntheticRecording) -> Option<Reading>>;
 
 /// A way of reading the values at impact off a recording.
 struct Method {
-    name: String,
     read: Reader,
 }
 
+/// The options every method starts from: the impact given at `t = 0`.
+fn at_zero() -> InverseOptions {
+    InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    }
+}
+
+fn reading(a: &nearimpact_solver::recorded::Analysis) -> Reading {
+    let (i, u) = (a.impact, a.impact.uncertainty);
+    Reading {
+        values: [i.force_n, i.moment_of_force_n_m, i.k_alpha_n_m],
+        se: Some([u.force_n, u.moment_of_force_n_m, u.k_alpha_n_m]),
+        fell_back: a.provenance.fallback.is_some(),
+    }
+}
+
 impl Method {
-    /// The values at impact of [`analyze_with`] this estimator.
-    fn estimator(name: &str, estimator: impl ImpactEstimator + 'static) -> Method {
+    /// The values at impact of [`analyze`] with these options.
+    fn analysis(opts: InverseOptions) -> Method {
         Method {
-            name: name.into(),
-            read: Box::new(move |rec, opts| {
-                let a = analyze_with(&rec.recording(), opts, &estimator).ok()?;
-                let (i, u) = (a.impact, a.impact.uncertainty);
-                Some(Reading {
-                    values: [i.force_n, i.moment_of_force_n_m, i.k_alpha_n_m],
-                    se: Some([u.force_n, u.moment_of_force_n_m, u.k_alpha_n_m]),
-                })
+            read: Box::new(move |rec| Some(reading(&analyze(&rec.recording(), &opts).ok()?))),
+        }
+    }
+
+    /// The values at impact of [`analyze_with`] this estimator.
+    fn estimator(opts: InverseOptions, estimator: impl ImpactEstimator + 'static) -> Method {
+        Method {
+            read: Box::new(move |rec| {
+                Some(reading(
+                    &analyze_with(&rec.recording(), &opts, &estimator).ok()?,
+                ))
             }),
         }
     }
 
     /// The per-frame values at the impact frame: the paths filtered, then central differences
     /// (one-sided second-order ones at the last frame of a recording cut at impact).
-    fn filtered_differences(name: &str, filter: FilterChoice) -> Method {
+    fn filtered_differences(filter: FilterChoice) -> Method {
         Method {
-            name: name.into(),
-            read: Box::new(move |rec, opts| {
-                let opts = InverseOptions { filter, ..*opts };
+            read: Box::new(move |rec| {
+                let opts = InverseOptions {
+                    filter,
+                    impact_estimator: EstimatorChoice::LocalPolynomial,
+                    ..at_zero()
+                };
                 let a = analyze(&rec.recording(), &opts).ok()?;
                 let f = a.frames.iter().find(|f| f.frame == a.impact.frame)?;
                 Some(Reading {
                     values: [f.force_n, f.moment_of_force_n_m, f.k_alpha_n_m],
                     se: None,
+                    fell_back: false,
                 })
             }),
         }
     }
 }
 
-/// The methods compared in the main table.
-fn methods() -> Vec<Method> {
-    vec![
-        Method::estimator("local polynomial (default)", LocalPolynomial::default()),
-        Method::filtered_differences("filtered differences (auto cutoff)", FilterChoice::Auto),
-    ]
+/// The pendulum fit (the default with a hub).
+fn pendulum() -> Method {
+    Method::analysis(at_zero())
+}
+
+/// The local polynomial (the default without a hub), on the same recordings.
+fn polynomial() -> Method {
+    Method::analysis(InverseOptions {
+        impact_estimator: EstimatorChoice::LocalPolynomial,
+        ..at_zero()
+    })
+}
+
+/// The pendulum fit with the hub held fixed at its position at impact: what the estimator
+/// would do without measuring the hub's motion.
+struct HubHeldFixed(PendulumEstimator);
+
+impl ImpactEstimator for HubHeldFixed {
+    fn name(&self) -> &'static str {
+        "pendulum_fit_hub_held_fixed"
+    }
+    fn basis(&self) -> Basis {
+        Basis::ModelBased
+    }
+    fn estimate(&self, input: &EstimatorInput<'_>) -> Result<ClubEstimate, RecordingError> {
+        let origin = vec![[0.0, 0.0]; input.t_s.len()];
+        self.0.estimate(&EstimatorInput {
+            hub_m: Some(&origin),
+            ..*input
+        })
+    }
 }
 
 /// Median and 90th percentile of the fractional errors, and the 2-SE coverage, of one
 /// method over one row's recordings.
 #[derive(Debug, Clone, Copy, Default)]
 struct Summary {
+    /// `|F|`, `Mα`, `Kα`.
     median: [f64; 3],
     p90: [f64; 3],
     coverage: Option<[f64; 3]>,
     failed: usize,
+    fell_back: usize,
 }
 
-impl Summary {
-    /// The median errors of Kα, Mα and F, `"Kα / Mα / F %"`.
-    fn medians(&self) -> String {
-        format!(
-            "{} / {} / {} %",
-            pct(self.median[2]),
-            pct(self.median[1]),
-            pct(self.median[0])
-        )
-    }
+/// The truth a recording is held to: the model's `|F|`, `Mα` and the couple inverse dynamics
+/// measures, `Tα − Mα` (the model's `Kα` unless the squaring inertia `Is` is set).
+fn truth(t: &ImpactState) -> [f64; 3] {
+    [
+        t.force_n,
+        t.moment_of_force_n_m,
+        t.club_torque_n_m - t.moment_of_force_n_m,
+    ]
 }
 
-fn quantile(v: &mut [f64], q: f64) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[((v.len() as f64 * q).ceil() as usize).clamp(1, v.len()) - 1]
-}
-
-fn summarise(method: &Method, recordings: &[SyntheticRecording], opts: &InverseOptions) -> Summary {
+fn summarise(method: &Method, recordings: &[SyntheticRecording]) -> Summary {
     let mut errors: [Vec<f64>; 3] = Default::default();
     let mut covered = [0usize; 3];
+    let mut s = Summary::default();
     let mut with_se = 0;
-    let mut failed = 0;
     for rec in recordings {
-        let Some(r) = (method.read)(rec, opts) else {
-            failed += 1;
+        let Some(r) = (method.read)(rec) else {
+            s.failed += 1;
             continue;
         };
-        let t = rec.truth;
-        let truth = [t.force_n, t.moment_of_force_n_m, t.k_alpha_n_m];
+        s.fell_back += usize::from(r.fell_back);
+        let truth = truth(&rec.truth);
         for i in 0..3 {
             errors[i].push((r.values[i] / truth[i] - 1.0).abs());
         }
@@ -131,162 +179,193 @@ fn summarise(method: &Method, recordings: &[SyntheticRecording], opts: &InverseO
             }
         }
     }
-    if errors[0].is_empty() {
-        return Summary {
-            failed,
-            ..Summary::default()
-        };
-    }
-    let mut s = Summary {
-        failed,
-        ..Summary::default()
-    };
-    for (i, e) in errors.iter_mut().enumerate() {
+    for (i, e) in errors.iter().enumerate() {
         s.median[i] = quantile(e, 0.5);
         s.p90[i] = quantile(e, 0.9);
     }
-    if with_se > 0 {
+    if with_se > 0 && recordings.len() > 1 {
         s.coverage = Some(covered.map(|c| c as f64 / with_se as f64));
     }
     s
 }
 
+/// An error in %, with two significant decimals below 0.1 %.
 fn pct(x: f64) -> String {
-    if x >= 0.1 {
+    if x.is_nan() {
+        "—".into()
+    } else if x >= 0.001 {
         format!("{:.1}", 100.0 * x)
     } else {
         format!("{:.2}", 100.0 * x)
     }
 }
 
-/// The recordings of one row: the paper's swing, 100 ms before impact and 50 ms after it (or
-/// none), `RECORDINGS` seeds when noisy.
-fn recordings(rate_hz: f64, after_s: f64, noise_m: f64) -> Vec<SyntheticRecording> {
-    let seeds = if noise_m == 0.0 { 1 } else { RECORDINGS };
+impl Summary {
+    /// `Kα (p90) / Mα / F`, medians in %, and what failed or fell back.
+    fn errors(&self) -> String {
+        let mut cell = format!(
+            "{} ({}) / {} / {}",
+            pct(self.median[2]),
+            pct(self.p90[2]),
+            pct(self.median[1]),
+            pct(self.median[0])
+        );
+        if self.failed > 0 {
+            cell += &format!(" ({} failed)", self.failed);
+        }
+        if self.fell_back > 0 {
+            cell += &format!(" ({} fell back)", self.fell_back);
+        }
+        cell
+    }
+
+    /// `Kα / Mα / F` medians in %.
+    fn medians(&self) -> String {
+        format!(
+            "{} / {} / {}",
+            pct(self.median[2]),
+            pct(self.median[1]),
+            pct(self.median[0])
+        )
+    }
+
+    /// The 2-SE coverage of `Kα / Mα / F`, in %.
+    fn coverage(&self) -> String {
+        match self.coverage {
+            Some(c) => format!(
+                "{:.0} / {:.0} / {:.0}",
+                100.0 * c[2],
+                100.0 * c[1],
+                100.0 * c[0]
+            ),
+            None => "—".into(),
+        }
+    }
+
+    /// The medians and, with noise, the coverage of `Kα`.
+    fn medians_and_couple_coverage(&self) -> String {
+        match self.coverage {
+            Some(c) => format!("{}, {:.0} %", self.medians(), 100.0 * c[2]),
+            None => self.medians(),
+        }
+    }
+}
+
+/// The recordings of one row: `swing` at `noise_m`, `n` seeds when noisy, one otherwise.
+fn recordings(swing: SyntheticSwing, noise_m: f64, n: u64) -> Vec<SyntheticRecording> {
+    let seeds = if noise_m == 0.0 { 1 } else { n };
     (0..seeds)
         .map(|seed| {
-            let capture = Capture {
-                rate_hz,
-                after_s,
+            SyntheticSwing {
                 noise_m,
                 seed,
-            };
-            SyntheticSwing::study(capture)
-                .record()
-                .expect("the paper's swing simulates")
+                ..swing
+            }
+            .record()
+            .expect("the model's swing simulates")
         })
         .collect()
 }
 
-const WINDOWS: [(&str, f64); 2] = [("through impact", 0.05), ("cut at impact", 0.0)];
+/// The study's recording: the paper's swing in the tilted lab with a hub per frame, 100 ms
+/// before impact and `after_s` after it.
+fn study(rate_hz: f64, after_s: f64) -> SyntheticSwing {
+    SyntheticSwing::study(Capture {
+        rate_hz,
+        after_s,
+        noise_m: 0.0,
+        seed: 0,
+    })
+}
 
-fn main() {
-    let opts = InverseOptions {
-        impact_t_s: Some(0.0),
-        ..InverseOptions::default()
-    };
-    let methods = methods();
+fn table_header(columns: &[&str]) {
+    println!("| {} |", columns.join(" | "));
+    println!("|{}", "---|".repeat(columns.len()));
+}
 
-    println!("# Accuracy of the values at impact from recorded motion\n");
+fn rate_and_noise(n: u64) {
+    println!("## Frame rate and noise\n");
     println!(
-        "Recordings of the model's own motion (the paper's section VII swing: 100 mph, ξ = 1, \
-         y = 0.5 y_max; the solver's constant-couple simulation), 100 ms before impact and \
-         50 ms after it (*through impact*) or none (*cut at impact*), embedded in a swing \
-         plane tilted 55° in the lab with the hub 1.5 m from the origin, with Gaussian noise \
-         of the stated RMS on every coordinate of the grip, head and hub markers. The impact \
-         time is given (t = 0). Errors are `|measured / model − 1|` of `|F|`, `Mα`, `Kα` \
-         against the model's impact state (model.md §2–4): the median and 90th percentile \
-         over {RECORDINGS} recordings (1 when noise-free); *2 SE* is the share of recordings \
-         whose truth lies within two of the method's standard errors.\n"
+        "Each cell: median error of Kα (its 90th percentile) / Mα / F, in %; *2 SE*: the share \
+         of noisy recordings whose truth lies within two standard errors, Kα / Mα / F, in %. \
+         *pendulum fit*: the default with a hub (`PendulumEstimator`, 30 ms either side of \
+         impact the recording has). *local polynomial*: the default without a hub \
+         (`LocalPolynomial::default()`, degree 6, its span chosen from the data up to 30 ms \
+         either side or 100 ms before a cut). *filtered differences*: the per-frame values at \
+         the impact frame, zero-lag Butterworth with the automatic cutoff and central \
+         differences (one-sided at the end of a cut recording), the textbook method; it gives \
+         no standard error.\n"
     );
-    println!(
-        "Printed by `cargo run --release -p nearimpact-solver --example recorded_accuracy`.\n"
-    );
-
-    println!("## Methods against frame rate and noise\n");
-    println!(
-        "*local polynomial (default)*: `LocalPolynomial::default()`, the model-free estimator \
-         of `POST /inverse` (degree 6, span chosen from the data up to 30 ms either side, or \
-         100 ms before a cut; unfiltered paths). *filtered differences*: the per-frame values \
-         at the impact frame — zero-lag Butterworth with the automatic cutoff, then central \
-         differences (one-sided at the end of a cut recording), the textbook method.\n"
-    );
+    let methods = [
+        pendulum(),
+        polynomial(),
+        Method::filtered_differences(FilterChoice::Auto),
+    ];
     for (label, after) in WINDOWS {
         println!("### {label}\n");
-        print!("| rate | noise |");
-        for m in &methods {
-            print!(" {}: Kα median / p90 | Mα | F | 2 SE (F, Mα, Kα) |", m.name);
-        }
-        println!();
-        print!("|---|---|");
-        for _ in &methods {
-            print!("---|---|---|---|");
-        }
-        println!();
+        table_header(&[
+            "rate",
+            "noise",
+            "pendulum fit",
+            "2 SE",
+            "local polynomial",
+            "2 SE",
+            "filtered differences",
+        ]);
         for rate in RATES_HZ {
             for noise in NOISE_M {
-                let recs = recordings(rate, after, noise);
-                print!("| {rate:.0} Hz | {:.1} mm |", noise * 1e3);
-                for m in &methods {
-                    let s = summarise(m, &recs, &opts);
-                    let coverage = match (noise > 0.0, s.coverage) {
-                        (true, Some(c)) => c.map(|v| format!("{:.0} %", 100.0 * v)).join(", "),
-                        (false, Some(_)) => "—".into(),
-                        (_, None) => "no SE".into(),
-                    };
-                    let failed = if s.failed > 0 {
-                        format!(" ({} failed)", s.failed)
-                    } else {
-                        String::new()
-                    };
-                    print!(
-                        " {} / {} % | {} % | {} % | {coverage}{failed} |",
-                        pct(s.median[2]),
-                        pct(s.p90[2]),
-                        pct(s.median[1]),
-                        pct(s.median[0])
-                    );
-                }
-                println!();
+                let recs = recordings(study(rate, after), noise, n);
+                let s: Vec<Summary> = methods.iter().map(|m| summarise(m, &recs)).collect();
+                println!(
+                    "| {rate:.0} Hz | {:.1} mm | {} | {} | {} | {} | {} |",
+                    noise * 1e3,
+                    s[0].errors(),
+                    s[0].coverage(),
+                    s[1].errors(),
+                    s[1].coverage(),
+                    s[2].errors()
+                );
             }
         }
         println!();
     }
+}
 
+fn cutoff(n: u64) {
     println!("## Filtered differences against the cutoff\n");
     println!(
         "The textbook method at 1000 Hz with fixed cutoffs (of the two-pass filter) and the \
-         automatic one (residual analysis; the median cutoff it chose is given). Median \
-         errors of Kα / Mα / F. The local polynomial does not filter and does not depend on \
-         the cutoff.\n"
+         automatic one (residual analysis; the median cutoff it chose in brackets). Median \
+         errors of Kα / Mα / F, in %. The estimators at impact read the unfiltered paths: the \
+         cutoff changes only the per-frame values.\n"
     );
-    let cutoffs: [(String, FilterChoice); 6] = [
-        ("auto".into(), FilterChoice::Auto),
-        ("20 Hz".into(), FilterChoice::CutoffHz(20.0)),
-        ("40 Hz".into(), FilterChoice::CutoffHz(40.0)),
-        ("80 Hz".into(), FilterChoice::CutoffHz(80.0)),
-        ("160 Hz".into(), FilterChoice::CutoffHz(160.0)),
-        ("none".into(), FilterChoice::None),
+    let cutoffs: [(&str, FilterChoice); 6] = [
+        ("auto", FilterChoice::Auto),
+        ("20 Hz", FilterChoice::CutoffHz(20.0)),
+        ("40 Hz", FilterChoice::CutoffHz(40.0)),
+        ("80 Hz", FilterChoice::CutoffHz(80.0)),
+        ("160 Hz", FilterChoice::CutoffHz(160.0)),
+        ("none", FilterChoice::None),
     ];
-    print!("| window | noise |");
-    for (name, _) in &cutoffs {
-        print!(" {name} |");
-    }
-    println!();
-    println!("|---|---|{}", "---|".repeat(cutoffs.len()));
+    let mut columns = vec!["window", "noise"];
+    columns.extend(cutoffs.iter().map(|(name, _)| *name));
+    table_header(&columns);
     for (label, after) in WINDOWS {
         for noise in [0.0, 2e-4] {
-            let recs = recordings(1000.0, after, noise);
+            let recs = recordings(study(1000.0, after), noise, n);
             print!("| {label} | {:.1} mm |", noise * 1e3);
-            for (name, filter) in &cutoffs {
-                let m = Method::filtered_differences(name, *filter);
-                let s = summarise(&m, &recs, &opts);
-                let chosen = if matches!(filter, FilterChoice::Auto) {
-                    let mut f: Vec<f64> = recs
+            for (_, filter) in cutoffs {
+                let s = summarise(&Method::filtered_differences(filter), &recs);
+                let chosen = if filter == FilterChoice::Auto {
+                    let opts = InverseOptions {
+                        impact_estimator: EstimatorChoice::LocalPolynomial,
+                        ..at_zero()
+                    };
+                    let f: Vec<f64> = recs
                         .iter()
                         .filter_map(|r| analyze(&r.recording(), &opts).ok()?.filter.cutoff_hz)
                         .collect();
-                    format!(" ({:.0} Hz)", quantile(&mut f, 0.5))
+                    format!(" ({:.0} Hz)", quantile(&f, 0.5))
                 } else {
                     String::new()
                 };
@@ -296,108 +375,336 @@ fn main() {
         }
     }
     println!();
+}
 
-    println!("## The local polynomial's degree and span\n");
-    println!(
-        "At 1000 Hz, median errors of Kα / Mα / F and the 2-SE coverage of Kα, for fixed \
-         spans (either side of impact through it; before it when cut) and for the adaptive \
-         choice up to the longest span. Noise-free, the error is the polynomial's bias; with \
-         noise, bias and variance trade.\n"
-    );
-    println!("| estimator | through, 0 mm | through, 0.2 mm | cut, 0 mm | cut, 0.2 mm |");
-    println!("|---|---|---|---|---|");
-    let mut variants: Vec<(String, LocalPolynomial)> = Vec::new();
-    for degree in [4, 6] {
-        for (two, one) in [(0.01, 0.02), (0.02, 0.05), (0.04, 0.1)] {
-            variants.push((
-                format!(
-                    "degree {degree}, fixed {:.0} / {:.0} ms",
-                    two * 1e3,
-                    one * 1e3
-                ),
-                LocalPolynomial {
-                    degree,
-                    one_sided_degree: degree,
-                    span_s: two,
-                    one_sided_span_s: one,
-                    adaptive: false,
-                    ..LocalPolynomial::default()
-                },
-            ));
-        }
-        variants.push((
-            format!("degree {degree}, adaptive up to 30 / 100 ms"),
-            LocalPolynomial {
-                degree,
-                one_sided_degree: degree,
-                ..LocalPolynomial::default()
-            },
-        ));
-    }
-    for (name, estimator) in variants {
-        let m = Method::estimator(&name, estimator);
+/// A table of `(name, method)` rows against the four captures at 1000 Hz: through and cut,
+/// noise-free and 0.2 mm; cells are medians of Kα / Mα / F and, with noise, Kα's coverage.
+fn four_captures(rows: Vec<(String, SyntheticSwing, Method)>, n: u64) {
+    table_header(&[
+        "",
+        "through, 0 mm",
+        "through, 0.2 mm",
+        "cut, 0 mm",
+        "cut, 0.2 mm",
+    ]);
+    for (name, swing, method) in rows {
         print!("| {name} |");
         for (_, after) in WINDOWS {
             for noise in [0.0, 2e-4] {
-                let s = summarise(&m, &recordings(1000.0, after, noise), &opts);
-                let cov = match (noise > 0.0, s.coverage) {
-                    (true, Some(c)) => format!(", {:.0} %", 100.0 * c[2]),
-                    _ => String::new(),
-                };
-                print!(" {}{cov} |", s.medians());
+                let recs = recordings(
+                    SyntheticSwing {
+                        after_s: after,
+                        ..swing
+                    },
+                    noise,
+                    n,
+                );
+                let s = summarise(&method, &recs);
+                let mut cell = s.medians_and_couple_coverage();
+                if s.fell_back > 0 {
+                    cell += &format!(" ({} of {} fell back)", s.fell_back, recs.len());
+                }
+                if s.failed > 0 {
+                    cell += &format!(" ({} failed)", s.failed);
+                }
+                print!(" {cell} |");
             }
         }
         println!();
     }
     println!();
+}
 
+fn windows(n: u64) {
+    println!("## The estimators' windows\n");
+    println!(
+        "At 1000 Hz, median errors of Kα / Mα / F in % and, with noise, the 2-SE coverage of \
+         Kα. The pendulum fit over windows of 10 to 40 ms either side of impact (before it \
+         when cut); the local polynomial of degree 4 and 6 over fixed spans (either side of \
+         impact through it / before it when cut) and with the span chosen from the data. \
+         Noise-free, the error is the method's bias; with noise, bias and variance trade.\n"
+    );
+    let base = study(1000.0, 0.05);
+    let mut rows = Vec::new();
+    for window_ms in [10.0, 20.0, 30.0, 40.0] {
+        let opts = InverseOptions {
+            pendulum: PendulumEstimator {
+                window_s: window_ms * 1e-3,
+                ..PendulumEstimator::default()
+            },
+            ..at_zero()
+        };
+        let default = if window_ms == 30.0 { " (default)" } else { "" };
+        rows.push((
+            format!("pendulum fit, {window_ms:.0} ms{default}"),
+            base,
+            Method::analysis(opts),
+        ));
+    }
+    for degree in [4, 6] {
+        for (two, one) in [(0.01, 0.02), (0.02, 0.05), (0.04, 0.1)] {
+            let estimator = LocalPolynomial {
+                degree,
+                one_sided_degree: degree,
+                span_s: two,
+                one_sided_span_s: one,
+                adaptive: false,
+                ..LocalPolynomial::default()
+            };
+            rows.push((
+                format!(
+                    "local polynomial, degree {degree}, fixed {:.0} / {:.0} ms",
+                    two * 1e3,
+                    one * 1e3
+                ),
+                base,
+                Method::estimator(at_zero(), estimator),
+            ));
+        }
+        let estimator = LocalPolynomial {
+            degree,
+            one_sided_degree: degree,
+            ..LocalPolynomial::default()
+        };
+        let default = if degree == 6 { " (default)" } else { "" };
+        rows.push((
+            format!("local polynomial, degree {degree}, adaptive up to 30 / 100 ms{default}"),
+            base,
+            Method::estimator(at_zero(), estimator),
+        ));
+    }
+    four_captures(rows, n);
+}
+
+fn moving_hub(n: u64) {
+    println!("## A moving hub\n");
+    println!(
+        "At 1000 Hz, median errors of Kα / Mα / F in % and, with noise, the 2-SE coverage of \
+         Kα, of the default analysis (the pendulum fit about the hub's fitted track) on the \
+         model's motion about a hub that moves: the loads the truth holds are the lab's \
+         (model.md §8), the model's plus the club's share of the hub's acceleration. *held \
+         fixed*: the pendulum fit about the hub's position at impact, as if it did not move. \
+         With noise, the hub marker is as noisy as the others. The default refuses a hub \
+         accelerating faster than one g (by two standard errors) and falls back to the local \
+         polynomial.\n"
+    );
+    let base = study(1000.0, 0.05);
+    let moving = |v: [f64; 2], a: [f64; 2]| SyntheticSwing {
+        hub_velocity_m_s: v,
+        hub_acceleration_m_s2: a,
+        ..base
+    };
+    let held = || Method::estimator(at_zero(), HubHeldFixed(PendulumEstimator::default()));
+    let rows = vec![
+        (
+            "fixed hub (one point)".to_string(),
+            SyntheticSwing {
+                hub: SyntheticHub::Fixed,
+                ..base
+            },
+            pendulum(),
+        ),
+        ("hub per frame, at rest".into(), base, pendulum()),
+        (
+            "no hub (the local polynomial)".into(),
+            SyntheticSwing {
+                hub: SyntheticHub::None,
+                ..base
+            },
+            pendulum(),
+        ),
+        (
+            "0.1 m/s across the line, held fixed".into(),
+            moving([0.1, 0.0], [0.0; 2]),
+            held(),
+        ),
+        (
+            "0.1 m/s along the line, held fixed".into(),
+            moving([0.0, 0.1], [0.0; 2]),
+            held(),
+        ),
+        (
+            "1 m/s across the line, held fixed".into(),
+            moving([1.0, 0.0], [0.0; 2]),
+            held(),
+        ),
+        (
+            "1 m/s across the line".into(),
+            moving([1.0, 0.0], [0.0; 2]),
+            pendulum(),
+        ),
+        (
+            "1 m/s along the line".into(),
+            moving([0.0, 1.0], [0.0; 2]),
+            pendulum(),
+        ),
+        (
+            "1 m/s and 5 m/s² along the line, held fixed".into(),
+            moving([0.0, 1.0], [0.0, 5.0]),
+            held(),
+        ),
+        (
+            "1 m/s and 5 m/s² along the line".into(),
+            moving([0.0, 1.0], [0.0, 5.0]),
+            pendulum(),
+        ),
+        (
+            "9 m/s² across the line".into(),
+            moving([0.0; 2], [9.0, 0.0]),
+            pendulum(),
+        ),
+        (
+            "20 m/s² across the line (refused: the local polynomial)".into(),
+            moving([0.0; 2], [20.0, 0.0]),
+            pendulum(),
+        ),
+    ];
+    four_captures(rows, n);
+}
+
+fn other_swings() {
     println!("## Other swings\n");
     println!(
-        "Noise-free, 1000 Hz, the default estimator, across the model's swings (100 mph, \
-         δ = 7.84 cm): the error of Kα and Mα in units of the torque scale \
-         `(|Kα| + |Mα|) / 2` (Kα or Mα alone can pass through 0 on this grid), and of F. \
-         Through impact / cut at impact.\n"
+        "Noise-free, 1000 Hz, across the model's swings (100 mph, δ = 7.84 cm): the errors of \
+         Kα / Mα in units of the torque scale `(|Kα| + |Mα|) / 2` (either alone can pass \
+         through 0 on this grid) and of F, in %.\n"
     );
-    println!("| ξ | y / y_max | Kα (model) | Kα | Mα | F |");
-    println!("|---|---|---|---|---|---|");
+    table_header(&[
+        "ξ",
+        "y / y_max",
+        "Kα (model)",
+        "pendulum fit, through",
+        "pendulum fit, cut",
+        "local polynomial, through",
+        "local polynomial, cut",
+    ]);
+    let methods = [pendulum(), polynomial()];
     for xi in [0.6, 1.0, 1.4] {
         for y_frac in [0.0, 0.25, 0.5, 0.75, 1.0] {
             let mut cells = Vec::new();
             let mut k_model = 0.0;
-            for (_, after) in WINDOWS {
-                let rec = SyntheticSwing {
-                    swing: SwingParams {
-                        xi,
-                        position: LinePosition::Fraction(y_frac),
-                        ..SwingParams::default()
-                    },
-                    before_s: 0.1,
-                    after_s: after,
-                    ..SyntheticSwing::default()
+            for method in &methods {
+                for (_, after) in WINDOWS {
+                    let rec = SyntheticSwing {
+                        swing: SwingParams {
+                            xi,
+                            position: LinePosition::Fraction(y_frac),
+                            ..SwingParams::default()
+                        },
+                        ..study(1000.0, after)
+                    }
+                    .record()
+                    .expect("the swing simulates");
+                    let t = rec.truth;
+                    k_model = t.k_alpha_n_m;
+                    let scale = 0.5 * (t.k_alpha_n_m.abs() + t.moment_of_force_n_m.abs());
+                    cells.push(match (method.read)(&rec) {
+                        Some(r) => format!(
+                            "{} / {} / {}",
+                            pct((r.values[2] - t.k_alpha_n_m).abs() / scale),
+                            pct((r.values[1] - t.moment_of_force_n_m).abs() / scale),
+                            pct((r.values[0] / t.force_n - 1.0).abs())
+                        ),
+                        None => "failed".into(),
+                    });
                 }
-                .record()
-                .expect("the swing simulates");
-                let t = rec.truth;
-                k_model = t.k_alpha_n_m;
-                let scale = 0.5 * (t.k_alpha_n_m.abs() + t.moment_of_force_n_m.abs());
-                cells.push(match analyze(&rec.recording(), &opts) {
-                    Ok(a) => [
-                        (a.impact.k_alpha_n_m - t.k_alpha_n_m).abs() / scale,
-                        (a.impact.moment_of_force_n_m - t.moment_of_force_n_m).abs() / scale,
-                        (a.impact.force_n / t.force_n - 1.0).abs(),
-                    ],
-                    Err(_) => [f64::NAN; 3],
-                });
             }
             println!(
-                "| {xi} | {y_frac} | {k_model:.1} N m | {} / {} % | {} / {} % | {} / {} % |",
-                pct(cells[0][0]),
-                pct(cells[1][0]),
-                pct(cells[0][1]),
-                pct(cells[1][1]),
-                pct(cells[0][2]),
-                pct(cells[1][2])
+                "| {xi} | {y_frac} | {k_model:.1} N m | {} |",
+                cells.join(" | ")
             );
         }
     }
+    println!();
+}
+
+fn other_models(n: u64) {
+    println!("## Other swings and models, with noise\n");
+    println!(
+        "At 1000 Hz, median errors of Kα / Mα / F in % and, with noise, the 2-SE coverage of \
+         Kα, of the default analysis (the pendulum fit); the analysis assumes the paper's \
+         model. With the squaring inertia `Is` the couple compared is the club's `Tα − Mα`, \
+         which inverse dynamics measures (it differs from the model's `Kα` by \
+         `Is (φ̈ − θ̈)`).\n"
+    );
+    let base = study(1000.0, 0.05);
+    let model = |params: ModelParams| Model::new(params).expect("a valid model");
+    let heavy = model(ModelParams {
+        arm_inertia_kg_m2: 0.71,
+        ..ModelParams::default()
+    });
+    let squaring = model(ModelParams {
+        squaring_inertia_kg_m2: 0.1,
+        ..ModelParams::default()
+    });
+    let swing = |xi, y, v| SyntheticSwing {
+        swing: SyntheticSwing::swing(xi, y, v).swing,
+        ..base
+    };
+    let rows = vec![
+        ("the paper's swing".to_string(), base, pendulum()),
+        (
+            "ξ 0.8, y 0.2 y_max, 40 m/s".into(),
+            swing(0.8, 0.2, 40.0),
+            pendulum(),
+        ),
+        (
+            "ξ 1.3, y 0.9 y_max, 52 m/s".into(),
+            swing(1.3, 0.9, 52.0),
+            pendulum(),
+        ),
+        (
+            "ξ 1.0, y 0, 35 m/s".into(),
+            swing(1.0, 0.0, 35.0),
+            pendulum(),
+        ),
+        (
+            "arms of I1 = 0.71 kg m² (0.213 assumed)".into(),
+            SyntheticSwing {
+                model: heavy,
+                ..base
+            },
+            pendulum(),
+        ),
+        (
+            "Is = 0.1 kg m² (assumed too)".into(),
+            SyntheticSwing {
+                model: squaring,
+                ..base
+            },
+            Method::analysis(InverseOptions {
+                model: squaring,
+                ..at_zero()
+            }),
+        ),
+    ];
+    four_captures(rows, n);
+}
+
+fn main() {
+    let n: u64 = std::env::args()
+        .nth(1)
+        .map(|a| a.parse().expect("RECORDINGS is a whole number"))
+        .unwrap_or(200);
+    println!("# Tables\n");
+    println!(
+        "Recordings of the model's own motion (the paper's section VII swing: 100 mph, ξ = 1, \
+         y = 0.5 y_max, unless a table says otherwise; the solver's constant-couple \
+         simulation), 100 ms before impact and 50 ms after it (*through impact*) or none (*cut \
+         at impact*), embedded in a swing plane tilted 55° in the lab with the hub 1.5 m from \
+         the origin and tracked per frame, with Gaussian noise of the stated RMS on every \
+         coordinate of the grip, head and hub markers. The impact time is given (t = 0). \
+         Errors are `|measured / model − 1|` of `|F|`, `Mα`, `Kα` against the model's impact \
+         state (model.md §2–4): medians and 90th percentiles over {n} recordings (one when \
+         noise-free).\n"
+    );
+    println!(
+        "Printed by `cargo run --release -p nearimpact-solver --example recorded_accuracy`.\n"
+    );
+    rate_and_noise(n);
+    cutoff(n);
+    windows(n);
+    moving_hub(n);
+    other_swings();
+    other_models(n);
 }

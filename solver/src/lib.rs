@@ -31,7 +31,8 @@
 //! * [`pendulum_fit`] — the values at impact of a recording, by fitting the constant-couple
 //!   pendulum to its last frames (§3, §8).
 //! * [`hands`] — the section IX estimates (§7).
-//! * [`recorded`] — recorded motion: gaps, smoothing, swing plane, inverse dynamics,
+//! * [`recorded`] — recorded motion: gaps, smoothing, swing plane, inverse dynamics, the
+//!   values at impact (the pendulum fit with a hub, a local polynomial without),
 //!   identification (§8).
 //! * [`error`] — the one error type.
 //!

@@ -74,12 +74,14 @@
 //! propagated to each output by the delta method (gradients by central differences of the
 //! closed-form values at impact). This assumes the marker errors independent from frame to
 //! frame: pass positions that have not been smoothed. On repeated noisy recordings of one
-//! swing the true values lie within two standard errors in 92 to 100 % of them (the study in
-//! `docs/recorded-accuracy-pendulum.md`; the tests check at least 80 %).
+//! swing the true values lie within two standard errors in 96 to 100 % of them (the accuracy
+//! study, `docs/recorded-accuracy.md`, 200 recordings a row; the tests check at least 80 %).
 //!
 //! Everything here is model-based: the values are those of the pendulum that best matches the
 //! recording's positions, exact for a motion the model describes and biased where the
-//! couples change within the window or the hub moves. Gravity is not in the model: a caller
+//! couples change within the window or the hub moves (the recorded-motion pipeline's
+//! [`crate::recorded::PendulumEstimator`] fits the motion about a recorded hub's track).
+//! Gravity is not in the model: a caller
 //! with gravity subtracts `M2 g` from the force itself.
 //!
 //! ```
@@ -108,8 +110,8 @@ use crate::geometry::Pose;
 use crate::model::{Model, ModelParams};
 
 /// Default [`PendulumOptions::window_s`]: `0.03` s on each side of impact that the recording
-/// has (30 frames at 1000 Hz cut at impact), chosen by the study in
-/// `docs/recorded-accuracy-pendulum.md`.
+/// has (30 frames at 1000 Hz cut at impact), chosen by the accuracy study
+/// (`docs/recorded-accuracy.md`, "The estimators' windows").
 pub const DEFAULT_PENDULUM_WINDOW_S: f64 = 0.03;
 /// Largest accepted [`PendulumOptions::window_s`]: `0.1` s. Farther from impact the couples
 /// of a real swing are not constant, and the model does not describe the motion.

@@ -1,20 +1,21 @@
 //! The pendulum fit to a recording (`pendulum_fit`), on recordings made from the model's own
-//! motion (the solver's simulation sampled at 500, 1000 and 2000 Hz, through impact and cut
-//! at it, with and without seeded Gaussian marker noise): the values at impact against the
-//! model's, the honesty of the standard errors, the comparison with a local polynomial, the
-//! errors, and totality over arbitrary inputs (proptest).
+//! motion (`recorded::testing`: the solver's simulation sampled at 500, 1000 and 2000 Hz in
+//! the model's plane, through impact and cut at it, with and without seeded Gaussian marker
+//! noise): the values at impact against the model's, the honesty of the standard errors, the
+//! comparison with a local polynomial, the errors, and totality over arbitrary inputs
+//! (proptest). The fit inside the recorded-motion pipeline is tested in `recorded.rs`.
 
-#[path = "support/recordings.rs"]
-mod recordings;
-
+use nearimpact_solver::recorded::testing::{
+    quantile, relative_error, Embedding, InPlaneRecording, SyntheticHub, SyntheticSwing,
+};
+use nearimpact_solver::recorded::{
+    values_at_impact, EstimatorInput, ImpactEstimator, LocalPolynomial,
+};
 use nearimpact_solver::{
-    fit_pendulum, Convergence, InPlaneMotion, Model, ModelParams, PendulumFit, PendulumOptions,
-    SolverError, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
+    fit_pendulum, Convergence, ImpactState, InPlaneMotion, Model, ModelParams, PendulumFit,
+    PendulumOptions, SolverError, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
 };
 use proptest::prelude::*;
-use recordings::{
-    local_polynomial, paper_swing, quantile, record, relative_error, rng, swing, Capture, Recording,
-};
 
 /// Relative error allowed on noise-free recordings. The targets are 0.5 % through impact
 /// and 1 % cut at it; the model is exact for these recordings, so the fit must do far
@@ -23,11 +24,70 @@ const NOISE_FREE: f64 = 1e-5;
 /// Marker noise of the noisy recordings, m (0.2 mm).
 const SIGMA_M: f64 = 0.2e-3;
 
-fn capture(rate_hz: f64, through: bool) -> Capture {
-    Capture {
+/// The paper's swing recorded in the model's plane at `rate_hz`, 30 ms before impact and as
+/// long after it when `through`, without a hub (the fit's origin is the hub).
+fn capture(rate_hz: f64, through: bool) -> SyntheticSwing {
+    SyntheticSwing {
         rate_hz,
-        span_s: 0.03,
-        through,
+        before_s: 0.03,
+        after_s: if through { 0.03 } else { 0.0 },
+        embedding: Embedding::model_plane(),
+        hub: SyntheticHub::None,
+        ..SyntheticSwing::default()
+    }
+}
+
+/// `swing` with the model's swing of `ξ`, `y / y_max` and speed.
+fn with_swing(swing: SyntheticSwing, xi: f64, y_frac: f64, speed: f64) -> SyntheticSwing {
+    SyntheticSwing {
+        swing: SyntheticSwing::swing(xi, y_frac, speed).swing,
+        ..swing
+    }
+}
+
+/// `swing` with 0.2 mm of noise drawn from `seed`.
+fn noisy(swing: SyntheticSwing, seed: u64) -> SyntheticSwing {
+    SyntheticSwing {
+        noise_m: SIGMA_M,
+        seed,
+        ..swing
+    }
+}
+
+/// A recording in the model's plane, and the model's state at its impact frame.
+#[derive(Clone)]
+struct Recording {
+    t_s: Vec<f64>,
+    grip_m: Vec<[f64; 2]>,
+    head_m: Vec<[f64; 2]>,
+    impact_index: usize,
+    truth: ImpactState,
+}
+
+impl Recording {
+    fn motion(&self) -> InPlaneMotion<'_> {
+        InPlaneMotion {
+            t_s: &self.t_s,
+            grip_m: &self.grip_m,
+            head_m: &self.head_m,
+        }
+    }
+}
+
+fn record(swing: SyntheticSwing) -> Recording {
+    let r = swing.record().expect("the model's swing simulates");
+    let InPlaneRecording {
+        t_s,
+        grip_m,
+        head_m,
+        impact_index,
+    } = r.in_plane(&swing.embedding);
+    Recording {
+        t_s,
+        grip_m,
+        head_m,
+        impact_index,
+        truth: r.truth,
     }
 }
 
@@ -68,7 +128,7 @@ fn assert_impact_values(fit: &PendulumFit, rec: &Recording, tol: f64, case: &str
 #[test]
 fn noise_free_through_impact_gives_the_models_values_at_every_rate() {
     for rate_hz in [500.0, 1000.0, 2000.0] {
-        let rec = record(&Model::paper(), &paper_swing(), capture(rate_hz, true));
+        let rec = record(capture(rate_hz, true));
         let f = fit(&Model::paper(), &rec);
         assert_impact_values(&f, &rec, NOISE_FREE, &format!("{rate_hz} Hz through"));
         let expected_frames = (0.06 * rate_hz) as usize + 1;
@@ -80,7 +140,7 @@ fn noise_free_through_impact_gives_the_models_values_at_every_rate() {
 #[test]
 fn noise_free_cut_at_impact_gives_the_models_values_at_every_rate() {
     for rate_hz in [500.0, 1000.0, 2000.0] {
-        let rec = record(&Model::paper(), &paper_swing(), capture(rate_hz, false));
+        let rec = record(capture(rate_hz, false));
         let f = fit(&Model::paper(), &rec);
         assert_impact_values(&f, &rec, NOISE_FREE, &format!("{rate_hz} Hz cut"));
         assert_eq!(f.frames_after, 0);
@@ -91,7 +151,10 @@ fn noise_free_cut_at_impact_gives_the_models_values_at_every_rate() {
 #[test]
 fn noise_free_fit_recovers_the_whole_impact_state() {
     let model = Model::paper();
-    let rec = record(&model, &paper_swing(), capture(1000.0, false));
+    let rec = record(SyntheticSwing {
+        model,
+        ..capture(1000.0, false)
+    });
     let f = fit(&model, &rec);
     let t = &rec.truth;
     let close = |value: f64, exact: f64, scale: f64, name: &str| {
@@ -182,7 +245,15 @@ fn other_swings_are_fitted_exactly_too() {
     let model = Model::paper();
     for (xi, y_frac, speed) in [(0.8, 0.2, 40.0), (1.3, 0.9, 52.0), (1.0, 0.0, 35.0)] {
         for through in [false, true] {
-            let rec = record(&model, &swing(xi, y_frac, speed), capture(1000.0, through));
+            let rec = record(with_swing(
+                SyntheticSwing {
+                    model,
+                    ..capture(1000.0, through)
+                },
+                xi,
+                y_frac,
+                speed,
+            ));
             let f = fit(&model, &rec);
             let case = format!("ξ {xi}, y_frac {y_frac}, {speed} m/s, through {through}");
             assert_impact_values(&f, &rec, NOISE_FREE, &case);
@@ -199,7 +270,15 @@ fn a_wrong_arm_inertia_in_the_model_does_not_bias_the_club() {
         ..ModelParams::default()
     });
     for through in [false, true] {
-        let rec = record(&heavy, &swing(0.8, 0.2, 40.0), capture(1000.0, through));
+        let rec = record(with_swing(
+            SyntheticSwing {
+                model: heavy,
+                ..capture(1000.0, through)
+            },
+            0.8,
+            0.2,
+            40.0,
+        ));
         let f = fit(&Model::paper(), &rec);
         assert_impact_values(&f, &rec, NOISE_FREE, &format!("through {through}"));
         let i1 = f
@@ -219,7 +298,10 @@ fn a_squaring_inertia_separates_the_models_couple_from_the_clubs() {
         squaring_inertia_kg_m2: 0.1,
         ..ModelParams::default()
     });
-    let rec = record(&model, &paper_swing(), capture(1000.0, false));
+    let rec = record(SyntheticSwing {
+        model,
+        ..capture(1000.0, false)
+    });
     let f = fit(&model, &rec);
     let t = &rec.truth;
     assert!(relative_error(f.force_n, t.force_n) < NOISE_FREE);
@@ -235,7 +317,10 @@ fn a_squaring_inertia_separates_the_models_couple_from_the_clubs() {
 #[test]
 fn unevenly_spaced_frames_are_integrated_at_their_own_times() {
     let model = Model::paper();
-    let full = record(&model, &paper_swing(), capture(2000.0, false));
+    let full = record(SyntheticSwing {
+        model,
+        ..capture(2000.0, false)
+    });
     // Drop every third frame: intervals of 0.5 and 1 ms alternate.
     let keep: Vec<usize> = (0..full.t_s.len()).filter(|i| i % 3 != 1).collect();
     let last = *keep.last().unwrap();
@@ -253,15 +338,10 @@ fn unevenly_spaced_frames_are_integrated_at_their_own_times() {
 #[test]
 fn points_outside_the_window_do_not_matter() {
     let model = Model::paper();
-    let mut rec = record(
-        &model,
-        &paper_swing(),
-        Capture {
-            rate_hz: 1000.0,
-            span_s: 0.05,
-            through: false,
-        },
-    );
+    let mut rec = record(SyntheticSwing {
+        before_s: 0.05,
+        ..capture(1000.0, false)
+    });
     // A gap and garbage 40 ms before impact, outside the default 30 ms window.
     rec.grip_m[5] = [f64::NAN, f64::NAN];
     rec.head_m[6] = [1e9, -1e9];
@@ -274,12 +354,10 @@ fn points_outside_the_window_do_not_matter() {
 fn noisy_recordings_meet_the_median_targets() {
     let model = Model::paper();
     for (through, target) in [(true, 0.02), (false, 0.05)] {
-        let clean = record(&model, &paper_swing(), capture(1000.0, through));
-        let mut generator = rng(20);
         let errors: Vec<f64> = (0..20)
-            .map(|_| {
-                let rec = clean.noisy(SIGMA_M, &mut generator);
-                relative_error(fit(&model, &rec).k_alpha_n_m, clean.truth.k_alpha_n_m)
+            .map(|seed| {
+                let rec = record(noisy(capture(1000.0, through), 20 + seed));
+                relative_error(fit(&model, &rec).k_alpha_n_m, rec.truth.k_alpha_n_m)
             })
             .collect();
         let median = quantile(&errors, 0.5);
@@ -290,21 +368,14 @@ fn noisy_recordings_meet_the_median_targets() {
     }
 }
 
-/// Of `n` noisy recordings, the share whose true force, moment of force and `Kα` lie within
-/// two standard errors of the fit.
-fn coverage(model: &Model, clean: &Recording, noise_m: (f64, f64), n: usize) -> [f64; 3] {
-    let mut generator = rng(80);
+/// Of `n` noisy recordings of `swing` (seeds 80, 81, …), the share whose true force, moment
+/// of force and `Kα` lie within two standard errors of the fit.
+fn coverage(swing: SyntheticSwing, n: u64) -> [f64; 3] {
     let mut within = [0usize; 3];
-    for _ in 0..n {
-        let grip = clean.noisy(noise_m.0, &mut generator);
-        let head = clean.noisy(noise_m.1, &mut generator);
-        let rec = Recording {
-            grip_m: grip.grip_m,
-            head_m: head.head_m,
-            ..clean.clone()
-        };
-        let f = fit(model, &rec);
-        let t = &clean.truth;
+    for seed in 80..80 + n {
+        let rec = record(SyntheticSwing { seed, ..swing });
+        let f = fit(&swing.model, &rec);
+        let t = &rec.truth;
         let u = &f.uncertainty;
         for (k, (value, se, exact)) in [
             (f.force_n, u.force_n, t.force_n),
@@ -331,10 +402,8 @@ fn coverage(model: &Model, clean: &Recording, noise_m: (f64, f64), n: usize) -> 
 /// within two standard errors in at least 80 % of them (95 % for a normal error).
 #[test]
 fn two_standard_errors_cover_the_truth_in_at_least_80_percent() {
-    let model = Model::paper();
     for through in [true, false] {
-        let clean = record(&model, &paper_swing(), capture(1000.0, through));
-        let share = coverage(&model, &clean, (SIGMA_M, SIGMA_M), 60);
+        let share = coverage(noisy(capture(1000.0, through), 0), 60);
         for (name, s) in ["force_n", "moment_of_force_n_m", "k_alpha_n_m"]
             .iter()
             .zip(share)
@@ -348,17 +417,18 @@ fn two_standard_errors_cover_the_truth_in_at_least_80_percent() {
 /// marker's own noise.
 #[test]
 fn unequal_marker_noise_keeps_the_standard_errors_honest() {
-    let model = Model::paper();
-    let clean = record(&model, &swing(0.8, 0.2, 40.0), capture(1000.0, false));
-    let share = coverage(&model, &clean, (3.0 * SIGMA_M, SIGMA_M), 60);
+    let swing = SyntheticSwing {
+        hands_noise_m: Some(3.0 * SIGMA_M),
+        ..noisy(with_swing(capture(1000.0, false), 0.8, 0.2, 40.0), 0)
+    };
+    let share = coverage(swing, 60);
     assert!(share.iter().all(|s| *s >= 0.8), "coverage {share:?}");
 }
 
 #[test]
 fn the_fit_reads_the_noise_off_the_residuals() {
     let model = Model::paper();
-    let clean = record(&model, &paper_swing(), capture(2000.0, true));
-    let f = fit(&model, &clean.noisy(SIGMA_M, &mut rng(3)));
+    let f = fit(&model, &record(noisy(capture(2000.0, true), 3)));
     // 121 frames, 484 coordinates: the residual rms is σ to within a few percent.
     assert!(
         relative_error(f.residual_rms_m, SIGMA_M) < 0.1,
@@ -369,26 +439,46 @@ fn the_fit_reads_the_noise_off_the_residuals() {
     assert!(relative_error(f.head_residual_rms_m, SIGMA_M) < 0.15);
 }
 
+/// `Kα` at impact from the recorded-motion pipeline's local quartic over the last 20 ms
+/// (model-free: polynomials in time through the grip and the shaft angle, model.md §8).
+fn local_quartic(model: &Model, rec: &Recording) -> f64 {
+    let quartic = LocalPolynomial {
+        degree: 4,
+        one_sided_degree: 4,
+        one_sided_span_s: 0.02,
+        adaptive: false,
+        ..LocalPolynomial::default()
+    };
+    let input = EstimatorInput {
+        t_s: &rec.t_s,
+        dt_s: rec.t_s[1] - rec.t_s[0],
+        grip_m: &rec.grip_m,
+        head_m: &rec.head_m,
+        hub_m: None,
+        impact_index: rec.impact_index,
+        model,
+    };
+    let estimate = quartic.estimate(&input).expect("21 frames for a quartic");
+    values_at_impact(&estimate, model, [0.0, 0.0]).0.k_alpha_n_m
+}
+
 /// The improvement over the model-free estimate: a local quartic over the last 20 ms misses
-/// `Kα` by about 0.5 % noise-free and by tens of percent with 0.2 mm of noise.
+/// `Kα` by a few percent noise-free and by tens of percent with 0.2 mm of noise.
 #[test]
 fn the_pendulum_fit_beats_a_local_quartic_at_the_end_of_the_data() {
     let model = Model::paper();
-    let clean = record(&model, &paper_swing(), capture(1000.0, false));
+    let clean = record(capture(1000.0, false));
     let t = &clean.truth;
-    let quartic = local_polynomial(&model, &clean, 4, 0.02);
-    let quartic_error = relative_error(quartic.k_alpha_n_m, t.k_alpha_n_m);
+    let quartic_error = relative_error(local_quartic(&model, &clean), t.k_alpha_n_m);
     assert!(quartic_error > 1e-3, "the quartic's error {quartic_error}");
     let pendulum_error = relative_error(fit(&model, &clean).k_alpha_n_m, t.k_alpha_n_m);
     assert!(pendulum_error < quartic_error / 100.0);
 
-    let mut generator = rng(7);
     let (mut pendulum, mut polynomial) = (vec![], vec![]);
-    for _ in 0..20 {
-        let rec = clean.noisy(SIGMA_M, &mut generator);
+    for seed in 7..27 {
+        let rec = record(noisy(capture(1000.0, false), seed));
         pendulum.push(relative_error(fit(&model, &rec).k_alpha_n_m, t.k_alpha_n_m));
-        let e = local_polynomial(&model, &rec, 4, 0.02);
-        polynomial.push(relative_error(e.k_alpha_n_m, t.k_alpha_n_m));
+        polynomial.push(relative_error(local_quartic(&model, &rec), t.k_alpha_n_m));
     }
     let (p, q) = (quantile(&pendulum, 0.5), quantile(&polynomial, 0.5));
     assert!(p * 10.0 < q, "median Kα error: pendulum {p}, quartic {q}");
@@ -397,7 +487,7 @@ fn the_pendulum_fit_beats_a_local_quartic_at_the_end_of_the_data() {
 // ---- errors ----
 
 fn paper_recording() -> Recording {
-    record(&Model::paper(), &paper_swing(), capture(1000.0, false))
+    record(capture(1000.0, false))
 }
 
 fn fit_err(rec: &Recording, impact_index: usize, window_s: f64) -> SolverError {
@@ -616,7 +706,7 @@ proptest! {
         through: bool,
     ) {
         let model = Model::paper();
-        let rec = record(&model, &swing(xi, y_frac, speed), capture(1000.0, through));
+        let rec = record(with_swing(SyntheticSwing { model, ..capture(1000.0, through) }, xi, y_frac, speed));
         let f = fit(&model, &rec);
         prop_assert!(relative_error(f.force_n, rec.truth.force_n) < 1e-4);
         prop_assert!(relative_error(f.k_alpha_n_m, rec.truth.k_alpha_n_m) < 1e-4);
@@ -628,8 +718,7 @@ proptest! {
 #[test]
 fn the_kinematics_covariance_matches_the_standard_errors() {
     let model = Model::paper();
-    let clean = record(&model, &paper_swing(), capture(1000.0, false));
-    let f = fit(&model, &clean.noisy(SIGMA_M, &mut rng(5)));
+    let f = fit(&model, &record(noisy(capture(1000.0, false), 5)));
     let c = f.kinematics_covariance;
     assert_eq!(
         nearimpact_solver::PENDULUM_KINEMATICS_ORDER[8],

@@ -8,8 +8,8 @@
 use nearimpact_solver::recorded::testing::{Capture, Embedding, SyntheticHub, SyntheticSwing};
 use nearimpact_solver::recorded::{
     analyze, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics, CutoffSource, DetectedBy,
-    EstimatorInput, FilterChoice, HubTrack, ImpactEstimator, InverseOptions, Point, Recording,
-    RecordingError, Timebase,
+    EstimatorChoice, EstimatorInput, FilterChoice, HubTrack, ImpactEstimator, InverseOptions,
+    PendulumEstimator, Point, Recording, RecordingError, Timebase,
 };
 use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
 use proptest::prelude::*;
@@ -56,59 +56,122 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 // ---------------------------------------------------------------- accuracy at impact
+//
+// The targets, through `analyze` with its default estimator: the pendulum fit when the
+// recording has a hub (the study's recordings carry one per frame, as noisy as the other
+// markers), the local polynomial without one. The targets: F, Mα and Kα within 0.5 %
+// noise-free through impact and 1 % cut at it; δ, ξ, y within 0.5 %; with 0.2 mm of noise at
+// 1000 Hz a median Kα error over 20 recordings of at most 2 % through impact and 5 % cut at
+// it; two standard errors covering the truth in at least 80 % of noisy recordings.
+
+/// With a hub (the default: the pendulum fit) or without (the default: the local polynomial).
+const HUBS: [SyntheticHub; 2] = [SyntheticHub::PerFrame, SyntheticHub::None];
+
+fn with_hub(swing: SyntheticSwing, hub: SyntheticHub) -> SyntheticSwing {
+    SyntheticSwing { hub, ..swing }
+}
+
+/// The estimator the default analysis uses for this hub, and its basis.
+fn default_estimator(hub: SyntheticHub) -> (&'static str, Basis) {
+    match hub {
+        SyntheticHub::None => ("local_polynomial", Basis::ModelFree),
+        _ => ("pendulum_fit", Basis::ModelBased),
+    }
+}
 
 #[test]
 fn noise_free_through_impact_is_within_half_a_percent_at_every_rate() {
-    for rate in RATES_HZ {
-        let (a, truth) = at_zero(&lab(rate, 0.05, 0.0, 0));
-        for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
-            assert!(e < 0.005, "{rate} Hz: {name} off by {:.3} %", 100.0 * e);
+    for hub in HUBS {
+        for rate in RATES_HZ {
+            let (a, truth) = at_zero(&with_hub(lab(rate, 0.05, 0.0, 0), hub));
+            for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
+                assert!(e < 0.005, "{hub:?}, {rate} Hz: {name} off by {e:e}");
+            }
+            assert_eq!((a.impact.estimator, a.impact.basis), default_estimator(hub));
+            assert_eq!(a.provenance.fallback, None);
         }
-        assert_eq!(a.impact.basis, Basis::ModelFree);
     }
 }
 
 #[test]
 fn noise_free_cut_at_impact_is_within_one_percent_at_every_rate() {
-    for rate in RATES_HZ {
-        let (a, truth) = at_zero(&lab(rate, 0.0, 0.0, 0));
-        assert_eq!(a.frames.len(), (0.1 * rate) as usize + 1);
-        assert_eq!(a.frames.last().unwrap().t_s, 0.0);
-        for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
-            assert!(e < 0.01, "{rate} Hz: {name} off by {:.3} %", 100.0 * e);
+    for hub in HUBS {
+        for rate in RATES_HZ {
+            let (a, truth) = at_zero(&with_hub(lab(rate, 0.0, 0.0, 0), hub));
+            assert_eq!(a.frames.len(), (0.1 * rate) as usize + 1);
+            assert_eq!(a.frames.last().unwrap().t_s, 0.0);
+            for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
+                assert!(e < 0.01, "{hub:?}, {rate} Hz: {name} off by {e:e}");
+            }
+            assert_eq!((a.impact.estimator, a.impact.basis), default_estimator(hub));
+        }
+    }
+}
+
+/// The model describes its own motion exactly, so the pendulum fit does far better than
+/// the targets: what is left is its fixed-step integration's error (`pendulum_fit`'s
+/// `STEP_ANGLE_RAD`), and the identified swing comes from the same kinematics.
+#[test]
+fn noise_free_the_pendulum_fit_gives_back_the_models_values_and_swing() {
+    for after in [0.05, 0.0] {
+        for rate in RATES_HZ {
+            let (a, truth) = at_zero(&lab(rate, after, 0.0, 0));
+            for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
+                assert!(e < 1e-6, "{rate} Hz, {after} s after: {name} off by {e:e}");
+            }
+            let id = a.identification.unwrap().identified;
+            for (name, got, want) in [
+                ("δ", id.delta_m, truth.delta_m),
+                ("ξ", id.xi.unwrap(), truth.xi),
+                ("y", id.y_m, truth.y_m),
+            ] {
+                assert!(rel(got, want) < 1e-6, "{rate} Hz: {name} {got} vs {want}");
+            }
+            // Kθ and the arm's inertia, which only the pendulum's equations give.
+            let p = a.pendulum.expect("the pendulum fit gave the values");
+            assert!(rel(p.k_theta_n_m.unwrap(), truth.k_theta_n_m) < 1e-4);
+            assert!((p.arm_inertia_kg_m2.unwrap() - 0.213).abs() < 1e-4);
+            assert!(rel(p.theta_ddot_rad_s2, truth.theta_ddot_rad_s2) < 1e-5);
         }
     }
 }
 
 #[test]
 fn the_identified_delta_xi_and_y_are_within_half_a_percent() {
-    for after in [0.05, 0.0] {
-        for rate in RATES_HZ {
-            let (a, truth) = at_zero(&lab(rate, after, 0.0, 0));
-            let id = a.identification.unwrap().identified;
-            let case = format!("{rate} Hz, {} ms after", after * 1e3);
-            assert!(
-                rel(id.delta_m, truth.delta_m) < 0.005,
-                "{case}: δ {}",
-                id.delta_m
-            );
-            assert!(
-                rel(id.xi.unwrap(), truth.xi) < 0.005,
-                "{case}: ξ {:?}",
-                id.xi
-            );
-            assert!(rel(id.y_m, truth.y_m) < 0.005, "{case}: y {}", id.y_m);
-            assert!(
-                rel(id.arm_length_m, 0.7644) < 1e-4,
-                "{case}: R1 {}",
-                id.arm_length_m
-            );
-            assert!(
-                rel(id.club_length_m, 1.092) < 1e-6,
-                "{case}: R2 {}",
-                id.club_length_m
-            );
-            assert!(rel(id.club_speed_m_s, truth.club_speed_m_s) < 1e-3);
+    for hub in HUBS {
+        for after in [0.05, 0.0] {
+            for rate in RATES_HZ {
+                let (a, truth) = at_zero(&with_hub(lab(rate, after, 0.0, 0), hub));
+                let Some(identification) = a.identification else {
+                    // Without a hub nothing is identified: the model's inputs need one.
+                    assert_eq!(hub, SyntheticHub::None);
+                    continue;
+                };
+                let id = identification.identified;
+                let case = format!("{rate} Hz, {} ms after", after * 1e3);
+                assert!(
+                    rel(id.delta_m, truth.delta_m) < 0.005,
+                    "{case}: δ {}",
+                    id.delta_m
+                );
+                assert!(
+                    rel(id.xi.unwrap(), truth.xi) < 0.005,
+                    "{case}: ξ {:?}",
+                    id.xi
+                );
+                assert!(rel(id.y_m, truth.y_m) < 0.005, "{case}: y {}", id.y_m);
+                assert!(
+                    rel(id.arm_length_m, 0.7644) < 1e-4,
+                    "{case}: R1 {}",
+                    id.arm_length_m
+                );
+                assert!(
+                    rel(id.club_length_m, 1.092) < 1e-6,
+                    "{case}: R2 {}",
+                    id.club_length_m
+                );
+                assert!(rel(id.club_speed_m_s, truth.club_speed_m_s) < 1e-3);
+            }
         }
     }
 }
@@ -128,11 +191,12 @@ fn the_model_rebuilt_from_the_identified_swing_agrees_with_the_recording() {
 }
 
 /// The median `Kα` error over 20 recordings at 1000 Hz with 0.2 mm of noise.
-fn median_couple_error(after_s: f64) -> f64 {
+fn median_couple_error(after_s: f64, hub: SyntheticHub) -> f64 {
     median(
         (0..20)
             .map(|seed| {
-                let (a, truth) = at_zero(&lab(1000.0, after_s, 2e-4, seed));
+                let (a, truth) = at_zero(&with_hub(lab(1000.0, after_s, 2e-4, seed), hub));
+                assert_eq!(a.impact.estimator, default_estimator(hub).0);
                 errors(&a, &truth)[2]
             })
             .collect(),
@@ -141,46 +205,56 @@ fn median_couple_error(after_s: f64) -> f64 {
 
 #[test]
 fn with_0_2_mm_noise_at_1000_hz_the_median_couple_error_through_impact_is_below_2_percent() {
-    let m = median_couple_error(0.05);
-    assert!(m <= 0.02, "median Kα error {:.2} %", 100.0 * m);
+    for hub in HUBS {
+        let m = median_couple_error(0.05, hub);
+        assert!(m <= 0.02, "{hub:?}: median Kα error {:.2} %", 100.0 * m);
+    }
 }
 
-/// Cut at impact, model-free: the target is a median `Kα` error of 5 % at 0.2 mm and
-/// 1000 Hz; the local polynomial at the end of the data reaches 9.4 % (the accuracy study),
-/// and the target is left to a model-based estimator. This holds the model-free figure near
-/// where the study puts it, so that a regression shows.
 #[test]
-fn with_0_2_mm_noise_cut_at_impact_the_model_free_median_couple_error_stays_below_12_percent() {
-    let m = median_couple_error(0.0);
+fn with_0_2_mm_noise_at_1000_hz_the_median_couple_error_cut_at_impact_is_below_5_percent() {
+    let m = median_couple_error(0.0, SyntheticHub::PerFrame);
+    assert!(m <= 0.05, "median Kα error {:.2} %", 100.0 * m);
+}
+
+/// Cut at impact without a hub, model-free: the target is a median `Kα` error of 5 %
+/// at 0.2 mm and 1000 Hz; the local polynomial at the end of the data reaches about 8 % (the
+/// accuracy study) and the target is met only with a hub, by the pendulum fit. This holds
+/// the model-free figure near where the study puts it, so that a regression shows.
+#[test]
+fn with_0_2_mm_noise_cut_at_impact_without_a_hub_the_median_couple_error_stays_below_12_percent() {
+    let m = median_couple_error(0.0, SyntheticHub::None);
     assert!(m <= 0.12, "median Kα error {:.2} %", 100.0 * m);
 }
 
 #[test]
 fn two_standard_errors_cover_the_truth_in_at_least_80_percent_of_noisy_recordings() {
-    for after in [0.05, 0.0] {
-        let mut covered = [0usize; 3];
-        let runs = 50;
-        for seed in 0..runs {
-            let (a, t) = at_zero(&lab(1000.0, after, 2e-4, 100 + seed));
-            let (i, u) = (a.impact, a.impact.uncertainty);
-            for (c, (value, truth, se)) in covered.iter_mut().zip([
-                (i.force_n, t.force_n, u.force_n),
-                (
-                    i.moment_of_force_n_m,
-                    t.moment_of_force_n_m,
-                    u.moment_of_force_n_m,
-                ),
-                (i.k_alpha_n_m, t.k_alpha_n_m, u.k_alpha_n_m),
-            ]) {
-                assert!(se > 0.0 && se.is_finite());
-                *c += usize::from((value - truth).abs() <= 2.0 * se);
+    for hub in HUBS {
+        for after in [0.05, 0.0] {
+            let mut covered = [0usize; 3];
+            let runs = 50;
+            for seed in 0..runs {
+                let (a, t) = at_zero(&with_hub(lab(1000.0, after, 2e-4, 100 + seed), hub));
+                let (i, u) = (a.impact, a.impact.uncertainty);
+                for (c, (value, truth, se)) in covered.iter_mut().zip([
+                    (i.force_n, t.force_n, u.force_n),
+                    (
+                        i.moment_of_force_n_m,
+                        t.moment_of_force_n_m,
+                        u.moment_of_force_n_m,
+                    ),
+                    (i.k_alpha_n_m, t.k_alpha_n_m, u.k_alpha_n_m),
+                ]) {
+                    assert!(se > 0.0 && se.is_finite());
+                    *c += usize::from((value - truth).abs() <= 2.0 * se);
+                }
             }
-        }
-        for (name, c) in ["F", "M", "K"].iter().zip(covered) {
-            assert!(
-                c * 100 >= 80 * runs as usize,
-                "{after}: {name} covered {c} of {runs}"
-            );
+            for (name, c) in ["F", "M", "K"].iter().zip(covered) {
+                assert!(
+                    c * 100 >= 80 * runs as usize,
+                    "{hub:?}, {after}: {name} covered {c} of {runs}"
+                );
+            }
         }
     }
 }
@@ -242,6 +316,212 @@ fn a_plugged_in_estimator_is_used_and_reported() {
         ) < 1e-12
     );
     assert_eq!(a.impact.uncertainty.k_alpha_n_m, 0.0);
+}
+
+// ---------------------------------------------------------------- the estimators
+
+#[test]
+fn the_analysis_says_which_values_are_model_based() {
+    let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    let p = &a.provenance;
+    assert_eq!(
+        (p.estimator, p.impact, p.identified),
+        ("pendulum_fit", Basis::ModelBased, Basis::ModelBased)
+    );
+    assert!(a.pendulum.is_some() && a.hub_motion.is_some());
+
+    let chosen = InverseOptions {
+        impact_estimator: EstimatorChoice::LocalPolynomial,
+        ..opts
+    };
+    let b = analyze(&rec.recording(), &chosen).unwrap();
+    assert_eq!(
+        (
+            b.provenance.estimator,
+            b.provenance.impact,
+            b.provenance.identified
+        ),
+        ("local_polynomial", Basis::ModelFree, Basis::ModelFree)
+    );
+    assert!(b.pendulum.is_none() && b.provenance.fallback.is_none());
+    // The hub's motion is measured whichever estimator is used: it is model-free.
+    assert_eq!(a.hub_motion, b.hub_motion);
+
+    let no_hub = SyntheticSwing {
+        hub: SyntheticHub::None,
+        ..lab(1000.0, 0.0, 0.0, 0)
+    }
+    .record()
+    .unwrap();
+    let c = analyze(&no_hub.recording(), &opts).unwrap();
+    assert_eq!(c.provenance.estimator, "local_polynomial");
+    assert!(c.pendulum.is_none() && c.hub_motion.is_none() && c.provenance.fallback.is_none());
+    let forced = InverseOptions {
+        impact_estimator: EstimatorChoice::PendulumFit,
+        ..opts
+    };
+    let err = analyze(&no_hub.recording(), &forced).unwrap_err();
+    assert_eq!(err.field(), "motion.hub_m");
+}
+
+/// The values at impact come from the pendulum's kinematics through §8, and so do their
+/// standard errors (the delta method on the kinematics' covariance): with a fixed hub, which
+/// adds no uncertainty of its own, they are the fit's own values and errors.
+#[test]
+fn the_pendulums_kinematics_give_its_own_loads_and_standard_errors() {
+    let rec = SyntheticSwing {
+        hub: SyntheticHub::Fixed,
+        ..lab(1000.0, 0.0, 2e-4, 4)
+    }
+    .record()
+    .unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    let (i, p) = (a.impact, a.pendulum.unwrap());
+    assert_eq!(a.hub_motion.unwrap().speed_m_s, 0.0);
+    for (name, got, want) in [
+        ("F", i.force_n, p.force_n),
+        ("Mα", i.moment_of_force_n_m, p.moment_of_force_n_m),
+        ("Kα", i.k_alpha_n_m, p.club_couple_n_m),
+        ("Tα", i.club_torque_n_m, p.club_torque_n_m),
+        ("v", i.club_speed_m_s, p.club_speed_m_s),
+        ("SE F", i.uncertainty.force_n, p.uncertainty.force_n),
+        (
+            "SE Mα",
+            i.uncertainty.moment_of_force_n_m,
+            p.uncertainty.moment_of_force_n_m,
+        ),
+        (
+            "SE Kα",
+            i.uncertainty.k_alpha_n_m,
+            p.uncertainty.club_couple_n_m,
+        ),
+    ] {
+        assert!(rel(got, want) < 1e-5, "{name}: {got} vs {want}");
+    }
+    assert_eq!(
+        (a.estimate.first_frame, a.estimate.last_frame),
+        (rec.impact_index - 30, rec.impact_index)
+    );
+}
+
+/// A hub that moves: the fit is made about its fitted track, so the model's motion about a
+/// hub drifting at 1 m/s or accelerating at 9 m/s² gives back the lab's loads (those of the
+/// drifting model's motion: the model's plus the club's share of the hub's acceleration),
+/// and the hub's motion is reported.
+#[test]
+fn a_moving_hub_is_followed_and_reported() {
+    for (v, acc) in [([1.0, 0.0], [0.0, 0.0]), ([0.3, -0.8], [0.0, 9.0])] {
+        for after in [0.05, 0.0] {
+            let (a, truth) = at_zero(&SyntheticSwing {
+                hub_velocity_m_s: v,
+                hub_acceleration_m_s2: acc,
+                ..lab(1000.0, after, 0.0, 0)
+            });
+            assert_eq!(a.provenance.estimator, "pendulum_fit");
+            for (name, e) in ["F", "M", "K"].iter().zip(errors(&a, &truth)) {
+                assert!(e < 1e-6, "{v:?}, {acc:?}: {name} off by {e:e}");
+            }
+            let hub = a.hub_motion.unwrap();
+            assert!((hub.speed_m_s - v[0].hypot(v[1])).abs() < 1e-6, "{hub:?}");
+            let a_hub = hub.acceleration_magnitude_m_s2();
+            assert!((a_hub - acc[0].hypot(acc[1])).abs() < 1e-6, "{hub:?}");
+        }
+    }
+    // Held fixed at its position at impact instead, the 1 m/s drift biases Kα by percents:
+    // following the track is what removes it.
+    let (a, truth) = at_zero(&SyntheticSwing {
+        hub: SyntheticHub::Fixed,
+        hub_velocity_m_s: [1.0, 0.0],
+        ..lab(1000.0, 0.0, 0.0, 0)
+    });
+    assert!(errors(&a, &truth)[2] > 0.05, "{:?}", errors(&a, &truth));
+}
+
+#[test]
+fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
+    let swing = SyntheticSwing {
+        hub_acceleration_m_s2: [20.0, 0.0],
+        ..lab(1000.0, 0.0, 0.0, 0)
+    };
+    let (a, truth) = at_zero(&swing);
+    let fallback = a
+        .provenance
+        .fallback
+        .clone()
+        .expect("the pendulum is refused");
+    assert_eq!(
+        (fallback.from, fallback.field),
+        ("pendulum_fit", "motion.hub_m")
+    );
+    assert!(
+        fallback.reason.contains("accelerates"),
+        "{}",
+        fallback.reason
+    );
+    assert_eq!(
+        (a.impact.estimator, a.provenance.impact),
+        ("local_polynomial", Basis::ModelFree)
+    );
+    assert!(a.pendulum.is_none());
+    // The local polynomial is model-free: the lab's loads, as without the hub's motion.
+    for e in errors(&a, &truth) {
+        assert!(e < 0.01, "{e}");
+    }
+    // Asked for by name, the pendulum's refusal is the analysis's error.
+    let rec = swing.record().unwrap();
+    let forced = InverseOptions {
+        impact_t_s: Some(0.0),
+        impact_estimator: EstimatorChoice::PendulumFit,
+        ..InverseOptions::default()
+    };
+    let err = analyze(&rec.recording(), &forced).unwrap_err();
+    assert_eq!(err.field(), "motion.hub_m");
+    // A larger limit accepts it, and the fit about the hub's track is exact.
+    let lenient = InverseOptions {
+        pendulum: PendulumEstimator {
+            max_hub_acceleration_m_s2: 30.0,
+            ..PendulumEstimator::default()
+        },
+        ..forced
+    };
+    let b = analyze(&rec.recording(), &lenient).unwrap();
+    for e in errors(&b, &truth) {
+        assert!(e < 1e-6, "{e}");
+    }
+}
+
+#[test]
+fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
+    // 3 ms either side: four frames before a cut impact, one fewer than the fit needs.
+    let short = InverseOptions {
+        impact_t_s: Some(0.0),
+        pendulum: PendulumEstimator {
+            window_s: 0.003,
+            ..PendulumEstimator::default()
+        },
+        ..InverseOptions::default()
+    };
+    let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
+    let a = analyze(&rec.recording(), &short).unwrap();
+    let fallback = a.provenance.fallback.unwrap();
+    assert_eq!(fallback.field, "window_s");
+    assert_eq!(a.impact.estimator, "local_polynomial");
+    let forced = InverseOptions {
+        impact_estimator: EstimatorChoice::PendulumFit,
+        ..short
+    };
+    let err = analyze(&rec.recording(), &forced).unwrap_err();
+    assert!(matches!(err, RecordingError::Solver(_)), "{err:?}");
+    assert_eq!(err.field(), "window_s");
 }
 
 // ---------------------------------------------------------------- coordinates and signs
@@ -892,6 +1172,26 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 ..opts
             },
             "max_gap_s",
+        ),
+        (
+            InverseOptions {
+                pendulum: PendulumEstimator {
+                    window_s: 0.0,
+                    ..PendulumEstimator::default()
+                },
+                ..opts
+            },
+            "pendulum.window_s",
+        ),
+        (
+            InverseOptions {
+                pendulum: PendulumEstimator {
+                    max_hub_acceleration_m_s2: f64::NAN,
+                    ..PendulumEstimator::default()
+                },
+                ..opts
+            },
+            "pendulum.max_hub_acceleration_m_s2",
         ),
     ] {
         assert_eq!(

@@ -8,9 +8,10 @@
 //! [`values_at_impact`] turns them into `F`, `Mα`, `Kα`, `Tα`, speed and path radius by §8
 //! and propagates the covariance to one standard error for each (the delta method).
 //!
-//! The estimator here is model-free: [`LocalPolynomial`]. Another one, e.g. a fit of the
-//! model's own constant-couple motion to the last tens of milliseconds, plugs in through
-//! the same trait ([`super::analyze_with`]) and reports itself as [`Basis::ModelBased`].
+//! The estimator here is model-free: [`LocalPolynomial`]. The model-based one, the
+//! constant-couple pendulum fitted to the frames around impact, is
+//! [`super::PendulumEstimator`] (the default of [`super::analyze`] with a hub); any other
+//! plugs in through the same trait ([`super::analyze_with`]).
 
 use super::club::{club_loads, unwrapped_angles, ClubKinematics, ClubLoads};
 use super::error::RecordingError;

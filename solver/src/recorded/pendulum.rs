@@ -204,7 +204,7 @@ impl PendulumEstimator {
                 reason: format!("must be greater than 0 and at most {MAX_PENDULUM_WINDOW_S} s"),
             });
         }
-        if !(self.max_hub_acceleration_m_s2 >= 0.0) {
+        if self.max_hub_acceleration_m_s2.is_nan() || self.max_hub_acceleration_m_s2 < 0.0 {
             return Err(RecordingError::InvalidOption {
                 field: "pendulum.max_hub_acceleration_m_s2",
                 value: self.max_hub_acceleration_m_s2,
