@@ -1253,9 +1253,11 @@ impl Sensitivity {
 
     /// The covariance `Σ wᵢ hᵢ kᵢ` of two values with influences `h` and `k`.
     fn covariance(&self, h: &DVector<f64>, k: &DVector<f64>) -> f64 {
-        h.iter()
-            .zip(k.iter())
-            .zip(self.variance_m2.iter())
+        // On the slices: nalgebra's element iterators cost several times as much here.
+        h.as_slice()
+            .iter()
+            .zip(k.as_slice())
+            .zip(self.variance_m2.as_slice())
             .map(|((hi, ki), w)| w * hi * ki)
             .sum()
     }
@@ -1396,9 +1398,15 @@ fn uncertainty(
         .iter()
         .map(|g| sensitivity.influence(&Params::from(*g)))
         .collect();
-    let kinematics = std::array::from_fn(|a| {
-        std::array::from_fn(|b| sensitivity.covariance(&influence[a], &influence[b]))
-    });
+    // Symmetric: each pair once.
+    let mut kinematics = [[0.0; 9]; 9];
+    for a in 0..9 {
+        for b in a..9 {
+            let c = sensitivity.covariance(&influence[a], &influence[b]);
+            kinematics[a][b] = c;
+            kinematics[b][a] = c;
+        }
+    }
     let uncertainty = PendulumUncertainty {
         force_n: se[0],
         moment_of_force_n_m: se[1],
