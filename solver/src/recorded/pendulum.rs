@@ -11,23 +11,25 @@
 //! beside it ([`PendulumEstimator::fit`]).
 //!
 //! Everything it gives is model-based ([`Basis::ModelBased`]): the values of the pendulum
-//! with constant couples and a fixed hub that best matches the recorded positions.
+//! with constant couples, swinging about the hub's track, that best matches the recorded
+//! positions.
 //!
 //! ## A moving hub
 //!
 //! The model's hub is fixed; a recorded one (the mid-sternum) is not. A fit that held it
 //! fixed at its position at impact would be biased by about 20 % of `Kα` per m/s of hub
 //! speed across the target line (measured on the model's own motion drifting uniformly, 1000
-//! Hz, through or cut at impact, noise-free), and a real sternum moves at about 1 m/s near
-//! impact. So the hub's track over the window is measured first ([`hub_motion`]: a
+//! Hz, through or cut at impact, noise-free), and a real sternum is not still near impact.
+//! So the hub's track over the window is measured first ([`hub_motion`]: a
 //! least-squares quadratic in time through each of its in-plane coordinates, model-free; a
 //! fixed hub does not move) and the pendulum is fitted to the motion **about the hub**: every
 //! grip and head point less the hub's fitted displacement since impact, `v τ + ½ a τ²`. The
 //! hub's velocity and acceleration at impact are added back to the grip's, and their
 //! covariance to the grip's (the fit's own response to their errors is left out; the study's
-//! coverage includes it). On the model's motion about a hub moving uniformly or accelerating
-//! up to 20 m/s² this gives back the loads exactly (`docs/recorded-accuracy.md`, "A moving
-//! hub"); 0.2 mm of noise on a hub tracked per frame costs a little over a fixed hub's.
+//! coverage includes it). On the model's motion about a hub moving at 1 m/s or accelerating
+//! at 9 m/s² (the study, `docs/recorded-accuracy.md`, "A moving hub"; 20 m/s² in the tests,
+//! with the limit below raised) this gives back the lab's loads exactly, and 0.2 mm of noise
+//! on a hub tracked per frame costs little against a hub known exactly.
 //!
 //! What the fit leaves out is dynamic: about an accelerating hub the arms and the club feel a
 //! uniform field `−a`, as they feel gravity, which the model (and so the fit) has neither of.
@@ -190,7 +192,7 @@ pub fn hub_motion(input: &EstimatorInput<'_>, window_s: f64) -> Option<HubMotion
 }
 
 impl PendulumEstimator {
-    /// Checks the window and the hub-speed limit.
+    /// Checks the window and the hub-acceleration limit.
     ///
     /// # Errors
     /// [`RecordingError::InvalidOption`] naming `pendulum.window_s` when it is not in
@@ -220,8 +222,9 @@ impl PendulumEstimator {
     /// * those of [`Self::check`];
     /// * [`RecordingError::MarkerMissing`] on `motion.hub_m` without a hub (the model's
     ///   coordinates need one);
-    /// * [`RecordingError::Degenerate`] on `motion.hub_m` when the hub moves faster than
-    ///   [`Self::max_hub_speed_m_s`] over the window;
+    /// * [`RecordingError::Degenerate`] on `motion.hub_m` when the hub's acceleration over
+    ///   the window exceeds [`Self::max_hub_acceleration_m_s2`] by more than two standard
+    ///   errors;
     /// * [`RecordingError::Solver`] with [`crate::fit_pendulum`]'s error: too few frames in
     ///   the window (`window_s`), too many ([`crate::SolverError::LimitExceeded`]), measured
     ///   lengths that make no model (e.g. a club shorter than `⟨R2⟩`), or a fit that does not
