@@ -361,3 +361,93 @@ impl ImpactEstimator for PendulumEstimator {
         self.fit(input).map(|p| p.estimate)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+
+    /// Thirty-one frames 1 ms apart ending at impact, the hub on `track(τ)`.
+    fn input_with<'a>(
+        t_s: &'a [f64],
+        points: &'a [[f64; 2]],
+        hub: &'a [[f64; 2]],
+        model: &'a Model,
+    ) -> EstimatorInput<'a> {
+        EstimatorInput {
+            t_s,
+            dt_s: 1e-3,
+            grip_m: points,
+            head_m: points,
+            hub_m: Some(hub),
+            impact_index: t_s.len() - 1,
+            model,
+        }
+    }
+
+    #[test]
+    fn the_hubs_motion_is_read_off_a_quadratic_track_exactly() {
+        let t: Vec<f64> = (0..=30).map(|i| -0.03 + 1e-3 * i as f64).collect();
+        let (v, a) = ([0.4, -1.2], [3.0, 7.0]);
+        let hub: Vec<[f64; 2]> = t
+            .iter()
+            .map(|&t| [0, 1].map(|k| v[k] * t + 0.5 * a[k] * t * t))
+            .collect();
+        let points = vec![[1.0, 0.0]; t.len()];
+        let model = Model::paper();
+        let m = hub_motion(&input_with(&t, &points, &hub, &model), 0.03).unwrap();
+        assert_eq!((m.first_frame, m.last_frame), (0, 30));
+        for k in 0..2 {
+            assert!((m.velocity_m_s[k] - v[k]).abs() < 1e-9, "{m:?}");
+            assert!((m.acceleration_m_s2[k] - a[k]).abs() < 1e-6, "{m:?}");
+        }
+        assert!((m.speed_m_s - v[0].hypot(v[1])).abs() < 1e-9);
+        assert!(m.velocity_se_m_s < 1e-9 && m.acceleration_se_m_s2 < 1e-6);
+        // A shorter window: only the frames within it.
+        let short = hub_motion(&input_with(&t, &points, &hub, &model), 0.01).unwrap();
+        assert_eq!((short.first_frame, short.last_frame), (20, 30));
+        // Four frames are too few for a quadratic and its noise; no hub, no motion.
+        assert!(hub_motion(&input_with(&t, &points, &hub, &model), 0.003).is_none());
+        let none = EstimatorInput {
+            hub_m: None,
+            ..input_with(&t, &points, &hub, &model)
+        };
+        assert!(hub_motion(&none, 0.03).is_none());
+    }
+
+    #[test]
+    fn the_options_are_checked() {
+        let ok = PendulumEstimator::default();
+        assert!(ok.check().is_ok());
+        let no_limit = PendulumEstimator {
+            max_hub_acceleration_m_s2: f64::INFINITY,
+            ..ok
+        };
+        assert!(no_limit.check().is_ok());
+        for (bad, field) in [
+            (
+                PendulumEstimator {
+                    window_s: f64::NAN,
+                    ..ok
+                },
+                "pendulum.window_s",
+            ),
+            (
+                PendulumEstimator {
+                    window_s: 0.2,
+                    ..ok
+                },
+                "pendulum.window_s",
+            ),
+            (
+                PendulumEstimator {
+                    max_hub_acceleration_m_s2: -1.0,
+                    ..ok
+                },
+                "pendulum.max_hub_acceleration_m_s2",
+            ),
+        ] {
+            assert_eq!(bad.check().unwrap_err().field(), field);
+        }
+    }
+}
