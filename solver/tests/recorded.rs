@@ -1289,6 +1289,52 @@ proptest! {
         }
     }
 
+    /// The model's swing with a hub marker that wanders anywhere (up to a metre from the
+    /// hub, frame by frame), any pendulum window and hub limit, and any estimator: finite
+    /// numbers or a typed error, and with a hub the default's estimator or its fallback.
+    #[test]
+    fn any_hub_and_pendulum_setting_gives_finite_numbers_or_a_typed_error(
+        after in prop_oneof![Just(0.0), Just(0.05)],
+        wander in prop::collection::vec([-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64], 151),
+        scale_m in prop_oneof![Just(0.0), 1e-4..1e-2f64, 0.1..1.0f64],
+        window_s in prop_oneof![Just(0.03), 0.001..0.12f64],
+        limit in prop_oneof![Just(9.81), 0.0..100.0f64, Just(f64::INFINITY)],
+        choice in prop_oneof![
+            Just(EstimatorChoice::Auto),
+            Just(EstimatorChoice::LocalPolynomial),
+            Just(EstimatorChoice::PendulumFit)
+        ],
+    ) {
+        let mut rec = lab(1000.0, after, 2e-4, 9).record().unwrap();
+        let hub = rec.hub_per_frame_m.as_mut().unwrap();
+        for (p, w) in hub.iter_mut().zip(&wander) {
+            if let Some(Point::Lab(q)) = p {
+                for k in 0..3 {
+                    q[k] += scale_m * w[k];
+                }
+            }
+        }
+        let opts = InverseOptions {
+            impact_t_s: Some(0.0),
+            impact_estimator: choice,
+            pendulum: PendulumEstimator { window_s, max_hub_acceleration_m_s2: limit },
+            ..InverseOptions::default()
+        };
+        match analyze(&rec.recording(), &opts) {
+            Ok(a) => {
+                let (i, u) = (a.impact, a.impact.uncertainty);
+                for x in [i.force_n, i.moment_of_force_n_m, i.k_alpha_n_m, u.force_n, u.k_alpha_n_m] {
+                    prop_assert!(x.is_finite());
+                }
+                prop_assert_eq!(a.pendulum.is_some(), i.estimator == "pendulum_fit");
+                if choice == EstimatorChoice::Auto {
+                    prop_assert_eq!(a.provenance.fallback.is_some(), a.pendulum.is_none());
+                }
+            }
+            Err(e) => prop_assert!(!e.field().is_empty(), "{:?}", e),
+        }
+    }
+
     /// The model's own swing, anywhere on the line and at any curvature, analyses cleanly and
     /// gives back its couple: within 3 % of the torques' scale noise-free (the paper's swing
     /// does a hundred times better; the more violent swings of the grid carry more of the
