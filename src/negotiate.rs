@@ -17,7 +17,8 @@
 
 use axum::http::header::{self, HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Response};
-use mime::Mime;
+use headers_accept::Accept;
+use mediatype::{names, MediaType, MediaTypeBuf, ReadParams};
 use nearimpact_render::{
     csv, Endpoint, Figure, ImageFormat, ImageSize, RenderError, DEFAULT_HEIGHT_PX,
     DEFAULT_WIDTH_PX, MAX_SIDE_PX, MIN_SIDE_PX,
@@ -103,7 +104,20 @@ pub(crate) fn negotiate(
     })
 }
 
-/// The media type `Accept` prefers among the offer's.
+/// The offer's media types as `mediatype` values, in the order of [`Offer::media_types`].
+const MEDIA_TYPES: [(&str, MediaType<'static>); 4] = [
+    (JSON, MediaType::new(names::APPLICATION, names::JSON)),
+    (CSV, MediaType::new(names::TEXT, names::CSV)),
+    (
+        SVG,
+        MediaType::from_parts(names::IMAGE, names::SVG, Some(names::XML), &[]),
+    ),
+    (PNG, MediaType::new(names::IMAGE, names::PNG)),
+];
+
+/// The media type `Accept` prefers among the offer's, chosen by `headers-accept` (RFC 9110
+/// §12.5.1: the most specific range decides a type's weight; at equal weight the more
+/// specific range, then the earlier one, then the offer's order).
 fn choose(headers: &HeaderMap, offer: Offer) -> Result<&'static str, ApiError> {
     let values: Vec<String> = headers
         .get_all(header::ACCEPT)
@@ -114,77 +128,48 @@ fn choose(headers: &HeaderMap, offer: Offer) -> Result<&'static str, ApiError> {
     if accept.trim().is_empty() {
         return Ok(JSON);
     }
-    let ranges: Vec<(Mime, u16)> = accept.split(',').filter_map(media_range).collect();
-    best_match(&ranges, offer.media_types()).ok_or_else(|| ApiError::NotAcceptable {
+    let offered = &MEDIA_TYPES[..offer.media_types().len()];
+    let ranges: Vec<String> = accept.split(',').filter_map(media_range).collect();
+    let best = ranges.join(", ").parse::<Accept>().ok().and_then(|accept| {
+        let best = accept.negotiate(offered.iter().map(|(_, media_type)| media_type))?;
+        offered
+            .iter()
+            .find(|(_, m)| m == best)
+            .map(|(name, _)| *name)
+    });
+    best.ok_or_else(|| ApiError::NotAcceptable {
         accept,
         available: offer.media_types().to_vec(),
     })
 }
 
-/// One media range of an `Accept` header and its weight in thousandths (`q=0.5` is 500), or
-/// `None` for a range that is not `type/subtype` (or the bare `*` some clients send) or whose
-/// `q` is not a number from 0 to 1: it cannot be matched.
-fn media_range(item: &str) -> Option<(Mime, u16)> {
+/// One media range of an `Accept` header as `headers-accept` reads it, or `None` for a range
+/// that cannot be matched: not `type/subtype` (a bare `*`, which some clients send, is `*/*`),
+/// `*/subtype`, or a `q` that is not a number from 0 to 1. `headers-accept` refuses a whole
+/// header for one such range, and matches parameters exactly: they are dropped here but for
+/// `q`, written with three decimals at most (RFC 9110 §12.4.2; more are rounded).
+fn media_range(item: &str) -> Option<String> {
     let item = item.trim();
-    let range: Mime = match item.strip_prefix('*') {
+    let range: MediaTypeBuf = match item.strip_prefix('*') {
         Some(rest) if rest.is_empty() || rest.starts_with(';') => format!("*/*{rest}").parse(),
         _ => item.parse(),
     }
     .ok()?;
-    if range.type_() == mime::STAR && range.subtype() != mime::STAR {
+    if range.ty() == names::_STAR && range.subty() != names::_STAR {
         return None;
     }
-    let q_milli = match range.get_param("q") {
-        None => 1000,
-        Some(q) => {
-            let q: f64 = q.as_str().parse().ok()?;
-            // Three decimals at most (RFC 9110 §12.4.2); more are rounded.
-            (0.0..=1.0)
-                .contains(&q)
-                .then(|| (q * 1000.0).round() as u16)?
-        }
+    let essence = range.essence().to_string();
+    let Some(q) = range.get_param(names::Q) else {
+        return Some(essence);
     };
-    Some((range, q_milli))
-}
-
-/// How specifically `range` names `media_type` (2 exact, 1 `type/*`, 0 `*/*`), or `None` if
-/// it does not match it.
-fn specificity(range: &Mime, media_type: &str) -> Option<u8> {
-    let kind = media_type.split('/').next()?;
-    match (range.type_().as_str(), range.subtype().as_str()) {
-        ("*", "*") => Some(0),
-        (k, "*") if k == kind => Some(1),
-        // The essence, since `mime` reads `svg+xml` as the subtype `svg` and a suffix.
-        _ if range.essence_str() == media_type => Some(2),
-        _ => None,
-    }
-}
-
-/// The offered media type that `ranges` prefer, or `None` if they refuse every one.
-fn best_match(ranges: &[(Mime, u16)], offered: &[&'static str]) -> Option<&'static str> {
-    // For each offered type: the most specific matching range decides its weight (the first
-    // such range, if the header repeats one).
-    let scored = offered
-        .iter()
-        .enumerate()
-        .filter_map(|(order, &media_type)| {
-            let (position, q_milli, specificity) = ranges
-                .iter()
-                .enumerate()
-                .filter_map(|(i, (r, q))| specificity(r, media_type).map(|s| (i, *q, s)))
-                .min_by_key(|&(i, _, s)| (std::cmp::Reverse(s), i))?;
-            (q_milli > 0).then_some((q_milli, specificity, position, order, media_type))
-        });
-    scored
-        .max_by_key(|&(q, specificity, position, order, _)| {
-            (
-                q,
-                specificity,
-                std::cmp::Reverse(position),
-                std::cmp::Reverse(order),
-            )
-        })
-        .map(|(.., media_type)| media_type)
+    let q: f64 = q.as_str().parse().ok()?;
+    let q_milli = (0.0..=1.0)
+        .contains(&q)
+        .then(|| (q * 1000.0).round() as u16)?;
+    Some(match q_milli {
+        1000 => essence,
+        q_milli => format!("{essence};q=0.{q_milli:03}"),
+    })
 }
 
 /// `?figure=`, `?width=`, `?height=`, with their defaults.
