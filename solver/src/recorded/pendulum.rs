@@ -1,0 +1,453 @@
+//! The model-based estimator at impact: the constant-couple double pendulum of
+//! [`crate::pendulum_fit`] fitted to the frames around impact, behind [`ImpactEstimator`].
+//!
+//! [`crate::fit_pendulum`] takes the grip and head in the model's axes with the hub at the
+//! origin, which is what an [`EstimatorInput`] holds (the hub at impact is its origin), and
+//! its covariance of the grip's and shaft's kinematics is already in [`COVARIANCE_ORDER`]; so
+//! the adapter hands the fit the input's frames within [`PendulumEstimator::window_s`] of
+//! impact (the input ends at a contact, so no frame after one enters) and returns the fitted
+//! kinematics at impact as a [`ClubEstimate`], from which §8 gives the loads like any other
+//! estimator's. The whole fit, with `Kθ`, the arm's inertia `I1` and the rest, comes back
+//! beside it ([`PendulumEstimator::fit`]).
+//!
+//! Everything it gives is model-based ([`Basis::ModelBased`]): the values of the pendulum
+//! with constant couples, swinging about the hub's track, that best matches the recorded
+//! positions.
+//!
+//! ## A moving hub
+//!
+//! The model's hub is fixed; a recorded one (the mid-sternum) is not. A fit that held it
+//! fixed at its position at impact would be biased by about 20 % of `Kα` per m/s of hub
+//! speed across the target line (measured on the model's own motion drifting uniformly, 1000
+//! Hz, through or cut at impact, noise-free), and a real sternum is not still near impact.
+//! So the hub's track over the window is measured first ([`hub_motion`]: a
+//! least-squares quadratic in time through each of its in-plane coordinates, model-free; a
+//! fixed hub does not move) and the pendulum is fitted to the motion **about the hub**: every
+//! grip and head point less the hub's fitted displacement since impact, `v τ + ½ a τ²`. The
+//! hub's velocity and acceleration at impact are added back to the grip's, and their
+//! covariance to the grip's (the fit's own response to their errors is left out; the study's
+//! coverage includes it). On the model's motion about a hub moving at 1 m/s or accelerating
+//! at 9 m/s² (the study, `docs/recorded-accuracy.md`, "A moving hub"; 20 m/s² in the tests,
+//! with the limit below raised) this gives back the lab's loads exactly, and 0.2 mm of noise
+//! on a hub tracked per frame costs little against a hub known exactly.
+//!
+//! What the fit leaves out is dynamic: about an accelerating hub the arms and the club feel a
+//! uniform field `−a`, as they feel gravity, which the model (and so the fit) has neither of.
+//! The estimator therefore refuses a hub whose acceleration over the window exceeds
+//! [`PendulumEstimator::max_hub_acceleration_m_s2`] by more than two standard errors (an
+//! error naming `motion.hub_m`), by default one `g` ([`DEFAULT_MAX_HUB_ACCELERATION_M_S2`]):
+//! past it the field left out is larger than the gravity every recording already carries.
+//! [`super::analyze`]'s default then falls back to the local polynomial and says why
+//! ([`super::EstimatorFallback`]). How much a field of one `g` biases the fit is not
+//! measured here: the study's recordings are the model's motion, which has none.
+
+use crate::pendulum_fit::{
+    fit_pendulum, InPlaneMotion, PendulumFit, PendulumOptions, DEFAULT_PENDULUM_WINDOW_S,
+    MAX_PENDULUM_WINDOW_S,
+};
+
+use super::club::ClubKinematics;
+use super::error::RecordingError;
+#[cfg(doc)]
+use super::estimate::COVARIANCE_ORDER;
+use super::estimate::{Basis, ClubEstimate, EstimatorInput, ImpactEstimator};
+use super::poly::PolyDesign;
+
+/// Default [`PendulumEstimator::max_hub_acceleration_m_s2`]: `9.81` m/s², one `g` (see the
+/// module documentation, "A moving hub").
+pub const DEFAULT_MAX_HUB_ACCELERATION_M_S2: f64 = 9.81;
+
+/// Relative slack on the window's ends, so that `0.03 / 0.001` frames count 30 (as the fit's).
+const WINDOW_SLACK: f64 = 1e-9;
+
+/// The constant-couple pendulum fitted to the frames around impact, as an
+/// [`ImpactEstimator`]: the default of [`super::analyze`] when the recording has a hub.
+///
+/// # Example
+/// ```
+/// use nearimpact_solver::recorded::PendulumEstimator;
+/// let e = PendulumEstimator::default();
+/// assert_eq!(e.window_s, 0.03);
+/// assert!(PendulumEstimator { window_s: 0.5, ..e }.check().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PendulumEstimator {
+    /// How far from the impact frame the fit reaches on each side the recording has, s, in
+    /// `(0, MAX_PENDULUM_WINDOW_S]` (default: [`DEFAULT_PENDULUM_WINDOW_S`] = `0.03`).
+    pub window_s: f64,
+    /// The largest acceleration of the hub over the window the fit accepts, m/s² (default:
+    /// [`DEFAULT_MAX_HUB_ACCELERATION_M_S2`]); see the module documentation.
+    pub max_hub_acceleration_m_s2: f64,
+}
+
+impl Default for PendulumEstimator {
+    fn default() -> Self {
+        PendulumEstimator {
+            window_s: DEFAULT_PENDULUM_WINDOW_S,
+            max_hub_acceleration_m_s2: DEFAULT_MAX_HUB_ACCELERATION_M_S2,
+        }
+    }
+}
+
+/// How the hub moves over the pendulum's window: a least-squares quadratic in time through
+/// each of its in-plane coordinates, at the impact frame. Model-free.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HubMotion {
+    /// First frame of the window (an index into [`super::Analysis::frames`]).
+    pub first_frame: usize,
+    /// Last frame of the window.
+    pub last_frame: usize,
+    /// The hub's velocity at impact, m/s.
+    pub velocity_m_s: [f64; 2],
+    /// Its magnitude, m/s.
+    pub speed_m_s: f64,
+    /// One standard error of each velocity component, m/s, from the residuals.
+    pub velocity_se_m_s: f64,
+    /// The hub's acceleration, m/s².
+    pub acceleration_m_s2: [f64; 2],
+    /// One standard error of each acceleration component, m/s², from the residuals.
+    pub acceleration_se_m_s2: f64,
+    /// The covariance of a velocity component with the same acceleration component, m²/s³.
+    pub velocity_acceleration_covariance: f64,
+}
+
+impl HubMotion {
+    /// `|a|`, m/s².
+    pub fn acceleration_magnitude_m_s2(&self) -> f64 {
+        self.acceleration_m_s2[0].hypot(self.acceleration_m_s2[1])
+    }
+
+    fn at_rest(first_frame: usize, last_frame: usize) -> HubMotion {
+        HubMotion {
+            first_frame,
+            last_frame,
+            velocity_m_s: [0.0; 2],
+            speed_m_s: 0.0,
+            velocity_se_m_s: 0.0,
+            acceleration_m_s2: [0.0; 2],
+            acceleration_se_m_s2: 0.0,
+            velocity_acceleration_covariance: 0.0,
+        }
+    }
+}
+
+/// The pendulum fit at impact, as an estimate and in full.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PendulumEstimate {
+    /// The kinematics at impact and their covariance, for §8.
+    pub estimate: ClubEstimate,
+    /// The whole fit, in the input's axes: `Kθ`, `I1`, `θ`, `θ̇`, `θ̈`, the residuals, …
+    pub fit: PendulumFit,
+    /// How the hub moved over the window.
+    pub hub: HubMotion,
+}
+
+/// The frames `[first, last]` of `t_s` within `window_s` of frame `impact`.
+fn window(t_s: &[f64], impact: usize, window_s: f64) -> (usize, usize) {
+    if impact >= t_s.len() {
+        return (impact, impact);
+    }
+    let reach = window_s * (1.0 + WINDOW_SLACK);
+    let t0 = t_s[impact];
+    let first = t_s[..impact].partition_point(|t| t0 - t > reach);
+    let last = impact + t_s[impact..].partition_point(|t| t - t0 <= reach) - 1;
+    (first, last)
+}
+
+/// The hub's motion over the frames within `window_s` of the impact frame; `None` without a
+/// hub, or with fewer than 5 frames in the window (too few for a quadratic and its noise).
+pub fn hub_motion(input: &EstimatorInput<'_>, window_s: f64) -> Option<HubMotion> {
+    let hub = input.hub_m?;
+    let i0 = input.impact_index;
+    let (first, last) = window(input.t_s, i0, window_s);
+    let frames = last - first + 1;
+    if frames < 5 || hub.len() <= last || last >= input.t_s.len() {
+        return None;
+    }
+    let t0 = input.t_s[i0];
+    let offsets: Vec<f64> = input.t_s[first..=last].iter().map(|t| t - t0).collect();
+    // A quadratic through each coordinate; the noise from the residuals of the two together.
+    let design = PolyDesign::new(&offsets, 2)?;
+    let mut d = [[0.0; 3]; 2];
+    let mut residual_m2 = 0.0;
+    for (k, dk) in d.iter_mut().enumerate() {
+        let y: Vec<f64> = hub[first..=last].iter().map(|p| p[k]).collect();
+        let (c, r) = design.fit(&y);
+        *dk = design.derivatives_at_origin(&c);
+        residual_m2 += r.norm_squared();
+    }
+    let variance_m2 = residual_m2 / (2 * (frames - design.terms())) as f64;
+    let unit = design.derivative_covariance();
+    let velocity_m_s = [d[0][1], d[1][1]];
+    Some(HubMotion {
+        first_frame: first,
+        last_frame: last,
+        velocity_m_s,
+        speed_m_s: velocity_m_s[0].hypot(velocity_m_s[1]),
+        velocity_se_m_s: (variance_m2 * unit[1][1]).sqrt(),
+        acceleration_m_s2: [d[0][2], d[1][2]],
+        acceleration_se_m_s2: (variance_m2 * unit[2][2]).sqrt(),
+        velocity_acceleration_covariance: variance_m2 * unit[1][2],
+    })
+}
+
+impl PendulumEstimator {
+    /// Checks the window and the hub-acceleration limit.
+    ///
+    /// # Errors
+    /// [`RecordingError::InvalidOption`] naming `pendulum.window_s` when it is not in
+    /// `(0, MAX_PENDULUM_WINDOW_S]`, or `pendulum.max_hub_acceleration_m_s2` when it is
+    /// negative or not a number (infinity accepts any hub).
+    pub fn check(&self) -> Result<(), RecordingError> {
+        if !(self.window_s > 0.0 && self.window_s <= MAX_PENDULUM_WINDOW_S) {
+            return Err(RecordingError::InvalidOption {
+                field: "pendulum.window_s",
+                value: self.window_s,
+                reason: format!("must be greater than 0 and at most {MAX_PENDULUM_WINDOW_S} s"),
+            });
+        }
+        if self.max_hub_acceleration_m_s2.is_nan() || self.max_hub_acceleration_m_s2 < 0.0 {
+            return Err(RecordingError::InvalidOption {
+                field: "pendulum.max_hub_acceleration_m_s2",
+                value: self.max_hub_acceleration_m_s2,
+                reason: "must be 0 or more".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The fit at `input.impact_index`, with everything it finds.
+    ///
+    /// # Errors
+    /// * those of [`Self::check`];
+    /// * [`RecordingError::MarkerMissing`] on `motion.hub_m` without a hub (the model's
+    ///   coordinates need one);
+    /// * [`RecordingError::Degenerate`] on `motion.hub_m` when the hub's acceleration over
+    ///   the window exceeds [`Self::max_hub_acceleration_m_s2`] by more than two standard
+    ///   errors;
+    /// * [`RecordingError::Solver`] with [`crate::fit_pendulum`]'s error: too few frames in
+    ///   the window (`window_s`), too many ([`crate::SolverError::LimitExceeded`]), measured
+    ///   lengths that make no model (e.g. a club shorter than `⟨R2⟩`), or a fit that does not
+    ///   converge (`motion`: the recording is not a motion the model describes).
+    pub fn fit(&self, input: &EstimatorInput<'_>) -> Result<PendulumEstimate, RecordingError> {
+        self.check()?;
+        if input.hub_m.is_none() {
+            return Err(RecordingError::MarkerMissing {
+                field: "motion.hub_m",
+                reason: "the pendulum fit works in the model's coordinates about the hub, and \
+                         the recording has no hub: give one, or choose the local polynomial"
+                    .into(),
+            });
+        }
+        let hub = hub_motion(input, self.window_s).unwrap_or_else(|| {
+            // Too few frames to measure the hub: the fit itself refuses the window below.
+            let (first, last) = window(input.t_s, input.impact_index, self.window_s);
+            HubMotion::at_rest(first, last)
+        });
+        let a = hub.acceleration_magnitude_m_s2();
+        if a - 2.0 * hub.acceleration_se_m_s2 > self.max_hub_acceleration_m_s2 {
+            return Err(RecordingError::Degenerate {
+                field: "motion.hub_m",
+                reason: format!(
+                    "the hub accelerates at {a:.2} ± {:.2} m/s² over the {} ms around impact, \
+                     more than the {} m/s² the pendulum fit accepts (it leaves out the field \
+                     this puts on the arms and club about the hub)",
+                    hub.acceleration_se_m_s2,
+                    self.window_s * 1e3,
+                    self.max_hub_acceleration_m_s2
+                ),
+            });
+        }
+        // The motion about the hub: each point less the hub's fitted track since impact,
+        // v τ + ½ a τ².
+        let n = input
+            .t_s
+            .len()
+            .min(input.grip_m.len())
+            .min(input.head_m.len());
+        let t0 = input.t_s.get(input.impact_index).copied().unwrap_or(0.0);
+        let (v, a) = (hub.velocity_m_s, hub.acceleration_m_s2);
+        let about_hub = |points: &[[f64; 2]]| -> Vec<[f64; 2]> {
+            points[..n]
+                .iter()
+                .zip(input.t_s)
+                .map(|(p, t)| {
+                    let tau = t - t0;
+                    let track = |k: usize| v[k] * tau + 0.5 * a[k] * tau * tau;
+                    [p[0] - track(0), p[1] - track(1)]
+                })
+                .collect()
+        };
+        let grip = about_hub(input.grip_m);
+        let head = about_hub(input.head_m);
+        let motion = InPlaneMotion {
+            t_s: &input.t_s[..n],
+            grip_m: &grip,
+            head_m: &head,
+        };
+        let fit = fit_pendulum(
+            input.model,
+            &motion,
+            input.impact_index,
+            &PendulumOptions {
+                window_s: self.window_s,
+            },
+        )?;
+        Ok(PendulumEstimate {
+            estimate: estimate_of(&fit, &hub, input.impact_index),
+            fit,
+            hub,
+        })
+    }
+}
+
+/// The fit's kinematics at impact and their covariance (already in [`COVARIANCE_ORDER`]),
+/// back in the analysis's axes: the hub's velocity and acceleration added to the grip's,
+/// and their covariance to the grip's.
+fn estimate_of(fit: &PendulumFit, hub: &HubMotion, impact_index: usize) -> ClubEstimate {
+    let (v, a) = (hub.velocity_m_s, hub.acceleration_m_s2);
+    let mut covariance = fit.kinematics_covariance;
+    // (Ġx, G̈x) and (Ġy, G̈y): the second and third, and the fifth and sixth of the order.
+    let hub_block = [
+        [
+            hub.velocity_se_m_s.powi(2),
+            hub.velocity_acceleration_covariance,
+        ],
+        [
+            hub.velocity_acceleration_covariance,
+            hub.acceleration_se_m_s2.powi(2),
+        ],
+    ];
+    for start in [1, 4] {
+        for (i, row) in hub_block.iter().enumerate() {
+            for (j, c) in row.iter().enumerate() {
+                covariance[start + i][start + j] += c;
+            }
+        }
+    }
+    ClubEstimate {
+        kinematics: ClubKinematics {
+            grip_m: fit.grip_m,
+            grip_velocity_m_s: [
+                fit.grip_velocity_m_s[0] + v[0],
+                fit.grip_velocity_m_s[1] + v[1],
+            ],
+            grip_acceleration_m_s2: [
+                fit.grip_acceleration_m_s2[0] + a[0],
+                fit.grip_acceleration_m_s2[1] + a[1],
+            ],
+            phi_rad: fit.phi_rad,
+            phi_dot_rad_s: fit.phi_dot_rad_s,
+            phi_ddot_rad_s2: fit.phi_ddot_rad_s2,
+            club_length_m: fit.club_length_m,
+        },
+        covariance,
+        first_frame: impact_index - fit.frames_before,
+        last_frame: impact_index + fit.frames_after,
+        residual_rms_m: fit.residual_rms_m,
+    }
+}
+
+impl ImpactEstimator for PendulumEstimator {
+    fn name(&self) -> &'static str {
+        "pendulum_fit"
+    }
+
+    fn basis(&self) -> Basis {
+        Basis::ModelBased
+    }
+
+    fn estimate(&self, input: &EstimatorInput<'_>) -> Result<ClubEstimate, RecordingError> {
+        self.fit(input).map(|p| p.estimate)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+
+    /// Thirty-one frames 1 ms apart ending at impact, the hub on `track(τ)`.
+    fn input_with<'a>(
+        t_s: &'a [f64],
+        points: &'a [[f64; 2]],
+        hub: &'a [[f64; 2]],
+        model: &'a Model,
+    ) -> EstimatorInput<'a> {
+        EstimatorInput {
+            t_s,
+            dt_s: 1e-3,
+            grip_m: points,
+            head_m: points,
+            hub_m: Some(hub),
+            impact_index: t_s.len() - 1,
+            model,
+        }
+    }
+
+    #[test]
+    fn the_hubs_motion_is_read_off_a_quadratic_track_exactly() {
+        let t: Vec<f64> = (0..=30).map(|i| -0.03 + 1e-3 * i as f64).collect();
+        let (v, a) = ([0.4, -1.2], [3.0, 7.0]);
+        let hub: Vec<[f64; 2]> = t
+            .iter()
+            .map(|&t| [0, 1].map(|k| v[k] * t + 0.5 * a[k] * t * t))
+            .collect();
+        let points = vec![[1.0, 0.0]; t.len()];
+        let model = Model::paper();
+        let m = hub_motion(&input_with(&t, &points, &hub, &model), 0.03).unwrap();
+        assert_eq!((m.first_frame, m.last_frame), (0, 30));
+        for k in 0..2 {
+            assert!((m.velocity_m_s[k] - v[k]).abs() < 1e-9, "{m:?}");
+            assert!((m.acceleration_m_s2[k] - a[k]).abs() < 1e-6, "{m:?}");
+        }
+        assert!((m.speed_m_s - v[0].hypot(v[1])).abs() < 1e-9);
+        assert!(m.velocity_se_m_s < 1e-9 && m.acceleration_se_m_s2 < 1e-6);
+        // A shorter window: only the frames within it.
+        let short = hub_motion(&input_with(&t, &points, &hub, &model), 0.01).unwrap();
+        assert_eq!((short.first_frame, short.last_frame), (20, 30));
+        // Four frames are too few for a quadratic and its noise; no hub, no motion.
+        assert!(hub_motion(&input_with(&t, &points, &hub, &model), 0.003).is_none());
+        let none = EstimatorInput {
+            hub_m: None,
+            ..input_with(&t, &points, &hub, &model)
+        };
+        assert!(hub_motion(&none, 0.03).is_none());
+    }
+
+    #[test]
+    fn the_options_are_checked() {
+        let ok = PendulumEstimator::default();
+        assert!(ok.check().is_ok());
+        let no_limit = PendulumEstimator {
+            max_hub_acceleration_m_s2: f64::INFINITY,
+            ..ok
+        };
+        assert!(no_limit.check().is_ok());
+        for (bad, field) in [
+            (
+                PendulumEstimator {
+                    window_s: f64::NAN,
+                    ..ok
+                },
+                "pendulum.window_s",
+            ),
+            (
+                PendulumEstimator {
+                    window_s: 0.2,
+                    ..ok
+                },
+                "pendulum.window_s",
+            ),
+            (
+                PendulumEstimator {
+                    max_hub_acceleration_m_s2: -1.0,
+                    ..ok
+                },
+                "pendulum.max_hub_acceleration_m_s2",
+            ),
+        ] {
+            assert_eq!(bad.check().unwrap_err().field(), field);
+        }
+    }
+}
