@@ -815,7 +815,7 @@ fn a_marked_swing_is_a_dot_on_its_own_curve_in_each_panel() {
         assert!(!plain.contains("this swing"), "{figure}");
     }
     // A swing of another speed is not a point of this sweep.
-    let mut faster = mark.clone();
+    let mut faster = mark;
     faster.club_speed_m_s *= 1.1;
     let err = render_marked(Figure::Couples, Some(&faster)).unwrap_err();
     assert!(
