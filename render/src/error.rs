@@ -25,13 +25,13 @@ pub enum RenderError {
         /// The figure names that endpoint can draw.
         valid: &'static [&'static str],
     },
-    /// The figure is drawn from another endpoint's results than the data given.
-    #[error("figure `{figure}` is drawn from {} results, not from {} results", expected.path(), found.path())]
+    /// The figure is not drawn from the results of the data's endpoint.
+    #[error("figure `{figure}` is drawn from {} results, not from {} results", paths(expected), found.path())]
     WrongData {
         /// The figure asked for.
         figure: &'static str,
-        /// The endpoint whose results it needs.
-        expected: Endpoint,
+        /// The endpoints whose results it is drawn from.
+        expected: &'static [Endpoint],
         /// The endpoint whose results were given.
         found: Endpoint,
     },
@@ -113,6 +113,12 @@ pub enum RenderError {
     /// Encoding the PNG failed.
     #[error("PNG encoding failed: {0}")]
     Encoding(String),
+}
+
+/// `/simulate or /inverse`.
+fn paths(endpoints: &[Endpoint]) -> String {
+    let paths: Vec<&str> = endpoints.iter().map(|e| e.path()).collect();
+    paths.join(" or ")
 }
 
 impl<E> From<plotters::drawing::DrawingAreaErrorKind<E>> for RenderError

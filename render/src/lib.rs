@@ -16,7 +16,7 @@
 //! * [`csv`] — CSV writers, generic over `serde::Serialize` rows, and the fit grid's cells.
 //! * [`figures`] — [`render`] and its types; one module per endpoint's figures:
 //!   [`figures::sweep`] (Figs. 3–9), [`figures::simulation`] (Figs. 10–14),
-//!   [`figures::fit`] (Fig. 15).
+//!   [`figures::fit`] (Fig. 15), [`figures::recorded`] (Figs. 10–14 from a recorded swing).
 //! * [`error`] — the one error type.
 //! * [`gallery`] — the figures of the project's README, from the paper's cases.
 //!

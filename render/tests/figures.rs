@@ -6,11 +6,12 @@ mod common;
 
 use std::sync::OnceLock;
 
-use common::{paper_fit, paper_simulation, state, sweep, PAPER_XI};
+use common::{paper_analysis, paper_fit, paper_simulation, state, sweep, PAPER_XI};
 use nearimpact_render::{
     render, Endpoint, Figure, FigureData, ImageFormat, ImageSize, RenderError, MAX_SIDE_PX,
     MIN_SIDE_PX,
 };
+use nearimpact_solver::recorded::Analysis;
 use nearimpact_solver::{ErrorGrid, FitResult, ImpactState, Measured, Model, Simulation};
 
 /// Real results for the paper's cases, computed once for all tests.
@@ -19,6 +20,7 @@ struct Inputs {
     sweep: Vec<ImpactState>,
     simulation: Simulation,
     fit: FitResult,
+    analysis: Analysis,
 }
 
 fn inputs() -> &'static Inputs {
@@ -29,6 +31,7 @@ fn inputs() -> &'static Inputs {
             sweep: sweep(&model, &PAPER_XI, 41),
             simulation: paper_simulation(&model),
             fit: paper_fit(&model),
+            analysis: paper_analysis(),
             model,
         }
     })
@@ -47,17 +50,31 @@ fn data(endpoint: Endpoint) -> FigureData<'static> {
             measured: &Measured::MACKENZIE,
             result: &i.fit,
         },
+        Endpoint::Inverse => FigureData::Recording(&i.analysis),
     }
 }
 
-const ENDPOINTS: [Endpoint; 3] = [Endpoint::Sweep, Endpoint::Simulate, Endpoint::Fit];
+const ENDPOINTS: [Endpoint; 4] = [
+    Endpoint::Sweep,
+    Endpoint::Simulate,
+    Endpoint::Fit,
+    Endpoint::Inverse,
+];
 
-fn all_figures() -> impl Iterator<Item = Figure> {
-    ENDPOINTS.iter().flat_map(|e| e.figures().iter().copied())
+/// Every figure with every endpoint it is drawn from.
+fn all_figures() -> impl Iterator<Item = (Endpoint, Figure)> {
+    ENDPOINTS
+        .iter()
+        .flat_map(|e| e.figures().iter().map(move |f| (*e, *f)))
 }
 
+/// The figure drawn from the first endpoint that draws it.
 fn svg(figure: Figure, size: ImageSize) -> String {
-    let bytes = render(figure, data(figure.endpoint()), ImageFormat::Svg, size).unwrap();
+    svg_from(figure.endpoints()[0], figure, size)
+}
+
+fn svg_from(endpoint: Endpoint, figure: Figure, size: ImageSize) -> String {
+    let bytes = render(figure, data(endpoint), ImageFormat::Svg, size).unwrap();
     String::from_utf8(bytes).expect("SVG is UTF-8")
 }
 
@@ -130,10 +147,13 @@ fn the_default_figures_are_those_of_the_api() {
     assert_eq!(Endpoint::Sweep.default_figure(), Figure::Couples);
     assert_eq!(Endpoint::Simulate.default_figure(), Figure::Path);
     assert_eq!(Endpoint::Fit.default_figure(), Figure::ErrorMap);
-    let names: Vec<&str> = ENDPOINTS
+    assert_eq!(Endpoint::Inverse.default_figure(), Figure::Torques);
+    let mut names: Vec<&str> = ENDPOINTS
         .iter()
         .flat_map(|e| e.figure_names().iter().copied())
         .collect();
+    names.sort_unstable();
+    names.dedup();
     // api.md, "Tables and pictures".
     for name in [
         "geometry",
@@ -149,11 +169,14 @@ fn the_default_figures_are_those_of_the_api() {
         assert!(names.contains(&name), "{name}");
     }
     assert_eq!(names.len(), 9);
-    for figure in all_figures() {
-        assert_eq!(
-            Figure::parse(figure.name(), figure.endpoint()).unwrap(),
-            figure
-        );
+    // api.md, "Recorded swings": the figures of a recording, the default first.
+    assert_eq!(
+        Endpoint::Inverse.figure_names(),
+        &["torques", "forces", "path"]
+    );
+    for (endpoint, figure) in all_figures() {
+        assert_eq!(Figure::parse(figure.name(), endpoint).unwrap(), figure);
+        assert!(figure.endpoints().contains(&endpoint), "{figure}");
     }
 }
 
@@ -263,10 +286,10 @@ fn svg_figures_carry_axis_labels_with_units_legends_and_the_inputs() {
         for s in expected {
             assert!(has(s) || contains(s), "{figure}: no text {s:?}");
         }
-        let inputs: &[&str] = match figure.endpoint() {
+        let inputs: &[&str] = match figure.endpoints()[0] {
             Endpoint::Sweep => &sweep_inputs,
             Endpoint::Simulate => &sim_inputs,
-            Endpoint::Fit => &[],
+            Endpoint::Fit | Endpoint::Inverse => &[],
         };
         for s in inputs {
             assert!(contains(s), "{figure}: the title states no {s:?}");
@@ -287,7 +310,7 @@ fn png_has_the_requested_size_within_the_bounds() {
     ] {
         for figure in [Figure::Couples, Figure::Path, Figure::ErrorMap] {
             let size = ImageSize::new(w, h).unwrap();
-            let png = render(figure, data(figure.endpoint()), ImageFormat::Png, size).unwrap();
+            let png = render(figure, data(figure.endpoints()[0]), ImageFormat::Png, size).unwrap();
             assert_eq!(decode_png(&png).0, (w, h), "{figure} at {w} × {h}");
             let svg = svg(figure, size);
             let doc = roxmltree::Document::parse(&svg).unwrap();
@@ -361,8 +384,11 @@ fn unknown_figure_names_are_typed_errors_listing_the_valid_ones() {
 
 #[test]
 fn a_figure_of_another_endpoint_is_a_typed_error() {
-    for figure in all_figures() {
-        for endpoint in ENDPOINTS.into_iter().filter(|e| *e != figure.endpoint()) {
+    for (_, figure) in all_figures() {
+        for endpoint in ENDPOINTS
+            .into_iter()
+            .filter(|e| !figure.endpoints().contains(e))
+        {
             let err = render(
                 figure,
                 data(endpoint),
@@ -374,24 +400,25 @@ fn a_figure_of_another_endpoint_is_a_typed_error() {
                 err,
                 RenderError::WrongData {
                     figure: figure.name(),
-                    expected: figure.endpoint(),
+                    expected: figure.endpoints(),
                     found: endpoint,
                 }
             );
+            assert!(err.to_string().contains(endpoint.path()), "{err}");
         }
     }
 }
 
 #[test]
 fn rendering_twice_gives_the_same_bytes() {
-    for figure in all_figures() {
+    for (endpoint, figure) in all_figures() {
         for format in [ImageFormat::Svg, ImageFormat::Png] {
             let size = ImageSize::default();
-            let first = render(figure, data(figure.endpoint()), format, size).unwrap();
-            let second = render(figure, data(figure.endpoint()), format, size).unwrap();
+            let first = render(figure, data(endpoint), format, size).unwrap();
+            let second = render(figure, data(endpoint), format, size).unwrap();
             assert!(
                 first == second,
-                "{figure} as {format:?} differs between two renders"
+                "{figure} of {endpoint} as {format:?} differs between two renders"
             );
         }
     }
@@ -815,7 +842,7 @@ fn a_marked_swing_is_a_dot_on_its_own_curve_in_each_panel() {
         assert!(!plain.contains("this swing"), "{figure}");
     }
     // A swing of another speed is not a point of this sweep.
-    let mut faster = mark.clone();
+    let mut faster = mark;
     faster.club_speed_m_s *= 1.1;
     let err = render_marked(Figure::Couples, Some(&faster)).unwrap_err();
     assert!(
@@ -828,4 +855,343 @@ fn a_marked_swing_is_a_dot_on_its_own_curve_in_each_panel() {
         ),
         "{err:?}"
     );
+}
+
+/// The linear maps from value to pixel along x and along y, from the first and last numeric
+/// tick labels (each written at its tick's pixel).
+fn axis_maps(texts: &[Text]) -> (impl Fn(f64) -> f64, impl Fn(f64) -> f64) {
+    let ticks = |anchor: &str, along_x: bool| -> (f64, f64, f64, f64) {
+        let t: Vec<(f64, f64)> = texts
+            .iter()
+            .filter(|t| t.anchor == anchor)
+            .filter_map(|t| {
+                let px = if along_x { t.x } else { t.y };
+                t.content.parse::<f64>().ok().map(|v| (v, px))
+            })
+            .collect();
+        let (a, b) = (t.first().unwrap(), t.last().unwrap());
+        (a.0, a.1, b.0, b.1)
+    };
+    let map = |(v0, p0, v1, p1): (f64, f64, f64, f64)| {
+        move |v: f64| p0 + (v - v0) * (p1 - p0) / (v1 - v0)
+    };
+    (map(ticks("middle", true)), map(ticks("end", false)))
+}
+
+/// The `<rect>`s stroked in `colour`: their centres, px.
+fn squares(svg: &str, colour: &str) -> Vec<(f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("stroke") == Some(colour))
+        .map(|n| {
+            let at = |a| n.attribute(a).unwrap().parse::<f64>().unwrap();
+            (at("x") + at("width") / 2.0, at("y") + at("height") / 2.0)
+        })
+        .collect()
+}
+
+/// The two-vertex vertical `<polyline>`s stroked in `colour`: `(x, top, bottom)`, px.
+fn vertical_bars(svg: &str, colour: &str) -> Vec<(f64, f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") == Some(colour))
+        .filter_map(|n| {
+            let p: Vec<(f64, f64)> = n
+                .attribute("points")
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            (p.len() == 2 && p[0].0 == p[1].0 && p[0].1 != p[1].1)
+                .then(|| (p[0].0, p[0].1.min(p[1].1), p[0].1.max(p[1].1)))
+        })
+        .collect()
+}
+
+fn recorded_svg(figure: Figure, analysis: &Analysis) -> String {
+    let bytes = render(
+        figure,
+        FigureData::Recording(analysis),
+        ImageFormat::Svg,
+        ImageSize::default(),
+    )
+    .unwrap();
+    String::from_utf8(bytes).unwrap()
+}
+
+#[test]
+fn recorded_figures_label_their_axes_and_state_the_recording_and_the_identified_swing() {
+    let a = &inputs().analysis;
+    let id = a.identification.as_ref().expect("the recording has a hub");
+    let model = id
+        .model
+        .as_ref()
+        .expect("the model makes the identified swing");
+    let identified = format!(
+        "identified: δ = {:.4} m, ξ = {:.3}",
+        id.identified.delta_m,
+        id.identified.xi.unwrap()
+    );
+    let common = [
+        "1000 Hz",
+        "101 frames, 3-D, swing plane fitted",
+        "by residual analysis",
+        "values at impact by local polynomial (model-free)",
+        &identified,
+    ];
+    let e = format!("the model's E = {:.1} %", 100.0 * model.agreement.error);
+    let cases: [(Figure, &[&str]); 3] = [
+        (
+            Figure::Torques,
+            &[
+                "t, time from impact (ms)",
+                "torque about the centre of mass (N m)",
+                "Mα, moment of force",
+                "Kα = Tα − Mα, couple",
+                "Tα = I2,cm φ̈, total",
+                "Kα at impact: ",
+                "Kα, model: ",
+                "impact, t = ",
+            ],
+        ),
+        (
+            Figure::Forces,
+            &[
+                "t, time from impact (ms)",
+                "force on the club (N)",
+                "F_x, recorded",
+                "F_y, recorded",
+                "|F|, recorded",
+                "|F| at impact: ",
+                "|F|, model: ",
+            ],
+        ),
+        (
+            Figure::Path,
+            &[
+                "y, along the target line (m)",
+                "x, from the hub towards the ball (m)",
+                "hub at impact",
+                "arms at impact: hub → grip",
+                "club: grip → head",
+                "path of the club head",
+                "head's line at impact, x = x_L = ",
+                "model at impact: ",
+                "club drawn every 10 ms",
+            ],
+        ),
+    ];
+    for (figure, expected) in cases {
+        let texts = texts(&recorded_svg(figure, a));
+        let contains = |s: &str| texts.iter().any(|t| t.content.contains(s));
+        for s in expected.iter().chain(&common).chain([&e.as_str()]) {
+            assert!(contains(s), "{figure}: no text {s:?}");
+        }
+        assert!(
+            contains("recorded (Fig"),
+            "{figure}: the title names the paper's figure"
+        );
+    }
+}
+
+#[test]
+fn the_values_at_impact_are_dots_with_a_bar_of_one_standard_error_beside_the_models_squares() {
+    let a = &inputs().analysis;
+    let i = &a.impact;
+    let u = &i.uncertainty;
+    let state = &a
+        .identification
+        .as_ref()
+        .unwrap()
+        .model
+        .as_ref()
+        .unwrap()
+        .state;
+    let cases = [
+        (
+            Figure::Torques,
+            vec![
+                (
+                    "#D62728",
+                    i.moment_of_force_n_m,
+                    u.moment_of_force_n_m,
+                    state.moment_of_force_n_m,
+                ),
+                ("#1F77B4", i.k_alpha_n_m, u.k_alpha_n_m, state.k_alpha_n_m),
+                (
+                    "#000000",
+                    i.club_torque_n_m,
+                    u.club_torque_n_m,
+                    state.club_torque_n_m,
+                ),
+            ],
+        ),
+        (
+            Figure::Forces,
+            vec![
+                ("#000000", i.force_n, u.force_n, state.force_n),
+                ("#1F77B4", i.force_x_n, 0.0, state.force_x_n),
+                ("#D62728", i.force_y_n, 0.0, state.force_y_n),
+            ],
+        ),
+    ];
+    // The model's couple is negative, as MacKenzie's golfer's is (model.md §8).
+    assert!(state.k_alpha_n_m < 0.0 && i.k_alpha_n_m < 0.0);
+    for (figure, marks) in cases {
+        let svg = recorded_svg(figure, a);
+        let (px_x, px_y) = axis_maps(&texts(&svg));
+        let x0 = px_x(0.0);
+        for (colour, value, se, model) in marks {
+            let near =
+                |p: (f64, f64), v: f64| (p.0 - x0).abs() <= 2.0 && (p.1 - px_y(v)).abs() <= 2.0;
+            // The dot of the value at impact (radius 5 px at the design size), at t = 0.
+            let dot = dots(&svg, colour, "5");
+            assert!(
+                dot.iter().any(|p| near(*p, value)),
+                "{figure} {colour}: no dot at ({x0}, {}) among {dot:?}",
+                px_y(value)
+            );
+            // Its bar spans ± one standard error.
+            if se > 0.0 {
+                let bars = vertical_bars(&svg, colour);
+                assert!(
+                    bars.iter().any(|&(x, top, bottom)| (x - x0).abs() <= 2.0
+                        && (top - px_y(value + se)).abs() <= 2.0
+                        && (bottom - px_y(value - se)).abs() <= 2.0),
+                    "{figure} {colour}: no bar of ± {se} about {value}: {bars:?}"
+                );
+            }
+            // The model's value, a square beside it.
+            let sq = squares(&svg, colour);
+            assert!(
+                sq.iter().any(|p| near(*p, model)),
+                "{figure} {colour}: no square at {model} ({}) among {sq:?}",
+                px_y(model)
+            );
+        }
+    }
+}
+
+#[test]
+fn without_a_hub_a_recording_has_no_model_to_mark() {
+    let swing = nearimpact_solver::recorded::testing::SyntheticSwing {
+        hub: nearimpact_solver::recorded::testing::SyntheticHub::None,
+        ..common::paper_recording()
+    };
+    let a = common::analyze_swing(&swing);
+    assert!(a.identification.is_none());
+    for figure in Endpoint::Inverse.figures() {
+        let svg = recorded_svg(*figure, &a);
+        let texts = texts(&svg);
+        let contains = |s: &str| texts.iter().any(|t| t.content.contains(s));
+        for word in ["model:", "model at", "the model"] {
+            assert!(!contains(word), "{figure}: names a model ({word})");
+        }
+        assert!(!contains("identified"), "{figure}");
+        assert!(!contains("hub"), "{figure}: there is no hub");
+        if *figure != Figure::Path {
+            // The legend's glyphs are the only squares.
+            for colour in ["#D62728", "#1F77B4", "#000000"] {
+                assert!(
+                    squares(&svg, colour).len() <= 1,
+                    "{figure}: a model square without a model"
+                );
+            }
+            assert!(
+                contains(" at impact: "),
+                "{figure}: the values at impact are marked"
+            );
+        } else {
+            assert!(contains("head's line at impact, x = "), "{figure}");
+            assert!(
+                contains("x, from the grip at impact towards the head's line (m)"),
+                "{figure}: the axis says where x counts from"
+            );
+        }
+    }
+}
+
+/// The top and bottom of the plot area: the ends of the y axis, px.
+fn y_axis_ends(svg: &str) -> (f64, f64) {
+    vertical_bars(svg, "#000000")
+        .into_iter()
+        .filter(|(x, ..)| *x < 200.0)
+        .map(|(_, top, bottom)| (top, bottom))
+        .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
+        .unwrap()
+}
+
+#[test]
+fn a_recording_cut_at_impact_keeps_its_end_effects_inside_the_panel_and_says_so() {
+    let swing = nearimpact_solver::recorded::testing::SyntheticSwing {
+        after_s: 0.0,
+        ..common::paper_recording()
+    };
+    let a = common::analyze_swing(&swing);
+    assert_eq!(a.impact.frame + 1, a.frames.len(), "cut at impact");
+    for figure in [Figure::Torques, Figure::Forces] {
+        let svg = recorded_svg(figure, &a);
+        let (top, bottom) = y_axis_ends(&svg);
+        let texts = texts(&svg);
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.content.starts_with("lines leave the panel within")),
+            "{figure}: the end effects are said to leave the panel"
+        );
+        for colour in ["#D62728", "#1F77B4"] {
+            let vertices = polyline_vertices(&svg, colour);
+            assert!(
+                vertices.len() > 40,
+                "{figure} {colour}: the frames are drawn"
+            );
+            for (x, y) in vertices {
+                assert!(
+                    (top - 1.0..=bottom + 1.0).contains(&y),
+                    "{figure} {colour}: ({x}, {y}) is outside the panel {top}..{bottom}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_long_recording_draws_at_most_the_window_and_a_bounded_number_of_points() {
+    use nearimpact_render::figures::recorded::{MAX_CURVE_POINTS, WINDOW_S};
+    // 30 kHz for 60 ms either side: the 50 ms either side of impact hold 3001 frames.
+    let swing = nearimpact_solver::recorded::testing::SyntheticSwing {
+        rate_hz: 30_000.0,
+        before_s: 0.06,
+        after_s: 0.06,
+        ..common::paper_recording()
+    };
+    let a = common::analyze_swing(&swing);
+    let svg = recorded_svg(Figure::Torques, &a);
+    let (px_x, _) = axis_maps(&texts(&svg));
+    let vertices = polyline_vertices(&svg, "#1F77B4");
+    let (lo, hi) = (
+        px_x(-1000.0 * WINDOW_S) - 2.0,
+        px_x(1000.0 * WINDOW_S) + 2.0,
+    );
+    // The curve and the legend's sample line.
+    assert!(
+        vertices.len() <= MAX_CURVE_POINTS + 3,
+        "{} vertices",
+        vertices.len()
+    );
+    assert!(
+        vertices.len() > MAX_CURVE_POINTS / 2,
+        "{} vertices",
+        vertices.len()
+    );
+    for (x, _) in vertices.iter().filter(|(x, _)| *x < 700.0) {
+        assert!(
+            (lo..=hi).contains(x),
+            "x = {x} outside the window {lo}..{hi}"
+        );
+    }
+    assert!(svg.len() < 1_000_000, "{} bytes", svg.len());
 }

@@ -9,6 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use nearimpact_solver::recorded::Frame;
 use nearimpact_solver::{ImpactState, Sample};
 
 use super::FONT_FAMILY;
@@ -91,7 +92,8 @@ impl Theme {
     }
 }
 
-/// Clears the image, writes the title and the line of inputs under it, and returns the rest.
+/// Clears the image, writes the title and the inputs under it (one line per `\n` of
+/// `subtitle`), and returns the rest.
 pub(crate) fn header<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     theme: &Theme,
@@ -108,10 +110,16 @@ where
     let title_style = theme.title().pos(centre);
     let sub_style = theme.subtitle().pos(centre);
     let title_h = text_height(root, title, &title_style)?;
-    let sub_h = text_height(root, subtitle, &sub_style)?;
     root.draw_text(title, &title_style, (w as i32 / 2, gap))?;
-    root.draw_text(subtitle, &sub_style, (w as i32 / 2, 2 * gap + title_h))?;
-    let (_, rest) = root.split_vertically(3 * gap + title_h + sub_h + gap);
+    let mut y = 2 * gap + title_h;
+    for (i, line) in subtitle.split('\n').enumerate() {
+        if i > 0 {
+            y += gap / 2;
+        }
+        root.draw_text(line, &sub_style, (w as i32 / 2, y))?;
+        y += text_height(root, line, &sub_style)?;
+    }
+    let (_, rest) = root.split_vertically(y + 2 * gap);
     Ok(rest)
 }
 
@@ -135,6 +143,10 @@ pub(crate) enum Glyph {
     Circle(RGBColor),
     Dot(RGBColor),
     Arrow(RGBColor),
+    /// A dot on a vertical bar with caps: a value with its standard error.
+    ErrorBar(RGBColor),
+    /// A hollow square: the model's value.
+    Square(RGBColor),
 }
 
 /// One line of a legend.
@@ -208,6 +220,25 @@ where
                 ShapeStyle::from(c).stroke_width(stroke),
             ))?,
             Glyph::Dot(c) => legend.draw(&Circle::new((xm, y), theme.px(5.0), c.filled()))?,
+            Glyph::ErrorBar(c) => {
+                let (bar, cap) = (theme.px(9.0), theme.px(ERROR_CAP_PX));
+                let style = c.stroke_width(stroke);
+                legend.draw(&PathElement::new(vec![(xm, y - bar), (xm, y + bar)], style))?;
+                for end in [y - bar, y + bar] {
+                    legend.draw(&PathElement::new(
+                        vec![(xm - cap, end), (xm + cap, end)],
+                        style,
+                    ))?;
+                }
+                legend.draw(&Circle::new((xm, y), theme.px(DOT_PX), c.filled()))?;
+            }
+            Glyph::Square(c) => {
+                let half = theme.px(SQUARE_PX);
+                legend.draw(&Rectangle::new(
+                    [(xm - half, y - half), (xm + half, y + half)],
+                    ShapeStyle::from(c).stroke_width(stroke),
+                ))?;
+            }
             Glyph::Arrow(c) => {
                 let head = theme.px(7.0);
                 let style = c.stroke_width(stroke);
@@ -248,6 +279,13 @@ where
 
 /// Most open circles drawn for one curve; a longer curve shows every n-th point.
 const MAX_CIRCLES: usize = 41;
+/// Radius of the dot of a value with its error bar, px at the design size.
+const DOT_PX: f64 = 5.0;
+/// Half-width of an error bar's caps, px at the design size.
+const ERROR_CAP_PX: f64 = 6.0;
+/// Half-side of the hollow square of a model value, px at the design size: larger than the
+/// dot, so that a model value equal to the measured one rings it.
+const SQUARE_PX: f64 = 8.0;
 
 /// A curve of a line panel.
 #[derive(Debug, Clone)]
@@ -255,6 +293,40 @@ pub(crate) struct Curve {
     pub color: RGBColor,
     pub points: Vec<(f64, f64)>,
     pub style: CurveStyle,
+}
+
+impl Curve {
+    fn is_vertical(&self) -> bool {
+        matches!(self.style, CurveStyle::Vertical)
+    }
+
+    /// The finite ordinates the panel's range must hold: the points', and the ends of their
+    /// error bars; none for vertical lines.
+    pub(crate) fn ordinates(&self) -> Vec<f64> {
+        let finite = self
+            .points
+            .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite());
+        match &self.style {
+            CurveStyle::Vertical => Vec::new(),
+            CurveStyle::SolidWithin(range) => self
+                .points
+                .get(range.clone())
+                .unwrap_or_default()
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .map(|p| p.1)
+                .collect(),
+            CurveStyle::ErrorBar(se) => finite
+                .zip(se.iter().chain(std::iter::repeat(&0.0)))
+                .flat_map(|(p, e)| {
+                    let e = if e.is_finite() { e.abs() } else { 0.0 };
+                    [p.1 - e, p.1 + e]
+                })
+                .collect(),
+            _ => finite.map(|p| p.1).collect(),
+        }
+    }
 }
 
 /// How a curve is drawn.
@@ -268,6 +340,19 @@ pub(crate) enum CurveStyle {
     SolidWhere(Vec<bool>),
     /// A large dot on a white ring at each point, no line: one swing marked among the curves.
     Marker,
+    /// A dot at each point on a vertical bar of ± the point's standard error (one per point),
+    /// with caps: a measured value and its uncertainty.
+    ErrorBar(Vec<f64>),
+    /// A hollow square at each point, no line: the model's value beside a measured one.
+    Squares,
+    /// A dashed vertical line across the whole panel at each point's abscissa (the ordinate
+    /// is ignored and takes no part in the panel's range): an instant such as impact.
+    Vertical,
+    /// Solid, but only the points of this range of indices set the panel's vertical range;
+    /// the line is cut where it leaves the panel. For values known to be unreliable at the
+    /// ends of a series (a filter's and a difference's end effects), so that they cannot
+    /// squash the rest.
+    SolidWithin(Range<usize>),
 }
 
 /// One curve to draw from a list of items: its colour, its style, and its value (ordinate) at
@@ -364,8 +449,11 @@ pub(crate) fn speed_text(v_m_s: f64) -> String {
 /// The lowest and highest of a set of values, as [`finite_span`] finds them.
 pub(crate) type Span = (f64, f64);
 
+/// The label of the swing plane's `x` axis when the hub is the origin.
+pub(crate) const X_FROM_HUB_LABEL: &str = "x, from the hub towards the ball (m)";
+
 /// The swing plane at equal scale (Figs. 3 and 10–12): `y` along the target line across, `x`
-/// from the hub towards the ball up, over the spans of the positions drawn (`across` padded by
+/// up (from the hub towards the ball: `up_label` says from where), over the spans of the positions drawn (`across` padded by
 /// `across_pad` of its span, `up` by 5 %). Returns the chart and its horizontal range.
 ///
 /// # Errors
@@ -375,7 +463,7 @@ pub(crate) fn swing_plane_chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     theme: &Theme,
     (across, up): (Option<Span>, Option<Span>),
-    across_pad: f64,
+    (across_pad, up_label): (f64, &str),
     what: &str,
 ) -> Result<(Chart<'a, DB>, (f64, f64)), RenderError>
 where
@@ -389,7 +477,7 @@ where
         theme,
         Axes {
             x_label: "y, along the target line (m)",
-            y_label: "x, from the hub towards the ball (m)",
+            y_label: up_label,
         },
         (padded(across, across_pad), padded(up, 0.05)),
         true,
@@ -426,21 +514,34 @@ impl Pose for Sample {
     }
 }
 
-/// Draws each pose as the arms (hub → hands, grey) and then the club (hands → head, black).
+impl Pose for Frame {
+    fn hands(&self) -> (f64, f64) {
+        (self.hands_y_m, self.hands_x_m)
+    }
+    fn head(&self) -> (f64, f64) {
+        (self.head_y_m, self.head_x_m)
+    }
+}
+
+/// Draws each pose's club (hands → head, black), after its arms (hub → hands, grey) when
+/// `arms` is set.
 pub(crate) fn draw_clubs<DB: DrawingBackend, P: Pose>(
     chart: &mut Chart<'_, DB>,
     theme: &Theme,
     poses: &[&P],
+    arms: bool,
 ) -> Result<(), RenderError>
 where
     DB::ErrorType: 'static,
 {
     let line = theme.line();
     for p in poses {
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![(0.0, 0.0), p.hands()],
-            GREY.stroke_width(line),
-        )))?;
+        if arms {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(0.0, 0.0), p.hands()],
+                GREY.stroke_width(line),
+            )))?;
+        }
         chart.draw_series(std::iter::once(PathElement::new(
             vec![p.hands(), p.head()],
             BLACK.stroke_width(line),
@@ -533,6 +634,9 @@ where
     Ok(chart)
 }
 
+/// The fraction of a line panel's vertical span added above and below it.
+pub(crate) const Y_PAD: f64 = 0.06;
+
 /// A panel of curves against a common abscissa. Non-finite points are left out (a line
 /// breaks there); with no finite point at all there is nothing to draw.
 pub(crate) fn line_panel<DB: DrawingBackend>(
@@ -545,26 +649,33 @@ where
     DB::ErrorType: 'static,
 {
     let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-    let xs = finite_span(
-        curves
+    let xs = finite_span(curves.iter().flat_map(|c| {
+        c.points
             .iter()
-            .flat_map(|c| c.points.iter().filter(finite).map(|p| p.0)),
-    );
-    let ys = finite_span(
-        curves
-            .iter()
-            .flat_map(|c| c.points.iter().filter(finite).map(|p| p.1)),
-    );
-    let (Some(xs), Some(ys)) = (xs, ys) else {
+            .filter(move |p| p.0.is_finite() && (p.1.is_finite() || c.is_vertical()))
+            .map(|p| p.0)
+    }));
+    let ys = finite_span(curves.iter().flat_map(|c| c.ordinates()));
+    // A panel of vertical lines alone has no ordinates of its own.
+    let has_values = curves
+        .iter()
+        .any(|c| !c.is_vertical() && c.points.iter().any(|p| finite(&p)));
+    let (Some(xs), Some(ys), true) = (xs, ys, has_values) else {
         return Err(RenderError::NoData {
             what: format!("no finite values of {}", axes.y_label),
         });
     };
+    // Marks at the ends of the abscissa (a value at impact at the end of a recording) are
+    // drawn whole inside the panel.
+    let marks = curves
+        .iter()
+        .any(|c| matches!(c.style, CurveStyle::ErrorBar(_) | CurveStyle::Squares));
+    let x_pad = if marks { 0.03 } else { 0.0 };
     let mut chart = chart(
         area,
         theme,
         axes,
-        (padded(xs, 0.0), padded(ys, 0.06)),
+        (padded(xs, x_pad), padded(ys, Y_PAD)),
         false,
     )?;
     for c in curves {
@@ -609,6 +720,16 @@ where
                 chart.draw_series(LineSeries::new(run, stroke))?;
             }
         }
+        CurveStyle::SolidWithin(_) => {
+            let y = chart.y_range();
+            for run in runs(&curve.points, |i| {
+                ok(&curve.points[i]) && ok(&curve.points[i + 1])
+            }) {
+                for piece in clip_vertically(&run, (y.start, y.end)) {
+                    chart.draw_series(LineSeries::new(piece, stroke))?;
+                }
+            }
+        }
         CurveStyle::Circles => {
             // Circles at every one of hundreds of points would merge into a band.
             let stride = curve.points.len().div_ceil(MAX_CIRCLES).max(1);
@@ -634,6 +755,50 @@ where
                 points.map(|p| Circle::new(*p, theme.px(6.5), curve.color.filled())),
             )?;
         }
+        CurveStyle::ErrorBar(se) => {
+            let cap = theme.px(ERROR_CAP_PX);
+            for (p, e) in curve.points.iter().zip(se) {
+                if !ok(p) {
+                    continue;
+                }
+                if e.is_finite() && *e > 0.0 {
+                    let (lo, hi) = ((p.0, p.1 - e), (p.0, p.1 + e));
+                    chart.draw_series(std::iter::once(PathElement::new(vec![lo, hi], stroke)))?;
+                    for end in [lo, hi] {
+                        chart.draw_series(std::iter::once(
+                            EmptyElement::at(end)
+                                + PathElement::new(vec![(-cap, 0), (cap, 0)], stroke),
+                        ))?;
+                    }
+                }
+                chart.draw_series(std::iter::once(Circle::new(
+                    *p,
+                    theme.px(DOT_PX),
+                    curve.color.filled(),
+                )))?;
+            }
+        }
+        CurveStyle::Squares => {
+            let half = theme.px(SQUARE_PX);
+            chart.draw_series(curve.points.iter().filter(|p| ok(p)).map(|p| {
+                EmptyElement::at(*p)
+                    + Rectangle::new(
+                        [(-half, -half), (half, half)],
+                        ShapeStyle::from(curve.color).stroke_width(theme.line()),
+                    )
+            }))?;
+        }
+        CurveStyle::Vertical => {
+            let y = chart.y_range();
+            for p in curve.points.iter().filter(|p| p.0.is_finite()) {
+                chart.draw_series(DashedLineSeries::new(
+                    [(p.0, y.start), (p.0, y.end)],
+                    theme.px(8.0),
+                    theme.px(5.0),
+                    stroke,
+                ))?;
+            }
+        }
         CurveStyle::SolidWhere(flags) => {
             let flag = |i: usize| flags.get(i).copied().unwrap_or(false);
             let both_ok = |i: usize| ok(&curve.points[i]) && ok(&curve.points[i + 1]);
@@ -653,6 +818,51 @@ where
         }
     }
     Ok(())
+}
+
+/// The parts of a polyline between the heights `lo` and `hi`: plotters would draw a point
+/// beyond the panel at its edge, bending the line, so each segment that crosses an edge is
+/// cut where it crosses.
+fn clip_vertically(points: &[(f64, f64)], (lo, hi): (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for pair in points.windows(2) {
+        let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
+        // The parameters t ∈ [0, 1] of the segment inside the band.
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        let dy = y1 - y0;
+        if dy == 0.0 {
+            if y0 < lo || y0 > hi {
+                t1 = -1.0;
+            }
+        } else {
+            let (a, b) = ((lo - y0) / dy, (hi - y0) / dy);
+            t0 = t0.max(a.min(b));
+            t1 = t1.min(a.max(b));
+        }
+        if t0 > t1 {
+            if !current.is_empty() {
+                out.push(std::mem::take(&mut current));
+            }
+            continue;
+        }
+        let at = |t: f64| (x0 + t * (x1 - x0), y0 + t * dy);
+        let (start, end) = (at(t0), at(t1));
+        if current.is_empty() || t0 > 0.0 {
+            if !current.is_empty() {
+                out.push(std::mem::take(&mut current));
+            }
+            current.push(start);
+        }
+        current.push(end);
+        if t1 < 1.0 {
+            out.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
 }
 
 /// The maximal runs of consecutive segments `i → i + 1` for which `keep(i)` holds, as polylines.
@@ -714,4 +924,35 @@ where
         style,
     )))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clip_vertically;
+
+    #[test]
+    fn a_polyline_is_cut_where_it_crosses_the_band_and_kept_whole_inside_it() {
+        // Inside throughout: unchanged.
+        let inside = [(0.0, 0.0), (1.0, 0.5), (2.0, -0.5)];
+        assert_eq!(clip_vertically(&inside, (-1.0, 1.0)), vec![inside.to_vec()]);
+        // Up through the top at x = 1.5 and back down through it at x = 2.5.
+        let out = clip_vertically(
+            &[(0.0, 0.0), (1.0, 0.5), (2.0, 1.5), (3.0, 0.5)],
+            (-1.0, 1.0),
+        );
+        assert_eq!(
+            out,
+            vec![
+                vec![(0.0, 0.0), (1.0, 0.5), (1.5, 1.0)],
+                vec![(2.5, 1.0), (3.0, 0.5)]
+            ]
+        );
+        // Across the whole band in one segment, from below to above.
+        assert_eq!(
+            clip_vertically(&[(0.0, -3.0), (4.0, 5.0)], (-1.0, 1.0)),
+            vec![vec![(1.0, -1.0), (2.0, 1.0)]]
+        );
+        // Wholly outside, and flat outside: nothing.
+        assert!(clip_vertically(&[(0.0, 2.0), (1.0, 3.0), (2.0, 2.0)], (-1.0, 1.0)).is_empty());
+    }
 }

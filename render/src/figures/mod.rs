@@ -8,10 +8,17 @@
 //!
 //! * [`sweep`] — Figs. 3–9, from impact states over `y / y_max` for several `ξ`;
 //! * [`simulation`] — Figs. 10–14, from a simulation near impact;
+//! * [`recorded`] — Figs. 10–14 again, from a recorded swing's inverse dynamics;
 //! * [`fit`] — Fig. 15, from a fit's error surfaces.
+//!
+//! Figs. 10–14 are one figure each whatever they are drawn from: [`motion`] draws them from
+//! any source of poses, forces and torques over time, and the simulation and the recording
+//! each say which of their values go where.
 
 mod draw;
 pub mod fit;
+mod motion;
+pub mod recorded;
 pub mod simulation;
 pub mod sweep;
 mod text;
@@ -24,6 +31,7 @@ use plotters::coord::Shift;
 use plotters::drawing::{DrawingArea, IntoDrawingArea};
 use plotters::style::FontStyle;
 
+use nearimpact_solver::recorded::Analysis;
 use nearimpact_solver::{FitResult, ImpactState, Measured, Model, Simulation};
 
 use crate::error::RenderError;
@@ -53,6 +61,8 @@ pub enum Endpoint {
     Simulate,
     /// `POST /fit`: a fit to measured force and torques.
     Fit,
+    /// `POST /inverse`: the inverse dynamics of a recorded swing.
+    Inverse,
 }
 
 impl Endpoint {
@@ -67,6 +77,7 @@ impl Endpoint {
             Endpoint::Sweep => "/couples/sweep",
             Endpoint::Simulate => "/simulate",
             Endpoint::Fit => "/fit",
+            Endpoint::Inverse => "/inverse",
         }
     }
 
@@ -88,6 +99,7 @@ impl Endpoint {
             ],
             Endpoint::Simulate => &[Figure::Path, Figure::Forces, Figure::Torques],
             Endpoint::Fit => &[Figure::ErrorMap],
+            Endpoint::Inverse => &[Figure::Torques, Figure::Forces, Figure::Path],
         }
     }
 
@@ -109,6 +121,7 @@ impl Endpoint {
             ],
             Endpoint::Simulate => &["path", "forces", "torques"],
             Endpoint::Fit => &["error_map"],
+            Endpoint::Inverse => &["torques", "forces", "path"],
         }
     }
 
@@ -144,10 +157,13 @@ pub enum Figure {
     /// `handle_torques` (Fig. 9): the terms of eq. 51 in the frame of the hands.
     HandleTorques,
     /// `path` (Figs. 10–12): the club's positions, head path and force arrows at the hands.
+    /// From a simulation or a recording.
     Path,
-    /// `forces` (Fig. 13): force components, theory against inverse dynamics.
+    /// `forces` (Fig. 13): force components over time; from a simulation, theory against
+    /// inverse dynamics, from a recording, the recovered force with its values at impact.
     Forces,
-    /// `torques` (Fig. 14): `Mα`, `Kα`, `Tα` and `Mα + Kα`.
+    /// `torques` (Fig. 14): `Mα`, `Kα`, `Tα` over time; from a simulation with `Mα + Kα`
+    /// from inverse dynamics, from a recording with its values at impact.
     Torques,
     /// `error_map` (Fig. 15): `log10 E` per `δ` panel, best cell marked.
     ErrorMap,
@@ -200,22 +216,25 @@ impl Figure {
         }
     }
 
-    /// The endpoint whose results the figure is drawn from.
+    /// The endpoints whose results the figure is drawn from.
     ///
     /// # Example
     /// ```
     /// use nearimpact_render::{Endpoint, Figure};
-    /// assert_eq!(Figure::Forces.endpoint(), Endpoint::Simulate);
+    /// assert_eq!(Figure::Forces.endpoints(), &[Endpoint::Simulate, Endpoint::Inverse]);
+    /// assert_eq!(Figure::ErrorMap.endpoints(), &[Endpoint::Fit]);
     /// ```
-    pub fn endpoint(self) -> Endpoint {
+    pub fn endpoints(self) -> &'static [Endpoint] {
         match self {
             Figure::Geometry
             | Figure::AngularSpeeds
             | Figure::AngularAccelerations
             | Figure::Couples
-            | Figure::HandleTorques => Endpoint::Sweep,
-            Figure::Path | Figure::Forces | Figure::Torques => Endpoint::Simulate,
-            Figure::ErrorMap => Endpoint::Fit,
+            | Figure::HandleTorques => &[Endpoint::Sweep],
+            Figure::Path | Figure::Forces | Figure::Torques => {
+                &[Endpoint::Simulate, Endpoint::Inverse]
+            }
+            Figure::ErrorMap => &[Endpoint::Fit],
         }
     }
 }
@@ -250,6 +269,9 @@ pub enum FigureData<'a> {
         /// The fit; the error map needs its `grid`.
         result: &'a FitResult,
     },
+    /// A recorded swing's analysis: its frames, its values at impact and, with a hub, the
+    /// model's values for the identified swing.
+    Recording(&'a Analysis),
 }
 
 impl FigureData<'_> {
@@ -267,6 +289,7 @@ impl FigureData<'_> {
             FigureData::Sweep { .. } => Endpoint::Sweep,
             FigureData::Simulation(_) => Endpoint::Simulate,
             FigureData::Fit { .. } => Endpoint::Fit,
+            FigureData::Recording(_) => Endpoint::Inverse,
         }
     }
 }
@@ -377,9 +400,10 @@ impl ImageSize {
 ///
 /// # Errors
 /// * [`RenderError::SizeOutOfBounds`] for a side outside [`MIN_SIDE_PX`]`..=`[`MAX_SIDE_PX`];
-/// * [`RenderError::WrongData`] when `data` comes from another endpoint than the figure's;
-/// * [`RenderError::NoData`] when there is nothing finite to draw (no rows, no samples, an
-///   error surface with no admissible cell);
+/// * [`RenderError::WrongData`] when `data` comes from an endpoint the figure is not drawn
+///   from;
+/// * [`RenderError::NoData`] when there is nothing finite to draw (no rows, no samples, no
+///   frames, an error surface with no admissible cell);
 /// * [`RenderError::MixedSweep`] for a sweep mixing speeds or `δ`, or a marked swing of
 ///   another speed or `δ` than its rows;
 /// * [`RenderError::MissingGrid`] / [`RenderError::MalformedGrid`] for an error map without
@@ -411,10 +435,10 @@ pub fn render(
     size: ImageSize,
 ) -> Result<Vec<u8>, RenderError> {
     size.check()?;
-    if figure.endpoint() != data.endpoint() {
+    if !figure.endpoints().contains(&data.endpoint()) {
         return Err(RenderError::WrongData {
             figure: figure.name(),
-            expected: figure.endpoint(),
+            expected: figure.endpoints(),
             found: data.endpoint(),
         });
     }
@@ -475,10 +499,13 @@ where
         (Figure::ErrorMap, FigureData::Fit { measured, result }) => {
             fit::error_map(root, measured, result)
         }
-        // `render` has checked that the figure and the data belong to one endpoint.
+        (Figure::Path, FigureData::Recording(analysis)) => recorded::path(root, analysis),
+        (Figure::Forces, FigureData::Recording(analysis)) => recorded::forces(root, analysis),
+        (Figure::Torques, FigureData::Recording(analysis)) => recorded::torques(root, analysis),
+        // `render` has checked that the figure is drawn from the data's endpoint.
         (figure, data) => Err(RenderError::WrongData {
             figure: figure.name(),
-            expected: figure.endpoint(),
+            expected: figure.endpoints(),
             found: data.endpoint(),
         }),
     }

@@ -6,17 +6,16 @@ use plotters::prelude::*;
 use nearimpact_solver::{Sample, Simulation};
 
 use super::draw::{
-    arrow, curves_of, draw_clubs, draw_hub, finite_span, header_with_legend, line_figure, num,
-    speed_text, swing_plane_chart, Axes, CurveStyle, Glyph, LegendEntry, Pose, Series, Theme, GREY,
-    PAPER_BLUE, PAPER_GREEN, PAPER_RED,
+    curves_of, line_figure, num, speed_text, Axes, CurveStyle, Glyph, LegendEntry, Series,
+    PAPER_BLUE, PAPER_RED, X_FROM_HUB_LABEL,
+};
+use super::motion::{
+    self, Arms, PathSpec, FORCE_LABEL, MOMENT_NAME, TIME_LABEL, TORQUE_LABEL, TOTAL_NAME,
 };
 use crate::error::RenderError;
 
-/// About this many club positions are drawn in Fig. 10.
-const PATH_POSITIONS: usize = 11;
 /// The longest force arrow, as a fraction of the hub-to-line distance.
-const ARROW_FRACTION: f64 = 0.15;
-const FORCE_ORANGE: RGBColor = RGBColor(255, 127, 14);
+pub(crate) const ARROW_FRACTION: f64 = 0.15;
 
 /// The samples, or the error that there are none.
 fn samples(sim: &Simulation) -> Result<&[Sample], RenderError> {
@@ -43,8 +42,7 @@ fn inputs(sim: &Simulation) -> String {
 }
 
 /// Figs. 10–12: the club at intervals (arms hub → hands, shaft hands → head), the head's
-/// path, the target line, and the force on the club as arrows at the hands. Looking down on
-/// the swing plane as the paper does: `y` across, `x` up, equal scales.
+/// path, the target line, and the force on the club as arrows at the hands.
 pub(crate) fn path<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     sim: &Simulation,
@@ -53,126 +51,34 @@ where
     DB::ErrorType: 'static,
 {
     let samples = samples(sim)?;
-    let theme = Theme::new(root);
-    let n = samples.len();
-    // Positions at a fixed stride through the impact sample, so that impact is always drawn.
-    let impact_i = (0..n)
+    let impact = (0..samples.len())
         .min_by(|&a, &b| samples[a].t_s.abs().total_cmp(&samples[b].t_s.abs()))
         .unwrap_or(0);
-    let stride = n.div_ceil(PATH_POSITIONS).max(1);
-    let picks: Vec<&Sample> = (0..n)
-        .filter(|i| i.abs_diff(impact_i) % stride == 0)
-        .map(|i| &samples[i])
-        .collect();
-    let dt_ms = if n > 1 {
-        1000.0 * (samples[n - 1].t_s - samples[0].t_s) / (n - 1) as f64
-    } else {
-        0.0
-    };
     let x_l = sim.impact.hub_to_line_m;
-    let f_max = picks
-        .iter()
-        .map(|s| s.force_n)
-        .filter(|f| f.is_finite())
-        .fold(0.0_f64, f64::max);
-    let arrow_m = ARROW_FRACTION * x_l;
-    let m_per_n = if f_max > 0.0 { arrow_m / f_max } else { 0.0 };
-    let tip = |s: &Sample| {
-        (
-            s.hands_y_m + m_per_n * s.force_y_n,
-            s.hands_x_m + m_per_n * s.force_x_n,
-        )
-    };
-    let entries = [
-        LegendEntry::new(Glyph::Dot(PAPER_GREEN), "hub"),
-        LegendEntry::new(Glyph::Line(GREY), "arms: hub → hands"),
-        LegendEntry::new(Glyph::Line(BLACK), "club: hands → head"),
-        LegendEntry::new(Glyph::Circle(BLACK), "hands"),
-        LegendEntry::new(Glyph::Line(PAPER_BLUE), "path of the club head"),
-        LegendEntry::new(Glyph::Dot(BLACK), "impact"),
-        LegendEntry::new(Glyph::Dashed(GREY), "target line x = x_L"),
-        LegendEntry::new(
-            Glyph::Arrow(FORCE_ORANGE),
-            format!("force at the hands: {} N", num(f_max, 0)),
-        ),
-        LegendEntry::new(
-            Glyph::Arrow(WHITE),
-            format!("(longest arrow, {} m)", num(arrow_m, 2)),
-        ),
-    ];
-    let plot = header_with_legend(
+    motion::path(
         root,
-        &theme,
-        (
-            "Club path near impact (Figs. 10–12)",
-            &format!(
-                "{}; club drawn every {} ms",
-                inputs(sim),
-                num(stride as f64 * dt_ms, 2)
-            ),
-        ),
-        &entries,
-    )?;
-    let across = finite_span(
-        samples
-            .iter()
-            .flat_map(|s| [s.hands_y_m, s.head_y_m])
-            .chain(picks.iter().map(|s| tip(s).0))
-            .chain([0.0]),
-    );
-    let up = finite_span(
-        samples
-            .iter()
-            .flat_map(|s| [s.hands_x_m, s.head_x_m])
-            .chain(picks.iter().map(|s| tip(s).1))
-            .chain([0.0, x_l]),
-    );
-    let (mut chart, (x0, x1)) = swing_plane_chart(
-        &plot,
-        &theme,
-        (across, up),
-        0.05,
-        "no finite positions in the simulation",
-    )?;
-    let line = theme.line();
-    chart.draw_series(DashedLineSeries::new(
-        [(x0, x_l), (x1, x_l)],
-        theme.px(8.0),
-        theme.px(5.0),
-        GREY.stroke_width(line),
-    ))?;
-    draw_clubs(&mut chart, &theme, &picks)?;
-    chart.draw_series(LineSeries::new(
-        samples
-            .iter()
-            .map(|s| s.head())
-            .filter(|p| p.0.is_finite() && p.1.is_finite()),
-        PAPER_BLUE.stroke_width(line),
-    ))?;
-    let hands_style = ShapeStyle::from(BLACK).stroke_width(line);
-    chart.draw_series(
-        picks
-            .iter()
-            .map(|s| Circle::new(s.hands(), theme.px(4.0), hands_style)),
-    )?;
-    let force = FORCE_ORANGE.stroke_width(line);
-    for s in &picks {
-        arrow(&mut chart, (s.hands(), tip(s)), force)?;
-    }
-    chart.draw_series(std::iter::once(Circle::new(
-        (sim.impact.head_y_m, sim.impact.head_x_m),
-        theme.px(7.0),
-        BLACK.filled(),
-    )))?;
-    draw_hub(&mut chart, &theme)
+        &PathSpec {
+            title: "Club path near impact (Figs. 10–12)",
+            inputs: inputs(sim),
+            instants: samples,
+            impact,
+            impact_head: (sim.impact.head_y_m, sim.impact.head_x_m),
+            origin: "hub",
+            hub: true,
+            arms: Arms::EveryPose,
+            hands_name: "hands",
+            up_label: X_FROM_HUB_LABEL,
+            line: (x_l, "target line x = x_L"),
+            arrow_m: ARROW_FRACTION * x_l,
+            overlay: None,
+        },
+    )
 }
 
 /// The abscissa of Figs. 13–14: the time from impact, ms.
 fn time_ms(s: &Sample) -> f64 {
     1000.0 * s.t_s
 }
-
-const TIME_LABEL: &str = "t, time from impact (ms)";
 
 /// Fig. 13: the force on the club at the hands, theory (lines, eqs. 52–55) against inverse
 /// dynamics from the sampled motion alone (open circles).
@@ -198,7 +104,7 @@ where
         ],
         Axes {
             x_label: TIME_LABEL,
-            y_label: "force on the club (N)",
+            y_label: FORCE_LABEL,
         },
         &curves_of(
             samples,
@@ -240,14 +146,14 @@ where
             &inputs(sim),
         ),
         &[
-            LegendEntry::new(Glyph::Line(PAPER_RED), "Mα, moment of force"),
+            LegendEntry::new(Glyph::Line(PAPER_RED), MOMENT_NAME),
             LegendEntry::new(Glyph::Line(PAPER_BLUE), "Kα, couple"),
-            LegendEntry::new(Glyph::Line(BLACK), "Tα = I2,cm φ̈, total"),
+            LegendEntry::new(Glyph::Line(BLACK), TOTAL_NAME),
             LegendEntry::new(Glyph::Circle(BLACK), "Mα + Kα (inverse dynamics)"),
         ],
         Axes {
             x_label: TIME_LABEL,
-            y_label: "torque about the centre of mass (N m)",
+            y_label: TORQUE_LABEL,
         },
         &curves_of(samples, time_ms, &series),
     )

@@ -11,7 +11,7 @@ use nearimpact_solver::{ImpactState, Model};
 use super::draw::{
     curve_color, curves_of, draw_clubs, draw_hub, finite_span, header_with_legend, line_figure,
     line_panel, num, speed_text, swing_plane_chart, Axes, Curve, CurveStyle, Glyph, LegendEntry,
-    Pose, Series, Theme, GREY, M_PER_IN, PAPER_BLUE, PAPER_GREEN, PAPER_RED,
+    Pose, Series, Theme, GREY, M_PER_IN, PAPER_BLUE, PAPER_GREEN, PAPER_RED, X_FROM_HUB_LABEL,
 };
 use crate::error::RenderError;
 
@@ -253,7 +253,7 @@ where
         &plot,
         &theme,
         (across, up),
-        0.08,
+        (0.08, X_FROM_HUB_LABEL),
         "no finite positions in the sweep",
     )?;
     let line = theme.line();
@@ -265,7 +265,7 @@ where
         vec![(0.0, s.hub_to_line_m), (s.y_max_m, s.hub_to_line_m)],
         PAPER_BLUE.mix(0.5).stroke_width(3 * line),
     )))?;
-    draw_clubs(&mut chart, &theme, &picks)?;
+    draw_clubs(&mut chart, &theme, &picks, true)?;
     chart.draw_series(DashedLineSeries::new(
         curve.iter().map(|r| r.hands()),
         theme.px(6.0),

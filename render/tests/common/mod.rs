@@ -2,6 +2,8 @@
 
 #![allow(dead_code)] // each test binary uses its own part of this module
 
+use nearimpact_solver::recorded::testing::SyntheticSwing;
+use nearimpact_solver::recorded::{analyze, Analysis, InverseOptions};
 use nearimpact_solver::{
     fit, impact, simulate, FitResult, FitSearch, ImpactState, LinePosition, Measured, Model,
     SimOptions, Simulation, Swing, SwingParams,
@@ -48,6 +50,26 @@ pub fn paper_fit(model: &Model) -> FitResult {
         ..FitSearch::default()
     };
     fit(model, &Measured::MACKENZIE, &search).expect("the paper's fit")
+}
+
+/// The paper's section VII swing as a motion-capture lab records it: 1000 Hz, 0.2 mm
+/// marker noise, the hub tracked, 50 ms up to the impact frame and 50 ms after it.
+pub fn paper_recording() -> SyntheticSwing {
+    SyntheticSwing {
+        noise_m: 2e-4,
+        ..SyntheticSwing::default()
+    }
+}
+
+/// The analysis of [`paper_recording`] with the default options.
+pub fn paper_analysis() -> Analysis {
+    analyze_swing(&paper_recording())
+}
+
+/// The analysis of a recording of the model's motion with the default options.
+pub fn analyze_swing(swing: &SyntheticSwing) -> Analysis {
+    let rec = swing.record().expect("a recording of the model's motion");
+    analyze(&rec.recording(), &InverseOptions::default()).expect("an analysis of it")
 }
 
 /// The field names of an `ImpactState` record: api.md's table in its order, with the
