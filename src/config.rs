@@ -15,6 +15,10 @@ pub const DEFAULT_MAX_FIT_CELLS: usize = nearimpact_solver::DEFAULT_MAX_FIT_CELL
 pub const DEFAULT_REQUEST_TIMEOUT_S: u64 = 30;
 /// Largest request body accepted, bytes (8 MiB); larger bodies get a 413.
 pub const BODY_LIMIT_BYTES: usize = 8 * 1024 * 1024;
+/// Largest body of `POST /inverse`, bytes (32 MiB): a recording, as JSON or an uploaded file.
+pub const UPLOAD_LIMIT_BYTES: usize = 32 * 1024 * 1024;
+/// Default cap on the frames of one recording in `POST /inverse`.
+pub const DEFAULT_MAX_FRAMES: usize = nearimpact_solver::recorded::DEFAULT_MAX_FRAMES;
 /// Default time a client has to send a request's head, s.
 pub const DEFAULT_HEADER_READ_TIMEOUT_S: u64 = 10;
 /// Default time requests in flight have to finish after SIGTERM, s.
@@ -40,6 +44,8 @@ pub struct Config {
     pub max_samples: usize,
     /// Most grid cells in one `POST /fit` (default: `4000000`).
     pub max_fit_cells: usize,
+    /// Most frames in one recording of `POST /inverse` (default: `200000`).
+    pub max_frames: usize,
     /// Time a request may take before it is answered with a 503 (default: 30 s).
     pub request_timeout: Duration,
     /// Largest request body, bytes (default: 8 MiB).
@@ -67,6 +73,7 @@ impl Default for Config {
             max_batch: DEFAULT_MAX_BATCH,
             max_samples: DEFAULT_MAX_SAMPLES,
             max_fit_cells: DEFAULT_MAX_FIT_CELLS,
+            max_frames: DEFAULT_MAX_FRAMES,
             request_timeout: Duration::from_secs(DEFAULT_REQUEST_TIMEOUT_S),
             body_limit_bytes: BODY_LIMIT_BYTES,
             cors_origins: Vec::new(),
@@ -138,6 +145,9 @@ pub struct Cli {
     /// Most grid cells (δ values × ξ steps × y steps) in one POST /fit.
     #[arg(long, env = "NEARIMPACT_MAX_FIT_CELLS", default_value_t = DEFAULT_MAX_FIT_CELLS)]
     pub max_fit_cells: usize,
+    /// Most frames in one recording of POST /inverse.
+    #[arg(long, env = "NEARIMPACT_MAX_FRAMES", default_value_t = DEFAULT_MAX_FRAMES)]
+    pub max_frames: usize,
     /// Seconds a request may take before it is answered with a 503.
     #[arg(long, env = "NEARIMPACT_REQUEST_TIMEOUT_S", default_value_t = DEFAULT_REQUEST_TIMEOUT_S,
           value_parser = clap::value_parser!(u64).range(1..))]
@@ -191,6 +201,7 @@ impl Cli {
             max_batch: self.max_batch,
             max_samples: self.max_samples,
             max_fit_cells: self.max_fit_cells,
+            max_frames: self.max_frames,
             request_timeout: Duration::from_secs(self.request_timeout_s),
             body_limit_bytes: BODY_LIMIT_BYTES,
             cors_origins: self.cors_origins.clone(),

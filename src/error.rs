@@ -12,6 +12,9 @@ use nearimpact_solver::SolverError;
 use serde::Serialize;
 use utoipa::ToSchema;
 
+/// What the routes with a JSON body read, as [`ApiError::UnsupportedMediaType`] says it.
+pub const JSON_BODY: &str = "`application/json`";
+
 /// The media type of every error response.
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -47,7 +50,8 @@ impl FieldError {
 }))]
 pub struct Problem {
     /// URI naming the kind of problem: `urn:nearimpact:problem:` followed by
-    /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input` (the
+    /// `malformed-json`, `malformed-body` (a multipart form that is not well-formed),
+    /// `unsupported-media-type`, `payload-too-large`, `invalid-input` (the
     /// request breaks a rule of this document), `infeasible` (the request keeps every rule of
     /// this document, but its values together describe nothing the model can compute: `y`
     /// past the end of the accessible line, the arms in line, `sin α ≈ 0`, a centre of mass
@@ -75,10 +79,19 @@ pub enum ApiError {
         /// Where and how the JSON broke (line and column).
         detail: String,
     },
-    /// 415: the body is not declared as `application/json`.
+    /// 400: a `multipart/form-data` body that is not a well-formed form (no boundary, a
+    /// part cut short), or a body that could not be read to its end.
+    MalformedBody {
+        /// What is wrong with it.
+        detail: String,
+    },
+    /// 415: the body is not declared as a media type the route reads.
     UnsupportedMediaType {
         /// The `Content-Type` the request declared, if any.
         found: Option<String>,
+        /// What the route reads, in words: `application/json` (every route but one),
+        /// `application/json or multipart/form-data` (`POST /inverse`).
+        expected: &'static str,
     },
     /// 413: the body is larger than the limit.
     PayloadTooLarge {
@@ -208,7 +221,9 @@ impl ApiError {
     /// The HTTP status of this error.
     pub fn status(&self) -> StatusCode {
         match self {
-            ApiError::MalformedJson { .. } => StatusCode::BAD_REQUEST,
+            ApiError::MalformedJson { .. } | ApiError::MalformedBody { .. } => {
+                StatusCode::BAD_REQUEST
+            }
             ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::InvalidInput { .. }
@@ -233,16 +248,20 @@ impl ApiError {
                 format!("the body is not well-formed JSON: {detail}"),
                 Vec::new(),
             ),
-            ApiError::UnsupportedMediaType { found } => (
+            ApiError::MalformedBody { detail } => (
+                "malformed-body",
+                "Malformed body",
+                detail.clone(),
+                Vec::new(),
+            ),
+            ApiError::UnsupportedMediaType { found, expected } => (
                 "unsupported-media-type",
                 "Unsupported media type",
                 match found {
                     Some(found) => {
-                        format!("the body is declared as `{found}`; send it as `application/json`")
+                        format!("the body is declared as `{found}`; send it as {expected}")
                     }
-                    None => "the request has no Content-Type; send the body as \
-                             `application/json`"
-                        .to_string(),
+                    None => format!("the request has no Content-Type; send the body as {expected}"),
                 },
                 Vec::new(),
             ),
@@ -426,7 +445,10 @@ mod tests {
     fn every_error_renders_its_own_status_in_the_body() {
         let all = [
             ApiError::MalformedJson { detail: "x".into() },
-            ApiError::UnsupportedMediaType { found: None },
+            ApiError::UnsupportedMediaType {
+                found: None,
+                expected: JSON_BODY,
+            },
             ApiError::PayloadTooLarge { limit_bytes: 1 },
             ApiError::invalid("a", "b"),
             ApiError::infeasible("a", "b"),

@@ -70,7 +70,10 @@ where
 /// `application/json`, or any `application/...+json`, with or without parameters.
 fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
     let Some(value) = headers.get(CONTENT_TYPE) else {
-        return Err(ApiError::UnsupportedMediaType { found: None });
+        return Err(ApiError::UnsupportedMediaType {
+            found: None,
+            expected: crate::error::JSON_BODY,
+        });
     };
     let declared = String::from_utf8_lossy(value.as_bytes()).into_owned();
     let essence = declared
@@ -86,6 +89,7 @@ fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
     } else {
         Err(ApiError::UnsupportedMediaType {
             found: Some(declared),
+            expected: crate::error::JSON_BODY,
         })
     }
 }

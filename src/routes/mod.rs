@@ -3,6 +3,7 @@
 
 pub mod couples;
 pub mod fit;
+pub mod inverse;
 pub mod meta;
 pub mod ops;
 pub(crate) mod page;
@@ -11,6 +12,7 @@ pub mod sweep;
 
 use std::sync::Arc;
 
+use axum::extract::DefaultBodyLimit;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
@@ -30,6 +32,13 @@ pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(sweep::sweep))
         .routes(routes!(simulate::simulate))
         .routes(routes!(fit::fit))
+        .merge(
+            // A recording may be larger than the other routes' bodies; axum's `Multipart`
+            // reads its limit from this layer, the JSON form from the same constant.
+            OpenApiRouter::new()
+                .routes(routes!(inverse::inverse))
+                .layer(DefaultBodyLimit::max(crate::config::UPLOAD_LIMIT_BYTES)),
+        )
         .merge(page::router())
 }
 

@@ -61,3 +61,13 @@ pub(crate) fn error_grid() -> Value {
 pub(crate) fn sweep_response() -> Value {
     parse(include_str!("../../openapi/examples/sweep_response.json"))
 }
+
+/// The example recording `examples/recordings/swing.json`: `POST /inverse`'s request example.
+pub(crate) fn inverse_request() -> Value {
+    parse(include_str!("../../examples/recordings/swing.json"))
+}
+
+/// `POST /inverse` of [`inverse_request`].
+pub(crate) fn inverse_response() -> Value {
+    parse(include_str!("../../openapi/examples/inverse_response.json"))
+}

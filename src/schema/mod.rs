@@ -66,13 +66,14 @@ where
 
 /// Adds to the document the rules between fields that `#[derive(ToSchema)]` cannot state.
 pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
-    use crate::routes::{couples, fit, sweep};
-    let rules: [(&str, &[rules::Rule]); 5] = [
+    use crate::routes::{couples, fit, inverse, sweep};
+    let rules: [(&str, &[rules::Rule]); 6] = [
         ("SwingSpec", swing::SWING_RULES),
         ("CouplesRequest", couples::COUPLES_RULES),
         ("SweepSwingSpec", sweep::SWEEP_SWING_RULES),
         ("MeasuredSpec", fit::MEASURED_RULES),
         ("FitSearchSpec", fit::FIT_SEARCH_RULES),
+        ("MotionSpec", inverse::request::MOTION_RULES),
     ];
     for (name, rules) in rules {
         rules::add_rules(doc, name, rules);
@@ -95,7 +96,8 @@ pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
         | SolverError::Singular { .. }
         | SolverError::Overflow { .. }
         | SolverError::NoFeasibleCell { .. }
-        | SolverError::Integration { .. } => true,
+        | SolverError::Integration { .. }
+        | SolverError::NotConverged { .. } => true,
     }
 }
 

@@ -1,0 +1,234 @@
+//! `POST /inverse`: forces and torques on the club from its recorded motion, by rigid-body
+//! inverse dynamics, and the paper's model held against the recording at impact
+//! (model.md §8; `docs/api.md`, "Recorded swings").
+//!
+//! * [`request`] — the JSON form (`motion` and the options) and its conversion;
+//! * [`upload`] — the body: JSON, or a `multipart/form-data` upload of a C3D or CSV file;
+//! * [`response`] — the answer.
+//!
+//! The analysis is the solver's `recorded::analyze`; reading a file and the analysis run on
+//! the blocking pool behind the admission gate, as every heavy computation does.
+
+pub mod request;
+pub mod response;
+pub mod upload;
+
+use std::sync::Arc;
+
+use axum::extract::{RawQuery, State};
+use axum::http::HeaderMap;
+use axum::response::Response;
+use nearimpact_render::{csv, render, Endpoint, FigureData};
+use nearimpact_solver::recorded::{analyze, RecordingError};
+use utoipa::ToSchema;
+
+use crate::error::{ApiError, Problem};
+use crate::negotiate::{negotiate, Offer};
+use crate::routes::run_blocking;
+use crate::AppState;
+
+use crate::schema::model::MODEL_FIELDS;
+use request::{inverse_options, InverseRequest, OwnedRecording, MAX_COORDINATE_M, MAX_TIME_S};
+use response::{InverseResponse, Source, SourceFormat};
+use upload::{mean_rate, read_file, InverseUpload, Upload};
+
+/// A figure drawn from the frames of `POST /inverse`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only: the names are parsed by `Figure::parse`
+pub(crate) enum InverseFigure {
+    /// Fig. 14 from the recording: `Mα`, `Kα`, `Tα` through impact, the values at impact
+    /// with ± 1 SE, and with a hub the model's (the default).
+    Torques,
+    /// Fig. 13: the force at the grip over time.
+    Forces,
+    /// Figs. 10–12: the shaft every few ms in the swing plane, force arrows at the grip.
+    Path,
+}
+
+/// Forces and torques on the club from its recorded motion.
+///
+/// Takes a recording of the grip and the club head (and optionally the hub, mid-sternum) —
+/// as JSON, or as a C3D file or CSV table uploaded as `multipart/form-data` — and answers the
+/// force of the hands on the club, its moment `Mα` about the club's centre of mass, the
+/// couple `Kα` and the club torque `Tα` frame by frame in the swing plane (model.md §8); the
+/// values at impact (MacKenzie's numbers) with one standard error each; and with a hub, the
+/// model's inputs read off the recording, the model's impact state for them and how well the
+/// two agree. `Accept: text/csv` gives the frames as a table; `image/svg+xml` or `image/png`
+/// draws the figure `?figure=` names.
+#[utoipa::path(
+    post,
+    path = "/inverse",
+    operation_id = "inverse",
+    tag = "inverse",
+    request_body(
+        description = "The recording: JSON with `motion`, or a form with a `file` part (C3D or \
+            CSV) and an optional `request` part (the JSON's options without `motion`, with \
+            `markers`, `units` and `frame_rate_hz` to read the file). At most 32 MiB.",
+        content(
+            (InverseRequest = "application/json"),
+            (InverseUpload = "multipart/form-data"),
+        )
+    ),
+    params(
+        ("figure" = inline(Option<InverseFigure>), Query,
+         description = "The figure drawn for `Accept: image/svg+xml` or `image/png` (default: `torques`)"),
+        ("width" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image width, px, 200–4000 (default: 1000)"),
+        ("height" = Option<u32>, Query, minimum = 200, maximum = 4000,
+         description = "Image height, px, 200–4000 (default: 700)"),
+    ),
+    responses(
+        (status = 200, description = "The analysis, by `Accept`: JSON (the default), a CSV table of the \
+            frames with the JSON field names of `FrameRecord` as header, or the figure",
+         content(
+            (InverseResponse = "application/json"),
+            (String = "text/csv", example = "t_s,frame,filled,hands_x_m,hands_y_m,...\r\n0,0,false,0.6443838061617937,-0.5064097233211733,...\r\n"),
+            (String = "image/svg+xml"),
+            ("image/png"),
+         )),
+        (status = 400, description = "The body is not JSON, or not a well-formed multipart form", content_type = "application/problem+json", body = Problem),
+        (status = 406, description = "`Accept` admits none of JSON, CSV, SVG, PNG", content_type = "application/problem+json", body = Problem),
+        (status = 413, description = "The body is over 32 MiB", content_type = "application/problem+json", body = Problem),
+        (status = 415, description = "The body is neither `application/json` nor `multipart/form-data`", content_type = "application/problem+json", body = Problem),
+        (status = 422, description = "Invalid input (`invalid-input`); a recording the analysis cannot \
+            use (`infeasible`: too few frames, time not increasing or unevenly sampled, arrays of \
+            different lengths, a gap too long to fill, a club that is not rigid, a C3D label not in \
+            the file, a truncated or malformed file); more frames than `--max-frames` \
+            (`limit-exceeded`); an unknown figure or a size out of bounds. Each offending field is named.",
+         content_type = "application/problem+json", body = Problem),
+    )
+)]
+pub(crate) async fn inverse(
+    State(state): State<Arc<AppState>>,
+    headers: HeaderMap,
+    RawQuery(query): RawQuery,
+    upload: Upload,
+) -> Result<Response, ApiError> {
+    let choice = negotiate(
+        &headers,
+        query.as_deref(),
+        Offer::Figures(Endpoint::Inverse),
+    )?;
+    let max_frames = state.config.max_frames;
+    run_blocking(move || {
+        let (recording, options, source) = match upload {
+            Upload::Json(request) => {
+                let options = inverse_options(&request.options(), max_frames)?;
+                let recording = OwnedRecording::from_motion(request.motion)?;
+                let source = json_source(&recording);
+                (recording, options, source)
+            }
+            Upload::File { bytes, request } => {
+                let options = inverse_options(&request.options(), max_frames)?;
+                let (recording, source) = read_file(&bytes, &request, max_frames)?;
+                (recording, options, source)
+            }
+        };
+        let form = source.format;
+        let analysis = analyze(&recording.recording(), &options).map_err(|e| locate(&e, form))?;
+        let response = InverseResponse::new(&analysis, source);
+        choice.answer(
+            &response,
+            || csv::to_csv(&response.frames),
+            |figure, format, size| render(figure, FigureData::Recording(&analysis), format, size),
+        )
+    })
+    .await?
+}
+
+/// How the JSON form's recording was given.
+fn json_source(rec: &OwnedRecording) -> Source {
+    let dimensions = rec
+        .hands_m
+        .iter()
+        .chain(&rec.head_m)
+        .flatten()
+        .map(|p| p.dimensions())
+        .next()
+        .unwrap_or(3);
+    Source {
+        format: SourceFormat::Json,
+        frames: rec.frames(),
+        dimensions,
+        frame_rate_hz: rec
+            .frame_rate_hz
+            .unwrap_or_else(|| rec.t_s.as_deref().map_or(0.0, mean_rate)),
+        units: "m".to_string(),
+        events: Vec::new(),
+    }
+}
+
+/// What the solver calls an input, as the request of `form` names it: the JSON form's own
+/// names; a C3D file's markers by their place in `markers`, its clock as the file's; a CSV
+/// table's markers and clock as its columns.
+fn field_in(field: &str, form: SourceFormat) -> (String, Option<&'static str>) {
+    let named = |name: &'static str| (name.to_string(), Some(name));
+    match (form, field) {
+        (SourceFormat::Json, _) => (field.to_string(), None),
+        (SourceFormat::C3d, "motion.hands_m") => named("markers.hands"),
+        (SourceFormat::C3d, "motion.head_m") => named("markers.head"),
+        (SourceFormat::C3d, "motion.hub_m") => named("markers.hub"),
+        (SourceFormat::Csv, "motion.hands_m") => ("file".to_string(), Some("the hands_* columns")),
+        (SourceFormat::Csv, "motion.head_m") => ("file".to_string(), Some("the head_* columns")),
+        (SourceFormat::Csv, "motion.hub_m") => ("file".to_string(), Some("the hub_* columns")),
+        (SourceFormat::Csv, "motion.t_s") => ("file".to_string(), Some("the t_s column")),
+        (SourceFormat::Csv, "motion.frame_rate_hz") => named("frame_rate_hz"),
+        (_, f) if f.starts_with("motion") => ("file".to_string(), Some("the file")),
+        (_, f) => (f.to_string(), None),
+    }
+}
+
+/// An analysis error, located in the request: `limit-exceeded` over the frame limit,
+/// `invalid-input` for a value outside a bound the document states, and `infeasible` for a
+/// recording the document's rules allow but the analysis cannot use.
+fn locate(err: &RecordingError, form: SourceFormat) -> ApiError {
+    let solver_field = err.field();
+    let (field, word) = field_in(solver_field, form);
+    let mut message = err.to_string();
+    if let Some(word) = word {
+        message = message.replace(solver_field, word);
+    }
+    match err {
+        RecordingError::LimitExceeded {
+            what,
+            limit,
+            requested,
+        } => ApiError::LimitExceeded {
+            field,
+            limit: format!("max_frames = {limit}"),
+            requested: format!("{what} = {requested}"),
+        },
+        RecordingError::Solver(e) if MODEL_FIELDS.contains(&e.field()) => {
+            ApiError::from_solver_with(e, format!("model.{}", e.field()), message, None)
+        }
+        RecordingError::Solver(e) => ApiError::from_solver_with(e, field, message, None),
+        _ if breaks_stated_bound(err, form) => ApiError::invalid(field, message),
+        _ => ApiError::infeasible(field, message),
+    }
+}
+
+/// Whether the error is about a value outside a bound the document states for it alone:
+/// in the JSON form a coordinate beyond ±1e6 m or a time beyond ±1e9 s; a frame rate outside
+/// 10 Hz – 1 MHz given in the request (a file's own is the file's content); a cutoff that is
+/// not positive.
+fn breaks_stated_bound(err: &RecordingError, form: SourceFormat) -> bool {
+    match err {
+        RecordingError::InvalidValue { .. } if form != SourceFormat::Json => false,
+        RecordingError::InvalidOption {
+            field: "motion.frame_rate_hz",
+            ..
+        } if form == SourceFormat::C3d => false,
+        RecordingError::InvalidValue { field, value, .. } => match *field {
+            "motion.t_s" => !(value.abs() <= MAX_TIME_S),
+            "gravity_m_s2" => false,
+            _ => !(value.abs() <= MAX_COORDINATE_M),
+        },
+        RecordingError::InvalidOption { field, value, .. } => match *field {
+            "motion.frame_rate_hz" => true,
+            "filter.cutoff_hz" => !(*value > 0.0),
+            _ => false,
+        },
+        _ => false,
+    }
+}
