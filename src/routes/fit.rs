@@ -14,6 +14,7 @@ use utoipa::{PartialSchema, ToSchema};
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
 use crate::negotiate::{negotiate, FitFigure, Offer};
+use crate::routes::inverse::response::{Basis, DetectedBy, Uncertainty};
 use crate::routes::run_blocking;
 use crate::schema::impact::first_non_finite;
 use crate::schema::model::{model_from, MODEL_FIELDS};
@@ -67,6 +68,11 @@ fn default_refine() -> bool {
 }
 
 /// What was measured at impact. Exactly one speed.
+///
+/// `POST /inverse`'s `impact` block is a measurement too and is accepted as it is: its
+/// other fields (`t_s`, `detected_by`, `radius_of_curvature_m`, `club_torque_n_m`,
+/// `uncertainty`, `estimator`, `basis`) are read, checked for their type and left out of the
+/// fit, which uses force, moment, couple and speed.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"force_n": 456.0, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 116.5}))]
@@ -90,6 +96,38 @@ pub struct MeasuredSpec {
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 116.5, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
+    /// From `POST /inverse`: the impact frame's time on the recording's clock, s (not used by
+    /// the fit).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub t_s: Option<f64>,
+    /// From `POST /inverse`: how the impact frame was found (not used by the fit).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub detected_by: Option<DetectedBy>,
+    /// From `POST /inverse`: the radius of curvature of the head's path at impact, m (not
+    /// used by the fit, which searches over `ξ`).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub radius_of_curvature_m: Option<f64>,
+    /// From `POST /inverse`: `Tα`, the club's torque about its centre of mass, N m (not used
+    /// by the fit: it is `Mα + Kα`).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub club_torque_n_m: Option<f64>,
+    /// From `POST /inverse`: one standard error of each value (not used by the fit).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub uncertainty: Option<Uncertainty>,
+    /// From `POST /inverse`: the estimator of the values at impact (not used by the fit).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub estimator: Option<String>,
+    /// From `POST /inverse`: whether the values are model-free or model-based (not used by
+    /// the fit).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub basis: Option<Basis>,
 }
 
 /// The rules of [`MeasuredSpec`]: one speed, and a moment and couple the fractional errors

@@ -1,7 +1,7 @@
 //! What `POST /inverse` answers: the analysis of a recording, in the API's names.
 
 use nearimpact_solver::recorded::{self as recorded, Analysis};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::error::FieldError;
@@ -144,7 +144,7 @@ impl From<&recorded::Frame> for FrameRecord {
 }
 
 /// How the impact frame was found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DetectedBy {
     /// The last frame before the head's speed drops sharply: ball contact.
@@ -166,7 +166,7 @@ impl From<recorded::DetectedBy> for DetectedBy {
 }
 
 /// Whether values rest on the recording alone or also on the model's equations of motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
     /// From the recorded positions and rigid-body mechanics alone.
@@ -218,7 +218,8 @@ pub struct ImpactValues {
 
 /// One standard error of each value at impact, from the recording's noise (the estimator's
 /// residuals, propagated), with what the estimator's choice of span let through as bias.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Uncertainty {
     /// Of `force_n`, N.
     pub force_n: f64,
