@@ -129,6 +129,7 @@ impl Ops {
         (name = "couples", description = "The state of the club at impact"),
         (name = "simulate", description = "The motion near impact"),
         (name = "fit", description = "Fitting the model to measured forces and torques"),
+        (name = "inverse", description = "Recorded swings: the forces and torques of measured club motion, and the model held against them"),
         (name = "model", description = "The model's parameters"),
         (name = "service", description = "Health and this document"),
     ),

@@ -1094,7 +1094,7 @@ fn mean_of(columns: &[Vec<Option<Point>>], frames: usize) -> Vec<Option<Point>> 
 
 /// The file's labels for a message: comma-separated, the first [`MAX_LISTED_LABELS`] and then
 /// how many more.
-fn list_labels(labels: &[String]) -> String {
+pub(crate) fn list_labels(labels: &[String]) -> String {
     if labels.is_empty() {
         return "none (the file has no POINT:LABELS)".to_string();
     }

@@ -220,15 +220,20 @@ fn breaks_stated_bound(err: &RecordingError, form: SourceFormat) -> bool {
             ..
         } if form == SourceFormat::C3d => false,
         RecordingError::InvalidValue { field, value, .. } => match *field {
-            "motion.t_s" => !(value.abs() <= MAX_TIME_S),
+            "motion.t_s" => !within(*value, MAX_TIME_S),
             "gravity_m_s2" => false,
-            _ => !(value.abs() <= MAX_COORDINATE_M),
+            _ => !within(*value, MAX_COORDINATE_M),
         },
         RecordingError::InvalidOption { field, value, .. } => match *field {
             "motion.frame_rate_hz" => true,
-            "filter.cutoff_hz" => !(*value > 0.0),
+            "filter.cutoff_hz" => value.is_nan() || *value <= 0.0,
             _ => false,
         },
         _ => false,
     }
+}
+
+/// Whether `value` is a number within `±bound`.
+fn within(value: f64, bound: f64) -> bool {
+    value.is_finite() && value.abs() <= bound
 }

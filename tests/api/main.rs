@@ -11,6 +11,7 @@ mod couples;
 mod docs;
 mod errors;
 mod fit;
+mod inverse;
 mod openapi;
 mod service;
 mod simulate;

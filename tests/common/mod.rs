@@ -79,6 +79,37 @@ impl TestApp {
         self.post_json("/fit", body).await
     }
 
+    /// `POST /inverse` of a JSON body.
+    #[allow(dead_code)] // used by the recorded-swing tests only
+    pub async fn inverse(&self, body: &Value) -> Response {
+        self.post_json("/inverse", body).await
+    }
+
+    /// `POST /inverse` of a file as the form's `file` part, with `request` (when given) as
+    /// its `request` part, asking for `accept`.
+    #[allow(dead_code)] // used by the recorded-swing tests only
+    pub async fn inverse_file(
+        &self,
+        file: Vec<u8>,
+        request: Option<&Value>,
+        accept: &str,
+    ) -> Response {
+        let mut form = reqwest::multipart::Form::new().part(
+            "file",
+            reqwest::multipart::Part::bytes(file).file_name("recording"),
+        );
+        if let Some(request) = request {
+            form = form.text("request", request.to_string());
+        }
+        self.client
+            .post(self.url("/inverse"))
+            .header(reqwest::header::ACCEPT, accept)
+            .multipart(form)
+            .send()
+            .await
+            .expect("the server answers")
+    }
+
     /// `POST /couples/sweep`.
     #[allow(dead_code)] // used by the tables-and-pictures tests only
     pub async fn sweep(&self, body: &Value) -> Response {

@@ -357,7 +357,7 @@ pub(crate) fn read_file(
             let Some(m) = &request.markers else {
                 // Read the file for its labels, so that the answer can list them.
                 let labels = crate::recording::c3d::C3dFile::open(bytes, max_frames)
-                    .map(|f| f.info().labels.join(", "))
+                    .map(|f| crate::recording::c3d::list_labels(&f.info().labels))
                     .map_err(file_error)?;
                 return Err(misplaced(
                     "markers",
