@@ -146,6 +146,7 @@ fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
         .split_for_parts();
     document_service_errors(&mut doc);
     schema::add_field_rules(&mut doc);
+    routes::inverse::document(&mut doc);
     (router, doc)
 }
 

@@ -63,6 +63,8 @@ enum Route {
     Sweep,
     Simulate,
     Fit,
+    /// `POST /inverse`, the JSON form.
+    Inverse,
 }
 
 impl Route {
@@ -72,6 +74,7 @@ impl Route {
             Route::Sweep => "/couples/sweep",
             Route::Simulate => "/simulate",
             Route::Fit => "/fit",
+            Route::Inverse => "/inverse",
         }
     }
 
@@ -149,6 +152,20 @@ fn cases() -> Vec<Case> {
         body
     };
     let mph = json!({"club_speed_mph": 100});
+    // The example recording (examples/recordings/swing.json), and it edited.
+    let swing: Value = serde_json::from_str(include_str!("../examples/recordings/swing.json"))
+        .expect("swing.json is JSON");
+    let recording = |edit: &dyn Fn(&mut Value)| {
+        let mut body = swing.clone();
+        edit(&mut body);
+        body
+    };
+    let frames = |body: &mut Value, n: usize| {
+        for key in ["t_s", "hands_m", "head_m", "hub_m"] {
+            let kept: Vec<Value> = body["motion"][key].as_array().unwrap()[..n].to_vec();
+            body["motion"][key] = Value::Array(kept);
+        }
+    };
     let many_swings: Vec<Value> = (0..10_001)
         .map(|_| json!({"club_speed_mph": 100}))
         .collect();
@@ -197,6 +214,7 @@ fn cases() -> Vec<Case> {
             Ok,
         ),
         case("README: POST /fit", Fit, json!({"measured": mackenzie}), Ok),
+        case("README: POST /inverse", Inverse, swing.clone(), Ok),
         case(
             "README: POST /couples/sweep",
             Sweep,
@@ -398,6 +416,30 @@ fn cases() -> Vec<Case> {
             json!({"swings": [{"club_speed_mph": "fast"}]}),
             Invalid,
         ),
+        // One clock.
+        case(
+            "inverse: the frame rate instead of the times",
+            Inverse,
+            recording(&|b| {
+                b["motion"].as_object_mut().unwrap().remove("t_s");
+                b["motion"]["frame_rate_hz"] = json!(1000);
+            }),
+            Ok,
+        ),
+        case(
+            "inverse: both clocks",
+            Inverse,
+            recording(&|b| b["motion"]["frame_rate_hz"] = json!(1000)),
+            Invalid,
+        ),
+        case(
+            "inverse: no clock",
+            Inverse,
+            recording(&|b| {
+                b["motion"].as_object_mut().unwrap().remove("t_s");
+            }),
+            Invalid,
+        ),
         // Bounds of each value alone.
         case(
             "swing: ξ = 0",
@@ -575,6 +617,87 @@ fn cases() -> Vec<Case> {
             ),
             Invalid,
         ),
+        case(
+            "inverse: a frame rate below 10 Hz",
+            Inverse,
+            recording(&|b| {
+                b["motion"].as_object_mut().unwrap().remove("t_s");
+                b["motion"]["frame_rate_hz"] = json!(5);
+            }),
+            Invalid,
+        ),
+        case(
+            "inverse: a point of 4 coordinates",
+            Inverse,
+            recording(&|b| b["motion"]["head_m"][3] = json!([1, 2, 3, 4])),
+            Invalid,
+        ),
+        case(
+            "inverse: a coordinate beyond 1e6 m",
+            Inverse,
+            recording(&|b| b["motion"]["head_m"][3][0] = json!(2e6)),
+            Invalid,
+        ),
+        case(
+            "inverse: a time beyond 1e9 s",
+            Inverse,
+            recording(&|b| b["motion"]["t_s"][40] = json!(2e9)),
+            Invalid,
+        ),
+        case(
+            "inverse: a cutoff of 0",
+            Inverse,
+            recording(&|b| b["filter"] = json!({"cutoff_hz": 0})),
+            Invalid,
+        ),
+        case(
+            "inverse: a given cutoff",
+            Inverse,
+            recording(&|b| b["filter"] = json!({"cutoff_hz": 40})),
+            Ok,
+        ),
+        case(
+            "inverse: no filter",
+            Inverse,
+            recording(&|b| b["filter"] = json!("none")),
+            Ok,
+        ),
+        case(
+            "inverse: a filter of another name",
+            Inverse,
+            recording(&|b| b["filter"] = json!("smooth")),
+            Invalid,
+        ),
+        case(
+            "inverse: gravity and an impact time, or null for none",
+            Inverse,
+            recording(&|b| {
+                b["gravity_m_s2"] = json!([0, 0, -9.81]);
+                b["impact_t_s"] = json!(0.035);
+            }),
+            Ok,
+        ),
+        case(
+            "inverse: gravity null and impact null",
+            Inverse,
+            recording(&|b| {
+                b["gravity_m_s2"] = Value::Null;
+                b["impact_t_s"] = Value::Null;
+            }),
+            Ok,
+        ),
+        case(
+            "inverse: a missing point is null",
+            Inverse,
+            recording(&|b| b["motion"]["head_m"][20] = Value::Null),
+            Ok,
+        ),
+        case(
+            "inverse: a fixed hub",
+            Inverse,
+            recording(&|b| b["motion"]["hub_m"] = json!([1.2, -0.45, 1.56])),
+            Ok,
+        ),
         // Absent or a value, never null; types; unknown fields.
         case(
             "swing: ξ null",
@@ -610,6 +733,18 @@ fn cases() -> Vec<Case> {
             "GET: an unknown parameter",
             GetCouples,
             json!({"club_speed_mph": 100, "figure": "x"}),
+            Invalid,
+        ),
+        case(
+            "inverse: model null",
+            Inverse,
+            recording(&|b| b["model"] = Value::Null),
+            Invalid,
+        ),
+        case(
+            "inverse: an unknown field",
+            Inverse,
+            recording(&|b| b["motion"]["grip_m"] = json!([])),
             Invalid,
         ),
         // What JSON Schema cannot state: infeasible.
@@ -719,7 +854,76 @@ fn cases() -> Vec<Case> {
             json!({"swing": {"club_speed_mph": 100, "delta_in": 5e-324}}),
             Infeasible,
         ),
+        case(
+            "inverse: fewer frames than the method needs",
+            Inverse,
+            recording(&|b| frames(b, 5)),
+            Infeasible,
+        ),
+        case(
+            "inverse: arrays of different lengths",
+            Inverse,
+            recording(&|b| {
+                b["motion"]["head_m"].as_array_mut().unwrap().pop();
+            }),
+            Infeasible,
+        ),
+        case(
+            "inverse: time not increasing",
+            Inverse,
+            recording(&|b| b["motion"]["t_s"][10] = json!(0.009)),
+            Infeasible,
+        ),
+        case(
+            "inverse: points of 2 and 3 coordinates",
+            Inverse,
+            recording(&|b| b["motion"]["head_m"][3] = json!([1, 2])),
+            Infeasible,
+        ),
+        case(
+            "inverse: a club that is not rigid",
+            Inverse,
+            recording(&|b| b["motion"]["head_m"][30][2] = json!(0.5)),
+            Infeasible,
+        ),
+        case(
+            "inverse: a cutoff above the Nyquist frequency",
+            Inverse,
+            recording(&|b| b["filter"] = json!({"cutoff_hz": 600})),
+            Infeasible,
+        ),
+        case(
+            "inverse: gravity of 2 components in a 3-D lab",
+            Inverse,
+            recording(&|b| b["gravity_m_s2"] = json!([0, -9.81])),
+            Infeasible,
+        ),
+        case(
+            "inverse: an impact time after the recording",
+            Inverse,
+            recording(&|b| b["impact_t_s"] = json!(1.0)),
+            Infeasible,
+        ),
+        case(
+            "inverse: a marker in no frame",
+            Inverse,
+            recording(&|b| {
+                let n = b["motion"]["head_m"].as_array().unwrap().len();
+                b["motion"]["head_m"] = Value::Array(vec![Value::Null; n]);
+            }),
+            Infeasible,
+        ),
         // Limits.
+        case(
+            "inverse: more frames than --max-frames",
+            Inverse,
+            json!({"motion": {
+                "frame_rate_hz": 1000,
+                "hands_m": vec![Value::Null; 200_001],
+                "head_m": vec![Value::Null; 200_001]
+            }}),
+            Limit,
+        ),
         case(
             "simulate: a window over 1 s",
             Simulate,
@@ -980,6 +1184,7 @@ fn the_document_carries_the_version_a_server_and_readable_operation_ids() {
             "fit",
             "get_couples",
             "healthz",
+            "inverse",
             "metrics",
             "model",
             "openapi",
@@ -1012,6 +1217,11 @@ async fn every_response_example_is_the_services_answer_to_its_request() {
         (
             "FitResponse",
             app.fit(&json!({"measured": {"force_n": 456, "moment_of_force_n_m": 55.8, "k_alpha_n_m": -59.1, "club_speed_mph": 116.5}, "search": fit_box, "include_grid": true}))
+                .await,
+        ),
+        (
+            "InverseResponse",
+            app.inverse(&serde_json::from_str(include_str!("../examples/recordings/swing.json")).unwrap())
                 .await,
         ),
         (

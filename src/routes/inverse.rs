@@ -83,7 +83,7 @@ pub(crate) enum InverseFigure {
             frames with the JSON field names of `FrameRecord` as header, or the figure",
          content(
             (InverseResponse = "application/json"),
-            (String = "text/csv", example = "t_s,frame,filled,hands_x_m,hands_y_m,...\r\n0,0,false,0.6443838061617937,-0.5064097233211733,...\r\n"),
+            (String = "text/csv", example = "t_s,frame,filled,hands_x_m,hands_y_m,...\r\n0,0,false,0.6882276154077999,-0.33263224914245365,...\r\n"),
             (String = "image/svg+xml"),
             ("image/png"),
          )),
@@ -236,4 +236,25 @@ fn breaks_stated_bound(err: &RecordingError, form: SourceFormat) -> bool {
 /// Whether `value` is a number within `±bound`.
 fn within(value: f64, bound: f64) -> bool {
     value.is_finite() && value.abs() <= bound
+}
+
+/// Adds to the document what the route's attributes cannot state: that the form's `request`
+/// part is JSON.
+pub(crate) fn document(doc: &mut utoipa::openapi::OpenApi) {
+    use utoipa::openapi::encoding::EncodingBuilder;
+    let form = doc
+        .paths
+        .paths
+        .get_mut("/inverse")
+        .and_then(|item| item.post.as_mut())
+        .and_then(|op| op.request_body.as_mut())
+        .and_then(|body| body.content.get_mut("multipart/form-data"));
+    if let Some(form) = form {
+        form.encoding.insert(
+            "request".to_string(),
+            EncodingBuilder::new()
+                .content_type(Some("application/json"))
+                .build(),
+        );
+    }
 }

@@ -183,6 +183,25 @@ fn track_schema(description: &str) -> serde_json::Value {
     })
 }
 
+/// The frames' times.
+pub(crate) struct Times;
+impl ToSchema for Times {}
+impl PartialSchema for Times {
+    fn schema() -> RefOr<Schema> {
+        schema_of(serde_json::json!({
+            "type": "array",
+            "description": "The time of each frame, s.",
+            "items": {
+                "type": "number",
+                "format": "double",
+                "minimum": -MAX_TIME_S,
+                "maximum": MAX_TIME_S
+            },
+            "example": [0.0, 0.001, 0.002]
+        }))
+    }
+}
+
 /// The grip's path.
 pub(crate) struct HandsTrack;
 impl ToSchema for HandsTrack {}
@@ -308,7 +327,7 @@ pub struct MotionSpec {
     /// The time of each frame, s, strictly increasing and evenly spaced (within 1 % of the
     /// median interval), each within ±1e9 s. Exactly one of `t_s` and `frame_rate_hz`.
     #[serde(default, deserialize_with = "present")]
-    #[schema(nullable = false, value_type = Option<Vec<f64>>)]
+    #[schema(nullable = false, value_type = Option<Times>)]
     pub(crate) t_s: Option<Frames<f64>>,
     /// The frame rate, Hz, from 10 to 1000000, instead of `t_s`: frame `i` is at
     /// `t = i / frame_rate_hz`.

@@ -127,7 +127,7 @@ pub struct FileRequest {
     pub(crate) gravity_m_s2: Option<VectorSpec>,
 }
 
-/// The multipart form, as the document shows it.
+/// A recording uploaded as a file: the form's parts.
 #[derive(Debug, ToSchema)]
 #[allow(dead_code)] // a schema only: the parts are read by `Upload`
 pub struct InverseUpload {
@@ -138,7 +138,7 @@ pub struct InverseUpload {
     /// cannot be read as a recording, is `infeasible`.
     #[schema(value_type = String, format = Binary, content_media_type = "application/octet-stream")]
     file: Vec<u8>,
-    /// How to read and analyse it (optional).
+    /// How to read and analyse it (optional): a JSON object.
     #[schema(nullable = false)]
     request: Option<FileRequest>,
 }
