@@ -281,7 +281,8 @@ impl<'de> Deserialize<'de> for HubSpec {
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<HubSpec, A::Error> {
                 match seq.next_element::<Entry>()? {
-                    None => Err(de::Error::invalid_length(0, &self)),
+                    // A recording of no frames has a hub of no points.
+                    None => Ok(HubSpec::PerFrame(Vec::new())),
                     Some(Entry::Coordinate(x)) => point_from_seq(seq, Some(x)).map(HubSpec::Fixed),
                     Some(Entry::Point(first)) => {
                         let rest: Vec<Option<PointSpec>> = limited_seq(seq)?;

@@ -127,8 +127,9 @@ pub struct FileRequest {
     pub(crate) gravity_m_s2: Option<VectorSpec>,
 }
 
-/// A recording uploaded as a file: the form's parts.
+/// A recording uploaded as a file: the form's parts, and no others.
 #[derive(Debug, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[allow(dead_code)] // a schema only: the parts are read by `Upload`
 pub struct InverseUpload {
     /// The recording: a C3D file or a CSV table whose columns are the JSON form's names
