@@ -13,7 +13,7 @@ use utoipa::{PartialSchema, ToSchema};
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
-use crate::negotiate::{negotiate, FitFigure, Offer};
+use crate::negotiate::{negotiate, Offer};
 use crate::routes::inverse::response::{Basis, DetectedBy, Uncertainty};
 use crate::routes::run_blocking;
 use crate::schema::impact::first_non_finite;
@@ -39,13 +39,14 @@ use crate::AppState;
 }))]
 pub struct FitRequest {
     /// The force, moment and couple measured at impact (MacKenzie's golfer in the example).
+    #[serde(deserialize_with = "crate::strict::object")]
     pub measured: MeasuredSpec,
     /// The model; omitted parameters take the paper's defaults.
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The box searched over `δ`, `ξ` and `y / y_max` (default: the paper's, below).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub search: Option<FitSearchSpec>,
     // The flags' defaults are stated in words, not as JSON Schema `default`s, which
@@ -160,12 +161,12 @@ pub struct FitSearchSpec {
              max_items = 4000000, exclusive_minimum = 0)]
     pub delta_m: Option<Vec<f64>>,
     /// `ξ` values searched, dimensionless, > 0 (default: 0.6 to 1.4 in 81 steps).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false, value_type = XiRange)]
     pub xi: Option<RangeSpec>,
     /// `y / y_max` values searched, dimensionless, within [0, 1] (default: 0 to 1 in 101
     /// steps).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false, value_type = FractionRange)]
     pub y_frac: Option<RangeSpec>,
 }
@@ -588,4 +589,13 @@ fn locate_fit_error(err: &SolverError, names: &FitNames, search: &FitSearch) -> 
         _ if field == "search" => ApiError::from_solver(err, "search"),
         _ => ApiError::from_solver(err, format!("search.{field}")),
     }
+}
+
+/// A figure drawn from the error surface of `POST /fit`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only
+pub(crate) enum FitFigure {
+    /// Fig. 15: `log10 E` per `δ` panel, best cell marked (the default).
+    ErrorMap,
 }

@@ -62,17 +62,6 @@ const ASSETS: [Asset; 10] = [
     asset!("fit.js", JS),
 ];
 
-/// The paths the page is served at, for the metrics' route labels.
-pub(crate) const PATHS: [&str; ASSETS.len()] = {
-    let mut paths = [""; ASSETS.len()];
-    let mut i = 0;
-    while i < ASSETS.len() {
-        paths[i] = ASSETS[i].path;
-        i += 1;
-    }
-    paths
-};
-
 /// Nothing but the service itself: scripts, styles, fonts, frames, forms and requests from
 /// this origin only, no inline code; the figures are shown from `blob:` URLs the page makes
 /// of the SVG it fetched.
@@ -168,10 +157,11 @@ mod tests {
 
     #[test]
     fn every_asset_has_its_own_path_and_the_page_is_at_the_root() {
-        assert_eq!(PATHS[0], "/");
-        for (i, path) in PATHS.iter().enumerate() {
+        let paths: Vec<&str> = ASSETS.iter().map(|asset| asset.path).collect();
+        assert_eq!(paths[0], "/");
+        for (i, path) in paths.iter().enumerate() {
             assert!(path.starts_with('/'));
-            assert!(!PATHS[..i].contains(path), "{path} twice");
+            assert!(!paths[..i].contains(path), "{path} twice");
         }
     }
 }

@@ -13,7 +13,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
 use crate::extract::Json;
-use crate::negotiate::{negotiate, Offer, SimulateFigure};
+use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_from;
@@ -31,10 +31,11 @@ use crate::AppState;
 }))]
 pub struct SimulateRequest {
     /// The model; omitted parameters take the paper's defaults.
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The swing whose impact state the motion passes through at `t = 0`.
+    #[serde(deserialize_with = "crate::strict::object")]
     pub swing: SwingSpec,
     /// Start of the window, s, from −1 to 0 (default: -0.01).
     #[serde(default, deserialize_with = "present")]
@@ -54,7 +55,7 @@ pub struct SimulateRequest {
     pub sample_interval_s: Option<f64>,
     /// Constant couples to use instead of those required at impact (each omitted one keeps
     /// its impact value).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub couples: Option<CouplesOverride>,
 }
@@ -318,4 +319,17 @@ fn locate_simulation_error(
         _ if OPTION_FIELDS.contains(&err.field()) => ApiError::from_solver(err, err.field()),
         _ => locate(err, swing, "swing"),
     }
+}
+
+/// A figure drawn from the samples of `POST /simulate`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only
+pub(crate) enum SimulateFigure {
+    /// Figs. 10–12: the club's positions with the force arrows at the hands (the default).
+    Path,
+    /// Fig. 13: force components, theory against inverse dynamics.
+    Forces,
+    /// Fig. 14: `Mα`, `Kα`, `Tα`.
+    Torques,
 }

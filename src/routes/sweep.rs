@@ -13,7 +13,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::Json;
-use crate::negotiate::{impact_csv, negotiate, Offer, SweepFigure};
+use crate::negotiate::{impact_csv, negotiate, Offer};
 use crate::routes::fit::{FractionRange, RangeSpec};
 use crate::routes::run_blocking;
 use crate::schema::impact::{locate, solver_impact_state};
@@ -32,10 +32,11 @@ use crate::AppState;
 }))]
 pub struct SweepRequest {
     /// The model; omitted parameters take the paper's defaults.
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub model: Option<ModelSpec>,
     /// The speed and `δ` shared by every point.
+    #[serde(deserialize_with = "crate::strict::object")]
     pub swing: SweepSwingSpec,
     /// The `ξ` of each curve, dimensionless, each > 0; at least one, and `xi` values ×
     /// `y_frac.steps` at most `--max-batch` (default 10000).
@@ -43,12 +44,14 @@ pub struct SweepRequest {
     pub xi: Vec<f64>,
     /// The points along the accessible line, `y / y_max` within [0, 1] (default: 0 to 1 in
     /// 101 steps). `xi` values × `steps` is at most `--max-batch` (default 10000).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false, value_type = FractionRange)]
     pub y_frac: Option<RangeSpec>,
     /// One swing to mark on the figures, at the sweep's speed and `δ`: its impact state is
     /// answered as `mark`, and the `couples` and `angular_accelerations` figures draw it as a
     /// dot on each panel, named in the legend (the other figures do not show it).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
+    #[schema(nullable = false)]
     pub mark: Option<SweepMark>,
 }
 
@@ -359,4 +362,21 @@ fn compute(
         }
     }
     (states, skipped)
+}
+
+/// A figure drawn from the rows of `POST /couples/sweep`.
+#[derive(Debug, Clone, Copy, ToSchema)]
+#[schema(rename_all = "snake_case")]
+#[allow(dead_code)] // a schema only: the names are parsed by `Figure::parse`
+pub(crate) enum SweepFigure {
+    /// Figs. 7–8: `Kα` and `Kθ` per `ξ`, unrealizable parts dashed (the default).
+    Couples,
+    /// Fig. 3: the poses of the double pendulum with the head on the target line.
+    Geometry,
+    /// Fig. 4: `θ̇` and `φ̇` against `y / y_max`.
+    AngularSpeeds,
+    /// Figs. 5–6: `φ̈` and `θ̈` per `ξ`, unrealizable parts dashed.
+    AngularAccelerations,
+    /// Fig. 9: the torques in the frame of the hands (eq. 51).
+    HandleTorques,
 }
