@@ -321,8 +321,22 @@ impl Choice {
         C: FnOnce() -> Result<String, RenderError>,
         D: FnOnce(Figure, ImageFormat, ImageSize) -> Result<Vec<u8>, RenderError>,
     {
+        self.answer_with(|| respond(value), csv, draw)
+    }
+
+    /// [`Choice::answer`] with the JSON answer built by `json` (for a route that writes part of
+    /// its JSON itself).
+    ///
+    /// # Errors
+    /// As [`Choice::answer`].
+    pub(crate) fn answer_with<J, C, D>(self, json: J, csv: C, draw: D) -> Result<Response, ApiError>
+    where
+        J: FnOnce() -> Response,
+        C: FnOnce() -> Result<String, RenderError>,
+        D: FnOnce(Figure, ImageFormat, ImageSize) -> Result<Vec<u8>, RenderError>,
+    {
         match self {
-            Choice::Json => Ok(with_headers(respond(value), None)),
+            Choice::Json => Ok(with_headers(json(), None)),
             Choice::Csv => {
                 let table = csv().map_err(|e| render_error(&e))?;
                 Ok(with_headers(table.into_response(), Some(CSV_CONTENT_TYPE)))

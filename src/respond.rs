@@ -14,7 +14,13 @@ use crate::error::ApiError;
 /// `axum::Json`'s, a failure is logged (it is a bug: the response types hold numbers, strings
 /// and booleans only) and answered with the service's problem document.
 pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
-    match serde_json::to_vec(value) {
+    respond_json(serde_json::to_vec(value))
+}
+
+/// The response for JSON a handler serialised itself (or the problem document of the failure,
+/// logged, as [`respond`]'s).
+pub(crate) fn respond_json(json: Result<Vec<u8>, serde_json::Error>) -> Response {
+    match json {
         Ok(body) => {
             let json = HeaderValue::from_static("application/json");
             ([(header::CONTENT_TYPE, json)], body).into_response()

@@ -9,6 +9,7 @@
 //! The analysis is the solver's `recorded::analyze`; reading a file and the analysis run on
 //! the blocking pool behind the admission gate, as every heavy computation does.
 
+mod frames_json;
 pub mod request;
 pub mod response;
 pub mod upload;
@@ -24,6 +25,7 @@ use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
 use crate::negotiate::{negotiate, Offer};
+use crate::respond::respond_json;
 use crate::routes::run_blocking;
 use crate::AppState;
 
@@ -128,8 +130,8 @@ pub(crate) async fn inverse(
         let form = source.format;
         let analysis = analyze(&recording.recording(), &options).map_err(|e| locate(&e, form))?;
         let response = InverseResponse::new(&analysis, source);
-        choice.answer(
-            &response,
+        choice.answer_with(
+            || respond_json(response.to_json()),
             || csv::to_csv(&response.frames),
             |figure, format, size| render(figure, FigureData::Recording(&analysis), format, size),
         )

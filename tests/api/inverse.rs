@@ -8,11 +8,11 @@
 
 use nearimpact::Config;
 use nearimpact_solver::recorded::testing::{Embedding, SyntheticHub, SyntheticSwing};
-use nearimpact_solver::recorded::Point;
 use reqwest::StatusCode;
 use serde_json::{json, Map, Value};
 
 use crate::common::{fields, num, ok_json, problem, spawn_app, spawn_app_with, TestApp};
+use crate::recording_json::motion_json;
 
 const INFEASIBLE: &str = "urn:nearimpact:problem:infeasible";
 const INVALID: &str = "urn:nearimpact:problem:invalid-input";
@@ -32,29 +32,10 @@ fn c3d_markers() -> Value {
     json!({"markers": {"hands": ["LGRIP", "RGRIP"], "head": ["HEAD"], "hub": ["STRN"]}})
 }
 
-fn point(p: &Option<Point>) -> Value {
-    match p {
-        None => Value::Null,
-        Some(Point::Plane(c)) => json!(c),
-        Some(Point::Lab(c)) => json!(c),
-    }
-}
-
-/// A recording of the model's motion as the JSON form's `motion`.
+/// A recording of the model's motion as the JSON form's `motion`, and the truth.
 fn motion_of(swing: &SyntheticSwing) -> (Value, nearimpact_solver::ImpactState) {
     let rec = swing.record().expect("a recording of the model's motion");
-    let mut motion = json!({
-        "t_s": rec.t_s,
-        "hands_m": rec.hands_m.iter().map(point).collect::<Vec<_>>(),
-        "head_m": rec.head_m.iter().map(point).collect::<Vec<_>>(),
-    });
-    if let Some(hub) = &rec.hub_per_frame_m {
-        motion["hub_m"] = hub.iter().map(point).collect();
-    }
-    if let Some(hub) = &rec.hub_fixed_m {
-        motion["hub_m"] = point(&Some(*hub));
-    }
-    (motion, rec.truth)
+    (motion_json(&rec), rec.truth)
 }
 
 async fn inverse_ok(app: &TestApp, body: &Value) -> Value {

@@ -5,6 +5,8 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+#[path = "../support/recording_json.rs"]
+mod recording_json;
 
 mod binary;
 mod couples;

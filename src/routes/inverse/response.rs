@@ -4,6 +4,7 @@ use nearimpact_solver::recorded::{self as recorded, Analysis};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::frames_json::{write_frames, BYTES_PER_FRAME};
 use crate::error::FieldError;
 use crate::schema::ImpactState;
 
@@ -20,6 +21,14 @@ pub struct InverseResponse {
     /// One record per frame used (the frames every marker spans, up to a ball contact), in
     /// the swing plane's coordinates.
     pub frames: Vec<FrameRecord>,
+    /// Everything else.
+    #[serde(flatten)]
+    pub results: InverseResults,
+}
+
+/// Everything `POST /inverse` answers but the frames.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct InverseResults {
     /// The values at the impact frame, MacKenzie's numbers with their standard errors. The
     /// block can be posted to `POST /fit` as its `measured` as it is.
     pub impact: ImpactValues,
@@ -511,8 +520,7 @@ impl InverseResponse {
                 }
             }
         };
-        InverseResponse {
-            frames: a.frames.iter().map(FrameRecord::from).collect(),
+        let results = InverseResults {
             impact: ImpactValues::from(&a.impact),
             plane: a.plane.map(|p| Plane {
                 normal: p.normal,
@@ -558,6 +566,60 @@ impl InverseResponse {
             agreement,
             model_error,
             source,
+        };
+        InverseResponse {
+            frames: a.frames.iter().map(FrameRecord::from).collect(),
+            results,
+        }
+    }
+
+    /// The response's JSON, the bytes `serde_json::to_vec(self)` gives, with the frames
+    /// written by [`write_frames`] (see there for why).
+    ///
+    /// # Errors
+    /// Those of serde_json (none for these types of numbers, strings and booleans).
+    pub(crate) fn to_json(&self) -> Result<Vec<u8>, serde_json::Error> {
+        let rest = serde_json::to_vec(&self.results)?;
+        let mut out = Vec::with_capacity(rest.len() + 16 + self.frames.len() * BYTES_PER_FRAME);
+        out.extend_from_slice(b"{\"frames\":");
+        write_frames(&mut out, &self.frames);
+        // `rest` is an object with at least `impact`: `{"impact":…}`.
+        out.push(b',');
+        out.extend_from_slice(rest.get(1..).unwrap_or_default());
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nearimpact_solver::recorded::analyze;
+    use nearimpact_solver::recorded::testing::{SyntheticHub, SyntheticSwing};
+
+    #[test]
+    fn the_written_json_is_serdes_bytes_with_a_hub_and_without() {
+        for hub in [SyntheticHub::PerFrame, SyntheticHub::None] {
+            let rec = SyntheticSwing {
+                hub,
+                noise_m: 1e-4,
+                ..SyntheticSwing::default()
+            }
+            .record()
+            .unwrap();
+            let analysis = analyze(&rec.recording(), &Default::default()).unwrap();
+            let source = Source {
+                format: SourceFormat::Json,
+                frames: rec.t_s.len(),
+                dimensions: 3,
+                frame_rate_hz: 1000.0,
+                units: "m".into(),
+                events: Vec::new(),
+            };
+            let response = InverseResponse::new(&analysis, source);
+            assert_eq!(
+                String::from_utf8(response.to_json().unwrap()).unwrap(),
+                serde_json::to_string(&response).unwrap()
+            );
         }
     }
 }

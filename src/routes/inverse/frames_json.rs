@@ -1,0 +1,146 @@
+//! The `frames` array of `POST /inverse`'s JSON, written directly: the same bytes as
+//! `serde_json::to_vec(&frames)`, without serde's per-key work.
+//!
+//! Why by hand (style.md: only past 15 % of something users notice): for the benchmark's
+//! second of recording at 1000 Hz (1001 frames of 24 fields, 744 KB of JSON), serde_json
+//! spent 10.1 million of the request's 18.8 million instructions writing the answer
+//! (callgrind, `bench/inverse.sh`'s body), 5.4 million of them escaping the 24,024 keys
+//! (`format_escaped_str`, which scans every byte of every key) and dispatching the map
+//! entries (`serialize_entry`). Here each record's keys are one constant string each and the
+//! numbers go through the formatters serde_json itself uses (`zmij` for `f64`, `itoa` for
+//! integers), so the output is byte for byte serde's (a test holds them equal, over the
+//! example recording and over arbitrary numbers). The rest of the answer stays serde's.
+
+use std::io::Write;
+
+use super::response::FrameRecord;
+
+/// Appends `v` as serde_json writes an `f64`: the shortest round-trip form, `null` if not
+/// finite.
+fn number(out: &mut Vec<u8>, v: f64) {
+    if v.is_finite() {
+        out.extend_from_slice(zmij::Buffer::new().format_finite(v).as_bytes());
+    } else {
+        out.extend_from_slice(b"null");
+    }
+}
+
+/// `,"key":v` for a field that is present.
+fn field(out: &mut Vec<u8>, key: &[u8], v: f64) {
+    out.extend_from_slice(key);
+    number(out, v);
+}
+
+/// Bytes a frame's record takes, about: for the output's capacity.
+pub(crate) const BYTES_PER_FRAME: usize = 760;
+
+/// Appends the JSON array of `frames` to `out`.
+pub(crate) fn write_frames(out: &mut Vec<u8>, frames: &[FrameRecord]) {
+    out.push(b'[');
+    for (i, f) in frames.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        out.extend_from_slice(b"{\"t_s\":");
+        number(out, f.t_s);
+        out.extend_from_slice(b",\"frame\":");
+        // A usize always writes; the writer is a Vec, which cannot fail.
+        let _ = out.write_all(itoa::Buffer::new().format(f.frame).as_bytes());
+        out.extend_from_slice(if f.filled {
+            b",\"filled\":true"
+        } else {
+            b",\"filled\":false"
+        });
+        field(out, b",\"hands_x_m\":", f.hands_x_m);
+        field(out, b",\"hands_y_m\":", f.hands_y_m);
+        field(out, b",\"head_x_m\":", f.head_x_m);
+        field(out, b",\"head_y_m\":", f.head_y_m);
+        field(out, b",\"cm_x_m\":", f.cm_x_m);
+        field(out, b",\"cm_y_m\":", f.cm_y_m);
+        field(out, b",\"head_speed_m_s\":", f.head_speed_m_s);
+        out.extend_from_slice(b",\"radius_of_curvature_m\":");
+        number(out, f.radius_of_curvature_m.unwrap_or(f64::NAN));
+        field(out, b",\"phi_rad\":", f.phi_rad);
+        field(out, b",\"phi_dot_rad_s\":", f.phi_dot_rad_s);
+        field(out, b",\"phi_ddot_rad_s2\":", f.phi_ddot_rad_s2);
+        field(out, b",\"force_x_n\":", f.force_x_n);
+        field(out, b",\"force_y_n\":", f.force_y_n);
+        field(out, b",\"force_n\":", f.force_n);
+        field(out, b",\"moment_of_force_n_m\":", f.moment_of_force_n_m);
+        field(out, b",\"k_alpha_n_m\":", f.k_alpha_n_m);
+        field(out, b",\"club_torque_n_m\":", f.club_torque_n_m);
+        for (key, v) in [
+            (&b",\"theta_rad\":"[..], f.theta_rad),
+            (b",\"theta_dot_rad_s\":", f.theta_dot_rad_s),
+            (b",\"theta_ddot_rad_s2\":", f.theta_ddot_rad_s2),
+            (b",\"alpha_rad\":", f.alpha_rad),
+        ] {
+            if let Some(v) = v {
+                field(out, key, v);
+            }
+        }
+        out.push(b'}');
+    }
+    out.push(b']');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn written(frames: &[FrameRecord]) -> String {
+        let mut out = Vec::new();
+        write_frames(&mut out, frames);
+        String::from_utf8(out).expect("ASCII")
+    }
+
+    fn record(values: &[f64; 20], hub: bool, filled: bool, frame: usize) -> FrameRecord {
+        let v = |i: usize| values[i];
+        FrameRecord {
+            t_s: v(0),
+            frame,
+            filled,
+            hands_x_m: v(1),
+            hands_y_m: v(2),
+            head_x_m: v(3),
+            head_y_m: v(4),
+            cm_x_m: v(5),
+            cm_y_m: v(6),
+            head_speed_m_s: v(7),
+            radius_of_curvature_m: (v(8) > 0.0).then_some(v(8)),
+            phi_rad: v(9),
+            phi_dot_rad_s: v(10),
+            phi_ddot_rad_s2: v(11),
+            force_x_n: v(12),
+            force_y_n: v(13),
+            force_n: v(14),
+            moment_of_force_n_m: v(15),
+            k_alpha_n_m: v(16),
+            club_torque_n_m: v(17),
+            theta_rad: hub.then_some(v(18)),
+            theta_dot_rad_s: hub.then_some(v(19)),
+            theta_ddot_rad_s2: hub.then_some(-v(19)),
+            alpha_rad: hub.then_some(v(18) - v(9)),
+        }
+    }
+
+    #[test]
+    fn no_frames_is_an_empty_array() {
+        assert_eq!(written(&[]), "[]");
+    }
+
+    proptest! {
+        #[test]
+        fn the_frames_are_serdes_bytes(
+            values in prop::collection::vec(prop::array::uniform20(any::<f64>()), 1..4),
+            hub in any::<bool>(),
+            filled in any::<bool>(),
+            frame in any::<usize>(),
+        ) {
+            let frames: Vec<FrameRecord> =
+                values.iter().map(|v| record(v, hub, filled, frame)).collect();
+            prop_assert_eq!(written(&frames), serde_json::to_string(&frames).unwrap());
+        }
+    }
+}

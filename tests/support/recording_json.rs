@@ -1,0 +1,47 @@
+//! Recordings of the model's own motion in `POST /inverse`'s JSON form, for the tests, the
+//! benchmark and the body `bench/inverse.sh` sends.
+
+#![allow(dead_code)] // each user takes its own part
+
+use nearimpact_solver::recorded::testing::{SyntheticRecording, SyntheticSwing};
+use nearimpact_solver::recorded::Point;
+use serde_json::{json, Value};
+
+fn point(p: &Option<Point>) -> Value {
+    match p {
+        None => Value::Null,
+        Some(Point::Plane(c)) => json!(c),
+        Some(Point::Lab(c)) => json!(c),
+    }
+}
+
+/// A recording as the JSON form's `motion`: `t_s`, `hands_m`, `head_m` and the hub it has.
+pub fn motion_json(rec: &SyntheticRecording) -> Value {
+    let mut motion = json!({
+        "t_s": rec.t_s,
+        "hands_m": rec.hands_m.iter().map(point).collect::<Vec<_>>(),
+        "head_m": rec.head_m.iter().map(point).collect::<Vec<_>>(),
+    });
+    if let Some(hub) = &rec.hub_per_frame_m {
+        motion["hub_m"] = hub.iter().map(point).collect();
+    }
+    if let Some(hub) = &rec.hub_fixed_m {
+        motion["hub_m"] = point(&Some(*hub));
+    }
+    motion
+}
+
+/// The benchmark's recording (issue 9): one second of the paper's swing at 1000 Hz in a
+/// tilted 3-D lab, grip, head and hub per frame with 0.2 mm of marker noise, 0.5 s either side
+/// of impact (1001 frames).
+pub fn one_second_at_1000_hz() -> Value {
+    let rec = SyntheticSwing {
+        before_s: 0.5,
+        after_s: 0.5,
+        noise_m: 2e-4,
+        ..SyntheticSwing::default()
+    }
+    .record()
+    .expect("the paper's swing records");
+    json!({"motion": motion_json(&rec)})
+}
