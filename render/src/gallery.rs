@@ -4,6 +4,9 @@
 //! checks that the committed files are byte for byte what [`readme_figures`] draws, so the
 //! pictures in the README cannot drift from the code.
 
+use nearimpact_solver::recorded::{
+    analyze, HubTrack, InverseOptions, Point, Recording, RecordingError, Timebase,
+};
 use nearimpact_solver::{
     fit, impact, simulate, FitSearch, LinePosition, Measured, Model, SimOptions, SolverError,
     Swing, SwingParams,
@@ -27,6 +30,46 @@ pub enum GalleryError {
     /// Drawing failed.
     #[error("rendering failed: {0}")]
     Render(#[from] RenderError),
+    /// The example recording could not be read or analysed (a bug: it is the model's motion).
+    #[error("the example recording: {0}")]
+    Recording(String),
+}
+
+impl From<RecordingError> for GalleryError {
+    fn from(e: RecordingError) -> Self {
+        GalleryError::Recording(e.to_string())
+    }
+}
+
+/// The project's example recording, `examples/recordings/swing.json`: the body of
+/// `POST /inverse` in the README.
+const EXAMPLE_RECORDING: &str = include_str!("../../examples/recordings/swing.json");
+
+/// A marker's points, frame by frame.
+type Track = Vec<Option<Point>>;
+
+/// The example recording's times and its grip, head and hub points, read with serde_json as
+/// plain arrays (the service's own reader lives in the service).
+fn example_recording() -> Result<(Vec<f64>, [Track; 3]), GalleryError> {
+    #[derive(serde::Deserialize)]
+    struct Motion {
+        t_s: Vec<f64>,
+        hands_m: Vec<[f64; 3]>,
+        head_m: Vec<[f64; 3]>,
+        hub_m: Vec<[f64; 3]>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Body {
+        motion: Motion,
+    }
+    let body: Body = serde_json::from_str(EXAMPLE_RECORDING)
+        .map_err(|e| GalleryError::Recording(e.to_string()))?;
+    let points = |p: Vec<[f64; 3]>| p.into_iter().map(|p| Some(Point::Lab(p))).collect();
+    let m = body.motion;
+    Ok((
+        m.t_s,
+        [points(m.hands_m), points(m.head_m), points(m.hub_m)],
+    ))
 }
 
 /// One README figure: its file name under `docs/figures/` and its PNG bytes.
@@ -46,7 +89,9 @@ pub struct GalleryFigure {
 ///   ξ = 0.6 … 1.4;
 /// * `path.png` — Figs. 10–12: the simulated club path, ξ = 1, y = 0.5 y_max, ±10 ms;
 /// * `torques.png` — Fig. 14: `Mα`, `Kα`, `Tα` through impact for the same simulation;
-/// * `error_map.png` — Fig. 15: the fit to MacKenzie's golfer over the paper's search box.
+/// * `error_map.png` — Fig. 15: the fit to MacKenzie's golfer over the paper's search box;
+/// * `recorded_torques.png` — Fig. 14 from `examples/recordings/swing.json` as
+///   `POST /inverse` draws it (`Accept: image/png`).
 ///
 /// Nothing depends on the clock, the machine's fonts or chance: the same code draws the same
 /// bytes.
@@ -85,6 +130,14 @@ pub fn readme_figures() -> Result<Vec<GalleryFigure>, GalleryError> {
         ..FitSearch::default()
     };
     let result = fit(&model, &Measured::MACKENZIE, &search)?;
+    let (t_s, [hands, head, hub]) = example_recording()?;
+    let recording = Recording {
+        time: Timebase::Times(&t_s),
+        hands_m: &hands,
+        head_m: &head,
+        hub_m: Some(HubTrack::PerFrame(&hub)),
+    };
+    let analysis = analyze(&recording, &InverseOptions::default())?;
 
     let figures = [
         (
@@ -122,6 +175,11 @@ pub fn readme_figures() -> Result<Vec<GalleryFigure>, GalleryError> {
                 measured: &Measured::MACKENZIE,
                 result: &result,
             },
+        ),
+        (
+            "recorded_torques.png",
+            Figure::Torques,
+            FigureData::Recording(&analysis),
         ),
     ];
     figures

@@ -436,6 +436,32 @@ pub(crate) fn num(v: f64, decimals: usize) -> String {
     trim_number(format!("{v:.decimals$}"))
 }
 
+/// The decimals that show `v` to `digits` significant digits (at most 9).
+pub(crate) fn significant_decimals(v: f64, digits: i32) -> usize {
+    if v == 0.0 || !v.is_finite() {
+        return 1;
+    }
+    (digits - 1 - v.abs().log10().floor() as i32).clamp(0, 9) as usize
+}
+
+/// A value and its standard error, both to the decimals that show the error to 2 significant
+/// digits (at least 1): `52.938 ± 0.034`, `254.2 ± 33`.
+pub(crate) fn with_error(v: f64, se: f64) -> String {
+    let d = significant_decimals(se, 2).max(1);
+    format!("{} ± {}", num(v, d), num(se, d))
+}
+
+/// A small length as a reader takes it in: mm from 0.01 mm up, µm below, 2 significant digits.
+pub(crate) fn small_length_text(m: f64) -> String {
+    let mm = 1000.0 * m;
+    if mm.abs() >= 0.01 {
+        format!("{} mm", num(mm, significant_decimals(mm, 2)))
+    } else {
+        let um = 1000.0 * mm;
+        format!("{} µm", num(um, significant_decimals(um, 2)))
+    }
+}
+
 /// A club speed as the lines of inputs write it: `v` m/s to 2 decimals, then in mph to 1
 /// (`44.7 m/s (100 mph)`).
 pub(crate) fn speed_text(v_m_s: f64) -> String {
@@ -954,5 +980,16 @@ mod tests {
         );
         // Wholly outside, and flat outside: nothing.
         assert!(clip_vertically(&[(0.0, 2.0), (1.0, 3.0), (2.0, 2.0)], (-1.0, 1.0)).is_empty());
+    }
+
+    #[test]
+    fn an_error_shows_two_significant_digits_and_its_value_as_many_decimals() {
+        use super::{small_length_text, with_error};
+        assert_eq!(with_error(52.937584, 0.034333), "52.938 ± 0.034");
+        assert_eq!(with_error(59.91, 8.31), "59.9 ± 8.3");
+        assert_eq!(with_error(254.21, 33.2), "254.2 ± 33.2");
+        assert_eq!(with_error(-43.4, 0.0), "-43.4 ± 0");
+        assert_eq!(small_length_text(2.1e-4), "0.21 mm");
+        assert_eq!(small_length_text(2.8e-8), "0.028 µm");
     }
 }

@@ -14,8 +14,9 @@ use plotters::prelude::*;
 use nearimpact_solver::recorded::{Analysis, CutoffSource, DetectedBy, Frame, ModelComparison};
 
 use super::draw::{
-    curves_of, finite_span, line_figure, num, padded, speed_text, Axes, Curve, CurveStyle, Glyph,
-    LegendEntry, Series, GREY, PAPER_BLUE, PAPER_RED, X_FROM_HUB_LABEL, Y_PAD,
+    curves_of, finite_span, line_figure, num, padded, significant_decimals, small_length_text,
+    speed_text, with_error, Axes, Curve, CurveStyle, Glyph, LegendEntry, Series, GREY, PAPER_BLUE,
+    PAPER_RED, X_FROM_HUB_LABEL, Y_PAD,
 };
 use super::motion::{
     self, Arms, Overlay, PathSpec, FORCE_LABEL, MOMENT_NAME, TIME_LABEL, TORQUE_LABEL, TOTAL_NAME,
@@ -169,8 +170,8 @@ fn inputs(a: &Analysis) -> String {
     let rate = rate_hz(a).map_or_else(|| "one frame".to_owned(), |r| format!("{} Hz", num(r, 1)));
     let space = match &a.plane {
         Some(p) => format!(
-            "3-D, swing plane fitted (RMS {} mm out of it)",
-            num(1000.0 * p.rms_out_of_plane_m, 2)
+            "3-D, swing plane fitted (RMS {} out of it)",
+            small_length_text(p.rms_out_of_plane_m)
         ),
         None => "2-D, in the swing plane".to_owned(),
     };
@@ -207,7 +208,13 @@ fn inputs(a: &Analysis) -> String {
         let s = &id.identified;
         let opt = |v: Option<f64>, d| v.map_or_else(|| "none".to_owned(), |v| num(v, d));
         let model = match &id.model {
-            Ok(c) => format!("the model's E = {} %", num(100.0 * c.agreement.error, 1)),
+            Ok(c) => {
+                let e = 100.0 * c.agreement.error;
+                format!(
+                    "the model's E = {} %",
+                    num(e, significant_decimals(e, 2).max(1))
+                )
+            }
             Err(e) => format!("the model cannot make it ({})", e.field()),
         };
         lines.push(format!(
@@ -222,11 +229,7 @@ fn inputs(a: &Analysis) -> String {
 
 /// A value at impact with its standard error, as the legend writes it.
 fn with_se(name: &str, value: f64, se: f64, unit: &str) -> String {
-    format!(
-        "{name} at impact: {} ± {} {unit}",
-        num(value, 1),
-        num(se, 1)
-    )
+    format!("{name} at impact: {} {unit}", with_error(value, se))
 }
 
 /// One point at impact (`t = 0`) of `color` drawn as `style`.
