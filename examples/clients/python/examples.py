@@ -11,12 +11,15 @@ identity that must hold, not against the service's own output; the script exits 
 the first mismatch.
 """
 
+import json
 import math
+import pathlib
 import sys
 
 from nearimpact_client import Client
 from nearimpact_client.api.couples import get_couples, post_couples, sweep_couples
 from nearimpact_client.api.fit import fit
+from nearimpact_client.api.inverse import inverse
 from nearimpact_client.api.model import model
 from nearimpact_client.api.service import healthz, metrics, openapi, readyz
 from nearimpact_client.api.simulate import simulate
@@ -26,20 +29,29 @@ from nearimpact_client.models import (
     CouplesBatch,
     CouplesRequest,
     FitRequest,
+    FitSearchSpec,
     FractionRange,
     ImpactState,
+    InverseRequest,
+    InverseResponse,
     MeasuredSpec,
     ModelSpec,
     SimulateRequest,
     SweepRequest,
     SweepSwingSpec,
     SwingSpec,
+    XiRange,
 )
 
 # docs/model.md, section VII: Kα for 100 mph, ξ = 1, y = y_max / 2, δ = 0.0784 m.
 PAPER_K_ALPHA_N_M = -43.39
 # docs/model.md: y_max = sqrt(2 R1 δ − δ²) for the default model.
 PAPER_Y_MAX_M = 0.33721
+# docs/model.md §8: the section VII swing's force and moment at impact.
+PAPER_FORCE_N = 271.24
+PAPER_MOMENT_N_M = 52.92
+# The project's example recording: that swing at 1000 Hz for the 40 ms up to impact.
+RECORDING = pathlib.Path(__file__).resolve().parents[2] / "recordings" / "swing.json"
 # Fig. 15's printed errors for δ = 2, 3, 4, 5 in.
 PAPER_FIT_ERRORS = [0.039, 0.054, 0.050, 0.034]
 MPH = 0.44704
@@ -168,6 +180,46 @@ def main(base_url):
         all(math.isclose(f.error, math.sqrt((f.force_error**2 + f.moment_ratio_error**2 + f.couple_error**2) / 3))
             for f in best.per_delta),
         "POST /fit: E is the root-mean-square of the three fractional errors",
+    )
+
+    # A recording of the section VII swing: inverse dynamics give back the model's values
+    # (model.md §8), within 0.5 %.
+    recorded = inverse.sync(
+        client=client, body=InverseRequest.from_dict(json.loads(RECORDING.read_text()))
+    )
+    check(isinstance(recorded, InverseResponse) and len(recorded.frames) == 41, "POST /inverse: 41 frames")
+    at = recorded.impact
+    check(
+        close(at.force_n, PAPER_FORCE_N, 0.005 * PAPER_FORCE_N)
+        and close(at.moment_of_force_n_m, PAPER_MOMENT_N_M, 0.005 * PAPER_MOMENT_N_M)
+        and close(at.k_alpha_n_m, PAPER_K_ALPHA_N_M, 0.005 * abs(PAPER_K_ALPHA_N_M)),
+        f"POST /inverse: F = {at.force_n:.2f} N, Mα = {at.moment_of_force_n_m:.2f} N m, "
+        f"Kα = {at.k_alpha_n_m:.2f} N m at impact, the model's",
+    )
+    check(
+        close(at.club_torque_n_m, at.moment_of_force_n_m + at.k_alpha_n_m, 1e-9),
+        "POST /inverse: Tα = Mα + Kα at impact",
+    )
+    found = recorded.identified
+    check(
+        close(found.xi, 1.0, 0.005) and close(found.y_frac, 0.5, 0.0025),
+        f"POST /inverse: the swing identified as ξ = {found.xi:.4f}, y_frac = {found.y_frac:.4f}",
+    )
+    # The values at impact are /fit's measurement as they are.
+    refit = fit.sync(
+        client=client,
+        body=FitRequest(
+            measured=MeasuredSpec.from_dict(at.to_dict()),
+            search=FitSearchSpec(
+                delta_m=[found.delta_m],
+                xi=XiRange(min_=0.9, max_=1.1, steps=21),
+                y_frac=FractionRange(min_=0.4, max_=0.6, steps=21),
+            ),
+        ),
+    )
+    check(
+        close(refit.best.xi, 1.0, 0.01) and close(refit.best.y_frac, 0.5, 0.01),
+        f"POST /fit of POST /inverse's impact: ξ = {refit.best.xi:.3f}, y_frac = {refit.best.y_frac:.3f}",
     )
 
     text = metrics.sync(client=client)

@@ -9,6 +9,7 @@
 // `tsc --strict`: the `@ts-expect-error` lines below prove that requests breaking the
 // document's rules (two speed units, none, `swing` with `swings`) do not compile.
 
+import { readFileSync } from "node:fs";
 import createClient from "openapi-fetch";
 import type { components, paths } from "./generated/schema.js";
 
@@ -16,11 +17,17 @@ type Swing = components["schemas"]["SwingSpec"];
 type Measured = components["schemas"]["MeasuredSpec"];
 type CouplesRequest = components["schemas"]["CouplesRequest"];
 type ImpactState = components["schemas"]["ImpactState"];
+type InverseRequest = components["schemas"]["InverseRequest"];
 
 // docs/model.md, section VII: Kα for 100 mph, ξ = 1, y = y_max / 2, δ = 0.0784 m.
 const PAPER_K_ALPHA_N_M = -43.39;
 // docs/model.md: y_max = sqrt(2 R1 δ − δ²) for the default model.
 const PAPER_Y_MAX_M = 0.33721;
+// docs/model.md §8: the section VII swing's force and moment at impact.
+const PAPER_FORCE_N = 271.24;
+const PAPER_MOMENT_N_M = 52.92;
+// The project's example recording: that swing at 1000 Hz for the 40 ms up to impact.
+const RECORDING = new URL("../../../recordings/swing.json", import.meta.url);
 // Fig. 15's printed errors for δ = 2, 3, 4, 5 in.
 const PAPER_FIT_ERRORS = [0.039, 0.054, 0.05, 0.034];
 const MPH = 0.44704;
@@ -169,6 +176,40 @@ async function main(baseUrl: string): Promise<void> {
   check(
     fit.per_delta.every((f) => close(f.error, Math.sqrt((f.force_error ** 2 + f.moment_ratio_error ** 2 + f.couple_error ** 2) / 3), 1e-12)),
     "POST /fit: E is the root-mean-square of the three fractional errors",
+  );
+
+  // A recording of the section VII swing: inverse dynamics give back the model's values
+  // (model.md §8), within 0.5 %.
+  const recording = JSON.parse(readFileSync(RECORDING, "utf8")) as InverseRequest;
+  const recorded = ok(await client.POST("/inverse", { body: recording }), "POST /inverse");
+  check(recorded.frames.length === 41, "POST /inverse: 41 frames");
+  const at = recorded.impact;
+  check(
+    close(at.force_n, PAPER_FORCE_N, 0.005 * PAPER_FORCE_N) &&
+      close(at.moment_of_force_n_m, PAPER_MOMENT_N_M, 0.005 * PAPER_MOMENT_N_M) &&
+      close(at.k_alpha_n_m, PAPER_K_ALPHA_N_M, 0.005 * Math.abs(PAPER_K_ALPHA_N_M)),
+    `POST /inverse: F = ${at.force_n.toFixed(2)} N, Mα = ${at.moment_of_force_n_m.toFixed(2)} N m, ` +
+      `Kα = ${at.k_alpha_n_m.toFixed(2)} N m at impact, the model's`,
+  );
+  check(close(at.club_torque_n_m, at.moment_of_force_n_m + at.k_alpha_n_m, 1e-9), "POST /inverse: Tα = Mα + Kα at impact");
+  const found = recorded.identified;
+  check(
+    found !== undefined && close(found.xi ?? 0, 1, 0.005) && close(found.y_frac ?? 0, 0.5, 0.0025),
+    `POST /inverse: the swing identified as ξ = ${found?.xi?.toFixed(4)}, y_frac = ${found?.y_frac?.toFixed(4)}`,
+  );
+  // The values at impact are /fit's measurement as they are.
+  const refit = ok(
+    await client.POST("/fit", {
+      body: {
+        measured: at,
+        search: { delta_m: [found?.delta_m ?? 0.0784], xi: { min: 0.9, max: 1.1, steps: 21 }, y_frac: { min: 0.4, max: 0.6, steps: 21 } },
+      },
+    }),
+    "POST /fit of POST /inverse's impact",
+  );
+  check(
+    close(refit.best.xi, 1, 0.01) && close(refit.best.y_frac, 0.5, 0.01),
+    `POST /fit of POST /inverse's impact: ξ = ${refit.best.xi.toFixed(3)}, y_frac = ${refit.best.y_frac.toFixed(3)}`,
   );
 
   const metrics = ok(await text.GET("/metrics", { parseAs: "text" }), "GET /metrics");

@@ -34,6 +34,7 @@ pub struct InverseResults {
     pub impact: ImpactValues,
     /// The swing plane fitted to the motion near impact (3-D recordings only).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub plane: Option<Plane>,
     /// The swing plane's axes in the recording's coordinates.
     pub axes: PlaneAxes,
@@ -45,20 +46,24 @@ pub struct InverseResults {
     pub gaps: Gaps,
     /// With a hub: the model's inputs read off the recording at impact (model-free).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub identified: Option<Identified>,
     /// With a hub, where the model can make the identified swing: the model's impact state
     /// for it, with the measured arm and club lengths and the request's club and arm inertia
     /// (model-based).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub model: Option<ImpactState>,
     /// With a hub, where the model can make the identified swing: how the model's force,
     /// moment and couple differ from the recording's.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub agreement: Option<Agreement>,
     /// With a hub, where the model cannot make the identified swing: which of its inputs
     /// rules it out, and why (the head past the end of the accessible line, `δ ≤ 0`, a
     /// straight path, …).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub model_error: Option<FieldError>,
     /// The recording as it was read.
     pub source: Source,
@@ -109,15 +114,19 @@ pub struct FrameRecord {
     pub club_torque_n_m: f64,
     /// With a hub: `θ`, the grip's angle from the hub, rad.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub theta_rad: Option<f64>,
     /// With a hub: `θ̇`, rad/s.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub theta_dot_rad_s: Option<f64>,
     /// With a hub: `θ̈`, rad/s².
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub theta_ddot_rad_s2: Option<f64>,
     /// With a hub: `α = θ − φ`, rad.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub alpha_rad: Option<f64>,
 }
 
@@ -207,6 +216,7 @@ pub struct ImpactValues {
     pub club_speed_m_s: f64,
     /// The radius of curvature of the head's path, m (absent when straight).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub radius_of_curvature_m: Option<f64>,
     /// `|F|`, the force of the hands on the club, N.
     pub force_n: f64,
@@ -395,12 +405,15 @@ pub struct Identified {
     pub y_m: f64,
     /// `y_max = sqrt(2 R1 δ − δ²)`, m (absent unless `0 < δ < 2 R1`).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub y_max_m: Option<f64>,
     /// `y / y_max` (absent without `y_max`).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub y_frac: Option<f64>,
     /// `ξ = R_c / x_L` (absent when the head's path is straight at impact).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
     pub xi: Option<f64>,
     /// The head's speed, m/s.
     pub club_speed_m_s: f64,
