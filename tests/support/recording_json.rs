@@ -31,11 +31,18 @@ pub fn motion_json(rec: &SyntheticRecording) -> Value {
     motion
 }
 
+/// `v` rounded to `step`.
+fn rounded(v: f64, step: f64) -> f64 {
+    (v / step).round() * step
+}
+
 /// The benchmark's recording (issue 9): one second of the paper's swing at 1000 Hz in a
 /// tilted 3-D lab, grip, head and hub per frame with 0.2 mm of marker noise, 0.5 s either side
-/// of impact (1001 frames).
+/// of impact (1001 frames). Written as a lab's export writes it: coordinates to 0.1 µm (as
+/// `examples/recordings/swing.json`; motion-capture systems export mm to 3 or 4 decimals),
+/// times to 1 ns, rather than the 17 digits of the simulation's doubles.
 pub fn one_second_at_1000_hz() -> Value {
-    let rec = SyntheticSwing {
+    let mut rec = SyntheticSwing {
         before_s: 0.5,
         after_s: 0.5,
         noise_m: 2e-4,
@@ -43,5 +50,18 @@ pub fn one_second_at_1000_hz() -> Value {
     }
     .record()
     .expect("the paper's swing records");
+    for t in &mut rec.t_s {
+        *t = rounded(*t, 1e-9);
+    }
+    let tracks = [&mut rec.hands_m, &mut rec.head_m]
+        .into_iter()
+        .chain(rec.hub_per_frame_m.as_mut());
+    for track in tracks {
+        for p in track.iter_mut().flatten() {
+            if let Point::Lab(c) = p {
+                *c = c.map(|v| rounded(v, 1e-7));
+            }
+        }
+    }
     json!({"motion": motion_json(&rec)})
 }
