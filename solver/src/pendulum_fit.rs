@@ -74,12 +74,14 @@
 //! propagated to each output by the delta method (gradients by central differences of the
 //! closed-form values at impact). This assumes the marker errors independent from frame to
 //! frame: pass positions that have not been smoothed. On repeated noisy recordings of one
-//! swing the true values lie within two standard errors in 92 to 100 % of them (the study in
-//! `docs/recorded-accuracy-pendulum.md`; the tests check at least 80 %).
+//! swing the true values lie within two standard errors in 96 to 100 % of them (the accuracy
+//! study, `docs/recorded-accuracy.md`, 200 recordings a row; the tests check at least 80 %).
 //!
 //! Everything here is model-based: the values are those of the pendulum that best matches the
 //! recording's positions, exact for a motion the model describes and biased where the
-//! couples change within the window or the hub moves. Gravity is not in the model: a caller
+//! couples change within the window or the hub moves (the recorded-motion pipeline's
+//! [`crate::recorded::PendulumEstimator`] fits the motion about a recorded hub's track).
+//! Gravity is not in the model: a caller
 //! with gravity subtracts `M2 g` from the force itself.
 //!
 //! ```
@@ -108,8 +110,8 @@ use crate::geometry::Pose;
 use crate::model::{Model, ModelParams};
 
 /// Default [`PendulumOptions::window_s`]: `0.03` s on each side of impact that the recording
-/// has (30 frames at 1000 Hz cut at impact), chosen by the study in
-/// `docs/recorded-accuracy-pendulum.md`.
+/// has (30 frames at 1000 Hz cut at impact), chosen by the accuracy study
+/// (`docs/recorded-accuracy.md`, "The estimators' windows").
 pub const DEFAULT_PENDULUM_WINDOW_S: f64 = 0.03;
 /// Largest accepted [`PendulumOptions::window_s`]: `0.1` s. Farther from impact the couples
 /// of a real swing are not constant, and the model does not describe the motion.
@@ -1251,9 +1253,11 @@ impl Sensitivity {
 
     /// The covariance `Σ wᵢ hᵢ kᵢ` of two values with influences `h` and `k`.
     fn covariance(&self, h: &DVector<f64>, k: &DVector<f64>) -> f64 {
-        h.iter()
-            .zip(k.iter())
-            .zip(self.variance_m2.iter())
+        // On the slices: nalgebra's element iterators cost several times as much here.
+        h.as_slice()
+            .iter()
+            .zip(k.as_slice())
+            .zip(self.variance_m2.as_slice())
             .map(|((hi, ki), w)| w * hi * ki)
             .sum()
     }
@@ -1394,9 +1398,15 @@ fn uncertainty(
         .iter()
         .map(|g| sensitivity.influence(&Params::from(*g)))
         .collect();
-    let kinematics = std::array::from_fn(|a| {
-        std::array::from_fn(|b| sensitivity.covariance(&influence[a], &influence[b]))
-    });
+    // Symmetric: each pair once.
+    let mut kinematics = [[0.0; 9]; 9];
+    for a in 0..9 {
+        for b in a..9 {
+            let c = sensitivity.covariance(&influence[a], &influence[b]);
+            kinematics[a][b] = c;
+            kinematics[b][a] = c;
+        }
+    }
     let uncertainty = PendulumUncertainty {
         force_n: se[0],
         moment_of_force_n_m: se[1],
