@@ -698,6 +698,24 @@ fn cases() -> Vec<Case> {
             recording(&|b| b["motion"]["hub_m"] = json!([1.2, -0.45, 1.56])),
             Ok,
         ),
+        case(
+            "inverse: each impact estimator",
+            Inverse,
+            recording(&|b| b["impact_estimator"] = json!("local_polynomial")),
+            Ok,
+        ),
+        case(
+            "inverse: the pendulum fit asked for",
+            Inverse,
+            recording(&|b| b["impact_estimator"] = json!("pendulum_fit")),
+            Ok,
+        ),
+        case(
+            "inverse: an estimator of another name",
+            Inverse,
+            recording(&|b| b["impact_estimator"] = json!("spline")),
+            Invalid,
+        ),
         // Absent or a value, never null; types; unknown fields.
         case(
             "swing: ξ null",
@@ -902,6 +920,15 @@ fn cases() -> Vec<Case> {
             "inverse: an impact time after the recording",
             Inverse,
             recording(&|b| b["impact_t_s"] = json!(1.0)),
+            Infeasible,
+        ),
+        case(
+            "inverse: the pendulum fit without a hub",
+            Inverse,
+            recording(&|b| {
+                b["motion"].as_object_mut().unwrap().remove("hub_m");
+                b["impact_estimator"] = json!("pendulum_fit");
+            }),
             Infeasible,
         ),
         case(

@@ -30,7 +30,10 @@ use crate::routes::run_blocking;
 use crate::AppState;
 
 use crate::schema::model::MODEL_FIELDS;
-use request::{inverse_options, InverseRequest, OwnedRecording, MAX_COORDINATE_M, MAX_TIME_S};
+use request::{
+    inverse_options, ImpactEstimatorSpec, InverseRequest, OwnedRecording, MAX_COORDINATE_M,
+    MAX_TIME_S,
+};
 use response::{InverseResponse, Source, SourceFormat};
 use upload::{mean_rate, read_file, InverseUpload, Upload};
 
@@ -114,22 +117,38 @@ pub(crate) async fn inverse(
     )?;
     let max_frames = state.config.max_frames;
     run_blocking(move || {
-        let (recording, options, source) = match upload {
+        let (recording, spec, options, source) = match upload {
             Upload::Json(request) => {
-                let options = inverse_options(&request.options(), max_frames)?;
+                let spec = request.options();
+                let options = inverse_options(&spec, max_frames)?;
                 let recording = OwnedRecording::from_motion(request.motion)?;
                 let source = json_source(&recording);
-                (recording, options, source)
+                (recording, spec, options, source)
             }
             Upload::File { bytes, request } => {
-                let options = inverse_options(&request.options(), max_frames)?;
+                let spec = request.options();
+                let options = inverse_options(&spec, max_frames)?;
                 let (recording, source) = read_file(&bytes, &request, max_frames)?;
-                (recording, options, source)
+                (recording, spec, options, source)
             }
         };
+        let requested = spec.impact_estimator.unwrap_or_default();
         let form = source.format;
+        if requested == ImpactEstimatorSpec::PendulumFit && recording.hub_m.is_none() {
+            let hub = match field_in("motion.hub_m", form) {
+                (_, Some(word)) => word.to_string(),
+                (field, None) => format!("`{field}`"),
+            };
+            return Err(ApiError::infeasible(
+                "impact_estimator",
+                format!(
+                    "pendulum_fit needs the hub ({hub}): the pendulum swings about it; give \
+                     one, or choose `auto` or `local_polynomial`"
+                ),
+            ));
+        }
         let analysis = analyze(&recording.recording(), &options).map_err(|e| locate(&e, form))?;
-        let response = InverseResponse::new(&analysis, source);
+        let response = InverseResponse::new(&analysis, source, requested);
         choice.answer_with(
             || respond_json(response.to_json()),
             || csv::to_csv(&response.frames),
@@ -181,16 +200,21 @@ fn field_in(field: &str, form: SourceFormat) -> (String, Option<&'static str>) {
     }
 }
 
+/// The solver's `field` and a `message` naming it, as the request of `form` names them.
+pub(super) fn in_request(field: &str, message: &str, form: SourceFormat) -> (String, String) {
+    let (named, word) = field_in(field, form);
+    let message = match word {
+        Some(word) => message.replace(field, word),
+        None => message.to_string(),
+    };
+    (named, message)
+}
+
 /// An analysis error, located in the request: `limit-exceeded` over the frame limit,
 /// `invalid-input` for a value outside a bound the document states, and `infeasible` for a
 /// recording the document's rules allow but the analysis cannot use.
 fn locate(err: &RecordingError, form: SourceFormat) -> ApiError {
-    let solver_field = err.field();
-    let (field, word) = field_in(solver_field, form);
-    let mut message = err.to_string();
-    if let Some(word) = word {
-        message = message.replace(solver_field, word);
-    }
+    let (field, message) = in_request(err.field(), &err.to_string(), form);
     match err {
         RecordingError::LimitExceeded {
             what,
@@ -204,7 +228,16 @@ fn locate(err: &RecordingError, form: SourceFormat) -> ApiError {
         RecordingError::Solver(e) if MODEL_FIELDS.contains(&e.field()) => {
             ApiError::from_solver_with(e, format!("model.{}", e.field()), message, None)
         }
-        RecordingError::Solver(e) => ApiError::from_solver_with(e, field, message, None),
+        // The pendulum fit's own errors (only it calls the solver), with `pendulum_fit` asked
+        // for: the recording is not one it can fit.
+        RecordingError::Solver(e) => ApiError::infeasible(
+            "impact_estimator",
+            format!(
+                "the pendulum fit cannot be used on this recording ({}: {e}); `auto` falls \
+                 back to the local polynomial where it cannot",
+                e.field()
+            ),
+        ),
         _ if breaks_stated_bound(err, form) => ApiError::invalid(field, message),
         _ => ApiError::infeasible(field, message),
     }

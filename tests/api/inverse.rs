@@ -212,6 +212,226 @@ async fn a_swing_in_the_plane_mirrored_and_without_a_hub_still_shows_a_negative_
     assert!(answer["frames"][0].get("theta_rad").is_none());
 }
 
+// The estimator at impact and what rests on what
+
+fn names(list: &Value) -> Vec<&str> {
+    list.as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default()
+}
+
+#[tokio::test]
+async fn the_pendulum_fit_is_the_default_with_a_hub_and_says_what_is_model_based() {
+    let app = spawn_app().await;
+    let (motion, truth) = motion_of(&SyntheticSwing::default());
+    for requested in [None, Some("pendulum_fit")] {
+        let mut body = json!({"motion": motion});
+        if let Some(r) = requested {
+            body["impact_estimator"] = json!(r);
+        }
+        let answer = inverse_ok(&app, &body).await;
+        let p = &answer["provenance"];
+        assert_eq!(p["requested"], requested.unwrap_or("auto"));
+        assert_eq!(p["estimator"], "pendulum_fit", "{p}");
+        assert_eq!(answer["impact"]["estimator"], "pendulum_fit");
+        for basis in [&p["impact"], &p["identified"], &answer["impact"]["basis"]] {
+            assert_eq!(basis, "model_based");
+        }
+        assert!(p.get("fallback").is_none());
+        let model_based = names(&p["model_based"]);
+        let model_free = names(&p["model_free"]);
+        for block in ["impact", "identified", "pendulum", "model", "agreement"] {
+            assert!(model_based.contains(&block), "{block}: {p}");
+        }
+        for block in [
+            "frames",
+            "plane",
+            "axes",
+            "club",
+            "filter",
+            "gaps",
+            "hub_motion",
+        ] {
+            assert!(model_free.contains(&block), "{block}: {p}");
+        }
+        // Every block of the answer is in exactly one of the lists.
+        for block in [
+            "frames",
+            "impact",
+            "identified",
+            "pendulum",
+            "hub_motion",
+            "model",
+        ] {
+            assert!(answer.get(block).is_some(), "{block}");
+            assert!(model_based.contains(&block) != model_free.contains(&block));
+        }
+        // The fit of the model's own motion (noise-free, 1000 Hz, through impact) is the
+        // model's state (0.5 %, the tolerance through impact).
+        let fit = &answer["pendulum"];
+        for (key, expected) in [
+            ("k_alpha_n_m", truth.k_alpha_n_m),
+            ("force_n", truth.force_n),
+            ("moment_of_force_n_m", truth.moment_of_force_n_m),
+            ("club_torque_n_m", truth.club_torque_n_m),
+            ("club_speed_m_s", truth.club_speed_m_s),
+            ("theta_ddot_rad_s2", truth.theta_ddot_rad_s2),
+            ("phi_ddot_rad_s2", truth.phi_ddot_rad_s2),
+            ("arm_length_m", 0.7644),
+            ("club_length_m", 1.092),
+        ] {
+            close(key, num(fit, key), expected, 0.005);
+        }
+        // Tα − Mα, the couple the club feels, is Kα for the paper's club (Is = 0).
+        close(
+            "Tα − Mα",
+            num(fit, "club_couple_n_m"),
+            num(fit, "club_torque_n_m") - num(fit, "moment_of_force_n_m"),
+            1e-9,
+        );
+        close(
+            "Tα − Mα = Kα",
+            num(fit, "club_couple_n_m"),
+            num(fit, "k_alpha_n_m"),
+            1e-6,
+        );
+        assert!(num(&fit["uncertainty"], "k_alpha_n_m") >= 0.0);
+        assert!(num(fit, "frames_used") > 0.0);
+        // The values at impact are the fit's.
+        close(
+            "Kα at impact",
+            num(&answer["impact"], "k_alpha_n_m"),
+            num(fit, "k_alpha_n_m"),
+            1e-9,
+        );
+        // A hub at rest.
+        let hub = &answer["hub_motion"];
+        assert!(num(hub, "speed_m_s") < 1e-9, "{hub}");
+        assert!(num(hub, "acceleration_magnitude_m_s2") < 1e-6, "{hub}");
+    }
+}
+
+#[tokio::test]
+async fn the_local_polynomial_is_model_free_and_the_only_estimator_without_a_hub() {
+    let app = spawn_app().await;
+    let (motion, truth) = motion_of(&SyntheticSwing::default());
+    let answer = inverse_ok(
+        &app,
+        &json!({"motion": motion, "impact_estimator": "local_polynomial"}),
+    )
+    .await;
+    let p = &answer["provenance"];
+    assert_eq!(p["estimator"], "local_polynomial");
+    assert_eq!(answer["impact"]["basis"], "model_free");
+    assert_eq!(p["identified"], "model_free");
+    assert!(answer.get("pendulum").is_none());
+    assert!(
+        answer.get("hub_motion").is_some(),
+        "the hub's motion is model-free"
+    );
+    let model_free = names(&p["model_free"]);
+    for block in ["frames", "impact", "identified", "hub_motion"] {
+        assert!(model_free.contains(&block), "{block}: {p}");
+    }
+    assert_eq!(names(&p["model_based"]), ["model", "agreement"]);
+    close(
+        "Kα",
+        num(&answer["impact"], "k_alpha_n_m"),
+        truth.k_alpha_n_m,
+        0.005,
+    );
+
+    // Without a hub, auto is the local polynomial, and the pendulum fit is refused.
+    let swing = SyntheticSwing {
+        hub: SyntheticHub::None,
+        ..SyntheticSwing::default()
+    };
+    let (motion, _) = motion_of(&swing);
+    let answer = inverse_ok(&app, &json!({"motion": motion})).await;
+    assert_eq!(answer["provenance"]["estimator"], "local_polynomial");
+    assert!(answer.get("hub_motion").is_none());
+    let body = json!({"motion": motion, "impact_estimator": "pendulum_fit"});
+    let doc = refused(&app, &body, INFEASIBLE, "impact_estimator").await;
+    assert!(message(&doc).contains("motion.hub_m"), "{doc}");
+    let csv = app
+        .inverse_file(
+            csv_without_hub(),
+            Some(&json!({"impact_estimator": "pendulum_fit"})),
+            "application/json",
+        )
+        .await;
+    let doc = problem(csv, StatusCode::UNPROCESSABLE_ENTITY).await;
+    assert_eq!(doc["type"], INFEASIBLE);
+    assert_eq!(fields(&doc), ["impact_estimator"]);
+    assert!(message(&doc).contains("hub_* columns"), "{doc}");
+    let body = json!({"motion": motion, "impact_estimator": "pendulum"});
+    refused(&app, &body, INVALID, "impact_estimator").await;
+}
+
+/// `swing.csv` without its hub columns.
+fn csv_without_hub() -> Vec<u8> {
+    let text = String::from_utf8(example("swing.csv")).expect("swing.csv is text");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !header[i].starts_with("hub_"))
+        .collect();
+    let row = |cells: Vec<&str>| keep.iter().map(|&i| cells[i]).collect::<Vec<_>>().join(",");
+    std::iter::once(row(header.clone()))
+        .chain(lines.map(|l| row(l.split(',').collect())))
+        .collect::<Vec<_>>()
+        .join("\n")
+        .into_bytes()
+}
+
+#[tokio::test]
+async fn a_moving_hub_is_measured_and_one_accelerating_past_a_g_falls_back_or_is_refused() {
+    let app = spawn_app().await;
+    // The hub drifting at 1 m/s across the line: its motion read back, the loads unchanged.
+    let swing = SyntheticSwing {
+        hub_velocity_m_s: [0.6, 0.8],
+        ..SyntheticSwing::default()
+    };
+    let (motion, truth) = motion_of(&swing);
+    let answer = inverse_ok(&app, &json!({"motion": motion})).await;
+    assert_eq!(answer["provenance"]["estimator"], "pendulum_fit");
+    let hub = &answer["hub_motion"];
+    close("hub speed", num(hub, "speed_m_s"), 1.0, 1e-6);
+    assert!(num(hub, "acceleration_magnitude_m_s2") < 1e-6, "{hub}");
+    assert!(num(hub, "last_frame") > num(hub, "first_frame"));
+    close(
+        "Kα",
+        num(&answer["impact"], "k_alpha_n_m"),
+        truth.k_alpha_n_m,
+        0.005,
+    );
+
+    // Accelerating at 2 g: auto falls back to the local polynomial and says why ...
+    let swing = SyntheticSwing {
+        hub_acceleration_m_s2: [19.62, 0.0],
+        ..SyntheticSwing::default()
+    };
+    let (motion, _) = motion_of(&swing);
+    let answer = inverse_ok(&app, &json!({"motion": motion})).await;
+    let p = &answer["provenance"];
+    assert_eq!(p["estimator"], "local_polynomial", "{p}");
+    assert_eq!(p["fallback"]["estimator"], "pendulum_fit");
+    assert_eq!(p["fallback"]["field"], "motion.hub_m");
+    assert!(p["fallback"]["reason"]
+        .as_str()
+        .unwrap_or_default()
+        .contains("m/s²"));
+    close(
+        "hub acceleration",
+        num(&answer["hub_motion"], "acceleration_magnitude_m_s2"),
+        19.62,
+        1e-6,
+    );
+    // ... and the pendulum fit asked for is refused, naming the hub.
+    let body = json!({"motion": motion, "impact_estimator": "pendulum_fit"});
+    refused(&app, &body, INFEASIBLE, "motion.hub_m").await;
+}
+
 // The values at impact, posted to /fit
 
 #[tokio::test]

@@ -9,10 +9,10 @@ use std::cell::Cell;
 use std::fmt;
 
 use nearimpact_solver::recorded::{
-    FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase,
+    EstimatorChoice, FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase,
 };
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
@@ -443,11 +443,40 @@ impl PartialSchema for VectorSpec {
     }
 }
 
+/// Which estimator gives the values at impact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactEstimatorSpec {
+    /// The pendulum fit when the recording has a hub, falling back to the local polynomial
+    /// (and saying why in `provenance.fallback`) where the fit cannot be used; the local
+    /// polynomial without a hub (the default).
+    #[default]
+    Auto,
+    /// The model-free local polynomial through the raw paths, with a hub or without.
+    LocalPolynomial,
+    /// The model-based fit of the constant-couple pendulum (model.md §3) to the frames within
+    /// 30 ms of impact, about the hub's track; without a hub, or where the fit cannot be
+    /// used, `infeasible` naming `impact_estimator` (no fallback).
+    PendulumFit,
+}
+
+impl ImpactEstimatorSpec {
+    /// The solver's choice.
+    pub(crate) fn choice(self) -> EstimatorChoice {
+        match self {
+            ImpactEstimatorSpec::Auto => EstimatorChoice::Auto,
+            ImpactEstimatorSpec::LocalPolynomial => EstimatorChoice::LocalPolynomial,
+            ImpactEstimatorSpec::PendulumFit => EstimatorChoice::PendulumFit,
+        }
+    }
+}
+
 /// The options of an analysis, shared by the JSON body and a file upload's `request` part.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub(crate) struct OptionsSpec {
     pub(crate) model: Option<ModelSpec>,
     pub(crate) filter: Option<FilterSpec>,
+    pub(crate) impact_estimator: Option<ImpactEstimatorSpec>,
     pub(crate) impact_t_s: Option<f64>,
     pub(crate) gravity_m_s2: Option<VectorSpec>,
 }
@@ -469,6 +498,11 @@ pub struct InverseRequest {
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, value_type = Option<FilterSpec>)]
     pub(crate) filter: Option<FilterSpec>,
+    /// The estimator of the values at impact (default: `"auto"`, the pendulum fit with a hub
+    /// and the local polynomial without); `provenance` says which one ran.
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub(crate) impact_estimator: Option<ImpactEstimatorSpec>,
     /// The time of impact, s, on the recording's clock; `null` or omitted detects it (the
     /// last frame before ball contact, or the frame of peak head speed). A time outside the
     /// recording, or after a contact, is `infeasible`.
@@ -488,6 +522,7 @@ impl InverseRequest {
         OptionsSpec {
             model: self.model.clone(),
             filter: self.filter,
+            impact_estimator: self.impact_estimator,
             impact_t_s: self.impact_t_s,
             gravity_m_s2: self.gravity_m_s2,
         }
@@ -505,6 +540,7 @@ pub(crate) fn inverse_options(
     Ok(InverseOptions {
         model: model_from(spec.model.as_ref())?,
         filter: spec.filter.map_or(FilterChoice::Auto, |f| f.0),
+        impact_estimator: spec.impact_estimator.unwrap_or_default().choice(),
         impact_t_s: spec.impact_t_s,
         gravity_m_s2: spec.gravity_m_s2.map(|g| g.0),
         max_frames,

@@ -1,20 +1,22 @@
 //! What `POST /inverse` answers: the analysis of a recording, in the API's names.
 
 use nearimpact_solver::recorded::{self as recorded, Analysis};
+use nearimpact_solver::PendulumFit;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::frames_json::{write_frames, BYTES_PER_FRAME};
+use super::request::ImpactEstimatorSpec;
 use crate::error::FieldError;
 use crate::schema::ImpactState;
 
 /// The analysis of a recorded swing.
 ///
-/// Which values rest on what: `frames`, `plane`, `club`, `identified` and, with the
-/// `local_polynomial` estimator, `impact` are **model-free** (the recording and rigid-body
-/// mechanics alone); `impact.basis` says which kind of estimator gave the values at impact;
-/// `model` and `agreement` are the paper's model's own answer for the identified swing
-/// (**model-based** by definition).
+/// Which values rest on what (`provenance` lists the blocks): `frames`, `plane`, `axes`,
+/// `club`, `filter`, `gaps` and `hub_motion` are **model-free** (the recording and rigid-body
+/// mechanics alone); `impact` and `identified` are model-free from the `local_polynomial`
+/// estimator and **model-based** from the `pendulum_fit` (the default with a hub);
+/// `pendulum`, `model` and `agreement` are model-based always.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[schema(example = crate::schema::examples::inverse_response)]
 pub struct InverseResponse {
@@ -32,6 +34,17 @@ pub struct InverseResults {
     /// The values at the impact frame, MacKenzie's numbers with their standard errors. The
     /// block can be posted to `POST /fit` as its `measured` as it is.
     pub impact: ImpactValues,
+    /// Which estimator gave the values at impact, and which blocks are model-free and which
+    /// model-based.
+    pub provenance: Provenance,
+    /// Where the pendulum fit gave the values at impact: the whole fit (model-based).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub pendulum: Option<PendulumReport>,
+    /// With a hub: how it moved over the frames within 30 ms of impact (model-free).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub hub_motion: Option<HubMotion>,
     /// The swing plane fitted to the motion near impact (3-D recordings only).
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
@@ -277,6 +290,331 @@ impl From<&recorded::ImpactValues> for ImpactValues {
     }
 }
 
+/// Which estimator gave the values at impact, and what rests on what.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct Provenance {
+    /// The request's `impact_estimator` (default `auto`).
+    pub requested: ImpactEstimatorSpec,
+    /// The estimator that gave `impact`: `local_polynomial` or `pendulum_fit`.
+    pub estimator: String,
+    /// Whether `impact` is model-free or model-based.
+    pub impact: Basis,
+    /// Whether `identified` is (it is read off the estimator's kinematics at impact).
+    pub identified: Basis,
+    /// The response's blocks that rest on the recording and rigid-body mechanics alone.
+    pub model_free: Vec<String>,
+    /// The response's blocks that also rest on the model's equations of motion.
+    pub model_based: Vec<String>,
+    /// With `auto` and a hub, where the pendulum fit could not be used and the local
+    /// polynomial gave the values instead: why.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub fallback: Option<Fallback>,
+}
+
+/// Why the default estimator was not used.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct Fallback {
+    /// The estimator that could not be used: `pendulum_fit`.
+    pub estimator: String,
+    /// The input its error named, as the request names it (e.g. `motion.hub_m` for a hub
+    /// that accelerates too fast).
+    pub field: String,
+    /// Its error, in words.
+    pub reason: String,
+}
+
+/// The constant-couple double pendulum (model.md §3) fitted by least squares to the grip and
+/// head within 30 ms of impact, about the hub's track: its values at the impact frame
+/// (model-based), in the swing-plane axes moving with the hub's velocity at impact
+/// (velocities, accelerations, the speed and the path radius are relative to the hub).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct PendulumReport {
+    /// The impact frame's time, s.
+    pub t_s: f64,
+    /// `R1`, the mean hub-to-grip distance over the window, m.
+    pub arm_length_m: f64,
+    /// `R2`, the mean grip-to-head distance over the window, m.
+    pub club_length_m: f64,
+    /// `I1`, the arm's moment of inertia about the hub, kg m² (absent where the recording
+    /// does not determine it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub arm_inertia_kg_m2: Option<f64>,
+    /// `θ`, the arm's angle, rad.
+    pub theta_rad: f64,
+    /// `φ`, the club's angle, rad.
+    pub phi_rad: f64,
+    /// `α = θ − φ`, rad.
+    pub alpha_rad: f64,
+    /// `θ̇`, rad/s.
+    pub theta_dot_rad_s: f64,
+    /// `φ̇`, rad/s.
+    pub phi_dot_rad_s: f64,
+    /// `θ̈`, rad/s².
+    pub theta_ddot_rad_s2: f64,
+    /// `φ̈`, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// The grip, `[x, y]`, m.
+    pub hands_m: [f64; 2],
+    /// Its velocity, m/s.
+    pub hands_velocity_m_s: [f64; 2],
+    /// Its acceleration, m/s².
+    pub hands_acceleration_m_s2: [f64; 2],
+    /// The club head, `[x, y]`, m.
+    pub head_m: [f64; 2],
+    /// Its velocity, m/s.
+    pub head_velocity_m_s: [f64; 2],
+    /// Its acceleration, m/s².
+    pub head_acceleration_m_s2: [f64; 2],
+    /// `Kθ`, the couple at the hub, N m (absent where the recording does not determine it;
+    /// poorly determined where present: see its standard error).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub k_theta_n_m: Option<f64>,
+    /// `Kα`, the couple at the hands of §3, N m.
+    pub k_alpha_n_m: f64,
+    /// The force of the hands on the club, x, N.
+    pub force_x_n: f64,
+    /// The force, y, N.
+    pub force_y_n: f64,
+    /// `|F|`, N.
+    pub force_n: f64,
+    /// `Mα`, the force's moment about the club's centre of mass, N m.
+    pub moment_of_force_n_m: f64,
+    /// `Tα = I2,cm φ̈`, N m.
+    pub club_torque_n_m: f64,
+    /// `Tα − Mα`, the couple the club feels: `Kα − Is (φ̈ − θ̈)`, equal to `Kα` when
+    /// `Is = 0`, N m.
+    pub club_couple_n_m: f64,
+    /// The head's speed relative to the hub, m/s.
+    pub club_speed_m_s: f64,
+    /// The radius of curvature of the head's path, m (absent when straight).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub radius_of_curvature_m: Option<f64>,
+    /// One standard error of each value, from the residuals.
+    pub uncertainty: PendulumUncertainty,
+    /// RMS distance between the fitted and recorded positions per coordinate, both markers,
+    /// m.
+    pub residual_rms_m: f64,
+    /// The same for the grip alone, m.
+    pub hands_residual_rms_m: f64,
+    /// The same for the head alone, m.
+    pub head_residual_rms_m: f64,
+    /// Frames fitted, the impact frame included.
+    pub frames_used: usize,
+    /// Of which before the impact frame.
+    pub frames_before: usize,
+    /// Of which after it.
+    pub frames_after: usize,
+    /// Evaluations of the residuals the fit made.
+    pub evaluations: usize,
+}
+
+/// One standard error of each of the pendulum fit's values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct PendulumUncertainty {
+    /// Of `force_n`, N.
+    pub force_n: f64,
+    /// Of `moment_of_force_n_m`, N m.
+    pub moment_of_force_n_m: f64,
+    /// Of `k_alpha_n_m`, N m.
+    pub k_alpha_n_m: f64,
+    /// Of `k_theta_n_m`, N m (with it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub k_theta_n_m: Option<f64>,
+    /// Of `arm_inertia_kg_m2`, kg m² (with it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub arm_inertia_kg_m2: Option<f64>,
+    /// Of `club_torque_n_m`, N m.
+    pub club_torque_n_m: f64,
+    /// Of `club_couple_n_m`, N m.
+    pub club_couple_n_m: f64,
+    /// Of `theta_ddot_rad_s2`, rad/s².
+    pub theta_ddot_rad_s2: f64,
+    /// Of `phi_ddot_rad_s2`, rad/s².
+    pub phi_ddot_rad_s2: f64,
+    /// Of `club_speed_m_s`, m/s.
+    pub club_speed_m_s: f64,
+    /// Of `radius_of_curvature_m`, m (with it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub radius_of_curvature_m: Option<f64>,
+}
+
+/// `v` where it is finite.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl PendulumReport {
+    /// The fit in the API's names; `None` where a value it must report is not finite.
+    fn new(p: &PendulumFit) -> Option<PendulumReport> {
+        let u = &p.uncertainty;
+        let straight = !p.radius_of_curvature_m.is_finite();
+        let report = PendulumReport {
+            t_s: p.t_s,
+            arm_length_m: p.arm_length_m,
+            club_length_m: p.club_length_m,
+            arm_inertia_kg_m2: p.arm_inertia_kg_m2,
+            theta_rad: p.theta_rad,
+            phi_rad: p.phi_rad,
+            alpha_rad: p.alpha_rad,
+            theta_dot_rad_s: p.theta_dot_rad_s,
+            phi_dot_rad_s: p.phi_dot_rad_s,
+            theta_ddot_rad_s2: p.theta_ddot_rad_s2,
+            phi_ddot_rad_s2: p.phi_ddot_rad_s2,
+            hands_m: p.grip_m,
+            hands_velocity_m_s: p.grip_velocity_m_s,
+            hands_acceleration_m_s2: p.grip_acceleration_m_s2,
+            head_m: p.head_m,
+            head_velocity_m_s: p.head_velocity_m_s,
+            head_acceleration_m_s2: p.head_acceleration_m_s2,
+            k_theta_n_m: p.k_theta_n_m,
+            k_alpha_n_m: p.k_alpha_n_m,
+            force_x_n: p.force_x_n,
+            force_y_n: p.force_y_n,
+            force_n: p.force_n,
+            moment_of_force_n_m: p.moment_of_force_n_m,
+            club_torque_n_m: p.club_torque_n_m,
+            club_couple_n_m: p.club_couple_n_m,
+            club_speed_m_s: p.club_speed_m_s,
+            radius_of_curvature_m: finite(p.radius_of_curvature_m),
+            uncertainty: PendulumUncertainty {
+                force_n: u.force_n,
+                moment_of_force_n_m: u.moment_of_force_n_m,
+                k_alpha_n_m: u.k_alpha_n_m,
+                k_theta_n_m: u.k_theta_n_m,
+                arm_inertia_kg_m2: u.arm_inertia_kg_m2,
+                club_torque_n_m: u.club_torque_n_m,
+                club_couple_n_m: u.club_couple_n_m,
+                theta_ddot_rad_s2: u.theta_ddot_rad_s2,
+                phi_ddot_rad_s2: u.phi_ddot_rad_s2,
+                club_speed_m_s: u.club_speed_m_s,
+                radius_of_curvature_m: if straight {
+                    None
+                } else {
+                    finite(u.radius_of_curvature_m)
+                },
+            },
+            residual_rms_m: p.residual_rms_m,
+            hands_residual_rms_m: p.grip_residual_rms_m,
+            head_residual_rms_m: p.head_residual_rms_m,
+            frames_used: p.frames_used,
+            frames_before: p.frames_before,
+            frames_after: p.frames_after,
+            evaluations: p.evaluations,
+        };
+        let r = &report;
+        let u = &r.uncertainty;
+        let values = [
+            r.t_s,
+            r.arm_length_m,
+            r.club_length_m,
+            r.arm_inertia_kg_m2.unwrap_or(0.0),
+            r.theta_rad,
+            r.phi_rad,
+            r.alpha_rad,
+            r.theta_dot_rad_s,
+            r.phi_dot_rad_s,
+            r.theta_ddot_rad_s2,
+            r.phi_ddot_rad_s2,
+            r.k_theta_n_m.unwrap_or(0.0),
+            r.k_alpha_n_m,
+            r.force_x_n,
+            r.force_y_n,
+            r.force_n,
+            r.moment_of_force_n_m,
+            r.club_torque_n_m,
+            r.club_couple_n_m,
+            r.club_speed_m_s,
+            u.force_n,
+            u.moment_of_force_n_m,
+            u.k_alpha_n_m,
+            u.k_theta_n_m.unwrap_or(0.0),
+            u.arm_inertia_kg_m2.unwrap_or(0.0),
+            u.club_torque_n_m,
+            u.club_couple_n_m,
+            u.theta_ddot_rad_s2,
+            u.phi_ddot_rad_s2,
+            u.club_speed_m_s,
+            r.residual_rms_m,
+            r.hands_residual_rms_m,
+            r.head_residual_rms_m,
+        ];
+        let vectors = [
+            r.hands_m,
+            r.hands_velocity_m_s,
+            r.hands_acceleration_m_s2,
+            r.head_m,
+            r.head_velocity_m_s,
+            r.head_acceleration_m_s2,
+        ];
+        let all_finite = values
+            .iter()
+            .chain(vectors.iter().flatten())
+            .all(|v| v.is_finite());
+        all_finite.then_some(report)
+    }
+}
+
+/// How the hub moved over the frames within 30 ms of impact: a least-squares quadratic in
+/// time through each of its in-plane coordinates, at the impact frame (model-free; a fixed
+/// hub does not move).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct HubMotion {
+    /// The window's first frame, numbered as `frames[].frame`.
+    pub first_frame: usize,
+    /// Its last frame.
+    pub last_frame: usize,
+    /// The hub's velocity at impact, `[x, y]` in the swing plane, m/s.
+    pub velocity_m_s: [f64; 2],
+    /// Its magnitude, m/s.
+    pub speed_m_s: f64,
+    /// One standard error of each velocity component, m/s.
+    pub velocity_se_m_s: f64,
+    /// The hub's acceleration, `[x, y]`, m/s².
+    pub acceleration_m_s2: [f64; 2],
+    /// Its magnitude, m/s² (the pendulum fit refuses a hub accelerating at more than 9.81
+    /// m/s² by two standard errors).
+    pub acceleration_magnitude_m_s2: f64,
+    /// One standard error of each acceleration component, m/s².
+    pub acceleration_se_m_s2: f64,
+}
+
+impl HubMotion {
+    /// The hub's motion in the API's names, its frames numbered as the recording's; `None`
+    /// where a value is not finite.
+    fn new(h: &recorded::HubMotion, frames: &[recorded::Frame]) -> Option<HubMotion> {
+        let number = |i: usize| frames.get(i).map(|f| f.frame);
+        let motion = HubMotion {
+            first_frame: number(h.first_frame)?,
+            last_frame: number(h.last_frame)?,
+            velocity_m_s: h.velocity_m_s,
+            speed_m_s: h.speed_m_s,
+            velocity_se_m_s: h.velocity_se_m_s,
+            acceleration_m_s2: h.acceleration_m_s2,
+            acceleration_magnitude_m_s2: h.acceleration_magnitude_m_s2(),
+            acceleration_se_m_s2: h.acceleration_se_m_s2,
+        };
+        let m = &motion;
+        let values = [
+            m.velocity_m_s[0],
+            m.velocity_m_s[1],
+            m.speed_m_s,
+            m.velocity_se_m_s,
+            m.acceleration_m_s2[0],
+            m.acceleration_m_s2[1],
+            m.acceleration_magnitude_m_s2,
+            m.acceleration_se_m_s2,
+        ];
+        values.iter().all(|v| v.is_finite()).then_some(motion)
+    }
+}
+
 /// The swing plane of a 3-D recording: the least-squares plane of the grip and head points
 /// near impact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
@@ -510,9 +848,68 @@ pub struct Source {
     pub events: Vec<Event>,
 }
 
+/// What rests on what in the response of `a`, given which optional blocks it `has`.
+fn provenance(
+    a: &Analysis,
+    requested: ImpactEstimatorSpec,
+    form: SourceFormat,
+    has: [(&'static str, bool); 6],
+) -> Provenance {
+    let p = &a.provenance;
+    let present = |name: &str| has.iter().all(|(n, here)| *n != name || *here);
+    let basis_of = |name: &str| match name {
+        "impact" => p.impact,
+        "identified" => p.identified,
+        "pendulum" | "model" | "agreement" => recorded::Basis::ModelBased,
+        _ => recorded::Basis::ModelFree,
+    };
+    let blocks = [
+        "frames",
+        "impact",
+        "plane",
+        "axes",
+        "club",
+        "filter",
+        "gaps",
+        "hub_motion",
+        "identified",
+        "pendulum",
+        "model",
+        "agreement",
+    ];
+    let on = |basis: recorded::Basis| -> Vec<String> {
+        blocks
+            .iter()
+            .filter(|b| present(b) && basis_of(b) == basis)
+            .map(|b| b.to_string())
+            .collect()
+    };
+    Provenance {
+        requested,
+        estimator: p.estimator.to_string(),
+        impact: p.impact.into(),
+        identified: p.identified.into(),
+        model_free: on(recorded::Basis::ModelFree),
+        model_based: on(recorded::Basis::ModelBased),
+        fallback: p.fallback.as_ref().map(|f| {
+            let (field, reason) = super::in_request(f.field, &f.reason, form);
+            Fallback {
+                estimator: f.from.to_string(),
+                field,
+                reason,
+            }
+        }),
+    }
+}
+
 impl InverseResponse {
-    /// The response for an analysis of a recording read from `source`.
-    pub(crate) fn new(a: &Analysis, source: Source) -> InverseResponse {
+    /// The response for an analysis of a recording read from `source` with the estimator
+    /// `requested`.
+    pub(crate) fn new(
+        a: &Analysis,
+        source: Source,
+        requested: ImpactEstimatorSpec,
+    ) -> InverseResponse {
         let (identified, model, agreement, model_error) = match &a.identification {
             None => (None, None, None, None),
             Some(id) => {
@@ -533,8 +930,29 @@ impl InverseResponse {
                 }
             }
         };
+        let pendulum = a.pendulum.as_ref().and_then(PendulumReport::new);
+        let hub_motion = a
+            .hub_motion
+            .as_ref()
+            .and_then(|h| HubMotion::new(h, &a.frames));
+        let provenance = provenance(
+            a,
+            requested,
+            source.format,
+            [
+                ("plane", a.plane.is_some()),
+                ("identified", identified.is_some()),
+                ("pendulum", pendulum.is_some()),
+                ("hub_motion", hub_motion.is_some()),
+                ("model", model.is_some()),
+                ("agreement", agreement.is_some()),
+            ],
+        );
         let results = InverseResults {
             impact: ImpactValues::from(&a.impact),
+            provenance,
+            pendulum,
+            hub_motion,
             plane: a.plane.map(|p| Plane {
                 normal: p.normal,
                 rms_out_of_plane_m: p.rms_out_of_plane_m,
@@ -628,7 +1046,7 @@ mod tests {
                 units: "m".into(),
                 events: Vec::new(),
             };
-            let response = InverseResponse::new(&analysis, source);
+            let response = InverseResponse::new(&analysis, source, ImpactEstimatorSpec::Auto);
             assert_eq!(
                 String::from_utf8(response.to_json().unwrap()).unwrap(),
                 serde_json::to_string(&response).unwrap()

@@ -22,7 +22,8 @@ use utoipa::ToSchema;
 use nearimpact_solver::recorded::Point;
 
 use super::request::{
-    with_frame_limit, FilterSpec, HubSpec, InverseRequest, OptionsSpec, OwnedRecording, VectorSpec,
+    with_frame_limit, FilterSpec, HubSpec, ImpactEstimatorSpec, InverseRequest, OptionsSpec,
+    OwnedRecording, VectorSpec,
 };
 use super::response::{Event, Source, SourceFormat};
 use crate::config::UPLOAD_LIMIT_BYTES;
@@ -118,6 +119,10 @@ pub struct FileRequest {
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, value_type = Option<FilterSpec>)]
     pub(crate) filter: Option<FilterSpec>,
+    /// As in the JSON body (default: `"auto"`).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub(crate) impact_estimator: Option<ImpactEstimatorSpec>,
     /// As in the JSON body.
     #[serde(default)]
     pub(crate) impact_t_s: Option<f64>,
@@ -475,6 +480,7 @@ impl FileRequest {
         OptionsSpec {
             model: self.model.clone(),
             filter: self.filter,
+            impact_estimator: self.impact_estimator,
             impact_t_s: self.impact_t_s,
             gravity_m_s2: self.gravity_m_s2,
         }
