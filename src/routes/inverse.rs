@@ -57,9 +57,11 @@ pub(crate) enum InverseFigure {
 /// as JSON, or as a C3D file or CSV table uploaded as `multipart/form-data` — and answers the
 /// force of the hands on the club, its moment `Mα` about the club's centre of mass, the
 /// couple `Kα` and the club torque `Tα` frame by frame in the swing plane (model.md §8); the
-/// values at impact (MacKenzie's numbers) with one standard error each; and with a hub, the
-/// model's inputs read off the recording, the model's impact state for them and how well the
-/// two agree. `Accept: text/csv` gives the frames as a table; `image/svg+xml` or `image/png`
+/// values at impact (MacKenzie's numbers) with one standard error each — by default from the
+/// constant-couple pendulum fitted around impact when there is a hub (model-based), from a
+/// local polynomial otherwise (model-free; `impact_estimator` chooses, `provenance` says which
+/// ran and what rests on the model); and with a hub, the model's inputs read off the
+/// recording, the model's impact state for them and how well the two agree. `Accept: text/csv` gives the frames as a table; `image/svg+xml` or `image/png`
 /// draws the figure `?figure=` names.
 #[utoipa::path(
     post,
@@ -99,7 +101,8 @@ pub(crate) enum InverseFigure {
         (status = 422, description = "Invalid input (`invalid-input`); a recording the analysis cannot \
             use (`infeasible`: too few frames, time not increasing or unevenly sampled, arrays of \
             different lengths, a gap too long to fill, a club that is not rigid, a C3D label not in \
-            the file, a truncated or malformed file); more frames than `--max-frames` \
+            the file, a truncated or malformed file, `impact_estimator` = `pendulum_fit` without a \
+            hub or where the fit cannot be used); more frames than `--max-frames` \
             (`limit-exceeded`); an unknown figure or a size out of bounds. Each offending field is named.",
          content_type = "application/problem+json", body = Problem),
     )

@@ -200,6 +200,15 @@ def main(base_url):
         close(at.club_torque_n_m, at.moment_of_force_n_m + at.k_alpha_n_m, 1e-9),
         "POST /inverse: Tα = Mα + Kα at impact",
     )
+    # With a hub the values at impact are the pendulum fit's, and the answer says so.
+    check(
+        recorded.provenance.estimator == "pendulum_fit"
+        and recorded.impact.basis == "model_based"
+        and "pendulum" in recorded.provenance.model_based
+        and "frames" in recorded.provenance.model_free
+        and close(recorded.pendulum.k_alpha_n_m, at.k_alpha_n_m, 1e-9 * abs(at.k_alpha_n_m)),
+        "POST /inverse: the values at impact by the pendulum fit, model-based",
+    )
     found = recorded.identified
     check(
         close(found.xi, 1.0, 0.005) and close(found.y_frac, 0.5, 0.0025),

@@ -192,6 +192,17 @@ async function main(baseUrl: string): Promise<void> {
       `Kα = ${at.k_alpha_n_m.toFixed(2)} N m at impact, the model's`,
   );
   check(close(at.club_torque_n_m, at.moment_of_force_n_m + at.k_alpha_n_m, 1e-9), "POST /inverse: Tα = Mα + Kα at impact");
+  // With a hub the values at impact are the pendulum fit's, and the answer says so.
+  const fitted = recorded.pendulum;
+  check(
+    recorded.provenance.estimator === "pendulum_fit" &&
+      at.basis === "model_based" &&
+      recorded.provenance.model_based.includes("pendulum") &&
+      recorded.provenance.model_free.includes("frames") &&
+      fitted !== undefined &&
+      close(fitted.k_alpha_n_m, at.k_alpha_n_m, 1e-9 * Math.abs(at.k_alpha_n_m)),
+    "POST /inverse: the values at impact by the pendulum fit, model-based",
+  );
   const found = recorded.identified;
   check(
     found !== undefined && close(found.xi ?? 0, 1, 0.005) && close(found.y_frac ?? 0, 0.5, 0.0025),
