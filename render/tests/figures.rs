@@ -11,7 +11,7 @@ use nearimpact_render::{
     render, Endpoint, Figure, FigureData, ImageFormat, ImageSize, RenderError, MAX_SIDE_PX,
     MIN_SIDE_PX,
 };
-use nearimpact_solver::recorded::Analysis;
+use nearimpact_solver::recorded::{analyze, Analysis, EstimatorChoice, InverseOptions};
 use nearimpact_solver::{ErrorGrid, FitResult, ImpactState, Measured, Model, Simulation};
 
 /// Real results for the paper's cases, computed once for all tests.
@@ -939,7 +939,7 @@ fn recorded_figures_label_their_axes_and_state_the_recording_and_the_identified_
         "1000 Hz",
         "101 frames, 3-D, swing plane fitted",
         "by residual analysis",
-        "values at impact by local polynomial (model-free)",
+        "values at impact by pendulum fit (model-based)",
         &identified,
     ];
     let e = format!("the model's E = {:.1} %", 100.0 * model.agreement.error);
@@ -999,7 +999,16 @@ fn recorded_figures_label_their_axes_and_state_the_recording_and_the_identified_
 
 #[test]
 fn the_values_at_impact_are_dots_with_a_bar_of_one_standard_error_beside_the_models_squares() {
-    let a = &inputs().analysis;
+    // The model-free estimator: at 0.2 mm of noise its bars span pixels (the pendulum fit's,
+    // the default with a hub, are below one).
+    let rec = common::paper_recording()
+        .record()
+        .expect("a recording of the model's motion");
+    let options = InverseOptions {
+        impact_estimator: EstimatorChoice::LocalPolynomial,
+        ..InverseOptions::default()
+    };
+    let a = &analyze(&rec.recording(), &options).expect("an analysis of it");
     let i = &a.impact;
     let u = &i.uncertainty;
     let state = &a

@@ -293,33 +293,68 @@ where
     }
     if let Some(c) = model_of(a) {
         let s = &c.state;
-        for (color, name, value) in [
+        let values = [
             (PAPER_RED, "Mα", s.moment_of_force_n_m),
             (PAPER_BLUE, "Kα", s.k_alpha_n_m),
             (BLACK, "Tα", s.club_torque_n_m),
-        ] {
-            marks.push(at_impact(color, CurveStyle::Squares, value));
-            entries.push(LegendEntry::new(
-                Glyph::Square(color),
-                format!("{name}, model: {} N m", num(value, 1)),
-            ));
-        }
+        ];
+        model_squares(values, "N m", &mut marks, &mut entries);
     }
+    over_time(
+        root,
+        a,
+        (
+            "Torques about the club's centre of mass, recorded (Fig. 14)",
+            TORQUE_LABEL,
+        ),
+        (&window, &series),
+        marks,
+        entries,
+    )
+}
+
+/// The model's values at impact as squares, with their legend entries, in `unit`.
+fn model_squares(
+    values: [(RGBColor, &str, f64); 3],
+    unit: &str,
+    marks: &mut Vec<Curve>,
+    entries: &mut Vec<LegendEntry>,
+) {
+    for (color, name, value) in values {
+        marks.push(at_impact(color, CurveStyle::Squares, value));
+        entries.push(LegendEntry::new(
+            Glyph::Square(color),
+            format!("{name}, model: {} {unit}", num(value, 1)),
+        ));
+    }
+}
+
+/// A figure over time from a recording, titled and its y axis labelled: the frames' `series`
+/// (lines) in the `window`, the `marks` at impact, and the impact line; `entries` is the
+/// legend so far.
+fn over_time<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+    (title, y_label): (&str, &str),
+    (window, series): (&Window, &[Series<Frame>]),
+    marks: Vec<Curve>,
+    mut entries: Vec<LegendEntry>,
+) -> Result<(), RenderError>
+where
+    DB::ErrorType: 'static,
+{
     let (line, entry) = impact_line(a);
-    let (frames, note) = window.curves(&series, &marks);
+    let (frames, note) = window.curves(series, &marks);
     // The impact line first, under the marks it runs through.
     let curves: Vec<Curve> = std::iter::once(line).chain(frames).chain(marks).collect();
     entries.push(entry);
     line_figure(
         root,
-        (
-            "Torques about the club's centre of mass, recorded (Fig. 14)",
-            &(inputs(a) + &note),
-        ),
+        (title, &(inputs(a) + &note)),
         &entries,
         Axes {
             x_label: TIME_LABEL,
-            y_label: TORQUE_LABEL,
+            y_label,
         },
         &curves,
     )
@@ -369,35 +404,23 @@ where
     ];
     if let Some(c) = model_of(a) {
         let s = &c.state;
-        for (color, name, value) in [
+        let values = [
             (PAPER_BLUE, "F_x", s.force_x_n),
             (PAPER_RED, "F_y", s.force_y_n),
             (BLACK, "|F|", s.force_n),
-        ] {
-            marks.push(at_impact(color, CurveStyle::Squares, value));
-            entries.push(LegendEntry::new(
-                Glyph::Square(color),
-                format!("{name}, model: {} N", num(value, 1)),
-            ));
-        }
+        ];
+        model_squares(values, "N", &mut marks, &mut entries);
     }
-    let (line, entry) = impact_line(a);
-    let (frames, note) = window.curves(&series, &marks);
-    // The impact line first, under the marks it runs through.
-    let curves: Vec<Curve> = std::iter::once(line).chain(frames).chain(marks).collect();
-    entries.push(entry);
-    line_figure(
+    over_time(
         root,
+        a,
         (
             "Force on the club at the grip, recorded (Fig. 13)",
-            &(inputs(a) + &note),
+            FORCE_LABEL,
         ),
-        &entries,
-        Axes {
-            x_label: TIME_LABEL,
-            y_label: FORCE_LABEL,
-        },
-        &curves,
+        (&window, &series),
+        marks,
+        entries,
     )
 }
 
