@@ -117,7 +117,7 @@ pub struct MeasuredSpec {
     #[schema(nullable = false)]
     pub club_torque_n_m: Option<f64>,
     /// From `POST /inverse`: one standard error of each value (not used by the fit).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub uncertainty: Option<Uncertainty>,
     /// From `POST /inverse`: the estimator of the values at impact (not used by the fit).

@@ -487,11 +487,12 @@ pub(crate) struct OptionsSpec {
 #[schema(example = crate::schema::examples::inverse_request)]
 pub struct InverseRequest {
     /// The recording.
+    #[serde(deserialize_with = "crate::strict::object")]
     pub(crate) motion: MotionSpec,
     /// The club's mass, centre of mass and inertia (and, for the model's values at impact,
     /// the arm's inertia); omitted parameters take the paper's defaults. The lengths are
     /// measured from the recording: `club_length_m` and `arm_length_m` are not used.
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub(crate) model: Option<ModelSpec>,
     /// The low-pass filter (default: `"auto"`).

@@ -98,7 +98,7 @@ impl From<UnitsSpec> for LengthUnit {
 pub struct FileRequest {
     /// C3D: the labels of each role (required for a C3D file; a CSV table's columns name
     /// theirs, and `markers` with one is `infeasible`).
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub(crate) markers: Option<MarkersSpec>,
     /// C3D: the unit of the coordinates, for a file without `POINT:UNITS` (one that has it
@@ -112,7 +112,7 @@ pub struct FileRequest {
     #[schema(nullable = false, example = 1000.0, minimum = 10, maximum = 1000000)]
     pub(crate) frame_rate_hz: Option<f64>,
     /// As in the JSON body.
-    #[serde(default, deserialize_with = "present")]
+    #[serde(default, deserialize_with = "crate::strict::optional")]
     #[schema(nullable = false)]
     pub(crate) model: Option<ModelSpec>,
     /// As in the JSON body (default: `"auto"`).
