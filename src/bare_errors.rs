@@ -68,7 +68,10 @@ pub(crate) async fn as_problems(
         StatusCode::PAYLOAD_TOO_LARGE => ApiError::PayloadTooLarge {
             limit_bytes: limits.body_limit_bytes,
         },
-        StatusCode::UNSUPPORTED_MEDIA_TYPE => ApiError::UnsupportedMediaType { found: None },
+        StatusCode::UNSUPPORTED_MEDIA_TYPE => ApiError::UnsupportedMediaType {
+            found: None,
+            expected: crate::error::JSON_BODY,
+        },
         StatusCode::REQUEST_TIMEOUT | StatusCode::SERVICE_UNAVAILABLE => ApiError::Timeout {
             after: limits.request_timeout,
         },

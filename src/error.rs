@@ -12,6 +12,9 @@ use nearimpact_solver::SolverError;
 use serde::Serialize;
 use utoipa::ToSchema;
 
+/// What the routes with a JSON body read, as [`ApiError::UnsupportedMediaType`] says it.
+pub const JSON_BODY: &str = "`application/json`";
+
 /// The media type of every error response.
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -47,7 +50,8 @@ impl FieldError {
 }))]
 pub struct Problem {
     /// URI naming the kind of problem: `urn:nearimpact:problem:` followed by
-    /// `malformed-json`, `unsupported-media-type`, `payload-too-large`, `invalid-input` (the
+    /// `malformed-json`, `malformed-body` (a multipart form that is not well-formed),
+    /// `unsupported-media-type`, `payload-too-large`, `invalid-input` (the
     /// request breaks a rule of this document), `infeasible` (the request keeps every rule of
     /// this document, but its values together describe nothing the model can compute: `y`
     /// past the end of the accessible line, the arms in line, `sin α ≈ 0`, a centre of mass
@@ -76,14 +80,24 @@ pub enum ApiError {
         /// Where and how the JSON broke (line and column).
         detail: String,
     },
-    /// 415: the body is not declared as `application/json`.
+    /// 400: a `multipart/form-data` body that is not a well-formed form (no boundary, a
+    /// part cut short), or a body that could not be read to its end.
+    #[error("{detail}")]
+    MalformedBody {
+        /// What is wrong with it.
+        detail: String,
+    },
+    /// 415: the body is not declared as a media type the route reads.
     #[error("{}", match .found {
-        Some(found) => format!("the body is declared as `{found}`; send it as `application/json`"),
-        None => "the request has no Content-Type; send the body as `application/json`".into(),
+        Some(found) => format!("the body is declared as `{found}`; send it as {expected}"),
+        None => format!("the request has no Content-Type; send the body as {expected}"),
     })]
     UnsupportedMediaType {
         /// The `Content-Type` the request declared, if any.
         found: Option<String>,
+        /// What the route reads, in words: [`JSON_BODY`] (every route but one),
+        /// `application/json` or `multipart/form-data` (`POST /inverse`).
+        expected: &'static str,
     },
     /// 413: the body is larger than the limit.
     #[error("the body is larger than the limit of {limit_bytes} bytes")]
@@ -299,7 +313,9 @@ impl ApiError {
     /// The HTTP status of this error.
     pub fn status(&self) -> StatusCode {
         match self {
-            ApiError::MalformedJson { .. } => StatusCode::BAD_REQUEST,
+            ApiError::MalformedJson { .. } | ApiError::MalformedBody { .. } => {
+                StatusCode::BAD_REQUEST
+            }
             ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::InvalidInput { .. }
@@ -319,6 +335,7 @@ impl ApiError {
     pub fn problem(&self) -> Problem {
         let (slug, title) = match self {
             ApiError::MalformedJson { .. } => ("malformed-json", "Malformed JSON"),
+            ApiError::MalformedBody { .. } => ("malformed-body", "Malformed body"),
             ApiError::UnsupportedMediaType { .. } => {
                 ("unsupported-media-type", "Unsupported media type")
             }
@@ -532,7 +549,10 @@ mod tests {
     fn every_error_renders_its_own_status_in_the_body() {
         let all = [
             ApiError::MalformedJson { detail: "x".into() },
-            ApiError::UnsupportedMediaType { found: None },
+            ApiError::UnsupportedMediaType {
+                found: None,
+                expected: JSON_BODY,
+            },
             ApiError::PayloadTooLarge { limit_bytes: 1 },
             ApiError::invalid("a", "b"),
             ApiError::infeasible("a", "b"),

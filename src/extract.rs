@@ -164,7 +164,10 @@ async fn read_body(req: Request, state: &AppState) -> Result<Bytes, ApiError> {
 /// `application/json`, or any `application/...+json`, with or without parameters.
 fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
     let Some(value) = headers.get(CONTENT_TYPE) else {
-        return Err(ApiError::UnsupportedMediaType { found: None });
+        return Err(ApiError::UnsupportedMediaType {
+            found: None,
+            expected: crate::error::JSON_BODY,
+        });
     };
     let declared = String::from_utf8_lossy(value.as_bytes()).into_owned();
     let is_json = declared.parse::<mime::Mime>().is_ok_and(|m| {
@@ -176,6 +179,7 @@ fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
     } else {
         Err(ApiError::UnsupportedMediaType {
             found: Some(declared),
+            expected: crate::error::JSON_BODY,
         })
     }
 }
@@ -577,7 +581,7 @@ fn field_path(path: &str, message: &str) -> String {
 
 /// What each object of a request holds, by its Rust type's name (which serde's messages give),
 /// as an error says the value must be: "an object with …".
-const OBJECTS: [(&str, &str); 12] = [
+const OBJECTS: [(&str, &str); 17] = [
     (
         "SwingSpec",
         "an object with the swing's fields (`club_speed_mph` or `club_speed_m_s`, `delta_m` or \
@@ -625,6 +629,30 @@ const OBJECTS: [(&str, &str); 12] = [
         "SimulateRequest",
         "an object with `swing`, and optionally `t_start_s`, `t_end_s`, `sample_interval_s`, \
          `couples` and `model`",
+    ),
+    (
+        "Uncertainty",
+        "an object with one standard error of each value (`force_n`, `moment_of_force_n_m`, \
+         `k_alpha_n_m`, `club_torque_n_m`, `club_speed_m_s`)",
+    ),
+    (
+        "MotionSpec",
+        "an object with the recording (`t_s` or `frame_rate_hz`, `hands_m`, `head_m`, and \
+         optionally `hub_m`)",
+    ),
+    (
+        "MarkersSpec",
+        "an object with the C3D labels of each role (`hands`, `head`, and optionally `hub`)",
+    ),
+    (
+        "InverseRequest",
+        "an object with `motion`, and optionally `model`, `filter`, `impact_estimator`, \
+         `impact_t_s` and `gravity_m_s2`",
+    ),
+    (
+        "FileRequest",
+        "an object with the options of the file (`markers`, `units`, `frame_rate_hz`, `model`, \
+         `filter`, `impact_estimator`, `impact_t_s`, `gravity_m_s2`)",
     ),
     (
         "FitRequest",

@@ -11,6 +11,8 @@
 //! * `POST /simulate` — the motion near impact under constant couples, with the forces
 //!   recovered from the motion by inverse dynamics.
 //! * `POST /fit` — the impact state that best matches a measured force, moment and couple.
+//! * `POST /inverse` — the forces and torques of a recorded swing (JSON, C3D or CSV) by
+//!   inverse dynamics, and the model held against it at impact.
 //! * `GET /model` — the default model and its derived constants.
 //! * `GET /` — a page for coaches and players (`web/`, compiled in; not in the OpenAPI
 //!   document).
@@ -156,6 +158,7 @@ impl Ops {
         (name = "couples", description = "The state of the club at impact"),
         (name = "simulate", description = "The motion near impact"),
         (name = "fit", description = "Fitting the model to measured forces and torques"),
+        (name = "inverse", description = "Recorded swings: the forces and torques of measured club motion, and the model held against them"),
         (name = "model", description = "The model's parameters"),
         (name = "service", description = "Health and this document"),
     ),
@@ -170,6 +173,7 @@ fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
         .split_for_parts();
     document_service_errors(&mut doc);
     schema::add_field_rules(&mut doc);
+    routes::inverse::document(&mut doc);
     (router, doc)
 }
 

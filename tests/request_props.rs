@@ -534,10 +534,16 @@ fn every_object_of_every_request_sent_as_an_array_is_a_422_naming_it() {
                 field.as_str(),
                 "{path} {body}: {shown}"
             );
-            // In words: what the object must be, not serde's name for its Rust type.
+            // In words: what the object must be (an object with its fields, or for a value
+            // of several forms such as `filter`, the forms), not serde's name for its Rust
+            // type or for JSON's kinds.
             let message = doc["errors"][0]["message"].as_str().unwrap_or_default();
+            let (_, must_be) = message.split_once(": must be ").unwrap_or_default();
             assert!(
-                message.contains(": must be an object with ") && !message.contains("struct"),
+                (must_be.starts_with("an object with ") || must_be.contains(" or "))
+                    && ["struct", "sequence", "map"]
+                        .iter()
+                        .all(|jargon| !message.contains(jargon)),
                 "{path} {field}: {message}"
             );
             checked.push(format!("{path} {field}"));

@@ -5,12 +5,15 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+#[path = "../support/recording_json.rs"]
+mod recording_json;
 
 mod binary;
 mod couples;
 mod docs;
 mod errors;
 mod fit;
+mod inverse;
 mod messages;
 mod openapi;
 mod service;
