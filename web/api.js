@@ -22,7 +22,10 @@ export function isAbort(err) {
   return err && err.name === "AbortError";
 }
 
-/** POST `body` as JSON to `path`; the JSON answer. */
+// A body is sent as JSON, or as it is when it is a FormData (a file upload, whose
+// multipart/form-data type and boundary the browser writes).
+
+/** POST `body` to `path`; the JSON answer. */
 export async function postJson(path, body, { signal, onBusy } = {}) {
   const response = await send(path, body, "application/json", { signal, onBusy });
   try {
@@ -33,7 +36,7 @@ export async function postJson(path, body, { signal, onBusy } = {}) {
   }
 }
 
-/** POST `body` as JSON to `path` asking for an SVG figure; the figure as a Blob. */
+/** POST `body` to `path` asking for an SVG figure; the figure as a Blob. */
 export async function postFigure(path, body, { signal, onBusy } = {}) {
   const response = await send(path, body, "image/svg+xml", { signal, onBusy });
   const type = response.headers.get("content-type") || "";
@@ -49,10 +52,11 @@ async function send(path, body, accept, { signal, onBusy }) {
   for (let attempt = 0; ; attempt += 1) {
     let response;
     try {
+      const form = body instanceof FormData;
       response = await fetch(path, {
         method: "POST",
-        headers: { "content-type": "application/json", accept },
-        body: JSON.stringify(body),
+        headers: form ? { accept } : { "content-type": "application/json", accept },
+        body: form ? body : JSON.stringify(body),
         signal,
       });
     } catch (err) {

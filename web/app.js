@@ -1,8 +1,7 @@
 // The page: its sections, and their state in the URL, so that a coach can bookmark or send a
 // swing and back/forward step through what was computed.
 //
-// Each section (One swing, Fit a measurement; a recorded swing can join them the same way)
-// is an object with
+// Each section (One swing, Fit a measurement, A recorded swing) is an object with
 //   owns(name)      whether a URL parameter is the section's
 //   key(params)     the section's part of the URL, canonical; null when it shows nothing
 //   fill(params)    puts that state into the section's form
@@ -15,6 +14,7 @@
 
 import { createSwingSection } from "./swing.js";
 import { createFitSection } from "./fit.js";
+import { createRecordedSection } from "./recorded.js";
 
 const sections = [];
 // What each section shows or is computing: its key and the controller that cancels it.
@@ -79,7 +79,12 @@ function start() {
   window.addEventListener("unhandledrejection", (event) => failed(event.reason));
   const swing = createSwingSection({ submit });
   const fit = createFitSection({ submit, takeIntoSwing: (cell) => swing.take(cell) });
-  sections.push(swing, fit);
+  const recorded = createRecordedSection({
+    submit,
+    takeIntoSwing: (cell) => swing.take(cell),
+    takeIntoFit: (measured) => fit.take(measured),
+  });
+  sections.push(swing, fit, recorded);
   window.addEventListener("popstate", () => apply(new URLSearchParams(location.search)));
   apply(new URLSearchParams(location.search));
 }

@@ -1,10 +1,10 @@
 // "Fit a measurement": a measured force, moment and couple at a speed, the model's best swing
 // for each δ (POST /fit) as a table, the error map (Fig. 15), and one click to take a row
-// into "One swing".
+// into "One swing". A recorded swing's values at impact can be taken into it.
 
 import { ask, clearErrors, readInputs, statusLine } from "./form.js";
 import { clearFigure, showFigure } from "./figures.js";
-import { M_PER_IN, M_S_PER_MPH, fixed } from "./format.js";
+import { M_PER_IN, M_S_PER_MPH, fixed, rounded } from "./format.js";
 
 // MacKenzie's golfer (model.md §6), which an empty field takes.
 const MACKENZIE = { force_n: 456, moment_of_force_n_m: 55.8, k_alpha_n_m: -59.1, club_speed_mph: 116.5 };
@@ -97,6 +97,17 @@ export function createFitSection({ submit, takeIntoSwing }) {
     clear() {
       hideResults();
       status.say("");
+    },
+
+    /** Takes measured values at impact (force, moment, couple, speed in m/s) into the form and fits them. */
+    take({ force_n, moment_of_force_n_m, k_alpha_n_m, club_speed_m_s }) {
+      input("fit-force").value = rounded(force_n, 1);
+      input("fit-moment").value = rounded(moment_of_force_n_m, 2);
+      input("fit-couple").value = rounded(k_alpha_n_m, 2);
+      const mph = speedUnit.value === "mph";
+      input(SPEED.id).value = mph ? rounded(club_speed_m_s / M_S_PER_MPH, 2) : rounded(club_speed_m_s, 3);
+      const params = section.read();
+      if (params) submit(section, params, { reveal: true });
     },
   };
 

@@ -109,10 +109,10 @@ export function statusLine(el) {
 /**
  * A section's request to the service: `status.say(working)` while it computes, `results`
  * marked busy; on failure `hide()`, then the errors beside their fields or in the status.
- * Resolves to the answer, or null when there is none to show (failed, or cancelled by
- * `signal`).
+ * `explain(err)`, if given, may put an error in the section's own words first. Resolves to
+ * the answer, or null when there is none to show (failed, or cancelled by `signal`).
  */
-export async function ask(path, body, { signal, form, status, results, working, what, inputFor, hintFor, hide }) {
+export async function ask(path, body, { signal, form, status, results, working, what, inputFor, hintFor, hide, explain }) {
   status.say(working);
   results.setAttribute("aria-busy", "true");
   try {
@@ -121,7 +121,7 @@ export async function ask(path, body, { signal, form, status, results, working, 
   } catch (err) {
     if (isAbort(err)) return null;
     hide();
-    status.failed(form, err, what, inputFor, hintFor);
+    status.failed(form, explain ? explain(err) : err, what, inputFor, hintFor);
     return null;
   } finally {
     results.removeAttribute("aria-busy");

@@ -1,8 +1,9 @@
 // Numbers as the page writes them: a fixed number of decimals, thousands grouped, and a true
-// minus sign.
+// minus sign; a measured value with its standard error.
 
 export const M_S_PER_MPH = 0.44704; // exact
 export const M_PER_IN = 0.0254; // exact
+export const G_M_S2 = 9.80665; // standard gravity: the newtons of a kilogram's weight, exact
 
 const formats = new Map();
 
@@ -27,4 +28,15 @@ export function fixed(value, decimals) {
 export function rounded(value, decimals) {
   const scale = 10 ** decimals;
   return String(Math.round(value * scale) / scale);
+}
+
+/**
+ * `value ± error` with the error to 2 significant digits and the value to the same decimal
+ * place, e.g. `withError(52.93759, 0.03433)` is "52.938 ± 0.034"; `value` to 1 decimal when
+ * the error is not a positive number.
+ */
+export function withError(value, error) {
+  if (!(error > 0) || !Number.isFinite(error)) return fixed(value, 1);
+  const decimals = Math.min(6, Math.max(0, 1 - Math.floor(Math.log10(error))));
+  return `${fixed(value, decimals)} ± ${fixed(error, decimals)}`;
 }

@@ -3,14 +3,13 @@
 
 import { ask, clearErrors, readInputs, readNumber, statusLine } from "./form.js";
 import { clearFigure, showFigure } from "./figures.js";
-import { M_PER_IN, M_S_PER_MPH, fixed, rounded } from "./format.js";
+import { G_M_S2, M_PER_IN, M_S_PER_MPH, fixed, rounded } from "./format.js";
 
 // The paper's case (model.md §5), which an empty field takes: the speed is the one input
 // the API requires, so the page sends 100 mph itself; the others it leaves to the API.
 const PAPER_SPEED_MPH = 100;
 // The paper's ξ of Figs. 7–8, the curves drawn around this swing's own ξ.
 const PAPER_XI = [0.6, 0.8, 1.0, 1.2, 1.4];
-const G_M_S2 = 9.80665;
 
 // Each input of the form: its URL parameter per unit (the first unit is the default), the
 // API field each unit is sent as, and the placeholder (the paper's value) in that unit.

@@ -4,12 +4,15 @@
 //   NEARIMPACT_SCREENSHOTS   where to save the screenshots
 //   NEARIMPACT_CHROMIUM      the browser (default /usr/bin/chromium)
 // Every expected number is the API's own answer for the same swing, asked here directly, or
-// the paper's (model.md §5: Kα = −43.4 N m at 100 mph, ξ = 1, y = 0.5 y_max).
+// the paper's (model.md §5: Kα = −43.4 N m at 100 mph, ξ = 1, y = 0.5 y_max); a recorded
+// swing's is the API's answer for the same file and request, posted here as the same
+// multipart form.
 
 import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { createRequire } from "node:module";
-import { join } from "node:path";
+import { dirname, join } from "node:path";
+import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 
 const base = process.env.NEARIMPACT_BASE_URL;
@@ -20,6 +23,11 @@ if (!base || !shots) {
   process.exit(2);
 }
 const origin = new URL(base).origin;
+const root = join(dirname(fileURLToPath(import.meta.url)), "../..");
+const SWING_C3D = join(root, "examples/recordings/swing.c3d");
+const fixture = (name) => join(root, "tests/fixtures/c3d", name);
+// The service's upload limit (src/config.rs, UPLOAD_LIMIT_BYTES).
+const UPLOAD_LIMIT_BYTES = 32 * 1024 * 1024;
 const axeSource = readFileSync(createRequire(import.meta.url).resolve("axe-core/axe.min.js"), "utf8");
 
 // --- What the browser itself records -------------------------------------------------------
@@ -49,6 +57,15 @@ async function api(path, body) {
     headers: { "content-type": "application/json" },
     body: JSON.stringify(body),
   });
+  return { status: response.status, body: await response.json() };
+}
+
+/** POST /inverse with `file` (bytes) and the `request` part, as a multipart form. */
+async function inverse(bytes, name, request) {
+  const form = new FormData();
+  form.append("file", new Blob([bytes]), name);
+  form.append("request", JSON.stringify(request));
+  const response = await fetch(new URL("/inverse", base), { method: "POST", body: form });
   return { status: response.status, body: await response.json() };
 }
 
@@ -371,6 +388,202 @@ check("one click takes a fitted row into One swing", async () => {
   assert.equal(new URL(page.url()).searchParams.get("fit_force_n"), "456", "the fit stays in the URL");
 });
 
+// --- A recorded swing ---------------------------------------------------------------------
+
+const SWING_REQUEST = { filter: "auto", markers: { hands: ["LGRIP", "RGRIP"], head: ["HEAD"], hub: ["STRN"] } };
+let recorded; // the API's answer for swing.c3d and SWING_REQUEST
+
+/** The labels the page's own C3D reader finds in `path`, read in the page. */
+async function labelsInPage(p, path) {
+  const bytes = [...readFileSync(path)];
+  return p.evaluate(async (data) => {
+    const { readC3dLabels } = await import("/page/c3d.js");
+    return readC3dLabels(new Blob([new Uint8Array(data)]));
+  }, bytes);
+}
+
+/** Waits until the recorded section shows the answer whose Kα is `kAlpha`, its figure drawn. */
+async function waitForRecorded(p, kAlpha) {
+  await p.waitForFunction(
+    (want) => document.getElementById("rec-value-k-alpha")?.dataset.value === want,
+    String(kAlpha),
+    { timeout: 60_000 },
+  );
+  await p.waitForFunction(() => document.querySelector("#figure-recorded-torques img")?.naturalWidth > 0, null, {
+    timeout: 60_000,
+  });
+}
+
+/** How many recordings the browser has sent. */
+const sent = () => requests.filter((url) => new URL(url).pathname === "/inverse").length;
+
+async function markers(p) {
+  return p.$$eval("#rec-markers select", (els) => Object.fromEntries(els.map((e) => [e.id, e.value])));
+}
+
+check("the page's C3D reader lists the labels of the example swing and of the format's samples", async () => {
+  // examples/recordings/README.md: LGRIP and RGRIP either side of the grip, HEAD, STRN, in mm.
+  assert.deepEqual(await labelsInPage(page, SWING_C3D), { points: 4, labels: ["LGRIP", "RGRIP", "HEAD", "STRN"], units: "mm" });
+  assert.deepEqual(await labelsInPage(page, fixture("no_point_units.c3d")), { points: 3, labels: ["A", "B", "C"], units: null });
+  // tests/fixtures/c3d/README.md: 48 labels of which 26 points are stored, 36 of 75, 49;
+  // the labels are those the service lists when no markers are named.
+  for (const [name, points] of [["sample_01_Eb015pr.c3d", 26], ["sample_02_pc_int.c3d", 36], ["short.c3d", 49]]) {
+    const read = await labelsInPage(page, fixture(name));
+    assert.equal(read.points, points, name);
+    assert.equal(read.labels.length, points, name);
+    assert.equal(read.units, "mm", name);
+    const { status, body } = await inverse(readFileSync(fixture(name)), name, {});
+    assert.equal(status, 422);
+    const listed = [...body.errors[0].message.split("the file's labels are: ")[1].matchAll(/"([^"]*)"/g)].map((m) => m[1]);
+    assert.deepEqual(read.labels, listed.slice(0, points), name);
+  }
+});
+
+check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as the API's", async () => {
+  const { status, body } = await inverse(readFileSync(SWING_C3D), "swing.c3d", SWING_REQUEST);
+  assert.equal(status, 200, JSON.stringify(body));
+  recorded = body;
+  await page.setInputFiles("#rec-file", SWING_C3D);
+  await page.waitForSelector("#rec-markers:not([hidden])");
+  // The usual names are chosen for their roles.
+  assert.deepEqual(await markers(page), {
+    "rec-hands": "LGRIP", "rec-hands-2": "RGRIP", "rec-head": "HEAD", "rec-head-2": "", "rec-hub": "STRN", "rec-hub-2": "",
+  });
+  // From the keyboard: the sternum left out, then chosen again; the second grip marker too.
+  await page.focus("#rec-file");
+  await tabTo(page, "rec-hub");
+  await page.keyboard.press("Home");
+  assert.equal(await page.$eval("#rec-hub", (s) => s.value), "");
+  await page.keyboard.type("STRN");
+  await page.keyboard.press("Tab");
+  await page.keyboard.press("End");
+  assert.equal(await page.$eval("#rec-hub-2", (s) => s.value), "STRN");
+  await page.keyboard.press("Home");
+  await tabTo(page, "rec-hands-2", 60);
+  await page.keyboard.press("Home");
+  await page.keyboard.type("RGRIP");
+  assert.equal(await page.$eval("#rec-hands-2", (s) => s.value), "RGRIP");
+  assert.equal(await page.$eval("#rec-hub", (s) => s.value), "STRN");
+  assert.equal(await page.$eval("#rec-hub-2", (s) => s.value), "");
+  await page.focus("#rec-impact");
+  await page.keyboard.press("Enter");
+  await waitForRecorded(page, recorded.impact.k_alpha_n_m);
+  const shown = await page.$eval("#rec-value-k-alpha", (el) => el.textContent);
+  assert.equal(shown, `${written(recorded.impact.k_alpha_n_m, 3)} ± ${recorded.impact.uncertainty.k_alpha_n_m.toFixed(3)} N m`);
+  assert.equal(await page.evaluate(() => document.activeElement.id), "rec-results-title");
+  // The model beside the recording, and which is which.
+  const row = await page.$$eval("#rec-compare tbody tr", (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
+  assert.equal(row[2][2], `${written(recorded.model.k_alpha_n_m, 1)} N m`);
+  assert.equal(row[2][3], `${written(100 * recorded.agreement.couple_error, 2)} %`);
+  const basis = await page.$eval("#rec-basis", (el) => el.textContent);
+  assert.match(basis, recorded.impact.basis === "model_free" ? /values at impact: model-free/ : /values at impact: model-based/);
+  assert.match(basis, /model's values: the paper's model/);
+  // The URL holds the options, not the file.
+  const search = new URL(page.url()).searchParams;
+  assert.equal(search.get("rec_filter"), "auto");
+  assert.deepEqual(search.getAll("rec_hands"), ["LGRIP", "RGRIP"]);
+  assert.deepEqual(search.getAll("rec_hub"), ["STRN"]);
+  assert.equal(search.get("fit_force_n"), "456", "the other sections stay in the URL");
+});
+
+check("the recorded values at impact go into Fit a measurement, the swing read off it into One swing", async () => {
+  const round = (v, d) => String(Math.round(v * 10 ** d) / 10 ** d);
+  const m = recorded.impact;
+  await page.click("#rec-to-fit");
+  await page.waitForFunction(() => document.activeElement?.id === "fit-results-title", null, { timeout: 60_000 });
+  assert.deepEqual(
+    [await page.$eval("#fit-force", (e) => e.value), await page.$eval("#fit-couple", (e) => e.value)],
+    [round(m.force_n, 1), round(m.k_alpha_n_m, 2)],
+  );
+  assert.equal(new URL(page.url()).searchParams.get("fit_k_alpha_n_m"), round(m.k_alpha_n_m, 2));
+  const id = recorded.identified;
+  await page.click("#rec-to-swing");
+  await page.waitForFunction((v) => document.getElementById("swing-speed").value === v, round(id.club_speed_m_s / 0.44704, 2));
+  const f = await fields(page, "swing");
+  assert.equal(f["swing-xi"], round(id.xi, 3));
+  assert.equal(f["swing-y"], round(id.y_frac, 3));
+  const delta = Number(f["swing-delta"]);
+  const taken = await couples({
+    club_speed_mph: Number(f["swing-speed"]),
+    ...(f["swing-delta-unit"] === "in" ? { delta_in: delta } : { delta_m: delta / 100 }),
+    xi: Number(f["swing-xi"]),
+    y_frac: Number(f["swing-y"]),
+  });
+  await waitForSwing(page, taken.k_alpha_n_m);
+  // The example is the paper's swing (examples/recordings/README.md): −43.4 N m.
+  assert.ok(Math.abs(taken.k_alpha_n_m - paper.k_alpha_n_m) < 0.1, `Kα = ${taken.k_alpha_n_m}`);
+});
+
+check("a broken file is refused beside the file input: by the page's reader, or in the service's words", async () => {
+  // A C3D file cut inside its parameter section: the page cannot list its labels, and sends nothing.
+  const before = sent();
+  await page.setInputFiles("#rec-file", { name: "cut.c3d", mimeType: "application/octet-stream", buffer: readFileSync(SWING_C3D).subarray(0, 600) });
+  await page.waitForSelector("#rec-file-error:not([hidden])");
+  assert.match(await page.$eval("#rec-file-error", (e) => e.textContent), /labels could not be read/);
+  assert.equal(await page.isVisible("#rec-markers"), false);
+  assert.equal(await page.isVisible("#rec-results"), false, "no stale answer beside the error");
+  await page.click("#rec-form button[type=submit]");
+  assert.equal(sent(), before);
+  // A table that is not a recording: the service's 422 names the file.
+  const table = Buffer.from("time,grip\n0,1\n");
+  const { status, body } = await inverse(table, "broken.csv", { filter: "auto" });
+  assert.equal(status, 422);
+  assert.equal(body.errors[0].field, "file");
+  expected = [(text, at) => text.includes("422") && at.endsWith("/inverse")];
+  await page.setInputFiles("#rec-file", { name: "broken.csv", mimeType: "text/csv", buffer: table });
+  await page.waitForSelector("#rec-rate-field:not([hidden])"); // no t_s column: the rate is asked for
+  await page.click("#rec-form button[type=submit]");
+  await page.waitForFunction(() => document.getElementById("rec-file-error").textContent !== "");
+  assert.equal(await page.$eval("#rec-file-error", (e) => e.textContent), body.errors[0].message);
+  assert.equal(await page.$eval("#rec-file", (e) => e.getAttribute("aria-invalid")), "true");
+  assert.equal(await page.evaluate(() => document.activeElement.id), "rec-file");
+  // A C3D file without POINT:UNITS: the unit is asked for, beside its field.
+  const noUnits = readFileSync(fixture("no_point_units.c3d"));
+  const named = await inverse(noUnits, "no_point_units.c3d", { filter: "auto", markers: { hands: ["A"], head: ["B"] } });
+  assert.equal(named.body.errors[0].field, "units");
+  await page.setInputFiles("#rec-file", fixture("no_point_units.c3d"));
+  await page.waitForSelector("#rec-markers:not([hidden])");
+  assert.match(await page.$eval("#rec-units-help", (e) => e.textContent), /does not say its unit/);
+  await page.selectOption("#rec-hands", "A");
+  await page.selectOption("#rec-head", "B");
+  await page.click("#rec-form button[type=submit]");
+  await page.waitForSelector("#rec-units-error:not([hidden])");
+  assert.equal(await page.$eval("#rec-units-error", (e) => e.textContent), named.body.errors[0].message);
+  expected = [];
+});
+
+check("a file over the service's 32 MiB is said so plainly, before sending and when the service refuses it", async () => {
+  const plain = /the service takes at most 32 MiB at once/;
+  const before = sent();
+  await page.setInputFiles("#rec-file", { name: "long.csv", mimeType: "text/csv", buffer: Buffer.alloc(UPLOAD_LIMIT_BYTES + 1, 0x20) });
+  await page.click("#rec-form button[type=submit]");
+  await page.waitForSelector("#rec-file-error:not([hidden])");
+  assert.match(await page.$eval("#rec-file-error", (e) => e.textContent), plain);
+  assert.equal(sent(), before, "nothing sent");
+  // A file of exactly the limit is sent, and the body with it is over: the service's 413.
+  expected = [(text, at) => text.includes("413") && at.endsWith("/inverse")];
+  await page.setInputFiles("#rec-file", { name: "long.csv", mimeType: "text/csv", buffer: Buffer.alloc(UPLOAD_LIMIT_BYTES, 0x20) });
+  await page.click("#rec-form button[type=submit]");
+  await page.waitForSelector("#rec-file-error:not([hidden])", { timeout: 60_000 });
+  assert.match(await page.$eval("#rec-file-error", (e) => e.textContent), plain);
+  assert.equal(sent(), before + 1, "sent");
+  expected = [];
+});
+
+check("a shared link brings back the recorded swing's options, and asks for the file", async () => {
+  const shared = watch(await context.newPage());
+  await shared.goto(`${base}/?rec_filter=cutoff&rec_cutoff_hz=30&rec_hands=RGRIP&rec_head=HEAD`);
+  await shared.waitForFunction(() => document.getElementById("rec-status").textContent.startsWith("Choose a recording"));
+  assert.equal(await shared.$eval("#rec-filter", (e) => e.value), "cutoff");
+  assert.equal(await shared.$eval("#rec-cutoff", (e) => e.value), "30");
+  assert.equal(await shared.isVisible("#rec-url-note"), true);
+  await shared.setInputFiles("#rec-file", SWING_C3D);
+  await shared.waitForSelector("#rec-markers:not([hidden])");
+  const picked = await markers(shared);
+  assert.deepEqual([picked["rec-hands"], picked["rec-hands-2"], picked["rec-head"], picked["rec-hub"]], ["RGRIP", "", "HEAD", "STRN"]);
+  await shared.close();
+});
+
 check("at 1280 px: no accessibility violation (WCAG 2.1 A and AA, contrast included)", async () => {
   await axe(page, "1280 px, after the steps above");
   // The pictures of the README: a swing and a fit, opened from their URL.
@@ -380,6 +593,11 @@ check("at 1280 px: no accessibility violation (WCAG 2.1 A and AA, contrast inclu
   await shown.waitForFunction(() => document.querySelector("#figure-error-map img")?.naturalWidth > 0, null, {
     timeout: 60_000,
   });
+  await shown.setInputFiles("#rec-file", SWING_C3D);
+  await shown.waitForSelector("#rec-markers:not([hidden])");
+  await shown.click("#rec-form button[type=submit]");
+  await waitForRecorded(shown, recorded.impact.k_alpha_n_m);
+  await shown.evaluate(() => window.scrollTo(0, 0));
   await axe(shown, "1280 px");
   await noHorizontalScroll(shown, 1280);
   mkdirSync(shots, { recursive: true });
