@@ -43,8 +43,8 @@ const ESTIMATORS = {
   local_polynomial: "a polynomial in time fitted to the frames around impact",
 };
 const BASIS = {
-  model_free: "model-free: from the recorded positions and rigid-body mechanics alone",
-  model_based: "model-based: also from the model's equations of motion, fitted to the frames",
+  model_free: "model-free, from the recorded positions and rigid-body mechanics alone",
+  model_based: "model-based, from the model's equations of motion fitted to the frames as well as the positions",
 };
 
 export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
@@ -308,11 +308,11 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     // Which values are model-free and which model-based: one line per block of the answer.
     const estimator = ESTIMATORS[m.estimator] ?? `the estimator “${m.estimator}”`;
     const basis = [
-      `The values at impact: ${BASIS[m.basis] ?? m.basis} (${estimator}).`,
-      "The frames, the swing plane and the club's length: model-free.",
+      `The values at impact are ${BASIS[m.basis] ?? `“${m.basis}”`} (${estimator}).`,
+      "The frames, the swing plane and the club's length are model-free.",
     ];
-    if (id) basis.push("The swing read off the recording (δ, ξ, the ball's place, lengths, speed): model-free.");
-    if (model) basis.push("The model's values: the paper's model for that swing, with the recording's own arm and club lengths.");
+    if (id) basis.push("The swing read off the recording (δ, ξ, the ball's place, lengths, speed) is model-free.");
+    if (model) basis.push("The model's values are the paper's model for that swing, with the recording's own arm and club lengths.");
     input("rec-basis").replaceChildren(...basis.map((text) => element("li", text)));
 
     input("rec-to-swing").hidden = !(id && id.xi !== undefined && id.y_frac !== undefined);
@@ -334,10 +334,10 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
       `arms ${fixed(id.arm_length_m * 100, 1)} cm, club ${fixed(id.club_length_m * 100, 1)} cm, ` +
       `sternum to the ball's line ${fixed(id.hub_to_line_m * 100, 1)} cm`;
     const rows = [
-      ["Force", "force_n", "N", 0, "force_error"],
-      ["Moment Mα", "moment_of_force_n_m", "N m", 1, "moment_of_force_error"],
-      ["Couple Kα", "k_alpha_n_m", "N m", 1, "couple_error"],
-      ["Club torque Tα", "club_torque_n_m", "N m", 1, null],
+      ["Force", "force_n", "N", 1, "force_error"],
+      ["Moment Mα", "moment_of_force_n_m", "N m", 2, "moment_of_force_error"],
+      ["Couple Kα", "k_alpha_n_m", "N m", 2, "couple_error"],
+      ["Club torque Tα", "club_torque_n_m", "N m", 2, null],
     ];
     input("rec-compare").tBodies[0].replaceChildren(
       ...rows.map(([term, key, unit, decimals, error]) => {
@@ -347,7 +347,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
         const difference = agreement && error ? `${fixed(100 * agreement[error], 2)} %` : "";
         tr.append(
           th,
-          element("td", `${withError(m[key], m.uncertainty[key])} ${unit}`),
+          element("td", `${fixed(m[key], decimals)} ${unit}`),
           element("td", model ? `${fixed(model[key], decimals)} ${unit}` : "—"),
           element("td", difference),
         );
@@ -367,7 +367,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
       `${source.format.toUpperCase()} ${source.format === "json" ? "body" : "file"}: ${source.frames} frames at ` +
         `${fixed(source.frame_rate_hz, 0)} Hz, ${source.dimensions}-D, in ${source.units}.`,
     ];
-    if (plane) parts.push(`The points lie within ${fixed(plane.rms_out_of_plane_m * 1000, 2)} mm (rms) of the swing plane fitted near impact.`);
+    if (plane) parts.push(`The points lie within ${length(plane.rms_out_of_plane_m)} (rms) of the swing plane fitted near impact.`);
     parts.push(
       f.cutoff_hz === undefined || f.cutoff_hz === null
         ? "No smoothing."
@@ -375,7 +375,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     );
     parts.push(
       `The club is ${fixed(club.measured_length_m * 100, 1)} cm from grip to head, ` +
-        `varying by ${fixed(club.length_range_m * 1000, 1)} mm (a rigid club's is near 0).`,
+        `varying by ${length(club.length_range_m)} (a rigid club's by almost nothing).`,
     );
     parts.push(
       gaps.filled.length
@@ -423,6 +423,11 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
   });
 
   return section;
+}
+
+/** A small length: in mm, or in µm below 0.1 mm. */
+function length(m) {
+  return m < 1e-4 ? `${fixed(m * 1e6, 2)} µm` : `${fixed(m * 1000, 1)} mm`;
 }
 
 function option(value, text) {

@@ -473,11 +473,12 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   assert.equal(await page.evaluate(() => document.activeElement.id), "rec-results-title");
   // The model beside the recording, and which is which.
   const row = await page.$$eval("#rec-compare tbody tr", (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
-  assert.equal(row[2][2], `${written(recorded.model.k_alpha_n_m, 1)} N m`);
+  assert.equal(row[2][1], `${written(recorded.impact.k_alpha_n_m, 2)} N m`);
+  assert.equal(row[2][2], `${written(recorded.model.k_alpha_n_m, 2)} N m`);
   assert.equal(row[2][3], `${written(100 * recorded.agreement.couple_error, 2)} %`);
   const basis = await page.$eval("#rec-basis", (el) => el.textContent);
-  assert.match(basis, recorded.impact.basis === "model_free" ? /values at impact: model-free/ : /values at impact: model-based/);
-  assert.match(basis, /model's values: the paper's model/);
+  assert.match(basis, recorded.impact.basis === "model_free" ? /values at impact are model-free/ : /values at impact are model-based/);
+  assert.match(basis, /model's values are the paper's model/);
   // The URL holds the options, not the file.
   const search = new URL(page.url()).searchParams;
   assert.equal(search.get("rec_filter"), "auto");
@@ -603,6 +604,7 @@ check("at 1280 px: no accessibility violation (WCAG 2.1 A and AA, contrast inclu
   mkdirSync(shots, { recursive: true });
   await shown.screenshot({ path: join(shots, "page-1280.png") });
   await shown.screenshot({ path: join(shots, "page-1280-full.png"), fullPage: true });
+  await shown.locator("#recorded").screenshot({ path: join(shots, "recorded-1280.png") });
 });
 
 check("at 375 px: one column, figures that scroll in their frames, still accessible", async () => {
@@ -616,6 +618,7 @@ check("at 375 px: one column, figures that scroll in their frames, still accessi
   await shown.evaluate(() => window.scrollTo(0, 0));
   await shown.screenshot({ path: join(shots, "page-375.png") });
   await shown.screenshot({ path: join(shots, "page-375-full.png"), fullPage: true });
+  await shown.locator("#recorded").screenshot({ path: join(shots, "recorded-375.png") });
 });
 
 check("no console error, and no request to another origin in the browser's own record", async () => {
