@@ -18,8 +18,10 @@ use reqwest::{header, StatusCode};
 /// The page's own files, as the repository holds them.
 const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web");
 
-/// What the page may weigh, all files together, uncompressed: it is for phones too.
-const BUDGET_BYTES: usize = 80 * 1024;
+/// What the page may weigh, all files together, uncompressed: it is for phones too. Raised
+/// from 80 KiB with "A recorded swing" (its section, and the reader of a C3D file's labels
+/// that lets the markers be picked before anything is sent): 93.5 KB, 31 KB compressed.
+const BUDGET_BYTES: usize = 100 * 1024;
 
 /// The paths the page refers to: `src` and `href` attributes of the HTML, module imports
 /// (`from "./x.js"`) of the scripts.
@@ -118,6 +120,8 @@ async fn every_file_the_page_loads_is_served_with_its_content_type() {
         "/page/app.js",
         "/page/swing.js",
         "/page/fit.js",
+        "/page/recorded.js",
+        "/page/c3d.js",
     ] {
         assert!(paths.contains(&expected), "{expected} in {paths:?}");
     }
@@ -229,6 +233,23 @@ async fn the_page_is_compressed_for_clients_that_ask_and_is_light() {
     );
     assert!(total <= BUDGET_BYTES, "{total} bytes");
     assert!(compressed < total / 2, "{compressed} of {total} bytes");
+}
+
+#[test]
+fn the_page_knows_the_services_upload_limit() {
+    // The page says a file is too large before sending it, with the service's own limit.
+    let page = std::fs::read_to_string(Path::new(WEB).join("recorded.js")).unwrap();
+    let line = page
+        .lines()
+        .find(|l| l.starts_with("const UPLOAD_LIMIT_BYTES = "))
+        .expect("recorded.js states the upload limit");
+    let bytes: usize = line
+        .trim_start_matches("const UPLOAD_LIMIT_BYTES = ")
+        .trim_end_matches(';')
+        .split('*')
+        .map(|factor| factor.trim().parse::<usize>().unwrap())
+        .product();
+    assert_eq!(bytes, nearimpact::config::UPLOAD_LIMIT_BYTES, "{line}");
 }
 
 #[tokio::test]
