@@ -342,13 +342,13 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     input("rec-compare").tBodies[0].replaceChildren(
       ...rows.map(([term, key, unit, decimals, error]) => {
         const tr = element("tr");
-        const th = element("th", term);
+        const th = element("th", `${term}, ${unit}`);
         th.scope = "row";
         const difference = agreement && error ? `${fixed(100 * agreement[error], 2)} %` : "";
         tr.append(
           th,
-          element("td", `${fixed(m[key], decimals)} ${unit}`),
-          element("td", model ? `${fixed(model[key], decimals)} ${unit}` : "—"),
+          element("td", fixed(m[key], decimals)),
+          element("td", model ? fixed(model[key], decimals) : "—"),
           element("td", difference),
         );
         return tr;

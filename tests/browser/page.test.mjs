@@ -473,8 +473,9 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   assert.equal(await page.evaluate(() => document.activeElement.id), "rec-results-title");
   // The model beside the recording, and which is which.
   const row = await page.$$eval("#rec-compare tbody tr", (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
-  assert.equal(row[2][1], `${written(recorded.impact.k_alpha_n_m, 2)} N m`);
-  assert.equal(row[2][2], `${written(recorded.model.k_alpha_n_m, 2)} N m`);
+  assert.equal(row[2][0], "Couple Kα, N m");
+  assert.equal(row[2][1], written(recorded.impact.k_alpha_n_m, 2));
+  assert.equal(row[2][2], written(recorded.model.k_alpha_n_m, 2));
   assert.equal(row[2][3], `${written(100 * recorded.agreement.couple_error, 2)} %`);
   const basis = await page.$eval("#rec-basis", (el) => el.textContent);
   assert.match(basis, recorded.impact.basis === "model_free" ? /values at impact are model-free/ : /values at impact are model-based/);
