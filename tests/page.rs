@@ -20,7 +20,7 @@ const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web");
 
 /// What the page may weigh, all files together, uncompressed: it is for phones too. Raised
 /// from 80 KiB with "A recorded swing" (its section, and the reader of a C3D file's labels
-/// that lets the markers be picked before anything is sent): 93.7 KB, 31 KB compressed.
+/// that lets the markers be picked before anything is sent): 94.6 KB, 32 KB compressed.
 const BUDGET_BYTES: usize = 100 * 1024;
 
 /// The paths the page refers to: `src` and `href` attributes of the HTML, module imports

@@ -41,6 +41,18 @@ const CUTOFF = {
 };
 const ESTIMATORS = {
   local_polynomial: "a polynomial in time fitted to the frames around impact",
+  pendulum_fit: "the model's constant-couple double pendulum fitted to the grip and head near impact",
+};
+// The answer's blocks, in words, for a `provenance` that lists them by kind.
+const BLOCKS = {
+  frames: "the frames",
+  plane: "the swing plane",
+  club: "the club's length",
+  identified: "the swing read off the recording",
+  hub_motion: "the sternum's motion",
+  pendulum: "the fitted pendulum",
+  model: "the model's values",
+  agreement: "their agreement with the recording",
 };
 const BASIS = {
   model_free: "model-free, from the recorded positions and rigid-body mechanics alone",
@@ -305,15 +317,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
       }),
     );
 
-    // Which values are model-free and which model-based: one line per block of the answer.
-    const estimator = ESTIMATORS[m.estimator] ?? `the estimator “${m.estimator}”`;
-    const basis = [
-      `The values at impact are ${BASIS[m.basis] ?? `“${m.basis}”`} (${estimator}).`,
-      "The frames, the swing plane and the club's length are model-free.",
-    ];
-    if (id) basis.push("The swing read off the recording (δ, ξ, the ball's place, lengths, speed) is model-free.");
-    if (model) basis.push("The model's values are the paper's model for that swing, with the recording's own arm and club lengths.");
-    input("rec-basis").replaceChildren(...basis.map((text) => element("li", text)));
+    input("rec-basis").replaceChildren(...basisOf(r).map((text) => element("li", text)));
 
     input("rec-to-swing").hidden = !(id && id.xi !== undefined && id.y_frac !== undefined);
     input("rec-take-help").textContent = id
@@ -323,6 +327,21 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     input("rec-identified-block").hidden = !id;
     if (id) showModel(r);
     input("rec-quality").textContent = quality(r, source);
+  }
+
+  /** Which values are model-free and which model-based, from the answer's `provenance` where it has one. */
+  function basisOf({ impact: m, identified: id, model, provenance: p }) {
+    const estimator = ESTIMATORS[m.estimator] ?? `the estimator “${m.estimator}”`;
+    const basis = (b) => BASIS[b] ?? `“${b}”`;
+    const lines = [`The values at impact are ${basis(p?.impact ?? m.basis)} (${estimator}).`];
+    if (p?.fallback) lines.push(`The ${p.fallback.estimator.replace("_", " ")} could not be used: ${p.fallback.reason}.`);
+    const words = (names) => names.filter((n) => n in BLOCKS && n !== "identified").map((n) => BLOCKS[n]).join(", ");
+    if (id) lines.push(`The swing read off the recording (δ, ξ, the ball's place, lengths, speed) is ${basis(p?.identified ?? "model_free")}.`);
+    lines.push(`Model-free: ${p ? words(p.model_free) : "the frames, the swing plane, the club's length"}.`);
+    if (model || p?.model_based?.length) {
+      lines.push(`Model-based: ${p ? words(p.model_based) : "the model's values and their agreement with the recording"}.`);
+    }
+    return lines;
   }
 
   function showModel({ impact: m, identified: id, model, agreement, model_error: modelError }) {

@@ -479,7 +479,7 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   assert.equal(row[2][3], `${written(100 * recorded.agreement.couple_error, 2)} %`);
   const basis = await page.$eval("#rec-basis", (el) => el.textContent);
   assert.match(basis, recorded.impact.basis === "model_free" ? /values at impact are model-free/ : /values at impact are model-based/);
-  assert.match(basis, /model's values are the paper's model/);
+  assert.match(basis, /Model-based: the model's values/);
   // The URL holds the options, not the file.
   const search = new URL(page.url()).searchParams;
   assert.equal(search.get("rec_filter"), "auto");
