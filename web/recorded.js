@@ -16,6 +16,7 @@ const UPLOAD_LIMIT_BYTES = 32 * 1024 * 1024;
 const PARAM = {
   filter: "rec_filter",
   cutoff: "rec_cutoff_hz",
+  estimator: "rec_estimator",
   impact: "rec_impact_t_s",
   units: "rec_units",
   rate: "rec_frame_rate_hz",
@@ -68,6 +69,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
   const file = input("rec-file");
   const filter = input("rec-filter");
   const cutoff = input("rec-cutoff");
+  const estimator = input("rec-estimator");
   const selects = (role) => [input(`rec-${role}`), input(`rec-${role}-2`)];
   // What the chosen file is, read when it is chosen: {kind, labels, units, hasTime} or {error}.
   let inspected = Promise.resolve(null);
@@ -88,6 +90,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
       filter.value = ["none", "cutoff"].includes(params.get(PARAM.filter)) ? params.get(PARAM.filter) : "auto";
       cutoff.value = params.get(PARAM.cutoff) ?? "";
       cutoff.disabled = filter.value !== "cutoff";
+      estimator.value = Object.hasOwn(ESTIMATORS, params.get(PARAM.estimator)) ? params.get(PARAM.estimator) : "auto";
       input("rec-impact").value = params.get(PARAM.impact) ?? "";
       input("rec-units").value = params.get(PARAM.units) ?? "";
       input("rec-rate").value = params.get(PARAM.rate) ?? "";
@@ -103,6 +106,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
       const params = new URLSearchParams({ [PARAM.filter]: filter.value });
       const [cut, impact, rate] = values;
       if (filter.value === "cutoff") params.set(PARAM.cutoff, String(cut));
+      if (estimator.value !== "auto") params.set(PARAM.estimator, estimator.value);
       if (impact !== null) params.set(PARAM.impact, String(impact));
       if (input("rec-units").value) params.set(PARAM.units, input("rec-units").value);
       if (rate !== null) params.set(PARAM.rate, String(rate));
@@ -177,6 +181,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     const [cut, impact, rate] = values;
     const options = { filter: filter.value === "cutoff" ? { cutoff_hz: cut } : filter.value };
     if (impact !== null) options.impact_t_s = impact;
+    if (estimator.value !== "auto") options.impact_estimator = estimator.value;
     if (info.kind === "c3d") {
       const missing = ROLES.find(({ role, required }) => required && chosen(role).length === 0);
       if (missing) {
@@ -263,6 +268,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     if (name === "units") return input("rec-units");
     if (name === "frame_rate_hz") return input("rec-rate");
     if (name === "impact_t_s") return input("rec-impact");
+    if (name === "impact_estimator") return estimator;
     if (name.startsWith("filter")) return filter.value === "cutoff" ? cutoff : filter;
     return null;
   }

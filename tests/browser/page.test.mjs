@@ -469,7 +469,10 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   await page.keyboard.press("Enter");
   await waitForRecorded(page, recorded.impact.k_alpha_n_m);
   const shown = await page.$eval("#rec-value-k-alpha", (el) => el.textContent);
-  assert.equal(shown, `${written(recorded.impact.k_alpha_n_m, 3)} ± ${recorded.impact.uncertainty.k_alpha_n_m.toFixed(3)} N m`);
+  // The error to two significant digits and the value to the same place (0.000034: 6 decimals).
+  const se = recorded.impact.uncertainty.k_alpha_n_m;
+  const places = 1 - Math.floor(Math.log10(se));
+  assert.equal(shown, `${written(recorded.impact.k_alpha_n_m, places)} ± ${se.toFixed(places)} N m`);
   assert.equal(await page.evaluate(() => document.activeElement.id), "rec-results-title");
   // The model beside the recording, and which is which.
   const row = await page.$$eval("#rec-compare tbody tr", (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
@@ -478,14 +481,40 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   assert.equal(row[2][2], written(recorded.model.k_alpha_n_m, 2));
   assert.equal(row[2][3], `${written(100 * recorded.agreement.couple_error, 2)} %`);
   const basis = await page.$eval("#rec-basis", (el) => el.textContent);
-  assert.match(basis, recorded.impact.basis === "model_free" ? /values at impact are model-free/ : /values at impact are model-based/);
-  assert.match(basis, /Model-based: the model's values/);
+  // With the sternum marked, auto fits the model's pendulum (docs/api.md): model-based.
+  assert.equal(recorded.provenance.impact, "model_based");
+  assert.equal(recorded.provenance.estimator, "pendulum_fit");
+  assert.match(basis, /values at impact are model-based/);
+  assert.match(basis, /pendulum fitted/);
+  assert.ok(recorded.provenance.model_based.includes("pendulum"), JSON.stringify(recorded.provenance));
+  assert.match(basis, /Model-based: the fitted pendulum, the model's values/);
   // The URL holds the options, not the file.
   const search = new URL(page.url()).searchParams;
   assert.equal(search.get("rec_filter"), "auto");
   assert.deepEqual(search.getAll("rec_hands"), ["LGRIP", "RGRIP"]);
   assert.deepEqual(search.getAll("rec_hub"), ["STRN"]);
   assert.equal(search.get("fit_force_n"), "456", "the other sections stay in the URL");
+});
+
+check("the values at impact by a polynomial in time, chosen by keyboard: model-free, Kα as the API's", async () => {
+  const { status, body } = await inverse(readFileSync(SWING_C3D), "swing.c3d", { ...SWING_REQUEST, impact_estimator: "local_polynomial" });
+  assert.equal(status, 200, JSON.stringify(body));
+  assert.equal(body.provenance.impact, "model_free");
+  await page.focus("#rec-estimator");
+  await page.keyboard.press("End");
+  assert.equal(await page.$eval("#rec-estimator", (s) => s.value), "local_polynomial");
+  await page.focus("#rec-impact");
+  await page.keyboard.press("Enter");
+  await waitForRecorded(page, body.impact.k_alpha_n_m);
+  assert.match(await page.$eval("#rec-basis", (el) => el.textContent), /values at impact are model-free/);
+  assert.equal(new URL(page.url()).searchParams.get("rec_estimator"), "local_polynomial");
+  // Back to auto, and to the pendulum fit's answer, for the checks that follow.
+  await page.focus("#rec-estimator");
+  await page.keyboard.press("Home");
+  await page.focus("#rec-impact");
+  await page.keyboard.press("Enter");
+  await waitForRecorded(page, recorded.impact.k_alpha_n_m);
+  assert.equal(new URL(page.url()).searchParams.get("rec_estimator"), null);
 });
 
 check("the recorded values at impact go into Fit a measurement, the swing read off it into One swing", async () => {
