@@ -241,6 +241,25 @@ fn cases() -> Vec<Case> {
             sweep_with(mph.clone(), json!([1]), Value::Null),
             Ok,
         ),
+        // The marked swing of a sweep: ξ > 0 and y/y_max in [0, 1], as the swing's own.
+        case(
+            "sweep: mark at the line's ends",
+            Sweep,
+            json!({"swing": mph.clone(), "xi": [1.0], "mark": {"xi": 1e-3, "y_frac": 1.0}}),
+            Ok,
+        ),
+        case(
+            "sweep: mark at ξ = 0",
+            Sweep,
+            json!({"swing": mph.clone(), "xi": [1.0], "mark": {"xi": 0.0, "y_frac": 0.0}}),
+            Invalid,
+        ),
+        case(
+            "sweep: mark beyond the line",
+            Sweep,
+            json!({"swing": mph.clone(), "xi": [1.0], "mark": {"xi": 1.0, "y_frac": 1.5}}),
+            Invalid,
+        ),
         case(
             "README: the error example",
             PostCouples,

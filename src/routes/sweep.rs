@@ -72,11 +72,24 @@ pub struct SweepRequest {
 pub struct SweepMark {
     /// The swing's `ξ`, dimensionless, > 0; it need not be one of the sweep's.
     #[serde(default, deserialize_with = "present")]
-    #[schema(required = true, nullable = false, value_type = f64, example = 1.1)]
+    #[schema(
+        required = true,
+        nullable = false,
+        value_type = f64,
+        example = 1.1,
+        exclusive_minimum = 0
+    )]
     pub xi: Option<f64>,
     /// The swing's `y / y_max`, dimensionless, from 0 to 1.
     #[serde(default, deserialize_with = "present")]
-    #[schema(required = true, nullable = false, value_type = f64, example = 0.3)]
+    #[schema(
+        required = true,
+        nullable = false,
+        value_type = f64,
+        example = 0.3,
+        minimum = 0,
+        maximum = 1
+    )]
     pub y_frac: Option<f64>,
 }
 
