@@ -31,6 +31,7 @@ from nearimpact_client.models import (
     FitRequest,
     FitSearchSpec,
     FractionRange,
+    ImpactAnswer,
     ImpactState,
     InverseRequest,
     InverseResponse,
@@ -88,7 +89,13 @@ def main(base_url):
     )
 
     state = get_couples.sync(client=client, swing=SwingSpec(club_speed_mph=100, xi=1, y_frac=0.5))
-    check(isinstance(state, ImpactState), "GET /couples answers an impact state")
+    check(isinstance(state, ImpactAnswer), "GET /couples answers an impact state")
+    check(not state.warnings, "GET /couples: the paper's swing is within golf's ranges, no warning")
+    fast = get_couples.sync(client=client, swing=SwingSpec(club_speed_mph=1000))
+    check(
+        isinstance(fast, ImpactAnswer) and [w.field for w in fast.warnings] == ["club_speed_mph"],
+        "GET /couples: 1000 mph is answered, with a warning naming club_speed_mph",
+    )
     check(close(state.club_speed_m_s, 100 * MPH, 1e-12), "GET /couples: 100 mph is 44.704 m/s")
     check(close(state.y_max_m, PAPER_Y_MAX_M, 1e-5), f"GET /couples: y_max = {state.y_max_m:.5f} m")
     check(
@@ -104,7 +111,7 @@ def main(base_url):
         client=client,
         body=CouplesRequest(swing=SwingSpec(club_speed_mph=100, delta_in=3, xi=1.1, y_in=6)),
     )
-    check(isinstance(one, ImpactState), "POST /couples with `swing` answers an impact state")
+    check(isinstance(one, ImpactAnswer), "POST /couples with `swing` answers an impact state")
     check(
         close(one.delta_m, 3 * 0.0254, 1e-15) and close(one.y_m, 6 * 0.0254, 1e-15),
         "POST /couples: δ = 3 in and y = 6 in converted to metres",
