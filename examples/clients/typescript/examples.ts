@@ -113,6 +113,15 @@ async function main(baseUrl: string): Promise<void> {
     `GET /couples: Kα = ${state.k_alpha_n_m.toFixed(2)} N m at 100 mph, ξ = 1, y_frac = 0.5`,
   );
   check(close(state.club_torque_n_m, state.moment_of_force_n_m + state.k_alpha_n_m, 1e-9), "GET /couples: Tα = Mα + Kα");
+  check(state.warnings === undefined, "GET /couples: the paper's swing is within golf's ranges, no warning");
+  const fast = ok(
+    await client.GET("/couples", { params: { query: { swing: { club_speed_mph: 1000 } } } }),
+    "GET /couples at 1000 mph",
+  );
+  check(
+    JSON.stringify(fast.warnings?.map((w) => w.field)) === JSON.stringify(["club_speed_mph"]),
+    "GET /couples: 1000 mph is answered, with a warning naming club_speed_mph",
+  );
 
   const one = ok(
     await client.POST("/couples", { body: { swing: { club_speed_mph: 100, delta_in: 3, xi: 1.1, y_in: 6 } } }),
