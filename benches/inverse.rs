@@ -12,19 +12,11 @@ use axum::body::Body;
 use axum::http::Request;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use http_body_util::BodyExt;
-use nearimpact_solver::recorded::testing::SyntheticSwing;
 use nearimpact_solver::recorded::{analyze, InverseOptions};
 use tower::ServiceExt;
 
 fn bench_inverse(c: &mut Criterion) {
-    let rec = SyntheticSwing {
-        before_s: 0.5,
-        after_s: 0.5,
-        noise_m: 2e-4,
-        ..SyntheticSwing::default()
-    }
-    .record()
-    .expect("the paper's swing records");
+    let rec = recording_json::one_second_recording();
     let options = InverseOptions::default();
     c.bench_function(
         "inverse/analyze 1 s at 1000 Hz, 3-D, hub, auto filter",

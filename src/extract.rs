@@ -581,7 +581,7 @@ fn field_path(path: &str, message: &str) -> String {
 
 /// What each object of a request holds, by its Rust type's name (which serde's messages give),
 /// as an error says the value must be: "an object with …".
-const OBJECTS: [(&str, &str); 17] = [
+const OBJECTS: &[(&str, &str)] = &[
     (
         "SwingSpec",
         "an object with the swing's fields (`club_speed_mph` or `club_speed_m_s`, `delta_m` or \

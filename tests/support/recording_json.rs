@@ -41,7 +41,7 @@ fn rounded(v: f64, step: f64) -> f64 {
 /// of impact (1001 frames). Written as a lab's export writes it: coordinates to 0.1 µm (as
 /// `examples/recordings/swing.json`; motion-capture systems export mm to 3 or 4 decimals),
 /// times to 1 ns, rather than the 17 digits of the simulation's doubles.
-pub fn one_second_at_1000_hz() -> Value {
+pub fn one_second_recording() -> SyntheticRecording {
     let mut rec = SyntheticSwing {
         before_s: 0.5,
         after_s: 0.5,
@@ -63,5 +63,10 @@ pub fn one_second_at_1000_hz() -> Value {
             }
         }
     }
-    json!({"motion": motion_json(&rec)})
+    rec
+}
+
+/// [`one_second_recording`] as a `POST /inverse` body.
+pub fn one_second_at_1000_hz() -> Value {
+    json!({"motion": motion_json(&one_second_recording())})
 }
