@@ -6,8 +6,10 @@
 //! * [`upload`] — the body: JSON, or a `multipart/form-data` upload of a C3D or CSV file;
 //! * [`response`] — the answer.
 //!
-//! The analysis is the solver's `recorded::analyze`; reading a file and the analysis run on
-//! the blocking pool behind the admission gate, as every heavy computation does.
+//! The analysis is the solver's `recorded::analyze`; reading a file and the analysis run
+//! behind the admission gate, as every heavy computation does, on rayon's pool: the analysis
+//! estimates the values at impact while it writes the frames, and every hand-over of work
+//! between threads costs tens of microseconds.
 
 mod frames_json;
 pub mod request;
@@ -20,13 +22,13 @@ use axum::extract::{RawQuery, State};
 use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
-use nearimpact_solver::recorded::{analyze, RecordingError};
+use nearimpact_solver::recorded::{analyze, analyze_alongside, RecordingError};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
 use crate::negotiate::{negotiate, Offer};
-use crate::respond::respond_json;
-use crate::routes::run_blocking;
+use crate::respond::respond_json_pieces;
+use crate::routes::run_on_rayon;
 use crate::AppState;
 
 use crate::schema::model::MODEL_FIELDS;
@@ -34,7 +36,7 @@ use request::{
     inverse_options, ImpactEstimatorSpec, InverseRequest, OwnedRecording, MAX_COORDINATE_M,
     MAX_TIME_S,
 };
-use response::{InverseResponse, Source, SourceFormat};
+use response::{frames_json, FrameRecord, InverseResponse, InverseResults, Source, SourceFormat};
 use upload::{mean_rate, read_file, InverseUpload, Upload};
 
 /// A figure drawn from the frames of `POST /inverse`.
@@ -119,7 +121,8 @@ pub(crate) async fn inverse(
         Offer::Figures(Endpoint::Inverse),
     )?;
     let max_frames = state.config.max_frames;
-    run_blocking(move || {
+    // On rayon's pool: the analysis splits itself across it (`analyze_alongside`).
+    run_on_rayon(move || {
         let (recording, spec, options, source) = match upload {
             Upload::Json(request) => {
                 let spec = request.options();
@@ -150,11 +153,21 @@ pub(crate) async fn inverse(
                 ),
             ));
         }
-        let analysis = analyze(&recording.recording(), &options).map_err(|e| locate(&e, form))?;
-        let response = InverseResponse::new(&analysis, source, requested);
+        let recording = recording.recording();
+        // For JSON, the frames are written while the values at impact are estimated.
+        let (analysis, frames) = if choice.is_json() {
+            analyze_alongside(&recording, &options, |f| Some(frames_json(f)))
+        } else {
+            analyze(&recording, &options).map(|a| (a, None))
+        }
+        .map_err(|e| locate(&e, form))?;
+        let results = InverseResults::new(&analysis, source, requested);
         choice.answer_with(
-            || respond_json(response.to_json()),
-            || csv::to_csv(&response.frames),
+            || {
+                let frames = frames.unwrap_or_else(|| frames_json(&analysis.frames));
+                respond_json_pieces(results.to_json(frames))
+            },
+            || csv::to_csv(analysis.frames.iter().map(FrameRecord::from)),
             |figure, format, size| render(figure, FigureData::Recording(&analysis), format, size),
         )
     })

@@ -54,6 +54,36 @@ where
     F: FnOnce() -> T + Send + 'static,
     T: Send + 'static,
 {
+    run_heavy(Runner::Blocking, work).await
+}
+
+/// [`run_blocking`], on rayon's pool instead: for work that splits itself across the cores
+/// with rayon, which then starts on the pool's threads at once instead of being handed over
+/// from a blocking thread and back (tens of microseconds each way on this machine; see
+/// `POST /inverse` in BENCHMARKS.md). The gate admits no more such work than it does
+/// blocking work, so the pool's queue stays as short as the gate's.
+///
+/// # Errors
+/// As [`run_blocking`].
+pub(crate) async fn run_on_rayon<T, F>(work: F) -> Result<T, ApiError>
+where
+    F: FnOnce() -> T + Send + 'static,
+    T: Send + 'static,
+{
+    run_heavy(Runner::Rayon, work).await
+}
+
+/// Where [`run_heavy`] runs its work.
+enum Runner {
+    Blocking,
+    Rayon,
+}
+
+async fn run_heavy<T, F>(runner: Runner, work: F) -> Result<T, ApiError>
+where
+    F: FnOnce() -> T + Send + 'static,
+    T: Send + 'static,
+{
     let permit = crate::overload::admit().await?;
     // The place goes with the computation: a request cut off by its timeout leaves its
     // computation running, and the place stays taken until it ends. Once it has ended, the
@@ -61,10 +91,26 @@ where
     // The request's span goes with it too, so that lines logged there carry the request's id.
     let span = tracing::Span::current();
     let work = move || (span.in_scope(work), permit);
-    let (value, permit) = tokio::task::spawn_blocking(work).await.map_err(|err| {
-        tracing::error!(error = %err, "a blocking computation failed");
+    let failed = |err: &dyn std::fmt::Display| {
+        tracing::error!(error = %err, "a heavy computation failed");
         ApiError::Internal
-    })?;
+    };
+    let (value, permit) = match runner {
+        Runner::Blocking => tokio::task::spawn_blocking(work)
+            .await
+            .map_err(|err| failed(&err))?,
+        Runner::Rayon => {
+            let (done, answer) = tokio::sync::oneshot::channel();
+            rayon::spawn(move || {
+                // A request that timed out has dropped `answer`; its result goes with it.
+                let _ = done.send(std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)));
+            });
+            answer
+                .await
+                .map_err(|err| failed(&err))?
+                .map_err(|_| failed(&"the computation panicked"))?
+        }
+    };
     if let Some(permit) = permit {
         crate::overload::hold_until_sent(permit);
     }

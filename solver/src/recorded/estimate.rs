@@ -88,8 +88,9 @@ pub struct ClubEstimate {
     pub residual_rms_m: f64,
 }
 
-/// An estimator of the club's kinematics at the impact frame.
-pub trait ImpactEstimator {
+/// An estimator of the club's kinematics at the impact frame. `Sync`: the analysis may run it
+/// on another thread ([`super::analyze_alongside`]).
+pub trait ImpactEstimator: Sync {
     /// A short name for the report, e.g. `local_polynomial`.
     fn name(&self) -> &'static str;
     /// Whether it uses the model's equations of motion.

@@ -314,7 +314,35 @@ pub struct Analysis {
 /// not move at impact, or a result that is not finite); with
 /// [`EstimatorChoice::PendulumFit`], those of [`PendulumEstimator::fit`].
 pub fn analyze(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Analysis, RecordingError> {
-    run(rec, opts, None)
+    run(rec, opts, None, |_: &[Frame]| ()).map(|(a, ())| a)
+}
+
+/// [`analyze`], running `alongside` on the frames as soon as they are known, while the values
+/// at impact are still being estimated (the estimate — with a hub, the pendulum fit — is
+/// most of an analysis's time). Work on the frames that does not need the values at impact,
+/// writing them out say, then costs the caller no time where a core is free.
+///
+/// `alongside` is not run where the analysis fails before the frames are known, and its
+/// answer is dropped where the analysis fails after.
+///
+/// # Errors
+/// Those of [`analyze`].
+pub fn analyze_alongside<R: Send>(
+    rec: &Recording<'_>,
+    opts: &InverseOptions,
+    alongside: impl FnOnce(&[Frame]) -> R + Send,
+) -> Result<(Analysis, R), RecordingError> {
+    run(rec, opts, None, alongside)
+}
+
+/// Step 8's and step 9's part of an [`Analysis`].
+struct AtImpactValues {
+    impact: ImpactValues,
+    estimate: ClubEstimate,
+    identification: Option<Identification>,
+    pendulum: Option<PendulumFit>,
+    hub_motion: Option<HubMotion>,
+    provenance: Provenance,
 }
 
 /// The estimate at impact and what to say about it.
@@ -571,14 +599,16 @@ pub fn analyze_with(
     opts: &InverseOptions,
     estimator: &dyn ImpactEstimator,
 ) -> Result<Analysis, RecordingError> {
-    run(rec, opts, Some(estimator))
+    run(rec, opts, Some(estimator), |_: &[Frame]| ()).map(|(a, ())| a)
 }
 
-fn run(
+/// The analysis, with `caller`'s estimator if given, and `alongside`'s answer on its frames.
+fn run<R: Send>(
     rec: &Recording<'_>,
     opts: &InverseOptions,
     caller: Option<&dyn ImpactEstimator>,
-) -> Result<Analysis, RecordingError> {
+    alongside: impl FnOnce(&[Frame]) -> R + Send,
+) -> Result<(Analysis, R), RecordingError> {
     let c = validate::check(rec, opts)?;
     let (paths, gap_report) = fill_gaps(&c, opts)?;
     let first = gap_report.dropped_at_start;
@@ -656,12 +686,7 @@ fn run(
             },
         )
     };
-    let hands_f = filter_path(&paths.hands[..=end], filter.as_ref());
     let head_f = filter_path(&paths.head[..=end], filter.as_ref());
-    let hub_f = match &paths.hub {
-        Some(HubPath::PerFrame(h)) => Some(filter_path(&h[..=end], filter.as_ref())),
-        _ => None,
-    };
 
     // The impact frame.
     let (impact_index, detected_by) = match (given, contact) {
@@ -752,118 +777,151 @@ fn run(
         head: head2,
         hub: hub2,
     } = in_plane(&axes);
-    let project =
-        |path: &[[f64; 3]]| -> Vec<[f64; 2]> { path.iter().map(|p| axes.project(p)).collect() };
     let gravity = c
         .gravity_m_s2
         .map(|g| axes.project_vector(&g))
         .unwrap_or([0.0, 0.0]);
 
-    // Step 8: at impact.
-    let input = EstimatorInput {
-        t_s: &t[..=end],
-        dt_s: dt,
-        grip_m: &grip2,
-        head_m: &head2,
-        hub_m: hub2.as_deref(),
-        impact_index,
-        model: &opts.model,
-    };
-    let hub_motion = input
-        .hub_m
-        .and_then(|_| pendulum::hub_motion(&input, opts.pendulum.window_s));
-    let AtImpact {
-        estimate,
-        estimator,
-        basis,
-        pendulum,
-        fallback,
-    } = estimate_at_impact(&input, opts, caller)?;
-    let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
-    let k = &estimate.kinematics;
-    let impact = ImpactValues {
-        frame: first + impact_index,
-        t_s: t[impact_index],
-        detected_by,
-        club_speed_m_s: loads.head_speed_m_s,
-        radius_of_curvature_m: loads.radius_of_curvature_m,
-        force_x_n: loads.force_n[0],
-        force_y_n: loads.force_n[1],
-        force_n: loads.force_magnitude_n,
-        moment_of_force_n_m: loads.moment_of_force_n_m,
-        k_alpha_n_m: loads.k_alpha_n_m,
-        club_torque_n_m: loads.club_torque_n_m,
-        phi_rad: k.phi_rad,
-        phi_dot_rad_s: k.phi_dot_rad_s,
-        phi_ddot_rad_s2: k.phi_ddot_rad_s2,
-        hands_x_m: k.grip_m[0],
-        hands_y_m: k.grip_m[1],
-        head_x_m: loads.head_m[0],
-        head_y_m: loads.head_m[1],
-        uncertainty,
-        estimator,
-        basis,
-    };
-
-    // Step 7: per frame.
-    let grip2_f = project(&hands_f);
-    let head2_f = project(&head_f);
-    let kinematics = club::frame_kinematics(&grip2_f, &head2_f, dt, impact_index);
-    let arm = hub2.as_ref().map(|fixed_or_raw| {
-        let hub_path: Vec<[f64; 2]> = match &hub_f {
-            Some(h) => project(h),
-            None => fixed_or_raw.clone(),
+    // Steps 7 and 8 at once: the frames, with the caller's work on them, and the values at
+    // impact.
+    let per_frame = || {
+        let project =
+            |path: &[[f64; 3]]| -> Vec<[f64; 2]> { path.iter().map(|p| axes.project(p)).collect() };
+        let hands_f = filter_path(&paths.hands[..=end], filter.as_ref());
+        let hub_f = match &paths.hub {
+            Some(HubPath::PerFrame(h)) => Some(filter_path(&h[..=end], filter.as_ref())),
+            _ => None,
         };
-        let rel: Vec<[f64; 2]> = grip2_f
+        let grip2_f = project(&hands_f);
+        let head2_f = project(&head_f);
+        let kinematics = club::frame_kinematics(&grip2_f, &head2_f, dt, impact_index);
+        let arm = hub2.as_ref().map(|fixed_or_raw| {
+            let hub_path: Vec<[f64; 2]> = match &hub_f {
+                Some(h) => project(h),
+                None => fixed_or_raw.clone(),
+            };
+            let rel: Vec<[f64; 2]> = grip2_f
+                .iter()
+                .zip(&hub_path)
+                .map(|(g, o)| [g[0] - o[0], g[1] - o[1]])
+                .collect();
+            let theta = club::unwrapped_angles(&rel, impact_index);
+            let (d1, d2) = club::differentiate(&theta, dt);
+            (theta, d1, d2)
+        });
+        let frames: Vec<Frame> = kinematics
             .iter()
-            .zip(&hub_path)
-            .map(|(g, o)| [g[0] - o[0], g[1] - o[1]])
+            .enumerate()
+            .map(|(i, kin)| {
+                let l = club_loads(kin, &opts.model, gravity);
+                let theta = arm.as_ref().map(|(a, _, _)| a[i]);
+                Frame {
+                    frame: first + i,
+                    t_s: t[i],
+                    filled: paths.filled[i],
+                    hands_x_m: kin.grip_m[0],
+                    hands_y_m: kin.grip_m[1],
+                    head_x_m: l.head_m[0],
+                    head_y_m: l.head_m[1],
+                    cm_x_m: l.cm_m[0],
+                    cm_y_m: l.cm_m[1],
+                    head_speed_m_s: l.head_speed_m_s,
+                    radius_of_curvature_m: l.radius_of_curvature_m,
+                    phi_rad: kin.phi_rad,
+                    phi_dot_rad_s: kin.phi_dot_rad_s,
+                    phi_ddot_rad_s2: kin.phi_ddot_rad_s2,
+                    force_x_n: l.force_n[0],
+                    force_y_n: l.force_n[1],
+                    force_n: l.force_magnitude_n,
+                    moment_of_force_n_m: l.moment_of_force_n_m,
+                    k_alpha_n_m: l.k_alpha_n_m,
+                    club_torque_n_m: l.club_torque_n_m,
+                    theta_rad: theta,
+                    theta_dot_rad_s: arm.as_ref().map(|(_, d, _)| d[i]),
+                    theta_ddot_rad_s2: arm.as_ref().map(|(_, _, d)| d[i]),
+                    alpha_rad: theta.map(|th| th - kin.phi_rad),
+                }
+            })
             .collect();
-        let theta = club::unwrapped_angles(&rel, impact_index);
-        let (d1, d2) = club::differentiate(&theta, dt);
-        (theta, d1, d2)
-    });
-    let frames: Vec<Frame> = kinematics
-        .iter()
-        .enumerate()
-        .map(|(i, kin)| {
-            let l = club_loads(kin, &opts.model, gravity);
-            let theta = arm.as_ref().map(|(a, _, _)| a[i]);
-            Frame {
-                frame: first + i,
-                t_s: t[i],
-                filled: paths.filled[i],
-                hands_x_m: kin.grip_m[0],
-                hands_y_m: kin.grip_m[1],
-                head_x_m: l.head_m[0],
-                head_y_m: l.head_m[1],
-                cm_x_m: l.cm_m[0],
-                cm_y_m: l.cm_m[1],
-                head_speed_m_s: l.head_speed_m_s,
-                radius_of_curvature_m: l.radius_of_curvature_m,
-                phi_rad: kin.phi_rad,
-                phi_dot_rad_s: kin.phi_dot_rad_s,
-                phi_ddot_rad_s2: kin.phi_ddot_rad_s2,
-                force_x_n: l.force_n[0],
-                force_y_n: l.force_n[1],
-                force_n: l.force_magnitude_n,
-                moment_of_force_n_m: l.moment_of_force_n_m,
-                k_alpha_n_m: l.k_alpha_n_m,
-                club_torque_n_m: l.club_torque_n_m,
-                theta_rad: theta,
-                theta_dot_rad_s: arm.as_ref().map(|(_, d, _)| d[i]),
-                theta_ddot_rad_s2: arm.as_ref().map(|(_, _, d)| d[i]),
-                alpha_rad: theta.map(|th| th - kin.phi_rad),
-            }
+
+        let along = alongside(&frames);
+        (frames, along)
+    };
+    let at_impact = || -> Result<AtImpactValues, RecordingError> {
+        let input = EstimatorInput {
+            t_s: &t[..=end],
+            dt_s: dt,
+            grip_m: &grip2,
+            head_m: &head2,
+            hub_m: hub2.as_deref(),
+            impact_index,
+            model: &opts.model,
+        };
+        let hub_motion = input
+            .hub_m
+            .and_then(|_| pendulum::hub_motion(&input, opts.pendulum.window_s));
+        let AtImpact {
+            estimate,
+            estimator,
+            basis,
+            pendulum,
+            fallback,
+        } = estimate_at_impact(&input, opts, caller)?;
+        let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
+        let k = &estimate.kinematics;
+        let impact = ImpactValues {
+            frame: first + impact_index,
+            t_s: t[impact_index],
+            detected_by,
+            club_speed_m_s: loads.head_speed_m_s,
+            radius_of_curvature_m: loads.radius_of_curvature_m,
+            force_x_n: loads.force_n[0],
+            force_y_n: loads.force_n[1],
+            force_n: loads.force_magnitude_n,
+            moment_of_force_n_m: loads.moment_of_force_n_m,
+            k_alpha_n_m: loads.k_alpha_n_m,
+            club_torque_n_m: loads.club_torque_n_m,
+            phi_rad: k.phi_rad,
+            phi_dot_rad_s: k.phi_dot_rad_s,
+            phi_ddot_rad_s2: k.phi_ddot_rad_s2,
+            hands_x_m: k.grip_m[0],
+            hands_y_m: k.grip_m[1],
+            head_x_m: loads.head_m[0],
+            head_y_m: loads.head_m[1],
+            uncertainty,
+            estimator,
+            basis,
+        };
+
+        // Step 9: with a hub.
+        let identification = paths
+            .hub
+            .as_ref()
+            .map(|_| identify::identify(&estimate, &loads, &opts.model));
+
+        Ok(AtImpactValues {
+            impact,
+            estimate,
+            identification,
+            pendulum,
+            hub_motion,
+            provenance: Provenance {
+                estimator,
+                impact: basis,
+                identified: basis,
+                fallback,
+            },
         })
-        .collect();
-
-    // Step 9: with a hub.
-    let identification = paths
-        .hub
-        .as_ref()
-        .map(|_| identify::identify(&estimate, &loads, &opts.model));
-
+    };
+    let (at_impact, (frames, along)) = rayon::join(at_impact, per_frame);
+    let AtImpactValues {
+        impact,
+        estimate,
+        identification,
+        pendulum,
+        hub_motion,
+        provenance,
+    } = at_impact?;
     let analysis = Analysis {
         frames,
         impact,
@@ -877,12 +935,7 @@ fn run(
         identification,
         pendulum,
         hub_motion,
-        provenance: Provenance {
-            estimator,
-            impact: basis,
-            identified: basis,
-            fallback,
-        },
+        provenance,
     };
     if !is_finite(&analysis) {
         return Err(RecordingError::Degenerate {
@@ -890,7 +943,7 @@ fn run(
             reason: "the recording's numbers lead to a result that is not finite".into(),
         });
     }
-    Ok(analysis)
+    Ok((analysis, along))
 }
 
 /// Whether every number of the frames and the values at impact is finite.

@@ -13,7 +13,8 @@
 
 use std::io::Write;
 
-use super::response::FrameRecord;
+use nearimpact_solver::recorded::Frame;
+use rayon::prelude::*;
 
 /// Appends `v` as serde_json writes an `f64`: the shortest round-trip form, `null` if not
 /// finite.
@@ -34,9 +35,46 @@ fn field(out: &mut Vec<u8>, key: &[u8], v: f64) {
 /// Bytes a frame's record takes, about: for the output's capacity.
 pub(crate) const BYTES_PER_FRAME: usize = 760;
 
-/// Appends the JSON array of `frames` to `out`.
-pub(crate) fn write_frames(out: &mut Vec<u8>, frames: &[FrameRecord]) {
-    out.push(b'[');
+/// Frames in a piece of the array written on one thread: about 100 kB.
+const FRAMES_PER_PIECE: usize = 128;
+
+/// The JSON array of `frames`, in pieces to be sent one after the other: `opening` and the
+/// first [`FRAMES_PER_PIECE`] records, then the next ones, each written on rayon's pool
+/// (writing is most of the answer's time), the last closing the array. The pieces are sent as
+/// they are, not joined: copying 700 kB written on another core was 10 % of the request's
+/// time (perf, `bench/inverse.sh`).
+pub(crate) fn frame_pieces(opening: &[u8], frames: &[Frame]) -> Vec<Vec<u8>> {
+    let first = &frames[..frames.len().min(FRAMES_PER_PIECE)];
+    let (head, mut pieces) = rayon::join(
+        || {
+            let mut head = Vec::with_capacity(opening.len() + 2 + first.len() * BYTES_PER_FRAME);
+            head.extend_from_slice(opening);
+            head.push(b'[');
+            write_records(&mut head, first);
+            head
+        },
+        || {
+            frames[first.len()..]
+                .par_chunks(FRAMES_PER_PIECE)
+                .map(|piece| {
+                    // Room for the closing bracket, and for what follows the array.
+                    let mut bytes = Vec::with_capacity(4096 + piece.len() * BYTES_PER_FRAME);
+                    bytes.push(b',');
+                    write_records(&mut bytes, piece);
+                    bytes
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    pieces.insert(0, head);
+    if let Some(last) = pieces.last_mut() {
+        last.push(b']');
+    }
+    pieces
+}
+
+/// Appends the records of `frames`, separated by commas.
+fn write_records(out: &mut Vec<u8>, frames: &[Frame]) {
     for (i, f) in frames.iter().enumerate() {
         if i > 0 {
             out.push(b',');
@@ -81,23 +119,21 @@ pub(crate) fn write_frames(out: &mut Vec<u8>, frames: &[FrameRecord]) {
         }
         out.push(b'}');
     }
-    out.push(b']');
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::routes::inverse::response::FrameRecord;
     use proptest::prelude::*;
 
-    fn written(frames: &[FrameRecord]) -> String {
-        let mut out = Vec::new();
-        write_frames(&mut out, frames);
-        String::from_utf8(out).expect("ASCII")
+    fn written(frames: &[Frame]) -> String {
+        String::from_utf8(frame_pieces(b"", frames).concat()).expect("ASCII")
     }
 
-    fn record(values: &[f64; 20], hub: bool, filled: bool, frame: usize) -> FrameRecord {
+    fn record(values: &[f64; 20], hub: bool, filled: bool, frame: usize) -> Frame {
         let v = |i: usize| values[i];
-        FrameRecord {
+        Frame {
             t_s: v(0),
             frame,
             filled,
@@ -130,6 +166,23 @@ mod tests {
         assert_eq!(written(&[]), "[]");
     }
 
+    #[test]
+    fn frames_written_in_pieces_are_serdes_bytes() {
+        let values: [f64; 20] = std::array::from_fn(|i| (i as f64 + 0.1).sqrt() - 2.0);
+        for count in [
+            1,
+            FRAMES_PER_PIECE,
+            FRAMES_PER_PIECE + 1,
+            3 * FRAMES_PER_PIECE + 7,
+        ] {
+            let frames: Vec<Frame> = (0..count)
+                .map(|i| record(&values.map(|v| v * i as f64), i % 2 == 0, i % 3 == 0, i))
+                .collect();
+            let records: Vec<FrameRecord> = frames.iter().map(FrameRecord::from).collect();
+            assert_eq!(written(&frames), serde_json::to_string(&records).unwrap());
+        }
+    }
+
     proptest! {
         #[test]
         fn the_frames_are_serdes_bytes(
@@ -138,9 +191,10 @@ mod tests {
             filled in any::<bool>(),
             frame in any::<usize>(),
         ) {
-            let frames: Vec<FrameRecord> =
+            let frames: Vec<Frame> =
                 values.iter().map(|v| record(v, hub, filled, frame)).collect();
-            prop_assert_eq!(written(&frames), serde_json::to_string(&frames).unwrap());
+            let records: Vec<FrameRecord> = frames.iter().map(FrameRecord::from).collect();
+            prop_assert_eq!(written(&frames), serde_json::to_string(&records).unwrap());
         }
     }
 }

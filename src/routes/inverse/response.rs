@@ -5,7 +5,7 @@ use nearimpact_solver::PendulumFit;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::frames_json::{write_frames, BYTES_PER_FRAME};
+use super::frames_json::frame_pieces;
 use super::request::ImpactEstimatorSpec;
 use crate::error::FieldError;
 use crate::schema::ImpactState;
@@ -902,14 +902,16 @@ fn provenance(
     }
 }
 
-impl InverseResponse {
-    /// The response for an analysis of a recording read from `source` with the estimator
-    /// `requested`.
-    pub(crate) fn new(
-        a: &Analysis,
-        source: Source,
-        requested: ImpactEstimatorSpec,
-    ) -> InverseResponse {
+/// The answer's opening, `{"frames":[…]`, in the pieces [`frame_pieces`] writes, to which
+/// [`InverseResults::to_json`] appends the rest.
+pub(crate) fn frames_json(frames: &[recorded::Frame]) -> Vec<Vec<u8>> {
+    frame_pieces(b"{\"frames\":", frames)
+}
+
+impl InverseResults {
+    /// Everything but the frames of the response for an analysis of a recording read from
+    /// `source` with the estimator `requested`.
+    pub(crate) fn new(a: &Analysis, source: Source, requested: ImpactEstimatorSpec) -> Self {
         let (identified, model, agreement, model_error) = match &a.identification {
             None => (None, None, None, None),
             Some(id) => {
@@ -948,7 +950,7 @@ impl InverseResponse {
                 ("agreement", agreement.is_some()),
             ],
         );
-        let results = InverseResults {
+        InverseResults {
             impact: ImpactValues::from(&a.impact),
             provenance,
             pendulum,
@@ -997,27 +999,27 @@ impl InverseResponse {
             agreement,
             model_error,
             source,
-        };
-        InverseResponse {
-            frames: a.frames.iter().map(FrameRecord::from).collect(),
-            results,
         }
     }
 
-    /// The response's JSON, the bytes `serde_json::to_vec(self)` gives, with the frames
-    /// written by [`write_frames`] (see there for why).
+    /// The whole response's JSON, in pieces: `opening` as [`frames_json`] wrote it, these
+    /// results appended to its last. Joined, the bytes `serde_json::to_vec` gives for the
+    /// [`InverseResponse`] (see `frames_json.rs` for why the frames are written by hand).
     ///
     /// # Errors
     /// Those of serde_json (none for these types of numbers, strings and booleans).
-    pub(crate) fn to_json(&self) -> Result<Vec<u8>, serde_json::Error> {
-        let rest = serde_json::to_vec(&self.results)?;
-        let mut out = Vec::with_capacity(rest.len() + 16 + self.frames.len() * BYTES_PER_FRAME);
-        out.extend_from_slice(b"{\"frames\":");
-        write_frames(&mut out, &self.frames);
+    pub(crate) fn to_json(
+        &self,
+        mut opening: Vec<Vec<u8>>,
+    ) -> Result<Vec<Vec<u8>>, serde_json::Error> {
+        let rest = serde_json::to_vec(self)?;
         // `rest` is an object with at least `impact`: `{"impact":…}`.
-        out.push(b',');
-        out.extend_from_slice(rest.get(1..).unwrap_or_default());
-        Ok(out)
+        let tail = [b",", rest.get(1..).unwrap_or_default()].concat();
+        match opening.last_mut() {
+            Some(last) => last.extend_from_slice(&tail),
+            None => opening.push(tail),
+        }
+        Ok(opening)
     }
 }
 
@@ -1046,9 +1048,17 @@ mod tests {
                 units: "m".into(),
                 events: Vec::new(),
             };
-            let response = InverseResponse::new(&analysis, source, ImpactEstimatorSpec::Auto);
+            let response = InverseResponse {
+                frames: analysis.frames.iter().map(FrameRecord::from).collect(),
+                results: InverseResults::new(&analysis, source, ImpactEstimatorSpec::Auto),
+            };
+            let written = response
+                .results
+                .to_json(frames_json(&analysis.frames))
+                .unwrap()
+                .concat();
             assert_eq!(
-                String::from_utf8(response.to_json().unwrap()).unwrap(),
+                String::from_utf8(written).unwrap(),
                 serde_json::to_string(&response).unwrap()
             );
         }
