@@ -7,9 +7,9 @@
 
 use nearimpact_solver::recorded::testing::{Capture, Embedding, SyntheticHub, SyntheticSwing};
 use nearimpact_solver::recorded::{
-    analyze, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics, CutoffSource, DetectedBy,
-    EstimatorChoice, EstimatorInput, FilterChoice, HubTrack, ImpactEstimator, InverseOptions,
-    PendulumEstimator, Point, Recording, RecordingError, Timebase,
+    analyze, analyze_alongside, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics,
+    CutoffSource, DetectedBy, EstimatorChoice, EstimatorInput, FilterChoice, HubTrack,
+    ImpactEstimator, InverseOptions, PendulumEstimator, Point, Recording, RecordingError, Timebase,
 };
 use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
 use proptest::prelude::*;
@@ -77,6 +77,26 @@ fn default_estimator(hub: SyntheticHub) -> (&'static str, Basis) {
         SyntheticHub::None => ("local_polynomial", Basis::ModelFree),
         _ => ("pendulum_fit", Basis::ModelBased),
     }
+}
+
+#[test]
+fn work_alongside_sees_the_analysis_frames_and_changes_nothing() {
+    for hub in [SyntheticHub::PerFrame, SyntheticHub::None] {
+        let rec = with_hub(lab(1000.0, 0.01, 2e-4, 3), hub).record().unwrap();
+        let opts = InverseOptions::default();
+        let plain = analyze(&rec.recording(), &opts).unwrap();
+        let (beside, seen) = analyze_alongside(&rec.recording(), &opts, <[_]>::to_vec).unwrap();
+        assert_eq!(beside, plain);
+        assert_eq!(seen, plain.frames);
+    }
+    // Where the analysis fails, so does the whole, whatever the work beside it gave.
+    let rec = lab(1000.0, 0.01, 0.0, 0).record().unwrap();
+    let opts = InverseOptions {
+        impact_t_s: Some(10.0),
+        ..InverseOptions::default()
+    };
+    let err = analyze_alongside(&rec.recording(), &opts, |f| f.len()).unwrap_err();
+    assert_eq!(err, analyze(&rec.recording(), &opts).unwrap_err());
 }
 
 #[test]

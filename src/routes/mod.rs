@@ -116,3 +116,26 @@ where
     }
     Ok(value)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn both_runners_answer_with_the_works_value() {
+        for runner in [Runner::Blocking, Runner::Rayon] {
+            let sum = run_heavy(runner, || (1..=100u64).sum::<u64>()).await;
+            assert_eq!(sum.ok(), Some(5050));
+        }
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn work_that_panics_is_an_internal_error_on_both_runners() {
+        for runner in [Runner::Blocking, Runner::Rayon] {
+            let answer = run_heavy(runner, || -> u64 { panic!("deliberate panic in a test") });
+            assert!(matches!(answer.await, Err(ApiError::Internal)));
+        }
+        // The pool survives a panic: its threads take the next work.
+        assert_eq!(run_on_rayon(|| 7).await.ok(), Some(7));
+    }
+}
