@@ -5,9 +5,12 @@
 #
 #   bench/inverse.sh                  # 3 rounds of 10 s
 #   ROUNDS=5 DURATION=20 bench/inverse.sh
+#   BASELINE=/path/to/older/nearimpact bench/inverse.sh   # rounds alternate with that binary
 #
-# The machine is shared: each round prints its own percentiles, and the load average beside
-# them. The in-process time (no socket) is `cargo bench --bench inverse`.
+# The machine is shared and its speed drifts from minute to minute: each round prints its own
+# percentiles, and the load average beside them; with BASELINE, another build of the service
+# answers the same body in alternate rounds, so that the two are compared in the same minutes.
+# The in-process time (no socket) is `cargo bench --bench inverse`.
 #
 # Needs wrk (Debian: `apt-get install -y wrk`).
 set -euo pipefail
@@ -23,16 +26,23 @@ cargo run --release --quiet --example inverse_body -- "$out/inverse.json"
 port=$(free_port)
 "$bin" --bind "127.0.0.1:$port" 2>/dev/null &
 pid=$!
+baseline_pid=
+if [ -n "${BASELINE:-}" ]; then
+    baseline_port=$(free_port)
+    "$BASELINE" --bind "127.0.0.1:$baseline_port" 2>/dev/null &
+    baseline_pid=$!
+fi
 cleanup() {
     # Twice: the first SIGTERM begins the drain, the second ends its delay.
-    kill "$pid" 2>/dev/null || true
+    kill $pid $baseline_pid 2>/dev/null || true
     sleep 0.2
-    kill "$pid" 2>/dev/null || true
-    wait "$pid" 2>/dev/null || true
+    kill $pid $baseline_pid 2>/dev/null || true
+    wait 2>/dev/null || true
     rm -rf "$out"
 }
 trap cleanup EXIT
 wait_ready "$port"
+[ -z "$baseline_pid" ] || wait_ready "$baseline_port"
 base="http://127.0.0.1:$port"
 answer=$(curl -s -H 'content-type: application/json' --data-binary @"$out/inverse.json" \
     -o "$out/answer.json" -w '%{http_code} %{size_download}' "$base/inverse")
@@ -49,4 +59,8 @@ for round in $(seq "$rounds"); do
     after=$(cpu_ticks)
     requests=$(sed -n 's/^POST \/inverse: \([0-9]*\) requests.*/\1/p' "$out/round")
     python3 -c "print('POST /inverse: server CPU %.2f ms per request' % (1000 * ($after - $before) / $ticks_per_s / $requests))"
+    if [ -n "$baseline_pid" ]; then
+        LABEL="baseline" BODY="$out/inverse.json" wrk -t1 -c1 -d"${duration}s" \
+            -s bench/latency.lua "http://127.0.0.1:$baseline_port/inverse" | tail -1
+    fi
 done
