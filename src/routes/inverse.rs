@@ -6,10 +6,10 @@
 //! * [`upload`] — the body: JSON, or a `multipart/form-data` upload of a C3D or CSV file;
 //! * [`response`] — the answer.
 //!
-//! The analysis is the solver's `recorded::analyze`; reading a file and the analysis run
-//! behind the admission gate, as every heavy computation does, on rayon's pool: the analysis
-//! estimates the values at impact while it writes the frames, and every hand-over of work
-//! between threads costs tens of microseconds.
+//! The analysis is the solver's `recorded::analyze_alongside`. Reading a file and the
+//! analysis run behind the admission gate, as every heavy computation does, on rayon's pool:
+//! the analysis estimates the values at impact while the frames' JSON is written, and every
+//! hand-over of work between threads costs tens of microseconds.
 
 mod frames_json;
 pub mod request;
@@ -22,7 +22,7 @@ use axum::extract::{RawQuery, State};
 use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
-use nearimpact_solver::recorded::{analyze, analyze_alongside, RecordingError};
+use nearimpact_solver::recorded::{analyze_alongside, RecordingError};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
@@ -155,12 +155,10 @@ pub(crate) async fn inverse(
         }
         let recording = recording.recording();
         // For JSON, the frames are written while the values at impact are estimated.
-        let (analysis, frames) = if choice.is_json() {
-            analyze_alongside(&recording, &options, |f| Some(frames_json(f)))
-        } else {
-            analyze(&recording, &options).map(|a| (a, None))
-        }
-        .map_err(|e| locate(&e, form))?;
+        let json = choice.is_json();
+        let (analysis, frames) =
+            analyze_alongside(&recording, &options, |f| json.then(|| frames_json(f)))
+                .map_err(|e| locate(&e, form))?;
         let results = InverseResults::new(&analysis, source, requested);
         choice.answer_with(
             || {

@@ -41,8 +41,8 @@ const FRAMES_PER_PIECE: usize = 128;
 /// The JSON array of `frames`, in pieces to be sent one after the other: `opening` and the
 /// first [`FRAMES_PER_PIECE`] records, then the next ones, each written on rayon's pool
 /// (writing is most of the answer's time), the last closing the array. The pieces are sent as
-/// they are, not joined: copying 700 kB written on another core was 10 % of the request's
-/// time (perf, `bench/inverse.sh`).
+/// they are, not joined: `memmove` was 6 % of all samples (`perf record -a` during
+/// `bench/inverse.sh`), about a third of it joining the 650 kB written on the other core.
 pub(crate) fn frame_pieces(opening: &[u8], frames: &[Frame]) -> Vec<Vec<u8>> {
     let first = &frames[..frames.len().min(FRAMES_PER_PIECE)];
     let (head, mut pieces) = rayon::join(
@@ -57,8 +57,8 @@ pub(crate) fn frame_pieces(opening: &[u8], frames: &[Frame]) -> Vec<Vec<u8>> {
             frames[first.len()..]
                 .par_chunks(FRAMES_PER_PIECE)
                 .map(|piece| {
-                    // Room for the closing bracket, and for what follows the array.
-                    let mut bytes = Vec::with_capacity(4096 + piece.len() * BYTES_PER_FRAME);
+                    // Room for the comma and the closing bracket.
+                    let mut bytes = Vec::with_capacity(2 + piece.len() * BYTES_PER_FRAME);
                     bytes.push(b',');
                     write_records(&mut bytes, piece);
                     bytes

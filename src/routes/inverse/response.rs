@@ -1002,8 +1002,8 @@ impl InverseResults {
         }
     }
 
-    /// The whole response's JSON, in pieces: `opening` as [`frames_json`] wrote it, these
-    /// results appended to its last. Joined, the bytes `serde_json::to_vec` gives for the
+    /// The whole response's JSON, in pieces: `opening` as [`frames_json`] wrote it, and a
+    /// last piece with these results. Joined, the bytes `serde_json::to_vec` gives for the
     /// [`InverseResponse`] (see `frames_json.rs` for why the frames are written by hand).
     ///
     /// # Errors
@@ -1012,13 +1012,13 @@ impl InverseResults {
         &self,
         mut opening: Vec<Vec<u8>>,
     ) -> Result<Vec<Vec<u8>>, serde_json::Error> {
-        let rest = serde_json::to_vec(self)?;
-        // `rest` is an object with at least `impact`: `{"impact":…}`.
-        let tail = [b",", rest.get(1..).unwrap_or_default()].concat();
-        match opening.last_mut() {
-            Some(last) => last.extend_from_slice(&tail),
-            None => opening.push(tail),
+        let mut rest = serde_json::to_vec(self)?;
+        // `rest` is an object with at least `impact`, `{"impact":…}`: its brace becomes the
+        // comma after the frames.
+        if let Some(brace) = rest.first_mut() {
+            *brace = b',';
         }
+        opening.push(rest);
         Ok(opening)
     }
 }
