@@ -1,5 +1,10 @@
--- wrk script: report the latency percentiles and the count of answers other than 200.
--- With the environment variable BODY naming a file, each request POSTs that JSON document.
+-- wrk script: report the latency percentiles and the count of answers with a status of 400 or
+-- more. With the environment variable BODY naming a file, each request POSTs that JSON document.
+--
+-- The answers are counted by wrk itself (`summary.errors.status`), not by a Lua `response`
+-- function: with one, wrk copies every answer's headers and body into Lua strings, which cost
+-- 0.1–0.2 ms per POST /inverse answer of 751 kB on the shared 2 cores (bench/inverse.sh,
+-- p50 1.91–2.03 ms with it against 1.78–1.88 ms without, rounds alternating).
 
 local body_file = os.getenv("BODY")
 if body_file then
@@ -10,31 +15,11 @@ if body_file then
    file:close()
 end
 
-local threads = {}
-
-function setup(thread)
-   table.insert(threads, thread)
-end
-
-function init(args)
-   not_ok = 0
-end
-
-function response(status, headers, body)
-   if status ~= 200 then
-      not_ok = not_ok + 1
-   end
-end
-
 function done(summary, latency, requests)
-   local errors = 0
-   for _, t in ipairs(threads) do
-      errors = errors + t:get("not_ok")
-   end
    local label = os.getenv("LABEL") or "requests"
-   io.write(string.format("%s: %d requests, %.0f per second, %d not 200, %d socket errors\n",
+   io.write(string.format("%s: %d requests, %.0f per second, %d of status 400 or more, %d socket errors\n",
                           label, summary.requests, summary.requests / (summary.duration / 1e6),
-                          errors,
+                          summary.errors.status,
                           summary.errors.connect + summary.errors.read + summary.errors.write
                              + summary.errors.timeout))
    io.write(string.format("%s: latency p50 %.2f ms, p95 %.2f ms, p99 %.2f ms, max %.2f ms\n",

@@ -31,9 +31,12 @@ pub fn motion_json(rec: &SyntheticRecording) -> Value {
     motion
 }
 
-/// `v` rounded to `step`.
-fn rounded(v: f64, step: f64) -> f64 {
-    (v / step).round() * step
+/// `v` rounded to `decimals` places, as the double nearest that decimal (so that it prints
+/// with those digits only: multiplying back by an inexact `1e-7` instead leaves 30 % of the
+/// numbers one ulp off, printed with 17 digits).
+fn rounded(v: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (v * scale).round() / scale
 }
 
 /// The benchmark's recording (issue 9): one second of the paper's swing at 1000 Hz in a
@@ -51,7 +54,7 @@ pub fn one_second_recording() -> SyntheticRecording {
     .record()
     .expect("the paper's swing records");
     for t in &mut rec.t_s {
-        *t = rounded(*t, 1e-9);
+        *t = rounded(*t, 9);
     }
     let tracks = [&mut rec.hands_m, &mut rec.head_m]
         .into_iter()
@@ -59,7 +62,7 @@ pub fn one_second_recording() -> SyntheticRecording {
     for track in tracks {
         for p in track.iter_mut().flatten() {
             if let Point::Lab(c) = p {
-                *c = c.map(|v| rounded(v, 1e-7));
+                *c = c.map(|v| rounded(v, 7));
             }
         }
     }
