@@ -11,25 +11,69 @@
 //! integers), so the output is byte for byte serde's (a test holds them equal, over the
 //! example recording and over arbitrary numbers). The rest of the answer stays serde's.
 
-use std::io::Write;
-
 use nearimpact_solver::recorded::Frame;
 use rayon::prelude::*;
 
-/// Appends `v` as serde_json writes an `f64`: the shortest round-trip form, `null` if not
-/// finite.
-fn number(out: &mut Vec<u8>, v: f64) {
-    if v.is_finite() {
-        out.extend_from_slice(zmij::Buffer::new().format_finite(v).as_bytes());
-    } else {
-        out.extend_from_slice(b"null");
-    }
+/// Room for one frame's record: its keys, commas and braces take 355 bytes, each of its 23
+/// numbers at most 24 (`-2.2250738585072014e-308`) and the frame's index 20, and
+/// [`Record::text`] touches up to 32 bytes from where it writes: 959 bytes at most.
+const RECORD_ROOM: usize = 2048;
+
+/// One frame's record, written on the stack and appended to the output at once.
+///
+/// Why not straight into the `Vec`: each number then goes in with a `memcpy` of its own
+/// length, a call per number; here a number of up to 24 bytes goes in with two fixed-size
+/// copies that overlap, which the compiler writes inline. Writing the benchmark's 1001
+/// frames took 410 µs against 548 µs (−25 %; formatting the numbers alone, 334 µs).
+struct Record {
+    bytes: [u8; RECORD_ROOM],
+    len: usize,
 }
 
-/// `,"key":v` for a field that is present.
-fn field(out: &mut Vec<u8>, key: &[u8], v: f64) {
-    out.extend_from_slice(key);
-    number(out, v);
+impl Record {
+    /// A constant part: a key, with its comma and colon.
+    #[inline(always)]
+    fn key<const N: usize>(&mut self, key: &[u8; N]) {
+        self.bytes[self.len..self.len + N].copy_from_slice(key);
+        self.len += N;
+    }
+
+    /// Text of at most 32 bytes (a formatted number).
+    #[inline(always)]
+    fn text(&mut self, s: &[u8]) {
+        let n = s.len();
+        let to = &mut self.bytes[self.len..self.len + 32];
+        if n >= 16 {
+            to[..16].copy_from_slice(&s[..16]);
+            to[n - 16..n].copy_from_slice(&s[n - 16..]);
+        } else if n >= 8 {
+            to[..8].copy_from_slice(&s[..8]);
+            to[n - 8..n].copy_from_slice(&s[n - 8..]);
+        } else if n >= 4 {
+            to[..4].copy_from_slice(&s[..4]);
+            to[n - 4..n].copy_from_slice(&s[n - 4..]);
+        } else {
+            to[..n].copy_from_slice(s);
+        }
+        self.len += n;
+    }
+
+    /// `v` as serde_json writes an `f64`: the shortest round-trip form, `null` if not finite.
+    #[inline(always)]
+    fn number(&mut self, v: f64) {
+        if v.is_finite() {
+            self.text(zmij::Buffer::new().format_finite(v).as_bytes());
+        } else {
+            self.key(b"null");
+        }
+    }
+
+    /// `,"key":v`.
+    #[inline(always)]
+    fn field<const N: usize>(&mut self, key: &[u8; N], v: f64) {
+        self.key(key);
+        self.number(v);
+    }
 }
 
 /// Bytes a frame's record takes, about: for the output's capacity.
@@ -75,49 +119,57 @@ pub(crate) fn frame_pieces(opening: &[u8], frames: &[Frame]) -> Vec<Vec<u8>> {
 
 /// Appends the records of `frames`, separated by commas.
 fn write_records(out: &mut Vec<u8>, frames: &[Frame]) {
+    let mut r = Record {
+        bytes: [0; RECORD_ROOM],
+        len: 0,
+    };
     for (i, f) in frames.iter().enumerate() {
+        r.len = 0;
         if i > 0 {
-            out.push(b',');
+            r.key(b",");
         }
-        out.extend_from_slice(b"{\"t_s\":");
-        number(out, f.t_s);
-        out.extend_from_slice(b",\"frame\":");
-        // A usize always writes; the writer is a Vec, which cannot fail.
-        let _ = out.write_all(itoa::Buffer::new().format(f.frame).as_bytes());
-        out.extend_from_slice(if f.filled {
-            b",\"filled\":true"
+        r.field(b"{\"t_s\":", f.t_s);
+        r.key(b",\"frame\":");
+        r.text(itoa::Buffer::new().format(f.frame).as_bytes());
+        if f.filled {
+            r.key(b",\"filled\":true");
         } else {
-            b",\"filled\":false"
-        });
-        field(out, b",\"hands_x_m\":", f.hands_x_m);
-        field(out, b",\"hands_y_m\":", f.hands_y_m);
-        field(out, b",\"head_x_m\":", f.head_x_m);
-        field(out, b",\"head_y_m\":", f.head_y_m);
-        field(out, b",\"cm_x_m\":", f.cm_x_m);
-        field(out, b",\"cm_y_m\":", f.cm_y_m);
-        field(out, b",\"head_speed_m_s\":", f.head_speed_m_s);
-        out.extend_from_slice(b",\"radius_of_curvature_m\":");
-        number(out, f.radius_of_curvature_m.unwrap_or(f64::NAN));
-        field(out, b",\"phi_rad\":", f.phi_rad);
-        field(out, b",\"phi_dot_rad_s\":", f.phi_dot_rad_s);
-        field(out, b",\"phi_ddot_rad_s2\":", f.phi_ddot_rad_s2);
-        field(out, b",\"force_x_n\":", f.force_x_n);
-        field(out, b",\"force_y_n\":", f.force_y_n);
-        field(out, b",\"force_n\":", f.force_n);
-        field(out, b",\"moment_of_force_n_m\":", f.moment_of_force_n_m);
-        field(out, b",\"k_alpha_n_m\":", f.k_alpha_n_m);
-        field(out, b",\"club_torque_n_m\":", f.club_torque_n_m);
-        for (key, v) in [
-            (&b",\"theta_rad\":"[..], f.theta_rad),
-            (b",\"theta_dot_rad_s\":", f.theta_dot_rad_s),
-            (b",\"theta_ddot_rad_s2\":", f.theta_ddot_rad_s2),
-            (b",\"alpha_rad\":", f.alpha_rad),
-        ] {
-            if let Some(v) = v {
-                field(out, key, v);
-            }
+            r.key(b",\"filled\":false");
         }
-        out.push(b'}');
+        r.field(b",\"hands_x_m\":", f.hands_x_m);
+        r.field(b",\"hands_y_m\":", f.hands_y_m);
+        r.field(b",\"head_x_m\":", f.head_x_m);
+        r.field(b",\"head_y_m\":", f.head_y_m);
+        r.field(b",\"cm_x_m\":", f.cm_x_m);
+        r.field(b",\"cm_y_m\":", f.cm_y_m);
+        r.field(b",\"head_speed_m_s\":", f.head_speed_m_s);
+        r.field(
+            b",\"radius_of_curvature_m\":",
+            f.radius_of_curvature_m.unwrap_or(f64::NAN),
+        );
+        r.field(b",\"phi_rad\":", f.phi_rad);
+        r.field(b",\"phi_dot_rad_s\":", f.phi_dot_rad_s);
+        r.field(b",\"phi_ddot_rad_s2\":", f.phi_ddot_rad_s2);
+        r.field(b",\"force_x_n\":", f.force_x_n);
+        r.field(b",\"force_y_n\":", f.force_y_n);
+        r.field(b",\"force_n\":", f.force_n);
+        r.field(b",\"moment_of_force_n_m\":", f.moment_of_force_n_m);
+        r.field(b",\"k_alpha_n_m\":", f.k_alpha_n_m);
+        r.field(b",\"club_torque_n_m\":", f.club_torque_n_m);
+        if let Some(v) = f.theta_rad {
+            r.field(b",\"theta_rad\":", v);
+        }
+        if let Some(v) = f.theta_dot_rad_s {
+            r.field(b",\"theta_dot_rad_s\":", v);
+        }
+        if let Some(v) = f.theta_ddot_rad_s2 {
+            r.field(b",\"theta_ddot_rad_s2\":", v);
+        }
+        if let Some(v) = f.alpha_rad {
+            r.field(b",\"alpha_rad\":", v);
+        }
+        r.key(b"}");
+        out.extend_from_slice(&r.bytes[..r.len]);
     }
 }
 
@@ -159,6 +211,15 @@ mod tests {
             theta_ddot_rad_s2: hub.then_some(-v(19)),
             alpha_rad: hub.then_some(v(18) - v(9)),
         }
+    }
+
+    #[test]
+    fn the_longest_numbers_fit_a_record() {
+        let longest = -2.2250738585072014e-308;
+        assert_eq!(zmij::Buffer::new().format_finite(longest).len(), 24);
+        let frames = vec![record(&[longest; 20], true, true, usize::MAX); 2];
+        let records: Vec<FrameRecord> = frames.iter().map(FrameRecord::from).collect();
+        assert_eq!(written(&frames), serde_json::to_string(&records).unwrap());
     }
 
     #[test]
