@@ -144,10 +144,13 @@ const PINNED_PRIOR_M: f64 = 1.0;
 /// club at rest) is still determined.
 const NOISE_FLOOR_M: f64 = 1e-9;
 /// Largest turn of either arm in one integration step at the initial guess's angular
-/// speeds, rad: `0.05` (at the paper's 40 rad/s, one step per frame at 1000 Hz). The
-/// fourth-order error it leaves is below 1e-10 m in the positions and 1e-8 of the values at
-/// impact over a 30 ms window (the accuracy study, noise-free rows).
-pub const STEP_ANGLE_RAD: f64 = 0.05;
+/// speeds, rad: `0.1`, one step per frame at 1000 Hz up to 100 rad/s. The fourth-order error
+/// it leaves is below 1e-7 of the values at impact over a 30 ms window: noise-free at 500 Hz
+/// (`solver/tests/recorded.rs`), where this takes one step per frame, `F`, `Mα`, `Kα` come
+/// within 9e-8 against 6e-9 with `0.05`'s two, a thousandth of what 0.1 mm of marker noise
+/// costs; the accuracy study's tables do not change. `0.05` took two steps per frame for the
+/// benchmark's swing (65 rad/s at 1000 Hz), and its fit 363 µs against 265–298 µs.
+pub const STEP_ANGLE_RAD: f64 = 0.1;
 /// The minimiser's first damping, relative to the normal matrix's diagonal: `1e-6`, nearly
 /// Gauss–Newton, since the start read off the data is close.
 const INITIAL_DAMPING: f64 = 1e-6;
@@ -491,7 +494,7 @@ struct Minimum<'a> {
 /// took 52 % of the fit's instructions (callgrind: 2.1 of 4.0 million per fit, 31 frames
 /// cut at impact, 0.2 mm of noise); the normal equations take about 4 thousand per step.
 /// They square the condition number, which the column scaling and the prior on `β` keep far
-/// from the rounding error (the accuracy study reaches 1e-8 of the values noise-free).
+/// from the rounding error (noise-free, the fit comes within 1e-7 of the values).
 fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
     let budget = MAX_EVALUATIONS / PASSES;
     let not_converged = |evaluations: usize, reason: String| SolverError::NotConverged {
