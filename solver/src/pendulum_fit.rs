@@ -416,8 +416,9 @@ pub fn fit_pendulum(
     };
     let p = fitted.problem.p;
     let jacobian = fitted
-        .problem
-        .jacobian()
+        .jacobian
+        .take()
+        .or_else(|| fitted.problem.jacobian())
         .ok_or_else(|| not_converged("the fitted motion is not finite"))?;
     let noise = Noise::from_residuals(&fitted.residuals, frames.len());
     let sensitivity = Sensitivity::new(&jacobian, &noise).ok_or_else(|| {
@@ -479,6 +480,8 @@ pub fn fit_pendulum(
 struct Minimum<'a> {
     problem: Problem<'a>,
     residuals: DVector<f64>,
+    /// The Jacobian at the minimum, where the last test was made on it.
+    jacobian: Option<OMatrix<f64, Dyn, U7>>,
     evaluations: usize,
     convergence: Convergence,
 }
@@ -518,6 +521,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
             return Ok(Minimum {
                 problem,
                 residuals,
+                jacobian: None,
                 evaluations,
                 convergence: Convergence::ExactFit,
             });
@@ -544,6 +548,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
             return Ok(Minimum {
                 problem,
                 residuals,
+                jacobian: Some(jac),
                 evaluations,
                 convergence: Convergence::Converged,
             });
@@ -562,6 +567,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
                     return Ok(Minimum {
                         problem,
                         residuals,
+                        jacobian: Some(jac),
                         evaluations,
                         convergence: Convergence::Converged,
                     });
@@ -595,6 +601,7 @@ fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
                         return Ok(Minimum {
                             problem,
                             residuals,
+                            jacobian: None,
                             evaluations,
                             convergence: Convergence::Converged,
                         });
