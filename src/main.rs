@@ -10,13 +10,46 @@ use clap::Parser;
 use nearimpact::bind::BindAddr;
 use nearimpact::Cli;
 
+/// Where glibc's allocator serves a request from the heap rather than mapping it afresh, and
+/// how much free memory the top of a heap keeps rather than returning it: 1 MiB and 16 MiB.
+///
+/// With glibc's defaults (128 KiB each, the first raised as mappings are freed), every
+/// `POST /inverse` of one second at 1000 Hz gave back to the system the 1 MB the answer's
+/// pieces and frames took, and faulted it in again with the next: 114 page faults per
+/// request (`perf stat -e page-faults`). Alternating rounds with the same binary run without
+/// these settings (`bench/inverse.sh`'s body, wrk -c1), the median went from 1.66–2.53 ms to
+/// 1.52–2.00 ms. Answers of a megabyte or more (a 10,000-swing batch is 8.7 MB) are still
+/// mapped, so that growing them stays a remap rather than a copy; the memory kept is at most
+/// 16 MiB per heap.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn tune_allocator() -> bool {
+    const MMAP_THRESHOLD_BYTES: libc::c_int = 1 << 20;
+    const TRIM_THRESHOLD_BYTES: libc::c_int = 16 << 20;
+    // SAFETY: `mallopt` only sets parameters of glibc's allocator, and is called first in
+    // `main`, before any other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES) == 1
+            && libc::mallopt(libc::M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES) == 1
+    }
+}
+
+/// Other platforms keep their allocator's defaults.
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn tune_allocator() -> bool {
+    true
+}
+
 fn main() -> ExitCode {
+    let tuned = tune_allocator();
     let cli = Cli::parse();
     if cli.healthcheck {
         return healthcheck(&cli.bind);
     }
     // Held to the end of `main`, so that the last lines ("stopped") are written.
     let _log = nearimpact::logging::init(cli.log_format);
+    if !tuned {
+        tracing::warn!("could not set the allocator's thresholds; running with its defaults");
+    }
     let runtime = match tokio::runtime::Runtime::new() {
         Ok(runtime) => runtime,
         Err(err) => {
