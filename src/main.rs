@@ -10,21 +10,27 @@ use clap::Parser;
 use nearimpact::bind::BindAddr;
 use nearimpact::Cli;
 
-/// Where glibc's allocator serves a request from the heap rather than mapping it afresh, and
-/// how much free memory the top of a heap keeps rather than returning it: 1 MiB and 16 MiB.
+/// Where glibc's allocator serves a request from a heap rather than mapping it afresh, and
+/// how much free memory a heap's top keeps rather than returning it: 32 MiB and 64 MiB, the
+/// values glibc's own dynamic rule reaches (its ceiling), from the start.
 ///
-/// With glibc's defaults (128 KiB each, the first raised as mappings are freed), every
-/// `POST /inverse` of one second at 1000 Hz gave back to the system the 1 MB the answer's
-/// pieces and frames took, and faulted it in again with the next: 114 page faults per
-/// request (`perf stat -e page-faults`). Alternating rounds with the same binary run without
-/// these settings (`bench/inverse.sh`'s body, wrk -c1), the median went from 1.66–2.53 ms to
-/// 1.52–2.00 ms. Answers of a megabyte or more (a 10,000-swing batch is 8.7 MB) are still
-/// mapped, so that growing them stays a remap rather than a copy; the memory kept is at most
-/// 16 MiB per heap.
+/// That rule raises the thresholds from 128 KiB only when a mapped block is freed. A
+/// `POST /inverse` of one second at 1000 Hz never maps one (its answer is 1 MB in pieces of
+/// 100 kB), so each request gave its memory back to the system and faulted it in again with
+/// the next: 114 page faults per request (`perf stat -e page-faults`), none with these
+/// settings. In rounds alternating with the same binary without them (`bench/inverse.sh`'s
+/// body, wrk -c1) the median went from 2.02–2.52 ms to 1.74–2.31 ms. A lower mapping
+/// threshold (1 MiB) cost the 10,000-swing batch (an 8.7 MB answer, mapped and faulted in
+/// anew each time) 11 % of its throughput; this one none. The sweep's largest answers
+/// (81 MB) are still mapped and returned when freed. Memory: six of the largest fits at once
+/// (4,000,000 cells with their grid; the default gate's two running and four waiting), twice,
+/// peaked at 585 MB and left 411 MB resident, as with glibc's defaults (579 MB and 412 MB),
+/// which reach these thresholds there themselves; a lower heap-top threshold (16 MiB) left
+/// 54 MB but cost the batch 20 %.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn tune_allocator() -> bool {
-    const MMAP_THRESHOLD_BYTES: libc::c_int = 1 << 20;
-    const TRIM_THRESHOLD_BYTES: libc::c_int = 16 << 20;
+    const MMAP_THRESHOLD_BYTES: libc::c_int = 32 << 20;
+    const TRIM_THRESHOLD_BYTES: libc::c_int = 64 << 20;
     // SAFETY: `mallopt` only sets parameters of glibc's allocator, and is called first in
     // `main`, before any other thread exists.
     unsafe {
