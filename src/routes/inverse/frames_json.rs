@@ -74,6 +74,14 @@ impl Record {
         self.key(key);
         self.number(v);
     }
+
+    /// `,"key":v` where there is a `v`, nothing where not (serde's `skip_serializing_if`).
+    #[inline(always)]
+    fn present<const N: usize>(&mut self, key: &[u8; N], v: Option<f64>) {
+        if let Some(v) = v {
+            self.field(key, v);
+        }
+    }
 }
 
 /// Bytes a frame's record takes, about: for the output's capacity.
@@ -156,18 +164,10 @@ fn write_records(out: &mut Vec<u8>, frames: &[Frame]) {
         r.field(b",\"moment_of_force_n_m\":", f.moment_of_force_n_m);
         r.field(b",\"k_alpha_n_m\":", f.k_alpha_n_m);
         r.field(b",\"club_torque_n_m\":", f.club_torque_n_m);
-        if let Some(v) = f.theta_rad {
-            r.field(b",\"theta_rad\":", v);
-        }
-        if let Some(v) = f.theta_dot_rad_s {
-            r.field(b",\"theta_dot_rad_s\":", v);
-        }
-        if let Some(v) = f.theta_ddot_rad_s2 {
-            r.field(b",\"theta_ddot_rad_s2\":", v);
-        }
-        if let Some(v) = f.alpha_rad {
-            r.field(b",\"alpha_rad\":", v);
-        }
+        r.present(b",\"theta_rad\":", f.theta_rad);
+        r.present(b",\"theta_dot_rad_s\":", f.theta_dot_rad_s);
+        r.present(b",\"theta_ddot_rad_s2\":", f.theta_ddot_rad_s2);
+        r.present(b",\"alpha_rad\":", f.alpha_rad);
         r.key(b"}");
         out.extend_from_slice(&r.bytes[..r.len]);
     }
