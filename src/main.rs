@@ -196,3 +196,42 @@ fn healthcheck(bind: &BindAddr) -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The process's minor page faults so far (field 10 of `/proc/self/stat`).
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    fn minor_faults() -> u64 {
+        let stat = std::fs::read_to_string("/proc/self/stat").expect("/proc/self/stat");
+        let after_name = &stat[stat.rfind(')').expect("the command's name") + 2..];
+        after_name
+            .split(' ')
+            .nth(7)
+            .and_then(|f| f.parse().ok())
+            .expect("minflt")
+    }
+
+    /// What a `POST /inverse` does to the heap: 1 MB in pieces of 100 kB, each under the
+    /// default mapping threshold, written and freed. Freed, it stays for the next request
+    /// instead of being given back and faulted in again: with glibc's defaults these 20
+    /// requests took 4,241 page faults. (The only test of this binary: another running at the
+    /// same time would add its own faults.)
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn memory_freed_by_one_request_serves_the_next_without_page_faults() {
+        assert!(tune_allocator(), "glibc took the thresholds");
+        let request = || {
+            let pieces: Vec<Vec<u8>> = (0..10).map(|i| vec![i as u8; 100_000]).collect();
+            std::hint::black_box(pieces);
+        };
+        request();
+        let before = minor_faults();
+        for _ in 0..20 {
+            request();
+        }
+        let faults = minor_faults() - before;
+        assert!(faults < 50, "{faults} page faults in 20 requests");
+    }
+}
