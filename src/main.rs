@@ -18,8 +18,8 @@ use nearimpact::Cli;
 /// `POST /inverse` of one second at 1000 Hz never maps one (its answer is 1 MB in pieces of
 /// 100 kB), so each request gave its memory back to the system and faulted it in again with
 /// the next: 114 page faults per request (`perf stat -e page-faults`), none with these
-/// settings. In rounds alternating with the same binary without them (`bench/inverse.sh`'s
-/// body, wrk -c1) the median went from 2.02–2.52 ms to 1.74–2.31 ms. A lower mapping
+/// settings. In rounds alternating with the build before them (`bench/inverse.sh`, wrk -c1)
+/// the median went from 1.59–1.80 ms to 1.52–1.64 ms (8 rounds of 5 s). A lower mapping
 /// threshold (1 MiB) cost the 10,000-swing batch (an 8.7 MB answer, mapped and faulted in
 /// anew each time) 11 % of its throughput; this one none. The sweep's largest answers
 /// (81 MB) are still mapped and returned when freed. Memory: six of the largest fits at once
