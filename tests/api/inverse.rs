@@ -364,6 +364,18 @@ async fn the_local_polynomial_is_model_free_and_the_only_estimator_without_a_hub
     assert_eq!(doc["type"], INFEASIBLE);
     assert_eq!(fields(&doc), ["impact_estimator"]);
     assert!(message(&doc).contains("hub_* columns"), "{doc}");
+    // A C3D file with no hub among the chosen markers: the markers' option is named.
+    let options = json!({
+        "markers": {"hands": ["LGRIP", "RGRIP"], "head": ["HEAD"]},
+        "impact_estimator": "pendulum_fit",
+    });
+    let c3d = app
+        .inverse_file(example("swing.c3d"), Some(&options), "application/json")
+        .await;
+    let doc = problem(c3d, StatusCode::UNPROCESSABLE_ENTITY).await;
+    assert_eq!(doc["type"], INFEASIBLE);
+    assert_eq!(fields(&doc), ["impact_estimator"]);
+    assert!(message(&doc).contains("markers.hub"), "{doc}");
     let body = json!({"motion": motion, "impact_estimator": "pendulum"});
     refused(&app, &body, INVALID, "impact_estimator").await;
 }
