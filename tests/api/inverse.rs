@@ -50,6 +50,22 @@ async fn refused(app: &TestApp, body: &Value, kind: &str, field: &str) -> Value 
     doc
 }
 
+/// The problem of a 422 to an upload of `file` with the `request` part `options`, checked
+/// for its type and for naming `field` alone.
+async fn refused_file(
+    app: &TestApp,
+    file: Vec<u8>,
+    options: Option<&Value>,
+    kind: &str,
+    field: &str,
+) -> Value {
+    let response = app.inverse_file(file, options, "application/json").await;
+    let doc = problem(response, StatusCode::UNPROCESSABLE_ENTITY).await;
+    assert_eq!(doc["type"], kind, "{doc}");
+    assert_eq!(fields(&doc), [field], "{doc}");
+    doc
+}
+
 fn message(doc: &Value) -> String {
     doc["errors"][0]["message"]
         .as_str()
@@ -353,28 +369,29 @@ async fn the_local_polynomial_is_model_free_and_the_only_estimator_without_a_hub
     let body = json!({"motion": motion, "impact_estimator": "pendulum_fit"});
     let doc = refused(&app, &body, INFEASIBLE, "impact_estimator").await;
     assert!(message(&doc).contains("motion.hub_m"), "{doc}");
-    let csv = app
-        .inverse_file(
-            csv_without_hub(),
-            Some(&json!({"impact_estimator": "pendulum_fit"})),
-            "application/json",
-        )
-        .await;
-    let doc = problem(csv, StatusCode::UNPROCESSABLE_ENTITY).await;
-    assert_eq!(doc["type"], INFEASIBLE);
-    assert_eq!(fields(&doc), ["impact_estimator"]);
+    let options = json!({"impact_estimator": "pendulum_fit"});
+    let doc = refused_file(
+        &app,
+        csv_without_hub(),
+        Some(&options),
+        INFEASIBLE,
+        "impact_estimator",
+    )
+    .await;
     assert!(message(&doc).contains("hub_* columns"), "{doc}");
     // A C3D file with no hub among the chosen markers: the markers' option is named.
     let options = json!({
         "markers": {"hands": ["LGRIP", "RGRIP"], "head": ["HEAD"]},
         "impact_estimator": "pendulum_fit",
     });
-    let c3d = app
-        .inverse_file(example("swing.c3d"), Some(&options), "application/json")
-        .await;
-    let doc = problem(c3d, StatusCode::UNPROCESSABLE_ENTITY).await;
-    assert_eq!(doc["type"], INFEASIBLE);
-    assert_eq!(fields(&doc), ["impact_estimator"]);
+    let doc = refused_file(
+        &app,
+        example("swing.c3d"),
+        Some(&options),
+        INFEASIBLE,
+        "impact_estimator",
+    )
+    .await;
     assert!(message(&doc).contains("markers.hub"), "{doc}");
     let body = json!({"motion": motion, "impact_estimator": "pendulum"});
     refused(&app, &body, INVALID, "impact_estimator").await;
@@ -749,12 +766,14 @@ async fn gravity_in_the_lab_adds_the_clubs_weight_to_the_force() {
 async fn a_c3d_label_not_in_the_file_is_named_with_the_labels_it_has() {
     let app = spawn_app().await;
     let request = json!({"markers": {"hands": ["LGRIP", "RGRP"], "head": ["HEAD"]}});
-    let response = app
-        .inverse_file(example("swing.c3d"), Some(&request), "application/json")
-        .await;
-    let doc = problem(response, StatusCode::UNPROCESSABLE_ENTITY).await;
-    assert_eq!(doc["type"], INFEASIBLE);
-    assert_eq!(fields(&doc), ["markers.hands[1]"]);
+    let doc = refused_file(
+        &app,
+        example("swing.c3d"),
+        Some(&request),
+        INFEASIBLE,
+        "markers.hands[1]",
+    )
+    .await;
     let labels = r#""LGRIP", "RGRIP", "HEAD", "STRN""#;
     assert!(message(&doc).contains(labels), "{doc}");
     // Without markers the answer lists them too.
@@ -822,16 +841,8 @@ async fn a_csv_table_takes_a_rate_and_refuses_what_belongs_to_c3d() {
         (c3d_markers(), "markers"),
         (json!({"units": "mm"}), "units"),
     ] {
-        let response = app
-            .inverse_file(
-                without_t.clone().into_bytes(),
-                Some(&request),
-                "application/json",
-            )
-            .await;
-        let doc = problem(response, StatusCode::UNPROCESSABLE_ENTITY).await;
-        assert_eq!(doc["type"], INFEASIBLE, "{doc}");
-        assert_eq!(fields(&doc), [field], "{doc}");
+        let file = without_t.clone().into_bytes();
+        refused_file(&app, file, Some(&request), INFEASIBLE, field).await;
     }
     // A C3D file's rate is its own.
     let response = app
@@ -919,12 +930,7 @@ async fn more_frames_than_max_frames_is_a_limit_in_every_form() {
         .unwrap()
         .contains("max_frames = 40"));
     for (file, request) in [("swing.csv", None), ("swing.c3d", Some(c3d_markers()))] {
-        let response = app
-            .inverse_file(example(file), request.as_ref(), "application/json")
-            .await;
-        let doc = problem(response, StatusCode::UNPROCESSABLE_ENTITY).await;
-        assert_eq!(doc["type"], LIMIT, "{file}: {doc}");
-        assert_eq!(fields(&doc), ["file"], "{file}");
+        refused_file(&app, example(file), request.as_ref(), LIMIT, "file").await;
     }
 }
 
