@@ -30,6 +30,8 @@
 //! * [`fit`] — fitting to measured force and torques (§6).
 //! * [`pendulum_fit`] — the values at impact of a recording, by fitting the constant-couple
 //!   pendulum to its last frames (§3, §8).
+//! * [`sensitivity`] — exact partial derivatives of the couples, force and moment at impact
+//!   with respect to the swing's inputs (§1–4).
 //! * [`hands`] — the section IX estimates (§7).
 //! * [`recorded`] — recorded motion: gaps, smoothing, swing plane, inverse dynamics, the
 //!   values at impact (the pendulum fit with a hub, a local polynomial without),
@@ -49,6 +51,7 @@ pub mod impact;
 pub mod model;
 pub mod pendulum_fit;
 pub mod recorded;
+pub mod sensitivity;
 pub mod simulate;
 
 pub use dynamics::{
@@ -66,6 +69,7 @@ pub use pendulum_fit::{
     DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
     PENDULUM_KINEMATICS_ORDER,
 };
+pub use sensitivity::{sensitivity, Partials, Sensitivity};
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,
     MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,
