@@ -159,6 +159,7 @@ impl Ops {
         (name = "simulate", description = "The motion near impact"),
         (name = "fit", description = "Fitting the model to measured forces and torques"),
         (name = "inverse", description = "Recorded swings: the forces and torques of measured club motion, and the model held against them"),
+        (name = "shots", description = "Launch-monitor shots: the couples of each shot's club speed under the golfer's geometry, and their sensitivities"),
         (name = "model", description = "The model's parameters"),
         (name = "service", description = "Health and this document"),
     ),

@@ -7,6 +7,7 @@ pub mod inverse;
 pub mod meta;
 pub mod ops;
 pub(crate) mod page;
+pub mod shots;
 pub mod simulate;
 pub mod sweep;
 
@@ -33,6 +34,7 @@ pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
         .routes(routes!(sweep::sweep))
         .routes(routes!(simulate::simulate))
         .routes(routes!(fit::fit))
+        .routes(routes!(shots::shots))
         .merge(
             // A recording may be larger than the other routes' bodies; axum's `Multipart`
             // reads its limit from this layer, the JSON form from the same constant.

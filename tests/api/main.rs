@@ -17,5 +17,6 @@ mod inverse;
 mod messages;
 mod openapi;
 mod service;
+mod shots;
 mod simulate;
 mod warnings;
