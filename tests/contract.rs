@@ -1236,6 +1236,7 @@ fn the_document_carries_the_version_a_server_and_readable_operation_ids() {
             "openapi",
             "post_couples",
             "readyz",
+            "shots",
             "simulate",
             "sweep_couples",
             "version"
@@ -1270,6 +1271,14 @@ async fn every_response_example_is_the_services_answer_to_its_request() {
             "InverseResponse",
             app.inverse(&serde_json::from_str(include_str!("../examples/recordings/swing.json")).unwrap())
                 .await,
+        ),
+        (
+            "ShotsResponse",
+            app.post_json(
+                "/shots",
+                &document()["paths"]["/shots"]["post"]["requestBody"]["content"]["application/json"]["example"],
+            )
+            .await,
         ),
         (
             "SweepResponse",

@@ -17,6 +17,7 @@ use crate::error::{both, ApiError, FieldError, Problem};
 use crate::extract::{checked, read_query, Check, Checked};
 use crate::negotiate::{header_only, impact_csv, negotiate, Choice, Offer};
 use crate::routes::run_blocking;
+use crate::routes::shots::{sensitivity_of, SensitivityAnswer};
 use crate::schema::examples;
 use crate::schema::golf::Warning;
 use crate::schema::impact::impact_state;
@@ -128,6 +129,10 @@ pub struct ImpactAnswer {
     /// The swing's impact state.
     #[serde(flatten)]
     pub state: ImpactState,
+    /// With `?sensitivity=true`: how strongly each input moves `Kα`, `Kθ`, `|F|` and `Mα` at
+    /// this swing (exact partial derivatives); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<SensitivityAnswer>,
     /// The inputs far outside real golf (a speed of 1000 mph, a club 5 m long), which are
     /// computed all the same; absent when there are none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -177,18 +182,85 @@ fn without_picture_parameters(query: &str) -> (Result<(), ApiError>, Cow<'_, str
     (refused, Cow::Owned(rest.finish()))
 }
 
-/// One swing's answer in the chosen representation: its JSON (with its warnings), or a
-/// one-row table.
+/// The query parameter that adds the sensitivity block.
+const SENSITIVITY: &str = "sensitivity";
+
+/// `?sensitivity=true|false` read (default: false), and the rest of `query`, for the route's
+/// own reading.
+fn sensitivity_parameter(query: &str) -> (Result<bool, ApiError>, Cow<'_, str>) {
+    if !query.contains(SENSITIVITY) {
+        return (Ok(false), Cow::Borrowed(query));
+    }
+    let mut value: Option<Result<bool, ApiError>> = None;
+    let mut rest = form_urlencoded::Serializer::new(String::new());
+    for (name, sent) in form_urlencoded::parse(query.as_bytes()) {
+        if name != SENSITIVITY {
+            rest.append_pair(&name, &sent);
+            continue;
+        }
+        value = Some(match (&value, sent.as_ref()) {
+            (Some(_), _) => Err(ApiError::invalid(
+                SENSITIVITY,
+                "given twice: give `sensitivity` once",
+            )),
+            (None, "true") => Ok(true),
+            (None, "false") => Ok(false),
+            (None, other) => Err(ApiError::invalid(
+                SENSITIVITY,
+                format!("`{other}`: must be `true` or `false`"),
+            )),
+        });
+    }
+    (value.unwrap_or(Ok(false)), Cow::Owned(rest.finish()))
+}
+
+/// One swing's answer in the chosen representation: its JSON (with its sensitivity and its
+/// warnings), or a one-row table.
 fn answer_one(
     choice: Choice,
     state: ImpactState,
+    sensitivity: Option<SensitivityAnswer>,
     warnings: Vec<Warning>,
 ) -> Result<Response, ApiError> {
-    if warnings.is_empty() {
+    if warnings.is_empty() && sensitivity.is_none() {
         return choice.answer_state(&state);
     }
-    let answer = ImpactAnswer { state, warnings };
-    choice.answer_table(&answer, || impact_csv(std::slice::from_ref(&answer.state)))
+    let answer = ImpactAnswer {
+        state,
+        sensitivity,
+        warnings,
+    };
+    choice.answer_table(&answer, || match &answer.sensitivity {
+        None => impact_csv(std::slice::from_ref(&answer.state)),
+        Some(sensitivity) => {
+            csv::to_csv([Value::Object(state_record(0, &answer.state, Some(sensitivity))?)])
+        }
+    })
+}
+
+/// One swing's CSV record: the `ImpactState` fields, then with a sensitivity its sixteen
+/// partials (`sensitivity.k_alpha_n_m.club_speed_m_s`, …).
+fn state_record(
+    row: usize,
+    state: &ImpactState,
+    sensitivity: Option<&SensitivityAnswer>,
+) -> Result<Map<String, Value>, RenderError> {
+    let mut record = match serde_json::to_value(state) {
+        Ok(Value::Object(fields)) => fields,
+        // An ImpactState is a struct of numbers and a boolean; this is a bug.
+        Ok(_) | Err(_) => {
+            return Err(RenderError::Serialize {
+                row,
+                reason: "an impact state did not serialise to an object".into(),
+            })
+        }
+    };
+    if let Some(sensitivity) = sensitivity {
+        for (name, value) in sensitivity.columns() {
+            record.insert(name, Value::from(value));
+        }
+    }
+    Ok(record)
 }
 
 /// The impact state of one swing of a batch, or why there is none.
@@ -200,8 +272,20 @@ fn answer_one(
 pub enum BatchEntry {
     /// The swing's impact state.
     State(ImpactState),
+    /// With `?sensitivity=true`: the swing's impact state and its sensitivity.
+    WithSensitivity(StateWithSensitivity),
     /// The swing is invalid or infeasible.
     Error(BatchError),
+}
+
+/// A swing's impact state and how strongly each input moves its couples, force and moment.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct StateWithSensitivity {
+    /// The swing's impact state.
+    #[serde(flatten)]
+    pub state: ImpactState,
+    /// The exact partial derivatives of `Kα`, `Kθ`, `|F|` and `Mα`.
+    pub sensitivity: SensitivityAnswer,
 }
 
 /// Why one swing of a batch has no impact state.
@@ -246,17 +330,24 @@ const CSV_EXAMPLE: &str =
 pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> {
     // The request is taken whole rather than through extractors, which would copy its
     // headers. The query string is the swing: there are no picture parameters to read.
-    let query = request.uri().query().unwrap_or_default();
-    let swing = match SwingSpec::from_simple_query(query) {
+    let (with_sensitivity, query) =
+        sensitivity_parameter(request.uri().query().unwrap_or_default());
+    let swing = match SwingSpec::from_simple_query(&query) {
         Some(spec) => SwingInput::try_from(&spec),
         None => {
-            let (refused, rest) = without_picture_parameters(query);
+            let (refused, rest) = without_picture_parameters(&query);
             both(refused, checked(read_query::<SwingSpec>(&rest))).map(|((), swing)| swing)
         }
     };
-    let (swing, choice) = both(swing, negotiate(request.headers(), None, Offer::Table))?;
-    let state = impact_state(&Model::paper(), &swing, "")?;
-    answer_one(choice, state, swing.warnings(""))
+    let choice = negotiate(request.headers(), None, Offer::Table);
+    let ((swing, choice), with_sensitivity) = both(both(swing, choice), with_sensitivity)?;
+    let model = Model::paper();
+    let state = impact_state(&model, &swing, "")?;
+    let sensitivity = match with_sensitivity {
+        true => Some(sensitivity_of(&model, &swing, "")?),
+        false => None,
+    };
+    answer_one(choice, state, sensitivity, swing.warnings(""))
 }
 
 /// The impact state of one swing or of a batch of swings.
@@ -298,9 +389,11 @@ pub(crate) async fn post_couples(
     RawQuery(query): RawQuery,
     request: Result<Checked<CouplesRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
-    let (refused, rest) = without_picture_parameters(query.as_deref().unwrap_or_default());
+    let (with_sensitivity, query) = sensitivity_parameter(query.as_deref().unwrap_or_default());
+    let (refused, rest) = without_picture_parameters(&query);
     let choice = both(refused, negotiate(&headers, Some(&rest), Offer::Table));
-    let (Checked(request), ((), choice)) = both(request, choice)?;
+    let (Checked(request), (((), choice), with_sensitivity)) =
+        both(request, both(choice, with_sensitivity))?;
     let CouplesInput {
         model,
         swings,
@@ -309,8 +402,12 @@ pub(crate) async fn post_couples(
     match swings {
         Swings::One(swing) => {
             let state = impact_state(&model, &swing, "swing")?;
+            let sensitivity = match with_sensitivity {
+                true => Some(sensitivity_of(&model, &swing, "swing")?),
+                false => None,
+            };
             warnings.extend(swing.warnings("swing"));
-            answer_one(choice, state, warnings)
+            answer_one(choice, state, sensitivity, warnings)
         }
         Swings::Batch(specs) => {
             let max_batch = state.config.max_batch;
@@ -322,11 +419,13 @@ pub(crate) async fn post_couples(
                 });
             }
             run_blocking(move || {
-                let (results, swing_warnings) = batch(&model, &specs);
+                let (results, swing_warnings) = batch(&model, &specs, with_sensitivity);
                 warnings.extend(swing_warnings);
                 let response = CouplesBatch { results, warnings };
                 // A batch serialises as `CouplesResponse::Batch` does: that enum is untagged.
-                choice.answer_table(&response, || batch_csv(&response.results))
+                choice.answer_table(&response, || {
+                    batch_csv(&response.results, with_sensitivity)
+                })
             })
             .await?
         }
@@ -335,7 +434,11 @@ pub(crate) async fn post_couples(
 
 /// Each swing's impact state or error, so that one bad shot does not sink a session of shots;
 /// and the warnings of the swings with a state.
-fn batch(model: &Model, specs: &[SwingSpec]) -> (Vec<BatchEntry>, Vec<Warning>) {
+fn batch(
+    model: &Model,
+    specs: &[SwingSpec],
+    with_sensitivity: bool,
+) -> (Vec<BatchEntry>, Vec<Warning>) {
     let mut warnings = Vec::new();
     let results = specs
         .iter()
@@ -346,11 +449,18 @@ fn batch(model: &Model, specs: &[SwingSpec]) -> (Vec<BatchEntry>, Vec<Warning>) 
                 .map_err(|e| e.within(&path))
                 .and_then(|swing| {
                     let state = impact_state(model, &swing, &path)?;
+                    let entry = match with_sensitivity {
+                        true => BatchEntry::WithSensitivity(StateWithSensitivity {
+                            state,
+                            sensitivity: sensitivity_of(model, &swing, &path)?,
+                        }),
+                        false => BatchEntry::State(state),
+                    };
                     warnings.extend(swing.warnings(&path));
-                    Ok(state)
+                    Ok(entry)
                 });
             match state {
-                Ok(state) => BatchEntry::State(state),
+                Ok(entry) => entry,
                 Err(err) => BatchEntry::Error(BatchError {
                     error: first_field_error(err, &path),
                 }),
@@ -371,40 +481,43 @@ fn first_field_error(err: ApiError, path: &str) -> FieldError {
         .unwrap_or_else(|| FieldError::new(path, problem.detail))
 }
 
-/// The batch as a CSV table, one row per swing in order: the `ImpactState` fields, then
-/// `error_field` and `error_message`; a swing's state or its error leaves the other empty.
-fn batch_csv(results: &[BatchEntry]) -> Result<String, RenderError> {
+/// The batch as a CSV table, one row per swing in order: the `ImpactState` fields, with
+/// `sensitivity` its sixteen partials, then `error_field` and `error_message`; a swing's state
+/// or its error leaves the other empty.
+fn batch_csv(results: &[BatchEntry], sensitivity: bool) -> Result<String, RenderError> {
     const ERROR_FIELDS: [&str; 2] = ["error_field", "error_message"];
     let state_fields = ImpactState::FIELD_NAMES;
+    let sensitivity_fields = match sensitivity {
+        true => SensitivityAnswer::column_names(),
+        false => Vec::new(),
+    };
     if results.is_empty() {
-        let header: Vec<&str> = state_fields.into_iter().chain(ERROR_FIELDS).collect();
+        let header: Vec<&str> = state_fields
+            .into_iter()
+            .chain(sensitivity_fields.iter().map(String::as_str))
+            .chain(ERROR_FIELDS)
+            .collect();
         return Ok(header_only(&header));
     }
     let rows = results.iter().enumerate().map(|(row, entry)| {
-        let mut record = Map::new();
-        match entry {
-            BatchEntry::State(state) => {
-                match serde_json::to_value(state) {
-                    Ok(Value::Object(fields)) => record = fields,
-                    // An ImpactState is a struct of numbers and a boolean; this is a bug.
-                    Ok(_) | Err(_) => {
-                        return Err(RenderError::Serialize {
-                            row,
-                            reason: "an impact state did not serialise to an object".into(),
-                        })
-                    }
-                }
-                for name in ERROR_FIELDS {
-                    record.insert(name.into(), Value::Null);
-                }
-            }
+        let mut record = match entry {
+            BatchEntry::State(state) => state_record(row, state, None)?,
+            BatchEntry::WithSensitivity(s) => state_record(row, &s.state, Some(&s.sensitivity))?,
             BatchEntry::Error(BatchError { error }) => {
+                let mut record = Map::new();
                 for name in state_fields {
                     record.insert(name.into(), Value::Null);
                 }
+                for name in &sensitivity_fields {
+                    record.insert(name.clone(), Value::Null);
+                }
                 record.insert(ERROR_FIELDS[0].into(), Value::String(error.field.clone()));
                 record.insert(ERROR_FIELDS[1].into(), Value::String(error.message.clone()));
+                return Ok::<_, RenderError>(Value::Object(record));
             }
+        };
+        for name in ERROR_FIELDS {
+            record.insert(name.into(), Value::Null);
         }
         Ok(Value::Object(record))
     });

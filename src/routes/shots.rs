@@ -168,12 +168,7 @@ pub struct PartialsAnswer {
 /// How strongly each input moves the couples, the force and its moment: `∂Kα/∂v` is
 /// `k_alpha_n_m.club_speed_m_s`, in N m per m/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-#[schema(example = json!({
-    "k_alpha_n_m": {"club_speed_m_s": -1.941, "delta_m": 250.5, "xi": 30.4, "y_frac": 20.7},
-    "k_theta_n_m": {"club_speed_m_s": 10.2, "delta_m": -1500.0, "xi": -200.0, "y_frac": 50.0},
-    "force_n": {"club_speed_m_s": 12.1, "delta_m": -800.0, "xi": -120.0, "y_frac": 150.0},
-    "moment_of_force_n_m": {"club_speed_m_s": 2.37, "delta_m": -300.0, "xi": -40.0, "y_frac": 15.0}
-}))]
+#[schema(example = sensitivity_example)]
 pub struct SensitivityAnswer {
     /// Of `Kα`, N m per input unit.
     pub k_alpha_n_m: PartialsAnswer,
@@ -209,7 +204,7 @@ impl From<solver::Sensitivity> for SensitivityAnswer {
 
 impl SensitivityAnswer {
     /// The sixteen partials as CSV columns, `sensitivity.k_alpha_n_m.club_speed_m_s` and on.
-    fn columns(&self) -> [(String, f64); 16] {
+    pub(crate) fn columns(&self) -> [(String, f64); 16] {
         let blocks = [
             ("k_alpha_n_m", self.k_alpha_n_m),
             ("k_theta_n_m", self.k_theta_n_m),
@@ -229,7 +224,7 @@ impl SensitivityAnswer {
     }
 
     /// The CSV column names of [`SensitivityAnswer::columns`].
-    fn column_names() -> Vec<String> {
+    pub(crate) fn column_names() -> Vec<String> {
         Self::from(solver::Sensitivity::default())
             .columns()
             .into_iter()
@@ -299,8 +294,35 @@ pub struct ShotAnswer {
     pub error: Option<FieldError>,
 }
 
+/// The request example of the OpenAPI document: a shot and a heartbeat.
+fn request_example() -> Value {
+    json!([
+        {"DeviceID": "Launch monitor", "Units": "Yards", "ShotNumber": 12, "APIversion": "1",
+         "BallData": {"Speed": 148.3, "VLA": 11.8, "TotalSpin": 2650.0},
+         "ClubData": {"Speed": 103.1, "AngleOfAttack": -1.2, "Path": 2.1},
+         "ShotDataOptions": {"ContainsBallData": true, "ContainsClubData": true, "IsHeartBeat": false}},
+        {"DeviceID": "Launch monitor", "ShotNumber": 12, "APIversion": "1",
+         "ShotDataOptions": {"ContainsBallData": false, "ContainsClubData": false, "IsHeartBeat": true}}
+    ])
+}
+
+/// The service's answer to [`request_example`] (the contract test holds the two together).
+fn response_example() -> Value {
+    serde_json::from_str(include_str!("../../openapi/examples/shots_response.json"))
+        .unwrap_or(Value::Null)
+}
+
+/// The sensitivity of [`response_example`]'s shot.
+fn sensitivity_example() -> Value {
+    response_example()
+        .pointer("/shots/0/sensitivity")
+        .cloned()
+        .unwrap_or(Value::Null)
+}
+
 /// The answer: one entry per shot in the order sent, and the number of heartbeats.
 #[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = response_example)]
 pub struct ShotsResponse {
     /// One per shot (heartbeats aside), in order.
     pub shots: Vec<ShotAnswer>,
@@ -386,7 +408,7 @@ const CSV_EXAMPLE: &str = "shot,club_speed_m_s,delta_m,xi,...,error_field,error_
     request_body(
         description = "Open Connect v1 shot messages (one or an array), or a session CSV",
         content(
-            (Vec<OpenConnectShot> = "application/json"),
+            (Vec<OpenConnectShot> = "application/json", example = request_example),
             (String = "text/csv", example = json!("Date,Club,Club Speed,Ball Speed\r\n,,[mph],[mph]\r\n2026-05-02 10:01,Driver,101.3,148.0\r\n")),
         )
     ),

@@ -382,3 +382,78 @@ async fn accept_text_csv_gives_one_row_per_shot_with_the_jsons_numbers() {
         }
     }
 }
+
+#[tokio::test]
+async fn get_and_post_couples_give_the_same_sensitivity_block_with_sensitivity_true() {
+    let app = spawn_app().await;
+    let from_get =
+        ok_json(app.get_couples("club_speed_mph=103.1&sensitivity=true").await).await;
+    let shots = ok_json(app.shots("", "application/json", OPEN_CONNECT).await).await;
+    assert_eq!(from_get["sensitivity"], shots["shots"][0]["sensitivity"]);
+    assert_eq!(from_get["k_alpha_n_m"], shots["shots"][0]["impact"]["k_alpha_n_m"]);
+    // Without it, or with `false`, no block.
+    let plain = ok_json(app.get_couples("club_speed_mph=103.1").await).await;
+    assert!(plain.get("sensitivity").is_none());
+    let off = ok_json(app.get_couples("club_speed_mph=103.1&sensitivity=false").await).await;
+    assert!(off.get("sensitivity").is_none());
+
+    let swing = json!({"club_speed_mph": 103.1});
+    let single = ok_json(
+        app.post_json("/couples?sensitivity=true", &json!({"swing": swing}))
+            .await,
+    )
+    .await;
+    assert_eq!(single["sensitivity"], from_get["sensitivity"]);
+    let batch = ok_json(
+        app.post_json(
+            "/couples?sensitivity=true",
+            &json!({"swings": [swing, {"club_speed_mph": 100.0, "y_frac": 1.5}]}),
+        )
+        .await,
+    )
+    .await;
+    assert_eq!(batch["results"][0]["sensitivity"], from_get["sensitivity"]);
+    assert_eq!(batch["results"][1]["error"]["field"], "swings[1].y_frac");
+
+    let p = problem(
+        app.get_couples("club_speed_mph=100&sensitivity=yes").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+    )
+    .await;
+    assert_eq!(fields(&p), ["sensitivity"]);
+}
+
+#[tokio::test]
+async fn a_couples_table_with_sensitivity_has_its_sixteen_columns() {
+    let app = spawn_app().await;
+    let json = ok_json(app.get_couples("club_speed_mph=100&sensitivity=true").await).await;
+    for path in [
+        "/couples?club_speed_mph=100&sensitivity=true",
+        "/couples?sensitivity=true&club_speed_mph=100",
+    ] {
+        let text = app
+            .client
+            .get(app.url(path))
+            .header("accept", "text/csv")
+            .send()
+            .await
+            .unwrap()
+            .text()
+            .await
+            .unwrap();
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let header = reader.headers().unwrap().clone();
+        let row = reader.records().next().unwrap().unwrap();
+        let partials: Vec<_> = header
+            .iter()
+            .filter(|h| h.starts_with("sensitivity."))
+            .collect();
+        assert_eq!(partials.len(), 16, "{text}");
+        let at = header
+            .iter()
+            .position(|h| h == "sensitivity.force_n.y_frac")
+            .unwrap();
+        let value: f64 = row[at].parse().unwrap();
+        assert_eq!(value, num(&json["sensitivity"]["force_n"], "y_frac"));
+    }
+}
