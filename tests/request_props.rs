@@ -479,6 +479,11 @@ fn every_object_of_every_request_sent_as_an_array_is_a_422_naming_it() {
         let Some(body) = item["post"]["requestBody"].get("content") else {
             continue;
         };
+        // POST /shots reads a list of messages, each on its own: a message that is not an
+        // object is an error of its shot, not of the request (tests/api/shots.rs).
+        if path == "/shots" {
+            continue;
+        }
         let request = object_schema(&body["application/json"]["schema"], &doc).unwrap();
         let example = request["examples"][0].clone();
         let example = if example.is_null() {
