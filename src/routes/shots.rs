@@ -29,6 +29,7 @@ use crate::negotiate::{negotiate, Offer};
 use crate::routes::run_blocking;
 use crate::schema::golf::Warning;
 use crate::schema::impact::impact_state;
+use crate::schema::rules::Rule;
 use crate::schema::swing::M_S_PER_MPH;
 use crate::schema::{ImpactState, SwingInput, SwingSpec};
 use crate::AppState;
@@ -46,29 +47,43 @@ const M_S_PER_KM_H: f64 = 1.0 / 3.6;
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ShotsQuery {
-    /// `δ`, m, as in `SwingSpec`. At most one of `delta_m`, `delta_in`.
+    /// `δ`, m, > 0, as in `SwingSpec` (default: 0.0784). At most one of `delta_m`,
+    /// `delta_in`.
     #[serde(default)]
+    #[schema(exclusive_minimum = 0, example = 0.0784)]
     pub delta_m: Option<f64>,
-    /// `δ`, in.
+    /// `δ`, in, > 0.
     #[serde(default)]
+    #[schema(exclusive_minimum = 0, example = 3.0)]
     pub delta_in: Option<f64>,
-    /// `ξ`, dimensionless.
+    /// `ξ`, dimensionless, > 0 (default: 1).
     #[serde(default)]
+    #[schema(exclusive_minimum = 0, example = 1.0)]
     pub xi: Option<f64>,
-    /// `y`, m. At most one of `y_m`, `y_in`, `y_frac`.
+    /// `y`, m, ≥ 0. At most one of `y_m`, `y_in`, `y_frac`.
     #[serde(default)]
+    #[schema(minimum = 0, example = 0.1686)]
     pub y_m: Option<f64>,
-    /// `y`, in.
+    /// `y`, in, ≥ 0.
     #[serde(default)]
+    #[schema(minimum = 0, example = 6.64)]
     pub y_in: Option<f64>,
-    /// `y / y_max`.
+    /// `y / y_max`, from 0 to 1 (default: 0.5).
     #[serde(default)]
+    #[schema(minimum = 0, maximum = 1, example = 0.5)]
     pub y_frac: Option<f64>,
     /// The unit of a CSV session's club speeds when neither a units row nor the column's name
     /// states it. An Open Connect message's speed is in mph, as its specification says.
     #[serde(default)]
     pub speed_unit: Option<SpeedUnit>,
 }
+
+/// The rules between the fields of [`ShotsQuery`]: the unit groups of `SwingSpec` but the
+/// speed, which each shot gives.
+pub(crate) const SHOTS_QUERY_RULES: &[Rule] = &[
+    Rule::AtMostOne(&["delta_m", "delta_in"]),
+    Rule::AtMostOne(&["y_m", "y_in", "y_frac"]),
+];
 
 /// A unit of club-head speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, ToSchema)]

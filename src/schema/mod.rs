@@ -237,14 +237,15 @@ where
 
 /// Adds to the document the rules between fields that `#[derive(ToSchema)]` cannot state.
 pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
-    use crate::routes::{couples, fit, inverse, sweep};
-    let rules: [(&str, &[rules::Rule]); 6] = [
+    use crate::routes::{couples, fit, inverse, shots, sweep};
+    let rules: [(&str, &[rules::Rule]); 7] = [
         ("SwingSpec", swing::SWING_RULES),
         ("CouplesRequest", couples::COUPLES_RULES),
         ("SweepSwingSpec", sweep::SWEEP_SWING_RULES),
         ("MeasuredSpec", fit::MEASURED_RULES),
         ("FitSearchSpec", fit::FIT_SEARCH_RULES),
         ("MotionSpec", inverse::request::MOTION_RULES),
+        ("ShotsQuery", shots::SHOTS_QUERY_RULES),
     ];
     for (name, rules) in rules {
         rules::add_rules(doc, name, rules);
