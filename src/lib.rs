@@ -163,7 +163,7 @@ impl Ops {
         (name = "model", description = "The model's parameters"),
         (name = "service", description = "Health and this document"),
     ),
-    components(schemas(error::Problem, error::FieldError))
+    components(schemas(error::Problem, error::FieldError, routes::shots::ShotsQuery))
 )]
 struct ApiDoc;
 

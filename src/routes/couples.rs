@@ -314,6 +314,9 @@ const CSV_EXAMPLE: &str =
         ("swing" = SwingSpec, Query, style = Form, explode,
          description = "The swing, its fields as query parameters (`club_speed_mph=100&xi=1&y_frac=0.5`), \
             under the same rules as a `SwingSpec` in a body"),
+        ("sensitivity" = Option<bool>, Query,
+         description = "`true` adds `sensitivity`: the exact partial derivatives of `Kα`, `Kθ`, `|F|` and `Mα` \
+            with respect to the speed, `δ`, `ξ` and `y_frac` (default: false)"),
     ),
     responses(
         (status = 200, description = "The impact state, by `Accept`: JSON (the default) or a one-row CSV \
@@ -365,6 +368,12 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
     operation_id = "post_couples",
     tag = "couples",
     request_body = CouplesRequest,
+    params(
+        ("sensitivity" = Option<bool>, Query,
+         description = "`true` adds `sensitivity` to the state of `swing` and of each swing of `swings`: the \
+            exact partial derivatives of `Kα`, `Kθ`, `|F|` and `Mα` with respect to the speed, `δ`, `ξ` and \
+            `y_frac` (default: false)"),
+    ),
     responses(
         (status = 200, description = "By `Accept`: JSON (the default), an `ImpactState` for `swing`, \
             `{\"results\": [...]}` for `swings`; or a CSV table, one row per swing, header = the JSON \
@@ -378,7 +387,7 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
         (status = 413, description = "The body is over 8 MiB", content_type = "application/problem+json", body = Problem),
         (status = 415, description = "The body is not `application/json`", content_type = "application/problem+json", body = Problem),
         (status = 422, description = "Invalid or infeasible input, a batch over `--max-batch`, or a query parameter \
-            (this route takes none); each offending field is named. \
+            other than `sensitivity`; each offending field is named. \
             In a batch, a swing that is invalid or infeasible gets an error entry instead.",
          content_type = "application/problem+json", body = Problem),
     )

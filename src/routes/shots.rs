@@ -428,7 +428,7 @@ const CSV_EXAMPLE: &str = "shot,club_speed_m_s,delta_m,xi,...,error_field,error_
         )
     ),
     params(
-        ("query" = ShotsQuery, Query, style = Form, explode,
+        ("geometry" = ShotsQuery, Query, style = Form, explode,
          description = "The geometry for every shot (`delta_in=3&xi=1.1&y_frac=0.4`), as `GET /couples` \
             takes it, and `speed_unit` for a CSV whose speeds state no unit"),
     ),

@@ -22,6 +22,7 @@ from nearimpact_client.api.fit import fit
 from nearimpact_client.api.inverse import inverse
 from nearimpact_client.api.model import model
 from nearimpact_client.api.service import healthz, metrics, openapi, readyz
+from nearimpact_client.api.shots import shots
 from nearimpact_client.api.simulate import simulate
 from nearimpact_client.models import (
     BatchError,
@@ -37,6 +38,8 @@ from nearimpact_client.models import (
     InverseResponse,
     MeasuredSpec,
     ModelSpec,
+    OpenConnectShot,
+    ShotsQuery,
     SimulateRequest,
     SweepRequest,
     SweepSwingSpec,
@@ -53,6 +56,8 @@ PAPER_FORCE_N = 271.24
 PAPER_MOMENT_N_M = 52.92
 # The project's example recording: that swing at 1000 Hz for the 40 ms up to impact.
 RECORDING = pathlib.Path(__file__).resolve().parents[2] / "recordings" / "swing.json"
+# The project's launch-monitor sessions: Open Connect messages and a session CSV.
+SHOTS = pathlib.Path(__file__).resolve().parents[2] / "shots"
 # Fig. 15's printed errors for δ = 2, 3, 4, 5 in.
 PAPER_FIT_ERRORS = [0.039, 0.054, 0.050, 0.034]
 MPH = 0.44704
@@ -236,6 +241,57 @@ def main(base_url):
     check(
         close(refit.best.xi, 1.0, 0.01) and close(refit.best.y_frac, 0.5, 0.01),
         f"POST /fit of POST /inverse's impact: ξ = {refit.best.xi:.3f}, y_frac = {refit.best.y_frac:.3f}",
+    )
+
+    # A launch monitor's Open Connect stream: a shot, a heartbeat, a shot without club data
+    # (padded with zeros) and a shot. At the paper's geometry Kα scales with v² (model.md §2–4):
+    # Kα = −43.39 N m × (v / 100 mph)².
+    messages = json.loads((SHOTS / "open-connect-session.json").read_text())
+    session = shots.sync(
+        client=client, body=[OpenConnectShot.from_dict(m) for m in messages], geometry=ShotsQuery()
+    )
+    check(
+        session.heartbeats == 1 and [s.shot for s in session.shots] == [1, 2, 3],
+        "POST /shots: three shots answered, the heartbeat counted",
+    )
+    first, padded, third = session.shots
+    check(
+        padded.error.field == "ShotDataOptions.ContainsClubData" and not padded.impact,
+        "POST /shots: the shot without club data is an error, not a 0 mph shot",
+    )
+    for shot in (first, third):
+        mph = shot.club_speed_m_s / MPH
+        check(
+            close(shot.impact.k_alpha_n_m, PAPER_K_ALPHA_N_M * (mph / 100) ** 2, 0.005 * (mph / 100) ** 2)
+            and close(
+                shot.sensitivity.k_alpha_n_m.club_speed_m_s,
+                2 * shot.impact.k_alpha_n_m / shot.club_speed_m_s,
+                1e-9 * abs(shot.impact.k_alpha_n_m),
+            ),
+            f"POST /shots: shot {shot.shot} at {mph:.1f} mph, Kα = {shot.impact.k_alpha_n_m:.2f} N m, "
+            "∂Kα/∂v = 2 Kα / v",
+        )
+    # A session CSV with a units row: the generated client sends JSON only, so through its
+    # HTTP client, and the answer read by its model.
+    answer = client.get_httpx_client().post(
+        "/shots",
+        params={"delta_in": 3, "xi": 1.1},
+        content=(SHOTS / "session-mph.csv").read_bytes(),
+        headers={"content-type": "text/csv"},
+    )
+    rows = answer.json()["shots"]
+    check(
+        answer.status_code == 200 and len(rows) == 4 and rows[2]["error"]["field"] == "Club Speed"
+        and all(r["impact"]["delta_m"] == 3 * 0.0254 for r in rows if "impact" in r),
+        "POST /shots: a session CSV in mph, its empty speed an error, δ = 3 in from the query",
+    )
+    with_sensitivity = get_couples.sync(
+        client=client, swing=SwingSpec(club_speed_mph=103.1), sensitivity=True
+    )
+    check(
+        close(with_sensitivity.k_alpha_n_m, first.impact.k_alpha_n_m, 1e-12)
+        and with_sensitivity.sensitivity.to_dict() == first.sensitivity.to_dict(),
+        "GET /couples?sensitivity=true: the shot's impact state and sensitivity for its speed",
     )
 
     text = metrics.sync(client=client)

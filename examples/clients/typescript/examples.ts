@@ -18,6 +18,7 @@ type Measured = components["schemas"]["MeasuredSpec"];
 type CouplesRequest = components["schemas"]["CouplesRequest"];
 type ImpactState = components["schemas"]["ImpactState"];
 type InverseRequest = components["schemas"]["InverseRequest"];
+type OpenConnectShot = components["schemas"]["OpenConnectShot"];
 
 // docs/model.md, section VII: Kα for 100 mph, ξ = 1, y = y_max / 2, δ = 0.0784 m.
 const PAPER_K_ALPHA_N_M = -43.39;
@@ -28,6 +29,8 @@ const PAPER_FORCE_N = 271.24;
 const PAPER_MOMENT_N_M = 52.92;
 // The project's example recording: that swing at 1000 Hz for the 40 ms up to impact.
 const RECORDING = new URL("../../../recordings/swing.json", import.meta.url);
+// The project's launch-monitor sessions: Open Connect messages and a session CSV.
+const SHOTS = new URL("../../../shots/", import.meta.url);
 // Fig. 15's printed errors for δ = 2, 3, 4, 5 in.
 const PAPER_FIT_ERRORS = [0.039, 0.054, 0.05, 0.034];
 const MPH = 0.44704;
@@ -230,6 +233,55 @@ async function main(baseUrl: string): Promise<void> {
   check(
     close(refit.best.xi, 1, 0.01) && close(refit.best.y_frac, 0.5, 0.01),
     `POST /fit of POST /inverse's impact: ξ = ${refit.best.xi.toFixed(3)}, y_frac = ${refit.best.y_frac.toFixed(3)}`,
+  );
+
+  // A launch monitor's Open Connect stream: a shot, a heartbeat, a shot without club data
+  // (padded with zeros) and a shot. At the paper's geometry Kα scales with v² (model.md §2–4):
+  // Kα = −43.39 N m × (v / 100 mph)².
+  const messages = JSON.parse(readFileSync(new URL("open-connect-session.json", SHOTS), "utf8")) as OpenConnectShot[];
+  const session = ok(await client.POST("/shots", { body: messages, params: { query: { geometry: {} } } }), "POST /shots");
+  check(
+    session.heartbeats === 1 && session.shots.map((s) => s.shot).join() === "1,2,3",
+    "POST /shots: three shots answered, the heartbeat counted",
+  );
+  const [firstShot, padded, thirdShot] = session.shots;
+  check(
+    padded.error?.field === "ShotDataOptions.ContainsClubData" && padded.impact == null,
+    "POST /shots: the shot without club data is an error, not a 0 mph shot",
+  );
+  for (const shot of [firstShot, thirdShot]) {
+    const v = shot.club_speed_m_s ?? 0;
+    const scale = (v / MPH / 100) ** 2;
+    const k = shot.impact?.k_alpha_n_m ?? 0;
+    check(
+      close(k, PAPER_K_ALPHA_N_M * scale, 0.005 * scale) &&
+        close(shot.sensitivity?.k_alpha_n_m.club_speed_m_s ?? 0, (2 * k) / v, 1e-9 * Math.abs(k)),
+      `POST /shots: shot ${shot.shot} at ${(v / MPH).toFixed(1)} mph, Kα = ${k.toFixed(2)} N m, ∂Kα/∂v = 2 Kα / v`,
+    );
+  }
+  // A session CSV with a units row, sent as text: the typed client's body is the document's
+  // JSON form, so through fetch, and the answer read by the document's type.
+  const csvAnswer = await fetch(`${baseUrl}/shots?delta_in=3&xi=1.1`, {
+    method: "POST",
+    headers: { "content-type": "text/csv" },
+    body: readFileSync(new URL("session-mph.csv", SHOTS)),
+  });
+  const rows = ((await csvAnswer.json()) as components["schemas"]["ShotsResponse"]).shots;
+  check(
+    csvAnswer.status === 200 &&
+      rows.length === 4 &&
+      rows[2].error?.field === "Club Speed" &&
+      rows.every((r) => r.impact == null || r.impact.delta_m === 3 * 0.0254),
+    "POST /shots: a session CSV in mph, its empty speed an error, δ = 3 in from the query",
+  );
+  const couples = ok(
+    await client.GET("/couples", { params: { query: { swing: { club_speed_mph: 103.1 }, sensitivity: true } } }),
+    "GET /couples?sensitivity=true",
+  );
+  check(
+    couples.k_alpha_n_m === firstShot.impact?.k_alpha_n_m &&
+      JSON.stringify(couples.sensitivity) === JSON.stringify(firstShot.sensitivity),
+    "GET /couples?sensitivity=true: the shot's impact state and sensitivity for its speed",
   );
 
   const metrics = ok(await text.GET("/metrics", { parseAs: "text" }), "GET /metrics");
