@@ -20,8 +20,10 @@ const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web");
 
 /// What the page may weigh, all files together, uncompressed: it is for phones too. Raised
 /// from 80 KiB with "A recorded swing" (its section, and the reader of a C3D file's labels
-/// that lets the markers be picked before anything is sent): 94.6 KB, 32 KB compressed.
-const BUDGET_BYTES: usize = 100 * 1024;
+/// that lets the markers be picked before anything is sent): 94.6 KB, 32 KB compressed; and
+/// from 100 KiB with "A launch-monitor session" (its section, and the plot of Kα against
+/// club speed drawn on the page, as the service draws no figure of a session).
+const BUDGET_BYTES: usize = 112 * 1024;
 
 /// The paths the page refers to: `src` and `href` attributes of the HTML, module imports
 /// (`from "./x.js"`) of the scripts.
@@ -122,6 +124,7 @@ async fn every_file_the_page_loads_is_served_with_its_content_type() {
         "/page/fit.js",
         "/page/recorded.js",
         "/page/c3d.js",
+        "/page/shots.js",
     ] {
         assert!(paths.contains(&expected), "{expected} in {paths:?}");
     }

@@ -23,7 +23,8 @@ export function isAbort(err) {
 }
 
 // A body is sent as JSON, or as it is when it is a FormData (a file upload, whose
-// multipart/form-data type and boundary the browser writes).
+// multipart/form-data type and boundary the browser writes) or a Blob (a file sent whole,
+// declared as the Blob's type).
 
 /** POST `body` to `path`; the JSON answer. */
 export async function postJson(path, body, { signal, onBusy } = {}) {
@@ -53,10 +54,11 @@ async function send(path, body, accept, { signal, onBusy }) {
     let response;
     try {
       const form = body instanceof FormData;
+      const whole = body instanceof Blob;
       response = await fetch(path, {
         method: "POST",
-        headers: form ? { accept } : { "content-type": "application/json", accept },
-        body: form ? body : JSON.stringify(body),
+        headers: form ? { accept } : { "content-type": whole ? body.type : "application/json", accept },
+        body: form || whole ? body : JSON.stringify(body),
         signal,
       });
     } catch (err) {

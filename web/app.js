@@ -1,7 +1,8 @@
 // The page: its sections, and their state in the URL, so that a coach can bookmark or send a
 // swing and back/forward step through what was computed.
 //
-// Each section (One swing, Fit a measurement, A recorded swing) is an object with
+// Each section (One swing, Fit a measurement, A recorded swing, A launch-monitor session) is
+// an object with
 //   owns(name)      whether a URL parameter is the section's
 //   key(params)     the section's part of the URL, canonical; null when it shows nothing
 //   fill(params)    puts that state into the section's form
@@ -15,6 +16,7 @@
 import { createSwingSection } from "./swing.js";
 import { createFitSection } from "./fit.js";
 import { createRecordedSection } from "./recorded.js";
+import { createShotsSection } from "./shots.js";
 
 const sections = [];
 // What each section shows or is computing: its key and the controller that cancels it.
@@ -84,7 +86,7 @@ function start() {
     takeIntoSwing: (cell) => swing.take(cell),
     takeIntoFit: (measured) => fit.take(measured),
   });
-  sections.push(swing, fit, recorded);
+  sections.push(swing, fit, recorded, createShotsSection());
   window.addEventListener("popstate", () => apply(new URLSearchParams(location.search)));
   apply(new URLSearchParams(location.search));
 }

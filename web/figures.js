@@ -69,6 +69,11 @@ export async function showFigure(figureEl, path, body, alt, { signal } = {}) {
   }
 }
 
+/** Makes `frame` (of a figure drawn on the page) a focusable region while it scrolls sideways. */
+export function scrollsSideways(frame) {
+  scrollable.observe(frame);
+}
+
 /** Empties `figureEl`'s frame and releases its image. */
 export function clearFigure(figureEl) {
   release(figureEl);

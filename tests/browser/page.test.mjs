@@ -26,6 +26,8 @@ const origin = new URL(base).origin;
 const root = join(dirname(fileURLToPath(import.meta.url)), "../..");
 const SWING_C3D = join(root, "examples/recordings/swing.c3d");
 const fixture = (name) => join(root, "tests/fixtures/c3d", name);
+const SESSION_MPH = join(root, "examples/shots/session-mph.csv");
+const OPEN_CONNECT = join(root, "examples/shots/open-connect-session.json");
 // The service's upload limit (src/config.rs, UPLOAD_LIMIT_BYTES).
 const UPLOAD_LIMIT_BYTES = 32 * 1024 * 1024;
 const axeSource = readFileSync(createRequire(import.meta.url).resolve("axe-core/axe.min.js"), "utf8");
@@ -613,6 +615,71 @@ check("a shared link brings back the recorded swing's options, and asks for the 
   const picked = await markers(shared);
   assert.deepEqual([picked["rec-hands"], picked["rec-hands-2"], picked["rec-head"], picked["rec-hub"]], ["RGRIP", "", "HEAD", "STRN"]);
   await shared.close();
+});
+
+/** POST /shots with a file's bytes, as the page sends it. */
+async function shotsApi(path, type, file) {
+  const response = await fetch(new URL(path, base), { method: "POST", headers: { "content-type": type }, body: readFileSync(file) });
+  assert.equal(response.status, 200);
+  return response.json();
+}
+
+/** Sends the session form and waits for its table. */
+async function computeSession(p, file) {
+  await p.setInputFiles("#shots-file", file);
+  await p.click("#shots-form button[type=submit]");
+  await p.waitForFunction((name) => document.getElementById("shots-line").textContent.startsWith(name), file.split("/").pop());
+}
+
+async function sessionRows(p) {
+  return p.$$eval("#shots-table tbody tr", (trs) => trs.map((tr) => ({ k: tr.dataset.kAlpha ?? null, text: tr.textContent })));
+}
+
+check("a session CSV loaded from disk, its geometry from the URL: each shot's Kα as the API's, plotted, its sensitivity in words", async () => {
+  const session = watch(await context.newPage());
+  await session.goto(`${base}/?delta_in=3&xi=1.1`);
+  await session.waitForFunction(() => document.getElementById("shots-delta").value === "3");
+  assert.equal(await session.$eval("#shots-delta-unit", (e) => e.value), "in");
+  assert.equal(await session.$eval("#shots-xi", (e) => e.value), "1.1");
+  const answer = await shotsApi("/shots?delta_in=3&xi=1.1", "text/csv", SESSION_MPH);
+  await computeSession(session, SESSION_MPH);
+  const rows = await sessionRows(session);
+  assert.equal(rows.length, answer.shots.length);
+  answer.shots.forEach((shot, i) => {
+    if (shot.impact) assert.equal(Number(rows[i].k), shot.impact.k_alpha_n_m);
+    else assert.ok(rows[i].text.includes(shot.error.field), rows[i].text);
+  });
+  const answered = answer.shots.filter((s) => s.impact);
+  assert.equal(await session.$$eval("#figure-shots svg circle.shot", (c) => c.length), answered.length);
+  const fastest = answered.reduce((a, b) => (b.club_speed_m_s > a.club_speed_m_s ? b : a));
+  const change = fastest.sensitivity.k_alpha_n_m.delta_m * 0.01;
+  const words = await session.$eval("#shots-sensitivity", (e) => e.textContent);
+  assert.ok(
+    words.includes(`1 cm more reach past the ball (δ) changes Kα by ${change > 0 ? "+" : ""}${written(change, 2)} N m`),
+    words,
+  );
+  await axe(session, "1280 px, a session computed");
+  await noHorizontalScroll(session, 1280);
+  mkdirSync(shots, { recursive: true });
+  await session.locator("#shots").screenshot({ path: join(shots, "shots-1280.png") });
+
+  // An Open Connect stream: the heartbeat counted, the shot without club data named.
+  const stream = await shotsApi("/shots?delta_in=3&xi=1.1", "application/json", OPEN_CONNECT);
+  await computeSession(session, OPEN_CONNECT);
+  assert.match(await session.$eval("#shots-line", (e) => e.textContent), /3 shots, 2 answered, 1 heartbeat counted/);
+  const streamRows = await sessionRows(session);
+  assert.equal(Number(streamRows[0].k), stream.shots[0].impact.k_alpha_n_m);
+  assert.ok(streamRows[1].text.includes("ShotDataOptions.ContainsClubData"), streamRows[1].text);
+
+  // A file the service cannot read as a session: its reason beside the file, focus there.
+  expected = [(text, at) => text.includes("422") && at.includes("/shots?")];
+  await session.setInputFiles("#shots-file", { name: "carry.csv", mimeType: "text/csv", buffer: Buffer.from("Date,Carry\n1,230\n") });
+  await session.click("#shots-form button[type=submit]");
+  await session.waitForSelector("#shots-file-error:not([hidden])");
+  assert.match(await session.$eval("#shots-file-error", (e) => e.textContent), /no club-speed column/);
+  assert.equal(await session.evaluate(() => document.activeElement.id), "shots-file");
+  expected = [];
+  await session.close();
 });
 
 check("at 1280 px: no accessibility violation (WCAG 2.1 A and AA, contrast included)", async () => {
