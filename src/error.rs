@@ -8,7 +8,6 @@ use std::time::Duration;
 
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
-use nearimpact_solver::SolverError;
 use serde::Serialize;
 use utoipa::ToSchema;
 
@@ -187,29 +186,6 @@ impl ApiError {
     pub fn infeasible(field: impl Into<String>, message: impl Into<String>) -> Self {
         ApiError::Infeasible {
             errors: vec![FieldError::new(field, message)],
-        }
-    }
-
-    /// A solver error about the input at `field` (already in the request's naming):
-    /// `infeasible` when the input is within the bounds the document states for it alone,
-    /// so that only its combination with others rules it out; `invalid-input` otherwise.
-    pub fn from_solver(err: &SolverError, field: impl Into<String>) -> Self {
-        ApiError::from_solver_with(err, field, crate::schema::describe(err), None)
-    }
-
-    /// As [`ApiError::from_solver`], with `message` in place of the solver's; `sent` is the
-    /// value as the request gave it, when the solver saw it converted to SI (the document's
-    /// bounds are on the value sent).
-    pub(crate) fn from_solver_with(
-        err: &SolverError,
-        field: impl Into<String>,
-        message: String,
-        sent: Option<f64>,
-    ) -> Self {
-        if crate::schema::is_infeasible(err, sent) {
-            ApiError::infeasible(field, message)
-        } else {
-            ApiError::invalid(field, message)
         }
     }
 

@@ -172,7 +172,7 @@ fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
         .merge(routes::router())
         .split_for_parts();
     document_service_errors(&mut doc);
-    schema::add_field_rules(&mut doc);
+    routes::add_field_rules(&mut doc);
     routes::inverse::document(&mut doc);
     (router, doc)
 }

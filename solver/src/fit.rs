@@ -42,6 +42,7 @@
 //! polished point replaces the grid's only when it is admissible and strictly better, so
 //! refinement never makes a panel worse.
 
+use crate::error::Parameter;
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
@@ -97,9 +98,9 @@ impl Measured {
     ///
     /// # Example
     /// ```
-    /// use nearimpact_solver::Measured;
+    /// use nearimpact_solver::{Measured, Parameter};
     /// let no_couple = Measured { k_alpha_n_m: 0.0, ..Measured::MACKENZIE };
-    /// assert_eq!(no_couple.validate().unwrap_err().field(), "k_alpha_n_m");
+    /// assert_eq!(no_couple.validate().unwrap_err().parameter(), Parameter::CoupleAlpha);
     /// ```
     pub fn validate(&self) -> Result<()> {
         self.target().map(|_| ())
@@ -130,20 +131,20 @@ impl Measured {
 
     /// The measurement in the form the error of §6 needs, with the reciprocals precomputed.
     fn target(&self) -> Result<Target> {
-        positive("force_n", self.force_n)?;
-        finite("moment_of_force_n_m", self.moment_of_force_n_m)?;
-        finite("k_alpha_n_m", self.k_alpha_n_m)?;
-        positive("club_speed_m_s", self.club_speed_m_s)?;
-        let nonzero = |field: &'static str, value: f64, divisor: f64| {
+        positive(Parameter::Force, self.force_n)?;
+        finite(Parameter::MomentOfForce, self.moment_of_force_n_m)?;
+        finite(Parameter::CoupleAlpha, self.k_alpha_n_m)?;
+        positive(Parameter::ClubSpeed, self.club_speed_m_s)?;
+        let nonzero = |parameter: Parameter, value: f64, divisor: f64| {
             if value == 0.0 {
                 Err(SolverError::InvalidParameter {
-                    field,
+                    parameter,
                     value,
                     reason: "must not be 0: the fit divides by it".into(),
                 })
             } else if !divisor.is_finite() || !(1.0 / divisor).is_finite() {
                 Err(SolverError::InvalidParameter {
-                    field,
+                    parameter,
                     value,
                     reason: "too far from the other values for the fractional error to be \
                              formed (a ratio or reciprocal overflows)"
@@ -153,10 +154,10 @@ impl Measured {
                 Ok(1.0 / divisor)
             }
         };
-        let inv_force_n = nonzero("force_n", self.force_n, self.force_n)?;
+        let inv_force_n = nonzero(Parameter::Force, self.force_n, self.force_n)?;
         let ratio_m = self.moment_of_force_n_m / self.force_n;
-        let inv_ratio_m = nonzero("moment_of_force_n_m", self.moment_of_force_n_m, ratio_m)?;
-        let inv_k_alpha_n_m = nonzero("k_alpha_n_m", self.k_alpha_n_m, self.k_alpha_n_m)?;
+        let inv_ratio_m = nonzero(Parameter::MomentOfForce, self.moment_of_force_n_m, ratio_m)?;
+        let inv_k_alpha_n_m = nonzero(Parameter::CoupleAlpha, self.k_alpha_n_m, self.k_alpha_n_m)?;
         Ok(Target {
             force_n: self.force_n,
             inv_force_n,
@@ -234,21 +235,21 @@ impl Range {
         finite(names.max, self.max)?;
         if self.max < self.min {
             return Err(SolverError::InvalidParameter {
-                field: names.max,
+                parameter: names.max,
                 value: self.max,
                 reason: format!("must be at least {} = {}", names.min, self.min),
             });
         }
         if self.steps == 0 {
             return Err(SolverError::InvalidParameter {
-                field: names.steps,
+                parameter: names.steps,
                 value: 0.0,
                 reason: "must be at least 1".into(),
             });
         }
         if self.steps == 1 && self.max != self.min {
             return Err(SolverError::InvalidParameter {
-                field: names.steps,
+                parameter: names.steps,
                 value: 1.0,
                 reason: format!(
                     "a single step samples one value: give {} = {} (or at least 2 steps)",
@@ -262,21 +263,21 @@ impl Range {
 
 /// The API's names for the three fields of one [`Range`].
 struct RangeNames {
-    min: &'static str,
-    max: &'static str,
-    steps: &'static str,
+    min: Parameter,
+    max: Parameter,
+    steps: Parameter,
 }
 
 const XI_NAMES: RangeNames = RangeNames {
-    min: "xi.min",
-    max: "xi.max",
-    steps: "xi.steps",
+    min: Parameter::XiMin,
+    max: Parameter::XiMax,
+    steps: Parameter::XiSteps,
 };
 
 const Y_FRAC_NAMES: RangeNames = RangeNames {
-    min: "y_frac.min",
-    max: "y_frac.max",
-    steps: "y_frac.steps",
+    min: Parameter::LineFractionMin,
+    max: Parameter::LineFractionMax,
+    steps: Parameter::LineFractionSteps,
 };
 
 /// Default cap on fit cells (δ values × ξ steps × y steps) per request.
@@ -359,14 +360,14 @@ impl FitSearch {
         self.y_frac.check(&Y_FRAC_NAMES)?;
         if self.y_frac.min < 0.0 {
             return Err(SolverError::InvalidParameter {
-                field: Y_FRAC_NAMES.min,
+                parameter: Y_FRAC_NAMES.min,
                 value: self.y_frac.min,
                 reason: "must be 0 or greater: the accessible line starts at y = 0".into(),
             });
         }
         if self.y_frac.max > 1.0 {
             return Err(SolverError::InvalidParameter {
-                field: Y_FRAC_NAMES.max,
+                parameter: Y_FRAC_NAMES.max,
                 value: self.y_frac.max,
                 reason: "must be at most 1: the accessible line ends at y = y_max".into(),
             });
@@ -377,6 +378,7 @@ impl FitSearch {
         let cells = self.cell_count().unwrap_or(usize::MAX);
         if cells > self.max_cells {
             return Err(SolverError::LimitExceeded {
+                parameter: Parameter::Search,
                 what: "fit grid cells",
                 limit: self.max_cells,
                 requested: cells,
@@ -389,7 +391,7 @@ impl FitSearch {
 /// The error for a search without any `δ` panel.
 fn empty_delta_list() -> SolverError {
     SolverError::InvalidParameter {
-        field: "delta_m",
+        parameter: Parameter::Delta,
         value: 0.0,
         reason: "at least one δ value is needed (the list is empty)".into(),
     }

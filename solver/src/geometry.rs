@@ -3,6 +3,7 @@
 //! Nothing here calls `sin`, `cos` or `asin`: the sines and cosines of `θ`, `φ` and `α` follow
 //! algebraically from the head's position, which keeps one impact evaluation cheap.
 
+use crate::error::Parameter;
 use crate::error::{positive, Result, SolverError};
 use crate::model::Model;
 
@@ -69,12 +70,12 @@ impl Geometry {
     /// assert!(Geometry::new(&Model::paper(), 0.0).is_err());
     /// ```
     pub fn new(model: &Model, delta_m: f64) -> Result<Geometry> {
-        positive("delta_m", delta_m)?;
+        positive(Parameter::Delta, delta_m)?;
         let r1 = model.params().arm_length_m;
         let r2 = model.params().club_length_m;
         if delta_m >= 2.0 * r1 {
             return Err(SolverError::InvalidParameter {
-                field: "delta_m",
+                parameter: Parameter::Delta,
                 value: delta_m,
                 reason: format!(
                     "must be less than twice the arm length (2 R1 = {} m)",
@@ -85,7 +86,7 @@ impl Geometry {
         let x_l = r1 + r2 - delta_m;
         if x_l <= (r2 - r1).abs() {
             return Err(SolverError::InvalidParameter {
-                field: "delta_m",
+                parameter: Parameter::Delta,
                 value: delta_m,
                 reason: format!(
                     "the target line must be farther than |R2 - R1| = {} m from the hub",
@@ -134,7 +135,7 @@ impl Geometry {
     /// assert!(g.pose(1.0).is_err());
     /// ```
     pub fn pose(&self, y_m: f64) -> Result<Pose> {
-        crate::error::finite("y_m", y_m)?;
+        crate::error::finite(Parameter::LinePosition, y_m)?;
         let slack = 1e-12 * self.y_max;
         if !(-slack..=self.y_max + slack).contains(&y_m) {
             return Err(SolverError::OffTargetLine {

@@ -1,5 +1,6 @@
 //! Section IX: where the negative couple might come from (model.md §7).
 
+use crate::error::Parameter;
 use crate::error::{finite, positive, Result};
 
 /// The force each hand must apply for two hands `grip_spacing_m` apart to make a couple
@@ -16,8 +17,8 @@ use crate::error::{finite, positive, Result};
 /// assert!((f - 300.0).abs() < 1e-9);
 /// ```
 pub fn force_per_hand_n(couple_n_m: f64, grip_spacing_m: f64) -> Result<f64> {
-    let k = finite("couple_n_m", couple_n_m)?;
-    let d = positive("grip_spacing_m", grip_spacing_m)?;
+    let k = finite(Parameter::GripCouple, couple_n_m)?;
+    let d = positive(Parameter::GripSpacing, grip_spacing_m)?;
     Ok(k.abs() / d)
 }
 
@@ -35,15 +36,15 @@ pub fn force_per_hand_n(couple_n_m: f64, grip_spacing_m: f64) -> Result<f64> {
 /// assert!((k - 10.92).abs() < 1e-9);
 /// ```
 pub fn drag_couple_n_m(drag_force_n: f64, club_length_m: f64) -> Result<f64> {
-    let f = finite("drag_force_n", drag_force_n)?;
+    let f = finite(Parameter::DragForce, drag_force_n)?;
     if f < 0.0 {
         return Err(crate::SolverError::InvalidParameter {
-            field: "drag_force_n",
+            parameter: Parameter::DragForce,
             value: f,
             reason: "must be 0 or greater (a magnitude)".into(),
         });
     }
-    Ok(f * positive("club_length_m", club_length_m)?)
+    Ok(f * positive(Parameter::ClubLength, club_length_m)?)
 }
 
 /// The face-squaring inertia `Is` that would supply all of a couple `k_alpha_n_m` at a
@@ -61,11 +62,14 @@ pub fn drag_couple_n_m(drag_force_n: f64, club_length_m: f64) -> Result<f64> {
 /// assert!((is - 0.1).abs() < 1e-12);
 /// ```
 pub fn squaring_inertia_for(k_alpha_n_m: f64, relative_acceleration_rad_s2: f64) -> Result<f64> {
-    let k = finite("k_alpha_n_m", k_alpha_n_m)?;
-    let a = finite("relative_acceleration_rad_s2", relative_acceleration_rad_s2)?;
+    let k = finite(Parameter::CoupleAlpha, k_alpha_n_m)?;
+    let a = finite(
+        Parameter::RelativeAcceleration,
+        relative_acceleration_rad_s2,
+    )?;
     if a == 0.0 {
         return Err(crate::SolverError::InvalidParameter {
-            field: "relative_acceleration_rad_s2",
+            parameter: Parameter::RelativeAcceleration,
             value: a,
             reason: "must not be 0".into(),
         });

@@ -1,6 +1,7 @@
 //! The state of the club at impact (model.md §2–4): kinematics, couples, force, torques.
 
 use crate::dynamics::{club_force, couples_for, moment_of_force_n_m, AngularMotion};
+use crate::error::Parameter;
 use crate::error::{finite, positive, Result, SolverError};
 use crate::geometry::{Geometry, Pose};
 use crate::model::Model;
@@ -63,28 +64,28 @@ impl Swing {
     ///
     /// # Example
     /// ```
-    /// use nearimpact_solver::{Swing, SwingParams};
+    /// use nearimpact_solver::{Parameter, Swing, SwingParams};
     /// let err = Swing::new(SwingParams { xi: -1.0, ..SwingParams::default() }).unwrap_err();
-    /// assert_eq!(err.field(), "xi");
+    /// assert_eq!(err.parameter(), Parameter::Xi);
     /// ```
     pub fn new(p: SwingParams) -> Result<Swing> {
-        positive("club_speed_m_s", p.club_speed_m_s)?;
-        positive("delta_m", p.delta_m)?;
-        positive("xi", p.xi)?;
+        positive(Parameter::ClubSpeed, p.club_speed_m_s)?;
+        positive(Parameter::Delta, p.delta_m)?;
+        positive(Parameter::Xi, p.xi)?;
         match p.position {
             LinePosition::Metres(y) => {
-                if finite("y_m", y)? < 0.0 {
+                if finite(Parameter::LinePosition, y)? < 0.0 {
                     return Err(SolverError::InvalidParameter {
-                        field: "y_m",
+                        parameter: Parameter::LinePosition,
                         value: y,
                         reason: "must be 0 or greater: the accessible line starts at y = 0".into(),
                     });
                 }
             }
             LinePosition::Fraction(f) => {
-                if !(0.0..=1.0).contains(&finite("y_frac", f)?) {
+                if !(0.0..=1.0).contains(&finite(Parameter::LineFraction, f)?) {
                     return Err(SolverError::InvalidParameter {
-                        field: "y_frac",
+                        parameter: Parameter::LineFraction,
                         value: f,
                         reason: "must be between 0 and 1 (y / y_max)".into(),
                     });

@@ -55,7 +55,7 @@ pub use dynamics::{
     accelerations, club_force, couples_for, energy_j, moment_of_force_n_m, AngularMotion, Couples,
     Force,
 };
-pub use error::{Result, SolverError};
+pub use error::{Parameter, Result, SolverError};
 pub use fit::{fit, ErrorGrid, Fit, FitResult, FitSearch, Measured, Range, DEFAULT_MAX_FIT_CELLS};
 pub use geometry::{Geometry, Pose, MIN_SIN_ALPHA};
 pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};

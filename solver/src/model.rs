@@ -1,5 +1,6 @@
 //! Model parameters (model.md, "Coordinates and parameters") and the derived constants `A`, `B`, `C`.
 
+use crate::error::Parameter;
 use crate::error::{finite, positive, Result, SolverError};
 
 /// The physical parameters of the double pendulum, as a caller states them.
@@ -74,30 +75,30 @@ impl Model {
     ///
     /// # Example
     /// ```
-    /// use nearimpact_solver::{Model, ModelParams};
+    /// use nearimpact_solver::{Model, ModelParams, Parameter};
     /// let m = Model::new(ModelParams::default()).unwrap();
     /// assert!((m.b_kg_m2() - 0.23790).abs() < 1e-5);
     /// let bad = Model::new(ModelParams { club_cm_distance_m: 2.0, ..ModelParams::default() });
-    /// assert_eq!(bad.unwrap_err().field(), "club_cm_distance_m");
+    /// assert_eq!(bad.unwrap_err().parameter(), Parameter::ClubCmDistance);
     /// ```
     pub fn new(p: ModelParams) -> Result<Model> {
-        positive("club_length_m", p.club_length_m)?;
-        positive("club_mass_kg", p.club_mass_kg)?;
-        positive("club_cm_distance_m", p.club_cm_distance_m)?;
-        positive("club_inertia_cm_kg_m2", p.club_inertia_cm_kg_m2)?;
-        positive("arm_length_m", p.arm_length_m)?;
-        positive("arm_inertia_kg_m2", p.arm_inertia_kg_m2)?;
-        finite("squaring_inertia_kg_m2", p.squaring_inertia_kg_m2)?;
+        positive(Parameter::ClubLength, p.club_length_m)?;
+        positive(Parameter::ClubMass, p.club_mass_kg)?;
+        positive(Parameter::ClubCmDistance, p.club_cm_distance_m)?;
+        positive(Parameter::ClubInertiaCm, p.club_inertia_cm_kg_m2)?;
+        positive(Parameter::ArmLength, p.arm_length_m)?;
+        positive(Parameter::ArmInertia, p.arm_inertia_kg_m2)?;
+        finite(Parameter::SquaringInertia, p.squaring_inertia_kg_m2)?;
         if p.squaring_inertia_kg_m2 < 0.0 {
             return Err(SolverError::InvalidParameter {
-                field: "squaring_inertia_kg_m2",
+                parameter: Parameter::SquaringInertia,
                 value: p.squaring_inertia_kg_m2,
                 reason: "must be 0 or greater".into(),
             });
         }
         if p.club_cm_distance_m >= p.club_length_m {
             return Err(SolverError::InvalidParameter {
-                field: "club_cm_distance_m",
+                parameter: Parameter::ClubCmDistance,
                 value: p.club_cm_distance_m,
                 reason: format!(
                     "the centre of mass must lie on the club: less than club_length_m = {}",
@@ -110,7 +111,7 @@ impl Model {
             p.club_mass_kg * p.club_cm_distance_m * (p.club_length_m - p.club_cm_distance_m);
         if p.club_inertia_cm_kg_m2 > max_inertia {
             return Err(SolverError::InvalidParameter {
-                field: "club_inertia_cm_kg_m2",
+                parameter: Parameter::ClubInertiaCm,
                 value: p.club_inertia_cm_kg_m2,
                 reason: format!(
                     "no real club of this mass, length and balance point has so large an inertia \

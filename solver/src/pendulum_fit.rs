@@ -102,6 +102,7 @@
 //! # Ok::<(), nearimpact_solver::SolverError>(())
 //! ```
 
+use crate::error::Parameter;
 use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, SMatrix, Vector3, Vector4, U7};
 
 use crate::dynamics::{club_force, couples_for, moment_of_force_n_m, AngularMotion};
@@ -371,12 +372,12 @@ pub struct PendulumFit {
 ///
 /// # Example
 /// ```
-/// use nearimpact_solver::{fit_pendulum, InPlaneMotion, Model, PendulumOptions};
+/// use nearimpact_solver::{fit_pendulum, InPlaneMotion, Model, Parameter, PendulumOptions};
 /// let t = [0.0, 0.001, 0.002];
 /// let points = [[0.7, 0.0]; 3];
 /// let motion = InPlaneMotion { t_s: &t, grip_m: &points, head_m: &points };
 /// let err = fit_pendulum(&Model::paper(), &motion, 2, &PendulumOptions::default());
-/// assert_eq!(err.unwrap_err().field(), "window_s"); // three frames are too few
+/// assert_eq!(err.unwrap_err().parameter(), Parameter::PendulumWindow); // three frames are too few
 /// ```
 pub fn fit_pendulum(
     model: &Model,
@@ -410,7 +411,6 @@ pub fn fit_pendulum(
         fitted.evaluations += done;
     }
     let not_converged = |reason: &str| SolverError::NotConverged {
-        field: "motion",
         evaluations: fitted.evaluations,
         reason: reason.into(),
     };
@@ -501,7 +501,6 @@ struct Minimum<'a> {
 fn minimize(mut problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
     let budget = MAX_EVALUATIONS / PASSES;
     let not_converged = |evaluations: usize, reason: String| SolverError::NotConverged {
-        field: "motion",
         evaluations,
         reason,
     };
@@ -642,29 +641,29 @@ impl Frames {
         impact_index: usize,
         opts: &PendulumOptions,
     ) -> Result<Frames> {
-        let invalid = |field: &'static str, value: f64, reason: String| {
+        let invalid = |parameter: Parameter, value: f64, reason: String| {
             Err(SolverError::InvalidParameter {
-                field,
+                parameter,
                 value,
                 reason,
             })
         };
-        let window = finite("window_s", opts.window_s)?;
+        let window = finite(Parameter::PendulumWindow, opts.window_s)?;
         if window <= 0.0 || window > MAX_PENDULUM_WINDOW_S {
             return invalid(
-                "window_s",
+                Parameter::PendulumWindow,
                 window,
                 format!("must be greater than 0 and at most {MAX_PENDULUM_WINDOW_S} s"),
             );
         }
         let n = motion.t_s.len();
-        for (field, len) in [
-            ("hands_m", motion.grip_m.len()),
-            ("head_m", motion.head_m.len()),
+        for (parameter, len) in [
+            (Parameter::HandsPosition, motion.grip_m.len()),
+            (Parameter::HeadPosition, motion.head_m.len()),
         ] {
             if len != n {
                 return invalid(
-                    field,
+                    parameter,
                     len as f64,
                     format!("has {len} frames but t_s has {n}"),
                 );
@@ -672,13 +671,13 @@ impl Frames {
         }
         if impact_index >= n {
             return invalid(
-                "impact_t_s",
+                Parameter::ImpactTime,
                 impact_index as f64,
                 format!("the impact frame index must be below the {n} frames"),
             );
         }
         let t = motion.t_s;
-        let t0 = finite("t_s", t[impact_index])?;
+        let t0 = finite(Parameter::Times, t[impact_index])?;
         let reach = window * (1.0 + WINDOW_SLACK);
         let mut first = impact_index;
         while first > 0 && t0 - t[first - 1] <= reach {
@@ -693,10 +692,10 @@ impl Frames {
         let lo = first.saturating_sub(1);
         let hi = (last + 1).min(n - 1);
         for i in lo..=hi {
-            finite("t_s", t[i])?;
+            finite(Parameter::Times, t[i])?;
             if i > lo && t[i] <= t[i - 1] {
                 return invalid(
-                    "t_s",
+                    Parameter::Times,
                     t[i],
                     format!("must increase: frame {i} is not later than frame {}", i - 1),
                 );
@@ -705,6 +704,7 @@ impl Frames {
         let count = last - first + 1;
         if count > MAX_PENDULUM_FRAMES {
             return Err(SolverError::LimitExceeded {
+                parameter: Parameter::PendulumWindow,
                 what: "frames in the pendulum fit's window",
                 limit: MAX_PENDULUM_FRAMES,
                 requested: count,
@@ -712,7 +712,7 @@ impl Frames {
         }
         if count < MIN_PENDULUM_FRAMES {
             return invalid(
-                "window_s",
+                Parameter::PendulumWindow,
                 window,
                 format!(
                     "the window holds {count} frame(s) around the impact; the pendulum fit \
@@ -720,10 +720,13 @@ impl Frames {
                 ),
             );
         }
-        for (field, points) in [("hands_m", motion.grip_m), ("head_m", motion.head_m)] {
+        for (parameter, points) in [
+            (Parameter::HandsPosition, motion.grip_m),
+            (Parameter::HeadPosition, motion.head_m),
+        ] {
             if let Some(i) = (first..=last).find(|&i| !points[i].iter().all(|c| c.is_finite())) {
                 return invalid(
-                    field,
+                    parameter,
                     f64::NAN,
                     format!("the point of frame {i} is missing or not finite"),
                 );
@@ -761,11 +764,11 @@ fn measured_model(model: &Model, frames: &Frames) -> Result<Model> {
     })
     .map_err(|e| match e {
         SolverError::InvalidParameter {
-            field,
+            parameter,
             value,
             reason,
         } => SolverError::InvalidParameter {
-            field,
+            parameter,
             value,
             reason: format!("as measured over the pendulum fit's window, {reason}"),
         },

@@ -32,6 +32,7 @@
 //! # Ok::<(), nearimpact_solver::SolverError>(())
 //! ```
 
+use crate::error::Parameter;
 use ode_solvers::dop_shared::IntegrationError;
 use ode_solvers::{Dop853, OutputType, System, Vector4};
 
@@ -211,7 +212,7 @@ pub struct Simulation {
 ///
 /// # Example
 /// ```
-/// use nearimpact_solver::{simulate, Couples, Model, SimOptions, Swing, SwingParams};
+/// use nearimpact_solver::{simulate, Couples, Model, Parameter, SimOptions, Swing, SwingParams};
 /// let swing = Swing::new(SwingParams::default())?;
 /// // The 5 ms before impact, with the hands' couple switched off.
 /// let opts = SimOptions {
@@ -226,7 +227,7 @@ pub struct Simulation {
 ///
 /// let too_coarse = SimOptions { sample_interval_s: 0.01, ..SimOptions::default() };
 /// let err = simulate(&Model::paper(), &swing, &too_coarse).unwrap_err();
-/// assert_eq!(err.field(), "sample_interval_s");
+/// assert_eq!(err.parameter(), Parameter::SampleInterval);
 /// # Ok::<(), nearimpact_solver::SolverError>(())
 /// ```
 pub fn simulate(model: &Model, swing: &Swing, opts: &SimOptions) -> Result<Simulation> {
@@ -304,44 +305,48 @@ const WINDOW_SLACK: f64 = 1e-9;
 impl Window {
     /// Validates the options and counts the samples, without allocating.
     fn new(opts: &SimOptions) -> Result<Window> {
-        let t_start = finite("t_start_s", opts.t_start_s)?;
-        let t_end = finite("t_end_s", opts.t_end_s)?;
-        let h = finite("sample_interval_s", opts.sample_interval_s)?;
-        let tol = finite("tolerance", opts.tolerance)?;
+        let t_start = finite(Parameter::StartTime, opts.t_start_s)?;
+        let t_end = finite(Parameter::EndTime, opts.t_end_s)?;
+        let h = finite(Parameter::SampleInterval, opts.sample_interval_s)?;
+        let tol = finite(Parameter::Tolerance, opts.tolerance)?;
         if let Some(k) = &opts.couples {
-            finite("couples.k_theta_n_m", k.k_theta_n_m)?;
-            finite("couples.k_alpha_n_m", k.k_alpha_n_m)?;
+            finite(Parameter::OverrideCoupleTheta, k.k_theta_n_m)?;
+            finite(Parameter::OverrideCoupleAlpha, k.k_alpha_n_m)?;
         }
-        let invalid = |field: &'static str, value: f64, reason: &str| {
+        let invalid = |parameter: Parameter, value: f64, reason: &str| {
             Err(SolverError::InvalidParameter {
-                field,
+                parameter,
                 value,
                 reason: reason.into(),
             })
         };
         if t_start > 0.0 {
             return invalid(
-                "t_start_s",
+                Parameter::StartTime,
                 t_start,
                 "must be 0 or less: the window starts at or before impact",
             );
         }
         if t_end < 0.0 {
             return invalid(
-                "t_end_s",
+                Parameter::EndTime,
                 t_end,
                 "must be 0 or greater: the window ends at or after impact",
             );
         }
         if h <= 0.0 {
-            return invalid("sample_interval_s", h, "must be greater than 0");
+            return invalid(Parameter::SampleInterval, h, "must be greater than 0");
         }
         if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tol) {
             let reason = format!("must be between {MIN_TOLERANCE:e} and {MAX_TOLERANCE:e}");
-            return invalid("tolerance", tol, &reason);
+            return invalid(Parameter::Tolerance, tol, &reason);
         }
         if opts.max_window_s.is_nan() || opts.max_window_s < 0.0 {
-            return invalid("max_window_s", opts.max_window_s, "must be 0 or greater");
+            return invalid(
+                Parameter::MaxWindow,
+                opts.max_window_s,
+                "must be 0 or greater",
+            );
         }
 
         let window_s = t_end - t_start;
@@ -350,6 +355,7 @@ impl Window {
             let limit = (opts.max_window_s * 1e6).floor() as usize;
             let requested = ((window_s * 1e6).ceil() as usize).max(limit.saturating_add(1));
             return Err(SolverError::LimitExceeded {
+                parameter: Parameter::EndTime,
                 what: "simulation window in microseconds (t_end_s - t_start_s)",
                 limit,
                 requested,
@@ -361,6 +367,7 @@ impl Window {
         let count = before + after + 1.0;
         if count > opts.max_samples as f64 {
             return Err(SolverError::LimitExceeded {
+                parameter: Parameter::SampleInterval,
                 what: "simulation samples",
                 limit: opts.max_samples,
                 // `as` saturates, so an astronomically large count still reads as huge.
@@ -372,7 +379,7 @@ impl Window {
                 "the window holds {count} sample(s); the inverse dynamics need at least \
                  {MIN_SAMPLES}: shorten the interval or widen the window"
             );
-            return invalid("sample_interval_s", h, &reason);
+            return invalid(Parameter::SampleInterval, h, &reason);
         }
         Ok(Window {
             interval_s: h,

@@ -3,6 +3,7 @@
 //! number without a typed error.
 
 use approx::assert_relative_eq;
+use nearimpact_solver::Parameter;
 use nearimpact_solver::{
     fit, impact, FitResult, FitSearch, ImpactState, LinePosition, Measured, Model, ModelParams,
     Range, SolverError, Swing, SwingParams,
@@ -345,6 +346,7 @@ fn a_grid_over_the_limit_is_rejected_before_any_work() {
     assert_eq!(
         fit(&Model::paper(), &Measured::MACKENZIE, &over).unwrap_err(),
         SolverError::LimitExceeded {
+            parameter: Parameter::Search,
             what: "fit grid cells",
             limit: 1000,
             requested: 4 * 81 * 101,
@@ -486,10 +488,10 @@ fn invalid_inputs_name_their_field() {
     for (measured, field) in measurements {
         let err = fit(&Model::paper(), &measured, &FitSearch::default()).unwrap_err();
         assert!(
-            matches!(err, SolverError::InvalidParameter { field: f, .. } if f == field),
+            matches!(err, SolverError::InvalidParameter { parameter: p, .. } if p.name() == field),
             "{measured:?}: {err:?}"
         );
-        assert_eq!(measured.validate().unwrap_err().field(), field);
+        assert_eq!(measured.validate().unwrap_err().parameter().name(), field);
     }
 
     let d = FitSearch::default;
@@ -618,7 +620,7 @@ fn invalid_inputs_name_their_field() {
     for (search, field) in searches {
         let err = fit(&Model::paper(), &Measured::MACKENZIE, &search).unwrap_err();
         assert!(
-            matches!(err, SolverError::InvalidParameter { field: f, .. } if f == field),
+            matches!(err, SolverError::InvalidParameter { parameter: p, .. } if p.name() == field),
             "{search:?}: {err:?}"
         );
     }
@@ -781,13 +783,13 @@ proptest! {
         };
         match fit(&model, &measured, &search) {
             Ok(r) => check_result(&model, &measured, &search, &r)?,
-            Err(SolverError::InvalidParameter { field, value, .. }) => {
+            Err(SolverError::InvalidParameter { parameter, value, .. }) => {
                 let known = [
                     "force_n", "moment_of_force_n_m", "k_alpha_n_m", "club_speed_m_s",
                     "delta_m", "xi.min", "xi.max", "xi.steps",
                     "y_frac.min", "y_frac.max", "y_frac.steps",
                 ];
-                prop_assert!(known.contains(&field), "{field} = {value}");
+                prop_assert!(known.contains(&parameter.name()), "{parameter} = {value}");
             }
             Err(SolverError::NoFeasibleCell { .. }) | Err(SolverError::Overflow { .. }) => {}
             Err(e) => prop_assert!(false, "unexpected error {e:?}"),

@@ -2,6 +2,7 @@
 //! valid input (model.md §1–4, §7).
 
 use approx::assert_relative_eq;
+use nearimpact_solver::Parameter;
 use nearimpact_solver::{
     accelerations, drag_couple_n_m, force_per_hand_n, impact, squaring_inertia_for, Couples,
     Geometry, ImpactState, LinePosition, Model, ModelParams, SolverError, Swing, SwingParams,
@@ -143,7 +144,7 @@ fn section_ix_estimates_match_the_paper() {
 }
 
 fn field_of(err: SolverError) -> &'static str {
-    err.field()
+    err.parameter().name()
 }
 
 #[test]
@@ -214,14 +215,17 @@ fn bad_swings_and_models_name_their_field() {
         ),
     ];
     for (p, field) in cases {
-        assert_eq!(Swing::new(p).unwrap_err().field(), field);
+        assert_eq!(Swing::new(p).unwrap_err().parameter().name(), field);
     }
     let off = Swing::new(SwingParams {
         position: LinePosition::Metres(0.5),
         ..SwingParams::default()
     })
     .unwrap();
-    assert_eq!(impact(&Model::paper(), &off).unwrap_err().field(), "y_m");
+    assert_eq!(
+        impact(&Model::paper(), &off).unwrap_err().parameter(),
+        Parameter::LinePosition
+    );
 
     let d = ModelParams::PAPER;
     let models: [(ModelParams, &str); 6] = [
@@ -269,7 +273,7 @@ fn bad_swings_and_models_name_their_field() {
         ),
     ];
     for (p, field) in models {
-        assert_eq!(Model::new(p).unwrap_err().field(), field);
+        assert_eq!(Model::new(p).unwrap_err().parameter().name(), field);
     }
 }
 

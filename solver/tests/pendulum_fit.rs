@@ -11,6 +11,7 @@ use nearimpact_solver::recorded::testing::{
 use nearimpact_solver::recorded::{
     values_at_impact, EstimatorInput, ImpactEstimator, LocalPolynomial,
 };
+use nearimpact_solver::Parameter;
 use nearimpact_solver::{
     fit_pendulum, Convergence, ImpactState, InPlaneMotion, Model, ModelParams, PendulumFit,
     PendulumOptions, SolverError, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
@@ -505,7 +506,7 @@ fn too_few_frames_in_the_window_is_an_error_naming_the_window() {
     let rec = paper_recording();
     // 3 ms at 1000 Hz: 4 frames, one fewer than the fit needs.
     let err = fit_err(&rec, rec.impact_index, 0.003);
-    assert_eq!(err.field(), "window_s");
+    assert_eq!(err.parameter(), Parameter::PendulumWindow);
     assert!(
         err.to_string().contains(&MIN_PENDULUM_FRAMES.to_string()),
         "{err}"
@@ -522,7 +523,10 @@ fn a_bad_window_is_an_error() {
         f64::INFINITY,
         MAX_PENDULUM_WINDOW_S * 1.01,
     ] {
-        assert_eq!(fit_err(&rec, rec.impact_index, window).field(), "window_s");
+        assert_eq!(
+            fit_err(&rec, rec.impact_index, window).parameter(),
+            Parameter::PendulumWindow
+        );
     }
 }
 
@@ -536,19 +540,22 @@ fn arrays_of_different_lengths_are_an_error_naming_the_array() {
         head_m: &rec.head_m,
     };
     let err = fit_pendulum(&Model::paper(), &motion, 3, &PendulumOptions::default());
-    assert_eq!(err.unwrap_err().field(), "hands_m");
+    assert_eq!(err.unwrap_err().parameter(), Parameter::HandsPosition);
     let motion = InPlaneMotion {
         head_m: &rec.head_m[..5],
         ..rec.motion()
     };
     let err = fit_pendulum(&Model::paper(), &motion, 3, &PendulumOptions::default());
-    assert_eq!(err.unwrap_err().field(), "head_m");
+    assert_eq!(err.unwrap_err().parameter(), Parameter::HeadPosition);
 }
 
 #[test]
 fn an_impact_frame_past_the_end_is_an_error() {
     let rec = paper_recording();
-    assert_eq!(fit_err(&rec, rec.t_s.len(), 0.03).field(), "impact_t_s");
+    assert_eq!(
+        fit_err(&rec, rec.t_s.len(), 0.03).parameter(),
+        Parameter::ImpactTime
+    );
 }
 
 #[test]
@@ -557,11 +564,14 @@ fn a_missing_point_in_the_window_is_an_error_naming_the_marker() {
     let i = rec.impact_index - 4;
     rec.head_m[i] = [f64::NAN, 0.0];
     let err = fit_err(&rec, rec.impact_index, 0.03);
-    assert_eq!(err.field(), "head_m");
+    assert_eq!(err.parameter(), Parameter::HeadPosition);
     assert!(err.to_string().contains(&format!("frame {i}")), "{err}");
     let mut rec = paper_recording();
     rec.grip_m[rec.impact_index] = [0.0, f64::INFINITY];
-    assert_eq!(fit_err(&rec, rec.impact_index, 0.03).field(), "hands_m");
+    assert_eq!(
+        fit_err(&rec, rec.impact_index, 0.03).parameter(),
+        Parameter::HandsPosition
+    );
 }
 
 #[test]
@@ -569,13 +579,22 @@ fn times_that_are_not_finite_or_do_not_increase_are_an_error() {
     let mut rec = paper_recording();
     let i = rec.impact_index - 3;
     rec.t_s[i] = rec.t_s[i - 1];
-    assert_eq!(fit_err(&rec, rec.impact_index, 0.03).field(), "t_s");
+    assert_eq!(
+        fit_err(&rec, rec.impact_index, 0.03).parameter(),
+        Parameter::Times
+    );
     let mut rec = paper_recording();
     rec.t_s[rec.impact_index - 10] = f64::NAN;
-    assert_eq!(fit_err(&rec, rec.impact_index, 0.03).field(), "t_s");
+    assert_eq!(
+        fit_err(&rec, rec.impact_index, 0.03).parameter(),
+        Parameter::Times
+    );
     let mut rec = paper_recording();
     rec.t_s[rec.impact_index] = f64::INFINITY;
-    assert_eq!(fit_err(&rec, rec.impact_index, 0.03).field(), "t_s");
+    assert_eq!(
+        fit_err(&rec, rec.impact_index, 0.03).parameter(),
+        Parameter::Times
+    );
 }
 
 #[test]
@@ -611,7 +630,7 @@ fn a_club_shorter_than_its_centre_of_mass_distance_is_an_error() {
         *h = [g[0] + k * dx, g[1] + k * dy];
     }
     let err = fit_err(&rec, rec.impact_index, 0.03);
-    assert_eq!(err.field(), "club_cm_distance_m");
+    assert_eq!(err.parameter(), Parameter::ClubCmDistance);
     assert!(err.to_string().contains("measured"), "{err}");
 }
 
@@ -620,8 +639,8 @@ fn a_grip_at_the_hub_is_an_error() {
     let mut rec = paper_recording();
     rec.grip_m.iter_mut().for_each(|g| *g = [0.0, 0.0]);
     assert_eq!(
-        fit_err(&rec, rec.impact_index, 0.03).field(),
-        "arm_length_m"
+        fit_err(&rec, rec.impact_index, 0.03).parameter(),
+        Parameter::ArmLength
     );
 }
 
@@ -690,9 +709,11 @@ proptest! {
                 }
                 prop_assert!(!f.radius_of_curvature_m.is_nan());
             }
-            Err(SolverError::NotConverged { field, .. }) => prop_assert_eq!(field, "motion"),
+            Err(e @ SolverError::NotConverged { .. }) => {
+                prop_assert_eq!(e.parameter(), Parameter::Recording)
+            }
             Err(SolverError::LimitExceeded { .. }) => {}
-            Err(e) => prop_assert!(FIELDS.contains(&e.field()), "{:?}", e),
+            Err(e) => prop_assert!(FIELDS.contains(&e.parameter().name()), "{:?}", e),
         }
     }
 

@@ -11,6 +11,7 @@ use nearimpact_solver::recorded::{
     CutoffSource, DetectedBy, EstimatorChoice, EstimatorInput, FilterChoice, HubTrack,
     ImpactEstimator, InverseOptions, PendulumEstimator, Point, Recording, RecordingError, Timebase,
 };
+use nearimpact_solver::Parameter;
 use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
 use proptest::prelude::*;
 
@@ -386,7 +387,7 @@ fn the_analysis_says_which_values_are_model_based() {
         ..opts
     };
     let err = analyze(&no_hub.recording(), &forced).unwrap_err();
-    assert_eq!(err.field(), "motion.hub_m");
+    assert_eq!(err.parameter(), Parameter::HubPosition);
 }
 
 /// The values at impact come from the pendulum's kinematics through §8, and so do their
@@ -479,13 +480,13 @@ fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
         .clone()
         .expect("the pendulum is refused");
     assert_eq!(
-        (fallback.from, fallback.field),
-        ("pendulum_fit", "motion.hub_m")
+        (fallback.from, fallback.error.parameter()),
+        ("pendulum_fit", Parameter::HubPosition)
     );
     assert!(
-        fallback.reason.contains("accelerates"),
+        fallback.error.to_string().contains("accelerates"),
         "{}",
-        fallback.reason
+        fallback.error
     );
     assert_eq!(
         (a.impact.estimator, a.provenance.impact),
@@ -504,7 +505,7 @@ fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
         ..InverseOptions::default()
     };
     let err = analyze(&rec.recording(), &forced).unwrap_err();
-    assert_eq!(err.field(), "motion.hub_m");
+    assert_eq!(err.parameter(), Parameter::HubPosition);
     // A larger limit accepts it, and the fit about the hub's track is exact.
     let lenient = InverseOptions {
         pendulum: PendulumEstimator {
@@ -533,7 +534,7 @@ fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
     let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
     let a = analyze(&rec.recording(), &short).unwrap();
     let fallback = a.provenance.fallback.unwrap();
-    assert_eq!(fallback.field, "window_s");
+    assert_eq!(fallback.error.parameter(), Parameter::PendulumWindow);
     assert_eq!(a.impact.estimator, "local_polynomial");
     let forced = InverseOptions {
         impact_estimator: EstimatorChoice::PendulumFit,
@@ -541,7 +542,7 @@ fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
     };
     let err = analyze(&rec.recording(), &forced).unwrap_err();
     assert!(matches!(err, RecordingError::Solver(_)), "{err:?}");
-    assert_eq!(err.field(), "window_s");
+    assert_eq!(err.parameter(), Parameter::PendulumWindow);
 }
 
 // ---------------------------------------------------------------- coordinates and signs
@@ -707,7 +708,7 @@ fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
         (b.gaps.filled[0].first_frame, b.gaps.filled[0].last_frame),
         (110, 112)
     );
-    assert_eq!(b.gaps.filled[0].marker, "motion.hands_m");
+    assert_eq!(b.gaps.filled[0].marker, Parameter::HandsPosition);
     assert_eq!(
         (b.gaps.filled[1].first_frame, b.gaps.filled[1].last_frame),
         (88, 93)
@@ -738,14 +739,14 @@ fn a_gap_longer_than_the_limit_names_the_marker_and_the_frames() {
     assert_eq!(
         err,
         RecordingError::GapTooLong {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             first_frame: 30,
             last_frame: 41,
             max_gap_frames: 10,
             max_gap_s: 0.01
         }
     );
-    assert_eq!(err.field(), "motion.head_m");
+    assert_eq!(err.parameter(), Parameter::HeadPosition);
 }
 
 #[test]
@@ -772,7 +773,7 @@ fn frames_before_every_marker_is_seen_are_dropped_and_reported() {
     assert!(matches!(
         err,
         RecordingError::MarkerMissing {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             ..
         }
     ));
@@ -860,7 +861,7 @@ fn a_given_impact_after_a_contact_is_refused() {
         ..InverseOptions::default()
     };
     let err = analyze(&rec.recording(), &opts).unwrap_err();
-    assert_eq!(err.field(), "impact_t_s");
+    assert_eq!(err.parameter(), Parameter::ImpactTime);
     assert!(err.to_string().contains("after the ball contact"), "{err}");
     let before = InverseOptions {
         impact_t_s: Some(-0.002),
@@ -911,7 +912,7 @@ fn the_club_length_is_measured_and_a_slipping_marker_fails_the_rigid_club_check(
     };
     assert!((range_m - 0.03).abs() < 1e-9);
     assert_eq!((shortest_frame, longest_frame), (0, n - 1));
-    assert_eq!(err.field(), "club");
+    assert_eq!(err.parameter(), Parameter::Club);
 }
 
 #[test]
@@ -1091,7 +1092,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         matches!(err, RecordingError::TimeNotIncreasing { frame: 10, .. }),
         "{err:?}"
     );
-    assert_eq!(err.field(), "motion.t_s");
+    assert_eq!(err.parameter(), Parameter::Times);
 
     let mut skipped = t.clone();
     for v in &mut skipped[20..] {
@@ -1107,9 +1108,9 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert_eq!(
         err,
         RecordingError::LengthMismatch {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             found: 39,
-            reference: "motion.t_s",
+            reference: Parameter::Times,
             expected: 40
         }
     );
@@ -1120,7 +1121,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert_eq!(
         err,
         RecordingError::MixedDimensions {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             frame: 7,
             found: 3,
             expected: 2
@@ -1133,7 +1134,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert!(matches!(
         err,
         RecordingError::InvalidValue {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             frame: 12,
             ..
         }
@@ -1144,7 +1145,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert!(matches!(
         err,
         RecordingError::InvalidValue {
-            field: "motion.t_s",
+            parameter: Parameter::Times,
             frame: 3,
             ..
         }
@@ -1170,28 +1171,28 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 filter: FilterChoice::CutoffHz(500.0),
                 ..opts
             },
-            "filter.cutoff_hz",
+            Parameter::FilterCutoff,
         ),
         (
             InverseOptions {
                 impact_t_s: Some(1.0),
                 ..opts
             },
-            "impact_t_s",
+            Parameter::ImpactTime,
         ),
         (
             InverseOptions {
                 gravity_m_s2: Some(Point::Lab([0.0, 0.0, -9.81])),
                 ..opts
             },
-            "gravity_m_s2",
+            Parameter::Gravity,
         ),
         (
             InverseOptions {
                 max_gap_s: f64::NAN,
                 ..opts
             },
-            "max_gap_s",
+            Parameter::MaxGap,
         ),
         (
             InverseOptions {
@@ -1201,7 +1202,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 },
                 ..opts
             },
-            "pendulum.window_s",
+            Parameter::PendulumWindow,
         ),
         (
             InverseOptions {
@@ -1211,11 +1212,13 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 },
                 ..opts
             },
-            "pendulum.max_hub_acceleration_m_s2",
+            Parameter::PendulumMaxHubAcceleration,
         ),
     ] {
         assert_eq!(
-            analyze_parts(&t, &hands, &head, &bad).unwrap_err().field(),
+            analyze_parts(&t, &hands, &head, &bad)
+                .unwrap_err()
+                .parameter(),
             field
         );
     }
@@ -1227,8 +1230,8 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         hub_m: None,
     };
     assert_eq!(
-        analyze(&rate, &opts).unwrap_err().field(),
-        "motion.frame_rate_hz"
+        analyze(&rate, &opts).unwrap_err().parameter(),
+        Parameter::FrameRate
     );
 
     let hub = [Some(Point::Plane([0.0, 0.0])); 3];
@@ -1239,8 +1242,8 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         hub_m: Some(HubTrack::PerFrame(&hub)),
     };
     assert_eq!(
-        analyze(&short_hub, &opts).unwrap_err().field(),
-        "motion.hub_m"
+        analyze(&short_hub, &opts).unwrap_err().parameter(),
+        Parameter::HubPosition
     );
 
     // A club at rest: no plane to fit, no direction of motion.
@@ -1252,7 +1255,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
 
     // The grip and the head on one marker.
     let err = analyze_parts(&t, &hands, &hands, &opts).unwrap_err();
-    assert_eq!(err.field(), "club");
+    assert_eq!(err.parameter(), Parameter::Club);
 }
 
 // ---------------------------------------------------------------- totality
@@ -1351,7 +1354,7 @@ proptest! {
                     prop_assert_eq!(a.provenance.fallback.is_some(), a.pendulum.is_none());
                 }
             }
-            Err(e) => prop_assert!(!e.field().is_empty(), "{:?}", e),
+            Err(e) => prop_assert!(!e.parameter().name().is_empty(), "{:?}", e),
         }
     }
 

@@ -561,7 +561,7 @@ fn a_club_turning_through_the_wrap_of_its_angle_is_differentiated_across_it() {
 
 fn field_of(err: &SolverError) -> &'static str {
     match err {
-        SolverError::InvalidParameter { field, .. } => field,
+        SolverError::InvalidParameter { parameter, .. } => parameter.name(),
         other => panic!("expected InvalidParameter, got {other:?}"),
     }
 }
@@ -649,7 +649,7 @@ fn invalid_options_name_their_field() {
                 }),
                 ..base
             },
-            "couples.k_theta_n_m",
+            "k_theta_n_m",
         ),
         (
             SimOptions {
@@ -659,7 +659,7 @@ fn invalid_options_name_their_field() {
                 }),
                 ..base
             },
-            "couples.k_alpha_n_m",
+            "k_alpha_n_m",
         ),
         (
             SimOptions {
@@ -854,7 +854,8 @@ proptest! {
                     prop_assert!(numbers.iter().all(|x| x.is_finite()), "{:?}", s);
                 }
             }
-            Err(SolverError::InvalidParameter { field, .. }) => {
+            Err(SolverError::InvalidParameter { parameter, .. }) => {
+                let field = parameter.name();
                 // Only the swing's geometry or too few samples can be rejected here.
                 prop_assert!(
                     field == "delta_m" || (field == "sample_interval_s" && expected < 4),
@@ -882,11 +883,13 @@ proptest! {
             1 => { opts.t_end_s = bad; "t_end_s" }
             2 => { opts.sample_interval_s = bad; "sample_interval_s" }
             3 => { opts.tolerance = bad; "tolerance" }
-            4 => { opts.couples = Some(Couples { k_theta_n_m: bad, k_alpha_n_m: -40.0 }); "couples.k_theta_n_m" }
-            _ => { opts.couples = Some(Couples { k_theta_n_m: 300.0, k_alpha_n_m: bad }); "couples.k_alpha_n_m" }
+            4 => { opts.couples = Some(Couples { k_theta_n_m: bad, k_alpha_n_m: -40.0 }); "k_theta_n_m" }
+            _ => { opts.couples = Some(Couples { k_theta_n_m: 300.0, k_alpha_n_m: bad }); "k_alpha_n_m" }
         };
         match simulate(&Model::paper(), &paper_swing(), &opts) {
-            Err(SolverError::InvalidParameter { field, .. }) => prop_assert_eq!(field, name),
+            Err(SolverError::InvalidParameter { parameter, .. }) => {
+                prop_assert_eq!(parameter.name(), name)
+            }
             Err(SolverError::LimitExceeded { .. }) => {
                 // A finite but far too long window, or far too many samples.
                 prop_assert!(bad.is_finite());

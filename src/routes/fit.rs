@@ -6,7 +6,9 @@ use axum::extract::{RawQuery, State};
 use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
-use nearimpact_solver::{self as solver, FitSearch, Geometry, Measured, Range, SolverError};
+use nearimpact_solver::{
+    self as solver, FitSearch, Geometry, Measured, Parameter, Range, SolverError,
+};
 use serde::{Deserialize, Serialize};
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
@@ -18,13 +20,13 @@ use crate::routes::inverse::response::{Basis, DetectedBy, Uncertainty};
 use crate::routes::run_blocking;
 use crate::schema::golf::{self, Warning};
 use crate::schema::impact::first_non_finite;
-use crate::schema::model::{model_with_warnings, MODEL_FIELDS};
+use crate::schema::model::{model_field, model_with_warnings};
 use crate::schema::rules::Rule;
 use crate::schema::swing::one_of;
 use crate::schema::{
     converted_message, described_as, every_error, is_infeasible, optional_numbers,
-    optional_whole_number, or_stand_in, present, required, with_groups, ImpactState, ModelSpec,
-    M_PER_IN, M_S_PER_MPH,
+    optional_whole_number, or_stand_in, present, required, solver_error, solver_error_with,
+    with_groups, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH,
 };
 use crate::AppState;
 
@@ -508,7 +510,7 @@ fn deltas(
             Some(sent) => converted_message(&err, &leaf, sent),
             None => described_as(&err, &leaf),
         };
-        errors.push(ApiError::from_solver_with(&err, field, message, sent));
+        errors.push(solver_error_with(&err, field, message, sent));
     }
     match errors.into_iter().reduce(ApiError::and) {
         None => Ok((name, delta_m)),
@@ -694,50 +696,72 @@ fn measured_from(
     if let Some((name, sent, si)) = speed {
         golf::CLUB_SPEED.check(golf::path("measured", name), name, sent, si, warnings);
     }
-    let sent_of = |err: &SolverError| speed_sent.filter(|_| err.field() == "club_speed_m_s");
+    let sent_of =
+        |err: &SolverError| speed_sent.filter(|_| err.parameter() == Parameter::ClubSpeed);
     let checked = every_error(
         measured,
         |m: Measured| m.validate().map(|()| m),
         reset_measured,
         |err| !is_infeasible(err, sent_of(err)),
-        |err| match (err.field(), sent_of(err)) {
-            ("club_speed_m_s", Some(sent)) => ApiError::from_solver_with(
+        |err| match (measured_field(err.parameter()), sent_of(err)) {
+            (Some(_), Some(sent)) => solver_error_with(
                 err,
                 speed_name,
                 converted_message(err, speed_name, sent),
                 Some(sent),
             ),
-            ("club_speed_m_s", None) => ApiError::from_solver(err, speed_name),
-            (field, _) => ApiError::from_solver(err, field),
+            (Some("club_speed_m_s"), None) => solver_error(err, speed_name),
+            (field, _) => solver_error(err, field.unwrap_or(err.parameter().name())),
         },
     );
     with_groups(errors, checked).map(|measured| (measured, speed_name))
 }
 
 /// The measurement's field `field` back to MacKenzie's value, for [`every_error`].
-fn reset_measured(measured: &mut Measured, field: &str) -> bool {
+fn reset_measured(measured: &mut Measured, parameter: Parameter) -> bool {
     let m = Measured::MACKENZIE;
-    match field {
-        "force_n" => measured.force_n = m.force_n,
-        "moment_of_force_n_m" => measured.moment_of_force_n_m = m.moment_of_force_n_m,
-        "k_alpha_n_m" => measured.k_alpha_n_m = m.k_alpha_n_m,
-        "club_speed_m_s" => measured.club_speed_m_s = m.club_speed_m_s,
+    match parameter {
+        Parameter::Force => measured.force_n = m.force_n,
+        Parameter::MomentOfForce => measured.moment_of_force_n_m = m.moment_of_force_n_m,
+        Parameter::CoupleAlpha => measured.k_alpha_n_m = m.k_alpha_n_m,
+        Parameter::ClubSpeed => measured.club_speed_m_s = m.club_speed_m_s,
         _ => return false,
     }
     true
 }
 
-/// The measurement's fields, as the solver names them.
-const MEASURED_FIELDS: [&str; 4] = [
-    "force_n",
-    "moment_of_force_n_m",
-    "k_alpha_n_m",
-    "club_speed_m_s",
-];
+/// The field of the `measured` object that gives the solver's `parameter` (the speed in SI;
+/// [`FitNames`] has the unit the request chose).
+fn measured_field(parameter: Parameter) -> Option<&'static str> {
+    Some(match parameter {
+        Parameter::Force => "force_n",
+        Parameter::MomentOfForce => "moment_of_force_n_m",
+        Parameter::CoupleAlpha => "k_alpha_n_m",
+        Parameter::ClubSpeed => "club_speed_m_s",
+        _ => return None,
+    })
+}
+
+/// The field of the `search` object that gives the solver's `parameter` (`δ` in metres;
+/// [`FitNames`] has the unit the request chose), or `""` for the search as a whole.
+fn search_field(parameter: Parameter) -> Option<&'static str> {
+    use Parameter as P;
+    Some(match parameter {
+        P::Delta => "delta_m",
+        P::XiMin => "xi.min",
+        P::XiMax => "xi.max",
+        P::XiSteps => "xi.steps",
+        P::LineFractionMin => "y_frac.min",
+        P::LineFractionMax => "y_frac.max",
+        P::LineFractionSteps => "y_frac.steps",
+        P::Search => "",
+        _ => return None,
+    })
+}
 
 /// A solver error of a fit, located in the request.
 fn locate_fit_error(err: &SolverError, names: &FitNames, search: &FitSearch) -> ApiError {
-    let field = err.field();
+    let parameter = err.parameter();
     match err {
         SolverError::LimitExceeded { requested, .. } => ApiError::LimitExceeded {
             field: "search".into(),
@@ -749,16 +773,20 @@ fn locate_fit_error(err: &SolverError, names: &FitNames, search: &FitSearch) -> 
                 search.y_frac.steps
             ),
         },
-        _ if field == "club_speed_m_s" => {
-            ApiError::from_solver(err, format!("measured.{}", names.speed))
+        _ if parameter == Parameter::ClubSpeed => {
+            solver_error(err, format!("measured.{}", names.speed))
         }
-        _ if MEASURED_FIELDS.contains(&field) => {
-            ApiError::from_solver(err, format!("measured.{field}"))
-        }
-        _ if MODEL_FIELDS.contains(&field) => ApiError::from_solver(err, format!("model.{field}")),
-        _ if field == "delta_m" => ApiError::from_solver(err, format!("search.{}", names.delta)),
-        _ if field == "search" => ApiError::from_solver(err, "search"),
-        _ => ApiError::from_solver(err, format!("search.{field}")),
+        _ if parameter == Parameter::Delta => solver_error(err, format!("search.{}", names.delta)),
+        _ => match (
+            measured_field(parameter),
+            model_field(parameter),
+            search_field(parameter),
+        ) {
+            (Some(field), _, _) => solver_error(err, format!("measured.{field}")),
+            (_, Some(field), _) => solver_error(err, format!("model.{field}")),
+            (_, _, Some("")) | (None, None, None) => solver_error(err, "search"),
+            (_, _, Some(field)) => solver_error(err, format!("search.{field}")),
+        },
     }
 }
 

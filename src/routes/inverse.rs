@@ -23,6 +23,7 @@ use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
 use nearimpact_solver::recorded::{analyze_alongside, RecordingError};
+use nearimpact_solver::Parameter;
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, Problem};
@@ -31,7 +32,8 @@ use crate::respond::respond_json_pieces;
 use crate::routes::run_on_rayon;
 use crate::AppState;
 
-use crate::schema::model::MODEL_FIELDS;
+use crate::schema::model::model_field;
+use crate::schema::solver_error_with;
 use request::{
     inverse_options, ImpactEstimatorSpec, InverseRequest, OwnedRecording, MAX_COORDINATE_M,
     MAX_TIME_S,
@@ -141,7 +143,7 @@ pub(crate) async fn inverse(
         let requested = spec.impact_estimator.unwrap_or_default();
         let form = source.format;
         if requested == ImpactEstimatorSpec::PendulumFit && recording.hub_m.is_none() {
-            let hub = match field_in("motion.hub_m", form) {
+            let hub = match named(Parameter::HubPosition, form) {
                 (_, Some(word)) => word.to_string(),
                 (field, None) => format!("`{field}`"),
             };
@@ -194,41 +196,80 @@ fn json_source(rec: &OwnedRecording) -> Source {
     }
 }
 
-/// What the solver calls an input, as the request of `form` names it: the JSON form's own
-/// names; a C3D file's markers by their place in `markers`, its clock as the file's; a CSV
-/// table's markers and clock as its columns.
-fn field_in(field: &str, form: SourceFormat) -> (String, Option<&'static str>) {
+/// How the request of `form` names the solver's `parameter`: the field to report, and the
+/// words a message calls it by (`None`: by the field). The JSON form by its own paths; a C3D
+/// file's markers by their place in `markers`, its clock as the file's; a CSV table's markers
+/// and clock as its columns.
+pub(super) fn named(parameter: Parameter, form: SourceFormat) -> (String, Option<&'static str>) {
+    use Parameter as P;
+    let json = json_field(parameter);
     let named = |name: &'static str| (name.to_string(), Some(name));
-    match (form, field) {
-        (SourceFormat::Json, _) => (field.to_string(), None),
-        (SourceFormat::C3d, "motion.hands_m") => named("markers.hands"),
-        (SourceFormat::C3d, "motion.head_m") => named("markers.head"),
-        (SourceFormat::C3d, "motion.hub_m") => named("markers.hub"),
-        (SourceFormat::Csv, "motion.hands_m") => ("file".to_string(), Some("the hands_* columns")),
-        (SourceFormat::Csv, "motion.head_m") => ("file".to_string(), Some("the head_* columns")),
-        (SourceFormat::Csv, "motion.hub_m") => ("file".to_string(), Some("the hub_* columns")),
-        (SourceFormat::Csv, "motion.t_s") => ("file".to_string(), Some("the t_s column")),
-        (SourceFormat::Csv, "motion.frame_rate_hz") => named("frame_rate_hz"),
-        (_, f) if f.starts_with("motion") => ("file".to_string(), Some("the file")),
-        (_, f) => (f.to_string(), None),
+    let file = |words: &'static str| ("file".to_string(), Some(words));
+    match (form, parameter) {
+        (SourceFormat::Json, _) => (json, None),
+        (SourceFormat::C3d, P::HandsPosition) => named("markers.hands"),
+        (SourceFormat::C3d, P::HeadPosition) => named("markers.head"),
+        (SourceFormat::C3d, P::HubPosition) => named("markers.hub"),
+        (SourceFormat::Csv, P::HandsPosition) => file("the hands_* columns"),
+        (SourceFormat::Csv, P::HeadPosition) => file("the head_* columns"),
+        (SourceFormat::Csv, P::HubPosition) => file("the hub_* columns"),
+        (SourceFormat::Csv, P::Times) => file("the t_s column"),
+        (SourceFormat::Csv, P::FrameRate) => named("frame_rate_hz"),
+        (_, P::Recording | P::Times | P::FrameRate) => file("the file"),
+        _ => (json, None),
     }
 }
 
-/// The solver's `field` and a `message` naming it, as the request of `form` names them.
-pub(super) fn in_request(field: &str, message: &str, form: SourceFormat) -> (String, String) {
-    let (named, word) = field_in(field, form);
-    let message = match word {
-        Some(word) => message.replace(field, word),
-        None => message.to_string(),
+/// The field of the JSON form that gives the solver's `parameter`.
+pub(super) fn json_field(parameter: Parameter) -> String {
+    use Parameter as P;
+    let field = match parameter {
+        P::Recording => "motion",
+        P::Times => "motion.t_s",
+        P::FrameRate => "motion.frame_rate_hz",
+        P::HandsPosition => "motion.hands_m",
+        P::HeadPosition => "motion.head_m",
+        P::HubPosition => "motion.hub_m",
+        P::Gravity => "gravity_m_s2",
+        P::Club => "club",
+        P::ImpactTime => "impact_t_s",
+        P::FilterCutoff => "filter.cutoff_hz",
+        P::MaxGap => "max_gap_s",
+        P::MaxLengthRange => "max_length_range_m",
+        P::PlaneWindow => "plane_window_s",
+        P::EstimatorDegree => "estimator.degree",
+        P::EstimatorOneSidedDegree => "estimator.one_sided_degree",
+        P::EstimatorSpan => "estimator.span_s",
+        P::EstimatorOneSidedSpan => "estimator.one_sided_span_s",
+        P::PendulumWindow => "pendulum.window_s",
+        P::PendulumMaxHubAcceleration => "pendulum.max_hub_acceleration_m_s2",
+        other => match model_field(other) {
+            Some(field) => return format!("model.{field}"),
+            None => other.name(),
+        },
     };
-    (named, message)
+    field.to_string()
+}
+
+/// The words a message of the request of `form` calls `parameter` by.
+fn word(parameter: Parameter, form: SourceFormat) -> String {
+    match named(parameter, form) {
+        (_, Some(word)) => word.to_string(),
+        (field, None) => field,
+    }
+}
+
+/// An analysis error as the request of `form` names its inputs: the field and the message.
+pub(super) fn in_request(err: &RecordingError, form: SourceFormat) -> (String, String) {
+    let (field, _) = named(err.parameter(), form);
+    (field, err.message(&|p| word(p, form)))
 }
 
 /// An analysis error, located in the request: `limit-exceeded` over the frame limit,
 /// `invalid-input` for a value outside a bound the document states, and `infeasible` for a
 /// recording the document's rules allow but the analysis cannot use.
 fn locate(err: &RecordingError, form: SourceFormat) -> ApiError {
-    let (field, message) = in_request(err.field(), &err.to_string(), form);
+    let (field, message) = in_request(err, form);
     match err {
         RecordingError::LimitExceeded {
             what,
@@ -239,19 +280,21 @@ fn locate(err: &RecordingError, form: SourceFormat) -> ApiError {
             limit: format!("max_frames = {limit}"),
             requested: format!("{what} = {requested}"),
         },
-        RecordingError::Solver(e) if MODEL_FIELDS.contains(&e.field()) => {
-            ApiError::from_solver_with(e, format!("model.{}", e.field()), message, None)
-        }
-        // The pendulum fit's own errors (only it calls the solver), with `pendulum_fit` asked
-        // for: the recording is not one it can fit.
-        RecordingError::Solver(e) => ApiError::infeasible(
-            "impact_estimator",
-            format!(
-                "the pendulum fit cannot be used on this recording ({}: {e}); `auto` falls \
-                 back to the local polynomial where it cannot",
-                e.field()
+        RecordingError::Solver(e) => match model_field(e.parameter()) {
+            // The model's own names: the message is about the `model` object's values.
+            Some(name) => solver_error_with(e, format!("model.{name}"), e.to_string(), None),
+            // The pendulum fit's own errors (only it calls the solver), with `pendulum_fit`
+            // asked for: the recording is not one it can fit.
+            None => ApiError::infeasible(
+                "impact_estimator",
+                format!(
+                    "the pendulum fit cannot be used on this recording ({}: {}); `auto` falls \
+                     back to the local polynomial where it cannot",
+                    word(e.parameter(), form),
+                    e.message(&|p| word(p, form))
+                ),
             ),
-        ),
+        },
         _ if breaks_stated_bound(err, form) => ApiError::invalid(field, message),
         _ => ApiError::infeasible(field, message),
     }
@@ -265,17 +308,21 @@ fn breaks_stated_bound(err: &RecordingError, form: SourceFormat) -> bool {
     match err {
         RecordingError::InvalidValue { .. } if form != SourceFormat::Json => false,
         RecordingError::InvalidOption {
-            field: "motion.frame_rate_hz",
+            parameter: Parameter::FrameRate,
             ..
         } if form == SourceFormat::C3d => false,
-        RecordingError::InvalidValue { field, value, .. } => match *field {
-            "motion.t_s" => !within(*value, MAX_TIME_S),
-            "gravity_m_s2" => false,
+        RecordingError::InvalidValue {
+            parameter, value, ..
+        } => match parameter {
+            Parameter::Times => !within(*value, MAX_TIME_S),
+            Parameter::Gravity => false,
             _ => !within(*value, MAX_COORDINATE_M),
         },
-        RecordingError::InvalidOption { field, value, .. } => match *field {
-            "motion.frame_rate_hz" => true,
-            "filter.cutoff_hz" => value.is_nan() || *value <= 0.0,
+        RecordingError::InvalidOption {
+            parameter, value, ..
+        } => match parameter {
+            Parameter::FrameRate => true,
+            Parameter::FilterCutoff => value.is_nan() || *value <= 0.0,
             _ => false,
         },
         _ => false,

@@ -117,9 +117,63 @@ where
     Ok(value)
 }
 
+/// Adds to the document the rules between fields that `#[derive(ToSchema)]` cannot state.
+pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
+    let rules: [(&str, &[crate::schema::rules::Rule]); 6] = [
+        ("SwingSpec", crate::schema::swing::SWING_RULES),
+        ("CouplesRequest", couples::COUPLES_RULES),
+        ("SweepSwingSpec", sweep::SWEEP_SWING_RULES),
+        ("MeasuredSpec", fit::MEASURED_RULES),
+        ("FitSearchSpec", fit::FIT_SEARCH_RULES),
+        ("MotionSpec", inverse::request::MOTION_RULES),
+    ];
+    for (name, rules) in rules {
+        crate::schema::rules::add_rules(doc, name, rules);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_documents_descriptions_state_each_range() {
+        use crate::schema::golf::{
+            ARM_LENGTH, CLUB_CM_DISTANCE, CLUB_LENGTH, CLUB_MASS, CLUB_SPEED, DELTA, XI,
+        };
+        let doc = serde_json::to_value(crate::openapi()).unwrap();
+        let schemas = &doc["components"]["schemas"];
+        let stated = [
+            (CLUB_SPEED, "SwingSpec", "club_speed_m_s"),
+            (CLUB_SPEED, "SwingSpec", "club_speed_mph"),
+            (CLUB_SPEED, "SweepSwingSpec", "club_speed_mph"),
+            (CLUB_SPEED, "MeasuredSpec", "club_speed_mph"),
+            (DELTA, "SwingSpec", "delta_m"),
+            (DELTA, "SwingSpec", "delta_in"),
+            (DELTA, "SweepSwingSpec", "delta_m"),
+            (DELTA, "FitSearchSpec", "delta_in"),
+            (DELTA, "FitSearchSpec", "delta_m"),
+            (XI, "SwingSpec", "xi"),
+            (XI, "SweepRequest", "xi"),
+            (XI, "FitSearchSpec", "xi"),
+            (CLUB_LENGTH, "ModelSpec", "club_length_m"),
+            (CLUB_MASS, "ModelSpec", "club_mass_kg"),
+            (CLUB_CM_DISTANCE, "ModelSpec", "club_cm_distance_m"),
+            (ARM_LENGTH, "ModelSpec", "arm_length_m"),
+        ];
+        for (range, schema, field) in stated {
+            let description = schemas[schema]["properties"][field]["description"]
+                .as_str()
+                .unwrap_or_default()
+                .replace('\n', " ");
+            // The range without its "about": the descriptions say "about" or "Real golf:".
+            let span = range.span.trim_start_matches("about ");
+            assert!(
+                description.contains(span),
+                "{schema}.{field}: {description}"
+            );
+        }
+    }
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
     async fn both_runners_answer_with_the_works_value() {

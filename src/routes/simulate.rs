@@ -7,7 +7,7 @@ use axum::extract::{RawQuery, State};
 use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
-use nearimpact_solver::{self as solver, Couples, SimOptions, SolverError};
+use nearimpact_solver::{self as solver, Couples, Parameter, SimOptions, SolverError};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -19,7 +19,8 @@ use crate::schema::golf::Warning;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_with_warnings;
 use crate::schema::{
-    present, required, solver_record, ImpactState, ModelSpec, SwingInput, SwingSpec,
+    described_as, present, required, solver_error_with, solver_record, ImpactState, ModelSpec,
+    SwingInput, SwingSpec,
 };
 use crate::AppState;
 
@@ -197,14 +198,18 @@ solver_record! {
     }
 }
 
-/// The simulation's own inputs, as the solver names them in its errors.
-const OPTION_FIELDS: [&str; 5] = [
-    "t_start_s",
-    "t_end_s",
-    "sample_interval_s",
-    "couples.k_theta_n_m",
-    "couples.k_alpha_n_m",
-];
+/// The field of the request that gives the solver's `parameter` of the simulation's own.
+fn option_field(parameter: Parameter) -> Option<&'static str> {
+    use Parameter as P;
+    Some(match parameter {
+        P::StartTime => "t_start_s",
+        P::EndTime => "t_end_s",
+        P::SampleInterval => "sample_interval_s",
+        P::OverrideCoupleTheta => "couples.k_theta_n_m",
+        P::OverrideCoupleAlpha => "couples.k_alpha_n_m",
+        _ => return None,
+    })
+}
 
 /// The motion near impact under constant couples, with inverse dynamics.
 ///
@@ -352,8 +357,10 @@ fn locate_simulation_error(
 ) -> ApiError {
     match err {
         SolverError::LimitExceeded {
-            what, requested, ..
-        } if what.contains("sample") => ApiError::LimitExceeded {
+            parameter: Parameter::SampleInterval,
+            requested,
+            ..
+        } => ApiError::LimitExceeded {
             field: "sample_interval_s".into(),
             limit: format!("max_samples = {}", options.max_samples),
             requested: format!(
@@ -369,8 +376,10 @@ fn locate_simulation_error(
                 options.t_end_s - options.t_start_s
             ),
         },
-        _ if OPTION_FIELDS.contains(&err.field()) => ApiError::from_solver(err, err.field()),
-        _ => locate(err, swing, "swing"),
+        _ => match option_field(err.parameter()) {
+            Some(field) => solver_error_with(err, field, described_as(err, field), None),
+            None => locate(err, swing, "swing"),
+        },
     }
 }
 

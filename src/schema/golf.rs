@@ -166,42 +166,6 @@ mod tests {
     }
 
     #[test]
-    fn the_documents_descriptions_state_each_range() {
-        let doc = serde_json::to_value(crate::openapi()).unwrap();
-        let schemas = &doc["components"]["schemas"];
-        let stated = [
-            (CLUB_SPEED, "SwingSpec", "club_speed_m_s"),
-            (CLUB_SPEED, "SwingSpec", "club_speed_mph"),
-            (CLUB_SPEED, "SweepSwingSpec", "club_speed_mph"),
-            (CLUB_SPEED, "MeasuredSpec", "club_speed_mph"),
-            (DELTA, "SwingSpec", "delta_m"),
-            (DELTA, "SwingSpec", "delta_in"),
-            (DELTA, "SweepSwingSpec", "delta_m"),
-            (DELTA, "FitSearchSpec", "delta_in"),
-            (DELTA, "FitSearchSpec", "delta_m"),
-            (XI, "SwingSpec", "xi"),
-            (XI, "SweepRequest", "xi"),
-            (XI, "FitSearchSpec", "xi"),
-            (CLUB_LENGTH, "ModelSpec", "club_length_m"),
-            (CLUB_MASS, "ModelSpec", "club_mass_kg"),
-            (CLUB_CM_DISTANCE, "ModelSpec", "club_cm_distance_m"),
-            (ARM_LENGTH, "ModelSpec", "arm_length_m"),
-        ];
-        for (range, schema, field) in stated {
-            let description = schemas[schema]["properties"][field]["description"]
-                .as_str()
-                .unwrap_or_default()
-                .replace('\n', " ");
-            // The range without its "about": the descriptions say "about" or "Real golf:".
-            let span = range.span.trim_start_matches("about ");
-            assert!(
-                description.contains(span),
-                "{schema}.{field}: {description}"
-            );
-        }
-    }
-
-    #[test]
     fn the_paper_s_cases_are_golf() {
         // Section VII and MacKenzie's golfer (model.md §5, §6), the Appendix A club.
         let inside = [

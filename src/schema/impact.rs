@@ -5,9 +5,9 @@ use serde::Serialize;
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
-use crate::schema::model::MODEL_FIELDS;
-use crate::schema::solver_record;
+use crate::schema::model::model_field;
 use crate::schema::swing::SwingInput;
+use crate::schema::{solver_error, solver_record};
 
 solver_record! {
     /// Everything the model says about the club at impact, as one flat record (flat so that it
@@ -106,7 +106,9 @@ pub(crate) fn overflow_error(output_field: &str, swing: &SwingInput, swing_path:
     );
     let fields = if swing_path.is_empty() {
         vec![
-            swing.name_of("club_speed_m_s").unwrap_or("club_speed_m_s"),
+            swing
+                .name_of(solver::Parameter::ClubSpeed)
+                .unwrap_or("club_speed_m_s"),
             "xi",
         ]
     } else {
@@ -123,8 +125,8 @@ pub(crate) fn overflow_error(output_field: &str, swing: &SwingInput, swing_path:
 /// A solver error on this swing and model, placed under `swing_path` (`swing`, `swings[3]`,
 /// or empty for a query string) or under `model`.
 pub(crate) fn locate(err: &solver::SolverError, swing: &SwingInput, swing_path: &str) -> ApiError {
-    if MODEL_FIELDS.contains(&err.field()) {
-        ApiError::from_solver(err, err.field()).within("model")
+    if let Some(field) = model_field(err.parameter()) {
+        solver_error(err, field).within("model")
     } else {
         swing.error(err).within(swing_path)
     }

@@ -11,7 +11,7 @@ pub mod model;
 pub(crate) mod rules;
 pub mod swing;
 
-use nearimpact_solver::SolverError;
+use nearimpact_solver::{Parameter, SolverError};
 use serde::{Deserialize, Deserializer};
 
 use crate::error::{readable, readable_numbers, ApiError, FieldError};
@@ -82,10 +82,33 @@ pub(crate) fn required<T>(value: Option<T>, field: &str, what: &str) -> Result<T
     value.ok_or_else(|| ApiError::invalid(field, format!("required: give {what}")))
 }
 
+/// A solver error about the input at `field` (already in the request's naming):
+/// `infeasible` when the input is within the bounds the document states for it alone,
+/// so that only its combination with others rules it out; `invalid-input` otherwise.
+pub(crate) fn solver_error(err: &SolverError, field: impl Into<String>) -> ApiError {
+    solver_error_with(err, field, describe(err), None)
+}
+
+/// As [`solver_error`], with `message` in place of the solver's; `sent` is the value as the
+/// request gave it, when the solver saw it converted to SI (the document's bounds are on the
+/// value sent).
+pub(crate) fn solver_error_with(
+    err: &SolverError,
+    field: impl Into<String>,
+    message: String,
+    sent: Option<f64>,
+) -> ApiError {
+    if is_infeasible(err, sent) {
+        ApiError::infeasible(field, message)
+    } else {
+        ApiError::invalid(field, message)
+    }
+}
+
 /// A solver error's message, its numbers written readably ([`readable`]: 1e200, not 201
 /// digits).
 pub(crate) fn describe(err: &SolverError) -> String {
-    described_as(err, err.field())
+    described_as(err, err.parameter().name())
 }
 
 /// [`describe`], with the value's name as the request has it (`xi[2]` for the solver's `xi`).
@@ -127,11 +150,11 @@ pub(crate) fn or_stand_in(
 pub(crate) fn converted_message(err: &SolverError, name: &str, sent: f64) -> String {
     match err {
         SolverError::InvalidParameter {
-            field,
+            parameter,
             value,
             reason,
         } => format!(
-            "{name} = {}: {} ({field} = {} after conversion)",
+            "{name} = {}: {} ({parameter} = {} after conversion)",
             readable(sent),
             readable_numbers(reason),
             readable(*value)
@@ -151,7 +174,7 @@ pub(crate) fn converted_message(err: &SolverError, name: &str, sent: f64) -> Str
 pub(crate) fn every_error<P: Copy, T>(
     mut params: P,
     build: impl Fn(P) -> Result<T, SolverError>,
-    reset: impl Fn(&mut P, &str) -> bool,
+    reset: impl Fn(&mut P, Parameter) -> bool,
     alone: impl Fn(&SolverError) -> bool,
     to_api: impl Fn(&SolverError) -> ApiError,
 ) -> Result<T, ApiError> {
@@ -159,15 +182,15 @@ pub(crate) fn every_error<P: Copy, T>(
         Ok(value) => return Ok(value),
         Err(err) => err,
     };
-    let mut fields = vec![first.field()];
+    let mut seen = vec![first.parameter()];
     let mut error = to_api(&first);
-    let mut more = reset(&mut params, first.field());
+    let mut more = reset(&mut params, first.parameter());
     while more {
         match build(params) {
-            Err(err) if !fields.contains(&err.field()) && alone(&err) => {
-                fields.push(err.field());
+            Err(err) if !seen.contains(&err.parameter()) && alone(&err) => {
+                seen.push(err.parameter());
                 error = error.and(to_api(&err));
-                more = reset(&mut params, err.field());
+                more = reset(&mut params, err.parameter());
             }
             _ => break,
         }
@@ -235,22 +258,6 @@ where
     deserializer.deserialize_any(WholeNumber)
 }
 
-/// Adds to the document the rules between fields that `#[derive(ToSchema)]` cannot state.
-pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
-    use crate::routes::{couples, fit, inverse, sweep};
-    let rules: [(&str, &[rules::Rule]); 6] = [
-        ("SwingSpec", swing::SWING_RULES),
-        ("CouplesRequest", couples::COUPLES_RULES),
-        ("SweepSwingSpec", sweep::SWEEP_SWING_RULES),
-        ("MeasuredSpec", fit::MEASURED_RULES),
-        ("FitSearchSpec", fit::FIT_SEARCH_RULES),
-        ("MotionSpec", inverse::request::MOTION_RULES),
-    ];
-    for (name, rules) in rules {
-        rules::add_rules(doc, name, rules);
-    }
-}
-
 /// Whether a solver error is about inputs that are each within the bounds the OpenAPI
 /// document states for them alone, so that only their combination with other inputs, or the
 /// model, rules them out: such a request is `infeasible`, not invalid. (Limits are neither:
@@ -259,9 +266,9 @@ pub(crate) fn add_field_rules(doc: &mut utoipa::openapi::OpenApi) {
 /// the document's bound and is beyond double precision.
 pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
     match err {
-        SolverError::InvalidParameter { field, value, .. } => {
-            within_own_bounds(field, sent.unwrap_or(*value))
-        }
+        SolverError::InvalidParameter {
+            parameter, value, ..
+        } => within_own_bounds(*parameter, sent.unwrap_or(*value)),
         SolverError::LimitExceeded { .. } => false,
         SolverError::OffTargetLine { .. }
         | SolverError::Singular { .. }
@@ -276,14 +283,15 @@ pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
 /// alone (the contract test holds the two to each other, request by request): `y_frac` in
 /// [0, 1]; `y_m`, `Is` and `t_end_s` ≥ 0; `t_start_s` ≤ 0; the measured moment and couple
 /// ≠ 0; a range's `steps` ≥ 1; the override couples any number; every other number > 0.
-fn within_own_bounds(field: &str, value: f64) -> bool {
-    let within = match field {
-        "y_frac" | "y_frac.min" | "y_frac.max" => (0.0..=1.0).contains(&value),
-        "y_m" | "squaring_inertia_kg_m2" | "t_end_s" => value >= 0.0,
-        "t_start_s" => value <= 0.0,
-        "moment_of_force_n_m" | "k_alpha_n_m" => value != 0.0,
-        "xi.steps" | "y_frac.steps" => value >= 1.0,
-        "couples.k_theta_n_m" | "couples.k_alpha_n_m" => true,
+fn within_own_bounds(parameter: Parameter, value: f64) -> bool {
+    use Parameter as P;
+    let within = match parameter {
+        P::LineFraction | P::LineFractionMin | P::LineFractionMax => (0.0..=1.0).contains(&value),
+        P::LinePosition | P::SquaringInertia | P::EndTime => value >= 0.0,
+        P::StartTime => value <= 0.0,
+        P::MomentOfForce | P::CoupleAlpha => value != 0.0,
+        P::XiSteps | P::LineFractionSteps => value >= 1.0,
+        P::OverrideCoupleTheta | P::OverrideCoupleAlpha => true,
         _ => value > 0.0,
     };
     value.is_finite() && within

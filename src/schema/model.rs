@@ -1,12 +1,12 @@
 //! The `model` object: the physical parameters of the double pendulum.
 
-use nearimpact_solver::{Model, ModelParams};
+use nearimpact_solver::{Model, ModelParams, Parameter};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::error::ApiError;
 use crate::schema::golf::{self, Warning};
-use crate::schema::{describe, every_error, is_infeasible, present};
+use crate::schema::{described_as, every_error, is_infeasible, present, solver_error_with};
 
 /// The model's physical parameters. Every field is optional and defaults to the paper's
 /// Appendix A value (club from Nesbit). Values each within their bounds that cannot go
@@ -52,16 +52,20 @@ pub struct ModelSpec {
     pub squaring_inertia_kg_m2: Option<f64>,
 }
 
-/// The names of the model's fields, as the solver reports them in its errors.
-pub(crate) const MODEL_FIELDS: [&str; 7] = [
-    "club_length_m",
-    "club_mass_kg",
-    "club_cm_distance_m",
-    "club_inertia_cm_kg_m2",
-    "arm_length_m",
-    "arm_inertia_kg_m2",
-    "squaring_inertia_kg_m2",
-];
+/// The field of the `model` object that gives the solver's `parameter`, if one does.
+pub(crate) fn model_field(parameter: Parameter) -> Option<&'static str> {
+    use Parameter as P;
+    Some(match parameter {
+        P::ClubLength => "club_length_m",
+        P::ClubMass => "club_mass_kg",
+        P::ClubCmDistance => "club_cm_distance_m",
+        P::ClubInertiaCm => "club_inertia_cm_kg_m2",
+        P::ArmLength => "arm_length_m",
+        P::ArmInertia => "arm_inertia_kg_m2",
+        P::SquaringInertia => "squaring_inertia_kg_m2",
+        _ => return None,
+    })
+}
 
 impl TryFrom<&ModelSpec> for Model {
     type Error = ApiError;
@@ -88,22 +92,26 @@ impl TryFrom<&ModelSpec> for Model {
             Model::new,
             reset_model,
             |err| !is_infeasible(err, None),
-            |err| ApiError::from_solver_with(err, err.field(), describe(err), None),
+            |err| {
+                let field = model_field(err.parameter()).unwrap_or_default();
+                solver_error_with(err, field, described_as(err, field), None)
+            },
         )
     }
 }
 
 /// The model's field `field` back to the paper's value, for [`every_error`].
-fn reset_model(params: &mut ModelParams, field: &str) -> bool {
+fn reset_model(params: &mut ModelParams, parameter: Parameter) -> bool {
+    use Parameter as P;
     let d = ModelParams::PAPER;
-    let slot = match field {
-        "club_length_m" => (&mut params.club_length_m, d.club_length_m),
-        "club_mass_kg" => (&mut params.club_mass_kg, d.club_mass_kg),
-        "club_cm_distance_m" => (&mut params.club_cm_distance_m, d.club_cm_distance_m),
-        "club_inertia_cm_kg_m2" => (&mut params.club_inertia_cm_kg_m2, d.club_inertia_cm_kg_m2),
-        "arm_length_m" => (&mut params.arm_length_m, d.arm_length_m),
-        "arm_inertia_kg_m2" => (&mut params.arm_inertia_kg_m2, d.arm_inertia_kg_m2),
-        "squaring_inertia_kg_m2" => (&mut params.squaring_inertia_kg_m2, d.squaring_inertia_kg_m2),
+    let slot = match parameter {
+        P::ClubLength => (&mut params.club_length_m, d.club_length_m),
+        P::ClubMass => (&mut params.club_mass_kg, d.club_mass_kg),
+        P::ClubCmDistance => (&mut params.club_cm_distance_m, d.club_cm_distance_m),
+        P::ClubInertiaCm => (&mut params.club_inertia_cm_kg_m2, d.club_inertia_cm_kg_m2),
+        P::ArmLength => (&mut params.arm_length_m, d.arm_length_m),
+        P::ArmInertia => (&mut params.arm_inertia_kg_m2, d.arm_inertia_kg_m2),
+        P::SquaringInertia => (&mut params.squaring_inertia_kg_m2, d.squaring_inertia_kg_m2),
         _ => return false,
     };
     *slot.0 = slot.1;

@@ -1,6 +1,6 @@
 //! The `swing` object, in golfers' units or SI, and its conversion to a solver [`Swing`].
 
-use nearimpact_solver::{LinePosition, SolverError, Swing, SwingParams};
+use nearimpact_solver::{LinePosition, Parameter, SolverError, Swing, SwingParams};
 use serde::Deserialize;
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::ToSchema;
@@ -9,7 +9,9 @@ use crate::error::{ApiError, FieldError};
 use crate::extract::Check;
 use crate::schema::golf::{self, Warning};
 use crate::schema::rules::Rule;
-use crate::schema::{converted_message, describe, every_error, present, with_groups};
+use crate::schema::{
+    converted_message, describe, every_error, present, solver_error_with, with_groups,
+};
 
 /// Metres per second in one mile per hour (exact: 1609.344 m / 3600 s).
 pub const M_S_PER_MPH: f64 = 0.44704;
@@ -182,9 +184,9 @@ impl Check for SwingSpec {
 }
 
 impl SwingInput {
-    /// The request's name for the solver's field `solver_field`, if it is a swing field.
-    pub fn name_of(&self, solver_field: &str) -> Option<&'static str> {
-        self.names.name_of(solver_field)
+    /// The request's name for the solver's `parameter`, if it is a swing field.
+    pub fn name_of(&self, parameter: Parameter) -> Option<&'static str> {
+        self.names.name_of(parameter)
     }
 
     /// A solver error about this swing as an [`ApiError`], its field path relative to the
@@ -213,45 +215,46 @@ impl SwingInput {
 }
 
 impl SwingNames {
-    fn name_of(&self, solver_field: &str) -> Option<&'static str> {
-        match solver_field {
-            "club_speed_m_s" => Some(self.speed),
-            "delta_m" => Some(self.delta),
-            "y_m" | "y_frac" => Some(self.position),
-            "xi" => Some("xi"),
+    /// The field of the swing that gives the solver's `parameter`, as the request named it
+    /// (`club_speed_mph` for a speed sent in mph).
+    fn name_of(&self, parameter: Parameter) -> Option<&'static str> {
+        use Parameter as P;
+        match parameter {
+            P::ClubSpeed => Some(self.speed),
+            P::Delta => Some(self.delta),
+            P::LinePosition | P::LineFraction => Some(self.position),
+            P::Xi => Some("xi"),
             _ => None,
         }
     }
 
     /// The value the request sent for the solver's field `solver_field`, when the solver saw
     /// it converted.
-    fn sent(&self, solver_field: &str) -> Option<f64> {
-        let sent = match solver_field {
-            "club_speed_m_s" => self.speed_sent,
-            "delta_m" => self.delta_sent,
-            "y_m" | "y_frac" => self.position_sent,
+    fn sent(&self, parameter: Parameter) -> Option<f64> {
+        use Parameter as P;
+        let sent = match parameter {
+            P::ClubSpeed => self.speed_sent,
+            P::Delta => self.delta_sent,
+            P::LinePosition | P::LineFraction => self.position_sent,
             _ => return None,
         };
-        (self.name_of(solver_field) != Some(solver_field)).then_some(sent)
+        (self.name_of(parameter) != Some(parameter.name())).then_some(sent)
     }
 
     /// Whether `err` is about one value alone (out of its own bounds), not about values
     /// together.
     fn alone(&self, err: &SolverError) -> bool {
-        !crate::schema::is_infeasible(err, self.sent(err.field()))
+        !crate::schema::is_infeasible(err, self.sent(err.parameter()))
     }
 
     fn error(&self, err: &SolverError) -> ApiError {
-        let field = err.field();
-        match (self.name_of(field), self.sent(field)) {
-            (Some(name), Some(sent)) => ApiError::from_solver_with(
-                err,
-                name,
-                converted_message(err, name, sent),
-                Some(sent),
-            ),
-            (Some(name), None) => ApiError::from_solver_with(err, name, describe(err), None),
-            (None, _) => ApiError::from_solver_with(err, field, describe(err), None),
+        let parameter = err.parameter();
+        match (self.name_of(parameter), self.sent(parameter)) {
+            (Some(name), Some(sent)) => {
+                solver_error_with(err, name, converted_message(err, name, sent), Some(sent))
+            }
+            (Some(name), None) => solver_error_with(err, name, describe(err), None),
+            (None, _) => solver_error_with(err, parameter.name(), describe(err), None),
         }
     }
 }
@@ -285,13 +288,14 @@ pub(crate) fn one_of(
 
 /// The swing's fields the solver names in its errors, back to their defaults, for
 /// [`every_error`].
-fn reset_swing(params: &mut SwingParams, field: &str) -> bool {
+fn reset_swing(params: &mut SwingParams, parameter: Parameter) -> bool {
+    use Parameter as P;
     let defaults = SwingParams::default();
-    match field {
-        "club_speed_m_s" => params.club_speed_m_s = defaults.club_speed_m_s,
-        "delta_m" => params.delta_m = defaults.delta_m,
-        "xi" => params.xi = defaults.xi,
-        "y_m" | "y_frac" => params.position = defaults.position,
+    match parameter {
+        P::ClubSpeed => params.club_speed_m_s = defaults.club_speed_m_s,
+        P::Delta => params.delta_m = defaults.delta_m,
+        P::Xi => params.xi = defaults.xi,
+        P::LinePosition | P::LineFraction => params.position = defaults.position,
         _ => return false,
     }
     true

@@ -215,7 +215,7 @@ fn inputs(a: &Analysis) -> String {
                     num(e, significant_decimals(e, 2).max(1))
                 )
             }
-            Err(e) => format!("the model cannot make it ({})", e.field()),
+            Err(e) => format!("the model cannot make it ({})", e.parameter()),
         };
         lines.push(format!(
             "identified: δ = {} m, ξ = {}, y/y_max = {}; {model}",

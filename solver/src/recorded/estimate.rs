@@ -16,6 +16,7 @@
 use super::club::{club_loads, unwrapped_angles, ClubKinematics, ClubLoads};
 use super::error::RecordingError;
 use super::poly::PolyDesign;
+use crate::error::Parameter;
 use crate::model::Model;
 
 /// Whether values rest on the recording alone or also on the model's equations of motion.
@@ -193,13 +194,13 @@ impl LocalPolynomial {
     /// `estimator.one_sided_degree` or `estimator.one_sided_span_s` when a degree is outside
     /// [`POLYNOMIAL_DEGREES`] or a span is not in `(0, MAX_SPAN_S]`.
     pub fn check(&self) -> Result<(), RecordingError> {
-        for (field, d) in [
-            ("estimator.degree", self.degree),
-            ("estimator.one_sided_degree", self.one_sided_degree),
+        for (parameter, d) in [
+            (Parameter::EstimatorDegree, self.degree),
+            (Parameter::EstimatorOneSidedDegree, self.one_sided_degree),
         ] {
             if !POLYNOMIAL_DEGREES.contains(&d) {
                 return Err(RecordingError::InvalidOption {
-                    field,
+                    parameter,
                     value: d as f64,
                     reason: format!(
                         "must be from {} to {}",
@@ -209,13 +210,13 @@ impl LocalPolynomial {
                 });
             }
         }
-        for (field, s) in [
-            ("estimator.span_s", self.span_s),
-            ("estimator.one_sided_span_s", self.one_sided_span_s),
+        for (parameter, s) in [
+            (Parameter::EstimatorSpan, self.span_s),
+            (Parameter::EstimatorOneSidedSpan, self.one_sided_span_s),
         ] {
             if !(s > 0.0 && s <= MAX_SPAN_S) {
                 return Err(RecordingError::InvalidOption {
-                    field,
+                    parameter,
                     value: s,
                     reason: format!("must be greater than 0 and at most {MAX_SPAN_S} s"),
                 });
@@ -325,7 +326,7 @@ impl ImpactEstimator for LocalPolynomial {
         }
         let Some(mut est) = chosen else {
             return Err(failure.unwrap_or_else(|| RecordingError::Degenerate {
-                field: "motion",
+                parameter: Parameter::Recording,
                 reason: "no window around impact could be fitted".into(),
             }));
         };
@@ -356,7 +357,7 @@ impl LocalPolynomial {
         let frames = last - first + 1;
         if frames < degree + 3 {
             return Err(RecordingError::TooFewFrames {
-                field: "motion",
+                parameter: Parameter::Recording,
                 frames,
                 needed: degree + 3,
                 reason: format!(
@@ -369,7 +370,7 @@ impl LocalPolynomial {
         let offsets: Vec<f64> = input.t_s[first..=last].iter().map(|t| t - t0).collect();
         let design =
             PolyDesign::new(&offsets, degree).ok_or_else(|| RecordingError::Degenerate {
-                field: "motion.t_s",
+                parameter: Parameter::Times,
                 reason: "the frames around impact do not determine the polynomial".into(),
             })?;
         let grip = &input.grip_m[first..=last];

@@ -10,6 +10,7 @@
 
 use super::error::RecordingError;
 use super::poly::PolyDesign;
+use crate::error::Parameter;
 
 /// Recorded points used on each side of a gap: `8`.
 pub const NEIGHBOURS: usize = 8;
@@ -19,8 +20,8 @@ pub const FILL_DEGREE: usize = 5;
 /// One filled run of missing points.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilledGap {
-    /// The marker's array, e.g. `motion.head_m`.
-    pub marker: &'static str,
+    /// The marker, e.g. [`Parameter::HeadPosition`].
+    pub marker: Parameter,
     /// First filled frame (0-based, in the recording's numbering).
     pub first_frame: usize,
     /// Last filled frame.
@@ -50,17 +51,17 @@ pub const METHOD: &str = "least-squares quintic in time through the 8 nearest re
 
 /// The frames `first..=last` that every marker spans.
 pub(crate) fn common_span(
-    tracks: &[(&'static str, &[Option<[f64; 3]>])],
+    tracks: &[(Parameter, &[Option<[f64; 3]>])],
 ) -> Result<(usize, usize), RecordingError> {
     let mut first = 0;
     let mut last = usize::MAX;
-    for &(field, points) in tracks {
+    for &(parameter, points) in tracks {
         let (Some(a), Some(b)) = (
             points.iter().position(Option::is_some),
             points.iter().rposition(Option::is_some),
         ) else {
             return Err(RecordingError::MarkerMissing {
-                field,
+                parameter,
                 reason: "the marker is in no frame".into(),
             });
         };
@@ -69,7 +70,7 @@ pub(crate) fn common_span(
     }
     if first > last {
         return Err(RecordingError::MarkerMissing {
-            field: tracks[0].0,
+            parameter: tracks[0].0,
             reason: "the markers are never all seen in one stretch of frames: no frame lies \
                      between every marker's first and last point"
                 .into(),
@@ -84,7 +85,7 @@ pub(crate) fn common_span(
 ///
 /// `first` and `last` must hold points (as [`common_span`] ensures).
 pub(crate) fn fill(
-    field: &'static str,
+    parameter: Parameter,
     points: &[Option<[f64; 3]>],
     (first, last): (usize, usize),
     t_s: &[f64],
@@ -108,7 +109,7 @@ pub(crate) fn fill(
         let end = i - 1;
         if end - start + 1 > max_gap_frames {
             return Err(RecordingError::GapTooLong {
-                field,
+                parameter,
                 first_frame: first + start,
                 last_frame: first + end,
                 max_gap_frames,
@@ -135,7 +136,7 @@ pub(crate) fn fill(
             .rev()
             .find_map(|d| PolyDesign::new(&offsets, d))
             .ok_or_else(|| RecordingError::Degenerate {
-                field,
+                parameter,
                 reason: format!(
                     "the points around frames {start} to {end} do not determine a fill"
                 ),
@@ -154,7 +155,7 @@ pub(crate) fn fill(
             *flag = true;
         }
         report.filled.push(FilledGap {
-            marker: field,
+            marker: parameter,
             first_frame: first + start,
             last_frame: first + end,
         });
@@ -187,7 +188,15 @@ mod tests {
             *p = None;
         }
         let mut r = report();
-        let (out, filled) = fill("motion.head_m", &points, (0, 19), &t, (5, 0.05), &mut r).unwrap();
+        let (out, filled) = fill(
+            Parameter::HeadPosition,
+            &points,
+            (0, 19),
+            &t,
+            (5, 0.05),
+            &mut r,
+        )
+        .unwrap();
         for k in 7..11 {
             assert!(filled[k]);
             for (got, want) in out[k].iter().zip(path(t[k])) {
@@ -199,7 +208,7 @@ mod tests {
         assert_eq!(
             r.filled,
             vec![FilledGap {
-                marker: "motion.head_m",
+                marker: Parameter::HeadPosition,
                 first_frame: 7,
                 last_frame: 10
             }]
@@ -214,7 +223,7 @@ mod tests {
             *p = None;
         }
         let err = fill(
-            "motion.hands_m",
+            Parameter::HandsPosition,
             &points,
             (0, 19),
             &t,
@@ -225,7 +234,7 @@ mod tests {
         assert_eq!(
             err,
             RecordingError::GapTooLong {
-                field: "motion.hands_m",
+                parameter: Parameter::HandsPosition,
                 first_frame: 4,
                 last_frame: 9,
                 max_gap_frames: 5,
@@ -244,13 +253,23 @@ mod tests {
             Some([0.0; 3]),
             Some([0.0; 3]),
         ];
-        assert_eq!(common_span(&[("a", &a), ("b", &b)]).unwrap(), (1, 3));
+        assert_eq!(
+            common_span(&[
+                (Parameter::HandsPosition, &a),
+                (Parameter::HeadPosition, &b)
+            ])
+            .unwrap(),
+            (1, 3)
+        );
         let never = [None; 5];
         assert_eq!(
-            common_span(&[("a", &a), ("hub", &never)])
-                .unwrap_err()
-                .field(),
-            "hub"
+            common_span(&[
+                (Parameter::HandsPosition, &a),
+                (Parameter::HubPosition, &never)
+            ])
+            .unwrap_err()
+            .parameter(),
+            Parameter::HubPosition
         );
     }
 }

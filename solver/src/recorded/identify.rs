@@ -7,6 +7,7 @@
 //! `y` = position of `H` along that line from the foot of the perpendicular from `O`,
 //! `y_max = sqrt(2 R1 δ − δ²)`, `ξ = R_c / x_L`, `θ` = angle of `G − O`, `α = θ − φ`.
 
+use crate::error::Parameter;
 use crate::error::SolverError;
 use crate::fit::Measured;
 use crate::impact::{impact, ImpactState, LinePosition, Swing, SwingParams};
@@ -139,7 +140,7 @@ fn compare(
         club_speed_m_s: id.club_speed_m_s,
         delta_m: id.delta_m,
         xi: id.xi.ok_or_else(|| SolverError::InvalidParameter {
-            field: "xi",
+            parameter: Parameter::Xi,
             value: f64::INFINITY,
             reason: "the head's path is straight at impact".into(),
         })?,

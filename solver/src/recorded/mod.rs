@@ -109,6 +109,7 @@ pub use validate::{
     MAX_COORDINATE_M, MAX_FRAME_INTERVAL_S, MIN_FRAMES, MIN_FRAME_INTERVAL_S, SAMPLING_TOLERANCE,
 };
 
+use crate::error::Parameter;
 use crate::pendulum_fit::PendulumFit;
 use poly::PolyDesign;
 use smooth::ZeroLag;
@@ -239,10 +240,8 @@ pub struct ClubCheck {
 pub struct EstimatorFallback {
     /// The estimator that could not be used: `pendulum_fit`.
     pub from: &'static str,
-    /// The input its error named (e.g. `motion.hub_m` for a hub that moves too fast).
-    pub field: &'static str,
-    /// Its error, in words.
-    pub reason: String,
+    /// Its error (e.g. about [`Parameter::HubPosition`] for a hub that moves too fast).
+    pub error: RecordingError,
 }
 
 /// Which values of an [`Analysis`] rest on the model's equations of motion and which on the
@@ -390,8 +389,7 @@ fn estimate_at_impact(
                 &opts.estimator,
                 Some(EstimatorFallback {
                     from: opts.pendulum.name(),
-                    field: e.field(),
-                    reason: e.to_string(),
+                    error: e,
                 }),
             ),
         },
@@ -469,15 +467,17 @@ fn fill_gaps(
     opts: &InverseOptions,
 ) -> Result<(Paths, GapReport), RecordingError> {
     let n = c.t_s.len();
-    let mut tracks: Vec<(&'static str, &[Option<[f64; 3]>])> =
-        vec![("motion.hands_m", &c.hands), ("motion.head_m", &c.head)];
+    let mut tracks: Vec<(Parameter, &[Option<[f64; 3]>])> = vec![
+        (Parameter::HandsPosition, &c.hands),
+        (Parameter::HeadPosition, &c.head),
+    ];
     if let Some(Hub::PerFrame(h)) = &c.hub {
-        tracks.push(("motion.hub_m", h));
+        tracks.push((Parameter::HubPosition, h));
     }
     let (first, last) = gaps::common_span(&tracks)?;
     if last - first + 1 < MIN_FRAMES {
         return Err(RecordingError::TooFewFrames {
-            field: "motion",
+            parameter: Parameter::Recording,
             frames: last - first + 1,
             needed: MIN_FRAMES,
             reason: format!(
@@ -498,21 +498,27 @@ fn fill_gaps(
     let limits = (max_gap_frames, opts.max_gap_s);
     let span = (first, last);
     let (hands, mut filled) = gaps::fill(
-        "motion.hands_m",
+        Parameter::HandsPosition,
         &c.hands,
         span,
         &c.t_s,
         limits,
         &mut report,
     )?;
-    let (head, head_filled) =
-        gaps::fill("motion.head_m", &c.head, span, &c.t_s, limits, &mut report)?;
+    let (head, head_filled) = gaps::fill(
+        Parameter::HeadPosition,
+        &c.head,
+        span,
+        &c.t_s,
+        limits,
+        &mut report,
+    )?;
     let hub = match &c.hub {
         None => None,
         Some(Hub::Fixed(p)) => Some(HubPath::Fixed(*p)),
         Some(Hub::PerFrame(h)) => {
             let (hub, hub_filled) =
-                gaps::fill("motion.hub_m", h, span, &c.t_s, limits, &mut report)?;
+                gaps::fill(Parameter::HubPosition, h, span, &c.t_s, limits, &mut report)?;
             for (f, g) in filled.iter_mut().zip(hub_filled) {
                 *f |= g;
             }
@@ -552,14 +558,14 @@ fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, Rec
     }
     if count == 0 {
         return Err(RecordingError::MarkerMissing {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             reason: "no frame has both a grip and a head point".into(),
         });
     }
     let mean = sum / count as f64;
     if mean < MIN_CLUB_LENGTH_M {
         return Err(RecordingError::Degenerate {
-            field: "club",
+            parameter: Parameter::Club,
             reason: format!(
                 "the grip and head points are {mean} m apart on average, less than the \
                  {MIN_CLUB_LENGTH_M} m of any club: are they the same marker?"
@@ -627,7 +633,7 @@ fn run<R: Send>(
             let (t_first, t_last) = (t[0], t[m - 1]);
             if ti < t_first - 0.5 * dt || ti > t_last + 0.5 * dt {
                 return Err(RecordingError::InvalidOption {
-                    field: "impact_t_s",
+                    parameter: Parameter::ImpactTime,
                     value: ti,
                     reason: format!(
                         "is outside the frames where every marker is seen, {t_first} s to \
@@ -641,7 +647,7 @@ fn run<R: Send>(
     if let (Some(g), Some(k)) = (given, contact) {
         if g > k {
             return Err(RecordingError::InvalidOption {
-                field: "impact_t_s",
+                parameter: Parameter::ImpactTime,
                 value: opts.impact_t_s.unwrap_or(f64::NAN),
                 reason: format!(
                     "is after the ball contact seen at {} s (the head's speed drops there); \
@@ -654,7 +660,7 @@ fn run<R: Send>(
     let end = contact.unwrap_or(m - 1);
     if end + 1 < MIN_FRAMES {
         return Err(RecordingError::TooFewFrames {
-            field: "motion",
+            parameter: Parameter::Recording,
             frames: end + 1,
             needed: MIN_FRAMES,
             reason: format!("frames before the ball contact at {} s", t[end]),
@@ -727,7 +733,7 @@ fn run<R: Send>(
     let offsets: Vec<f64> = t[wa..=wb].iter().map(|ti| ti - t[impact_index]).collect();
     let design =
         PolyDesign::new(&offsets, LAB_FIT_DEGREE).ok_or_else(|| RecordingError::TooFewFrames {
-            field: "motion",
+            parameter: Parameter::Recording,
             frames: wb - wa + 1,
             needed: LAB_FIT_DEGREE + 3,
             reason: "the polynomial at impact needs this many frames up to the impact".into(),
@@ -939,7 +945,7 @@ fn run<R: Send>(
     };
     if !is_finite(&analysis) {
         return Err(RecordingError::Degenerate {
-            field: "motion",
+            parameter: Parameter::Recording,
             reason: "the recording's numbers lead to a result that is not finite".into(),
         });
     }

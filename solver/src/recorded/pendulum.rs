@@ -35,12 +35,13 @@
 //! uniform field `−a`, as they feel gravity, which the model (and so the fit) has neither of.
 //! The estimator therefore refuses a hub whose acceleration over the window exceeds
 //! [`PendulumEstimator::max_hub_acceleration_m_s2`] by more than two standard errors (an
-//! error naming `motion.hub_m`), by default one `g` ([`DEFAULT_MAX_HUB_ACCELERATION_M_S2`]):
+//! error naming [`crate::Parameter::HubPosition`]), by default one `g` ([`DEFAULT_MAX_HUB_ACCELERATION_M_S2`]):
 //! past it the field left out is larger than the gravity every recording already carries.
 //! [`super::analyze`]'s default then falls back to the local polynomial and says why
 //! ([`super::EstimatorFallback`]). How much a field of one `g` biases the fit is not
 //! measured here: the study's recordings are the model's motion, which has none.
 
+use crate::error::Parameter;
 use crate::pendulum_fit::{
     fit_pendulum, InPlaneMotion, PendulumFit, PendulumOptions, DEFAULT_PENDULUM_WINDOW_S,
     MAX_PENDULUM_WINDOW_S,
@@ -201,14 +202,14 @@ impl PendulumEstimator {
     pub fn check(&self) -> Result<(), RecordingError> {
         if !(self.window_s > 0.0 && self.window_s <= MAX_PENDULUM_WINDOW_S) {
             return Err(RecordingError::InvalidOption {
-                field: "pendulum.window_s",
+                parameter: Parameter::PendulumWindow,
                 value: self.window_s,
                 reason: format!("must be greater than 0 and at most {MAX_PENDULUM_WINDOW_S} s"),
             });
         }
         if self.max_hub_acceleration_m_s2.is_nan() || self.max_hub_acceleration_m_s2 < 0.0 {
             return Err(RecordingError::InvalidOption {
-                field: "pendulum.max_hub_acceleration_m_s2",
+                parameter: Parameter::PendulumMaxHubAcceleration,
                 value: self.max_hub_acceleration_m_s2,
                 reason: "must be 0 or more".into(),
             });
@@ -220,9 +221,9 @@ impl PendulumEstimator {
     ///
     /// # Errors
     /// * those of [`Self::check`];
-    /// * [`RecordingError::MarkerMissing`] on `motion.hub_m` without a hub (the model's
+    /// * [`RecordingError::MarkerMissing`] on the hub without a hub (the model's
     ///   coordinates need one);
-    /// * [`RecordingError::Degenerate`] on `motion.hub_m` when the hub's acceleration over
+    /// * [`RecordingError::Degenerate`] on the hub when the hub's acceleration over
     ///   the window exceeds [`Self::max_hub_acceleration_m_s2`] by more than two standard
     ///   errors;
     /// * [`RecordingError::Solver`] with [`crate::fit_pendulum`]'s error: too few frames in
@@ -233,7 +234,7 @@ impl PendulumEstimator {
         self.check()?;
         if input.hub_m.is_none() {
             return Err(RecordingError::MarkerMissing {
-                field: "motion.hub_m",
+                parameter: Parameter::HubPosition,
                 reason: "the pendulum fit works in the model's coordinates about the hub, and \
                          the recording has no hub: give one, or choose the local polynomial"
                     .into(),
@@ -247,7 +248,7 @@ impl PendulumEstimator {
         let a = hub.acceleration_magnitude_m_s2();
         if a - 2.0 * hub.acceleration_se_m_s2 > self.max_hub_acceleration_m_s2 {
             return Err(RecordingError::Degenerate {
-                field: "motion.hub_m",
+                parameter: Parameter::HubPosition,
                 reason: format!(
                     "the hub accelerates at {a:.2} ± {:.2} m/s² over the {} ms around impact, \
                      more than the {} m/s² the pendulum fit accepts (it leaves out the field \
@@ -430,24 +431,24 @@ mod tests {
                     window_s: f64::NAN,
                     ..ok
                 },
-                "pendulum.window_s",
+                Parameter::PendulumWindow,
             ),
             (
                 PendulumEstimator {
                     window_s: 0.2,
                     ..ok
                 },
-                "pendulum.window_s",
+                Parameter::PendulumWindow,
             ),
             (
                 PendulumEstimator {
                     max_hub_acceleration_m_s2: -1.0,
                     ..ok
                 },
-                "pendulum.max_hub_acceleration_m_s2",
+                Parameter::PendulumMaxHubAcceleration,
             ),
         ] {
-            assert_eq!(bad.check().unwrap_err().field(), field);
+            assert_eq!(bad.check().unwrap_err().parameter(), field);
         }
     }
 }

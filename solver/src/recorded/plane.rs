@@ -13,6 +13,7 @@
 //! same axes by a rotation of its own, and a reflection when its axes were left-handed with
 //! respect to the motion, so that a right- and a left-handed golfer read alike.
 
+use crate::error::Parameter;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use super::error::RecordingError;
@@ -87,7 +88,7 @@ fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
 /// [`RecordingError::Degenerate`] when fewer than 3 points are given or they lie on one line.
 pub(crate) fn fit_plane(points: &[[f64; 3]]) -> Result<PlaneFit, RecordingError> {
     let degenerate = |reason: &str| RecordingError::Degenerate {
-        field: "motion",
+        parameter: Parameter::Recording,
         reason: reason.into(),
     };
     if points.len() < 3 {
@@ -136,7 +137,7 @@ pub(crate) fn fit_plane(points: &[[f64; 3]]) -> Result<PlaneFit, RecordingError>
 /// `head_velocity_m_s` at impact, and the origin.
 ///
 /// # Errors
-/// [`RecordingError::Degenerate`] on `motion.head_m` when the head's velocity has no
+/// [`RecordingError::Degenerate`] on the head when the head's velocity has no
 /// component in the plane, or the head's line of motion passes through the origin.
 pub(crate) fn axes(
     normal: &[f64; 3],
@@ -145,7 +146,7 @@ pub(crate) fn axes(
     head_velocity_m_s: &[f64; 3],
 ) -> Result<Axes, RecordingError> {
     let degenerate = |reason: &str| RecordingError::Degenerate {
-        field: "motion.head_m",
+        parameter: Parameter::HeadPosition,
         reason: reason.into(),
     };
     let v = head_velocity_m_s;

@@ -14,6 +14,7 @@
 //! # Ok::<(), nearimpact_solver::SolverError>(())
 //! ```
 
+use crate::error::Parameter;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
@@ -371,25 +372,28 @@ impl SyntheticSwing {
                 },
             )
         };
-        let normal = |field: &'static str, sigma: f64| {
+        let normal = |parameter: Parameter, sigma: f64| {
             Normal::new(0.0, sigma)
                 .ok()
                 .filter(|_| sigma.is_finite())
                 .ok_or_else(|| SolverError::InvalidParameter {
-                    field,
+                    parameter,
                     value: sigma,
                     reason: "must be a finite number, 0 or more".into(),
                 })
         };
-        let noise = normal("noise_m", self.noise_m)?;
-        let hands_noise = normal("hands_noise_m", self.hands_noise_m.unwrap_or(self.noise_m))?;
-        for (field, v) in [
-            ("hub_velocity_m_s", self.hub_velocity_m_s),
-            ("hub_acceleration_m_s2", self.hub_acceleration_m_s2),
+        let noise = normal(Parameter::Noise, self.noise_m)?;
+        let hands_noise = normal(
+            Parameter::HandsNoise,
+            self.hands_noise_m.unwrap_or(self.noise_m),
+        )?;
+        for (parameter, v) in [
+            (Parameter::HubVelocity, self.hub_velocity_m_s),
+            (Parameter::HubAcceleration, self.hub_acceleration_m_s2),
         ] {
             if let Some(x) = v.iter().find(|x| !x.is_finite()) {
                 return Err(SolverError::InvalidParameter {
-                    field,
+                    parameter,
                     value: *x,
                     reason: "must be finite".into(),
                 });
@@ -406,7 +410,7 @@ impl SyntheticSwing {
         if let Some(c) = self.contact_speed_factor {
             if !(c > 0.0 && c <= 1.0) {
                 return Err(SolverError::InvalidParameter {
-                    field: "contact_speed_factor",
+                    parameter: Parameter::ContactSpeedFactor,
                     value: c,
                     reason: "must be greater than 0 and at most 1".into(),
                 });

@@ -3,6 +3,7 @@
 
 use super::error::RecordingError;
 use super::input::{FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase};
+use crate::error::Parameter;
 
 /// Largest coordinate accepted, m: far beyond any capture volume, small enough that squares
 /// and sums of positions cannot overflow.
@@ -45,15 +46,15 @@ pub(crate) struct Checked {
 /// [`InverseOptions::max_frames`] costs nothing.
 pub(crate) fn check(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Checked, RecordingError> {
     let (reference, frames) = match rec.time {
-        Timebase::Times(t) => ("motion.t_s", t.len()),
-        Timebase::FrameRateHz(_) => ("motion.hands_m", rec.hands_m.len()),
+        Timebase::Times(t) => (Parameter::Times, t.len()),
+        Timebase::FrameRateHz(_) => (Parameter::HandsPosition, rec.hands_m.len()),
     };
     let mut lengths = vec![
-        ("motion.hands_m", rec.hands_m.len()),
-        ("motion.head_m", rec.head_m.len()),
+        (Parameter::HandsPosition, rec.hands_m.len()),
+        (Parameter::HeadPosition, rec.head_m.len()),
     ];
     if let Some(HubTrack::PerFrame(h)) = rec.hub_m {
-        lengths.push(("motion.hub_m", h.len()));
+        lengths.push((Parameter::HubPosition, h.len()));
     }
     if frames > opts.max_frames {
         return Err(RecordingError::LimitExceeded {
@@ -62,10 +63,10 @@ pub(crate) fn check(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Checke
             requested: frames,
         });
     }
-    for (field, found) in lengths {
+    for (parameter, found) in lengths {
         if found != frames {
             return Err(RecordingError::LengthMismatch {
-                field,
+                parameter,
                 found,
                 reference,
                 expected: frames,
@@ -74,7 +75,7 @@ pub(crate) fn check(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Checke
     }
     if frames < MIN_FRAMES {
         return Err(RecordingError::TooFewFrames {
-            field: "motion",
+            parameter: Parameter::Recording,
             frames,
             needed: MIN_FRAMES,
             reason: "the zero-lag filter and the differences need this many".into(),
@@ -91,26 +92,28 @@ pub(crate) fn check(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Checke
         .map(Point::dimensions)
         .next()
         .ok_or_else(|| RecordingError::MarkerMissing {
-            field: "motion.hands_m",
+            parameter: Parameter::HandsPosition,
             reason: "no frame has a grip or a head point".into(),
         })?;
-    let hands = points("motion.hands_m", rec.hands_m, dims)?;
-    let head = points("motion.head_m", rec.head_m, dims)?;
+    let hands = points(Parameter::HandsPosition, rec.hands_m, dims)?;
+    let head = points(Parameter::HeadPosition, rec.head_m, dims)?;
     let hub = match rec.hub_m {
         None => None,
-        Some(HubTrack::Fixed(p)) => Some(Hub::Fixed(point("motion.hub_m", 0, &p, dims)?)),
-        Some(HubTrack::PerFrame(h)) => Some(Hub::PerFrame(points("motion.hub_m", h, dims)?)),
+        Some(HubTrack::Fixed(p)) => Some(Hub::Fixed(point(Parameter::HubPosition, 0, &p, dims)?)),
+        Some(HubTrack::PerFrame(h)) => {
+            Some(Hub::PerFrame(points(Parameter::HubPosition, h, dims)?))
+        }
     };
     let gravity_m_s2 = opts
         .gravity_m_s2
-        .map(|g| point("gravity_m_s2", 0, &g, dims))
+        .map(|g| point(Parameter::Gravity, 0, &g, dims))
         .transpose()?;
 
     if let Some(t) = opts.impact_t_s {
         let (first, last) = (t_s[0], t_s[frames - 1]);
         if !t.is_finite() || t < first - 0.5 * dt_s || t > last + 0.5 * dt_s {
             return Err(RecordingError::InvalidOption {
-                field: "impact_t_s",
+                parameter: Parameter::ImpactTime,
                 value: t,
                 reason: format!(
                     "must be a time within the recording, {first} s to {last} s (to half a frame)"
@@ -122,7 +125,7 @@ pub(crate) fn check(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Checke
         let nyquist_hz = 0.5 / dt_s;
         if !(f.is_finite() && f > 0.0 && f < nyquist_hz) {
             return Err(RecordingError::InvalidOption {
-                field: "filter.cutoff_hz",
+                parameter: Parameter::FilterCutoff,
                 value: f,
                 reason: format!(
                     "must be greater than 0 and below the Nyquist frequency of the recording, \
@@ -144,26 +147,30 @@ pub(crate) fn check(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Checke
 
 /// The options that do not depend on the recording.
 fn check_options(opts: &InverseOptions) -> Result<(), RecordingError> {
-    let invalid = |field: &'static str, value: f64, reason: &str| {
+    let invalid = |parameter: Parameter, value: f64, reason: &str| {
         Err(RecordingError::InvalidOption {
-            field,
+            parameter,
             value,
             reason: reason.into(),
         })
     };
     if !(opts.max_gap_s.is_finite() && opts.max_gap_s >= 0.0) {
-        return invalid("max_gap_s", opts.max_gap_s, "must be a number, 0 or more");
+        return invalid(
+            Parameter::MaxGap,
+            opts.max_gap_s,
+            "must be a number, 0 or more",
+        );
     }
     if !(opts.max_length_range_m.is_finite() && opts.max_length_range_m > 0.0) {
         return invalid(
-            "max_length_range_m",
+            Parameter::MaxLengthRange,
             opts.max_length_range_m,
             "must be a number greater than 0",
         );
     }
     if !(opts.plane_window_s.is_finite() && opts.plane_window_s > 0.0) {
         return invalid(
-            "plane_window_s",
+            Parameter::PlaneWindow,
             opts.plane_window_s,
             "must be a number greater than 0",
         );
@@ -185,7 +192,7 @@ fn clock(time: &Timebase<'_>, frames: usize) -> Result<(Vec<f64>, f64), Recordin
             let dt = 1.0 / rate;
             if !(rate.is_finite() && (MIN_FRAME_INTERVAL_S..=MAX_FRAME_INTERVAL_S).contains(&dt)) {
                 return Err(RecordingError::InvalidOption {
-                    field: "motion.frame_rate_hz",
+                    parameter: Parameter::FrameRate,
                     value: rate,
                     reason: interval_range,
                 });
@@ -196,7 +203,7 @@ fn clock(time: &Timebase<'_>, frames: usize) -> Result<(Vec<f64>, f64), Recordin
             for (i, &ti) in t.iter().enumerate() {
                 if !ti.is_finite() || ti.abs() > 1e9 {
                     return Err(RecordingError::InvalidValue {
-                        field: "motion.t_s",
+                        parameter: Parameter::Times,
                         frame: i,
                         value: ti,
                         reason: "must be a finite time within 1e9 s of 0".into(),
@@ -213,7 +220,7 @@ fn clock(time: &Timebase<'_>, frames: usize) -> Result<(Vec<f64>, f64), Recordin
             let dt = (t[frames - 1] - t[0]) / (frames - 1) as f64;
             if !(MIN_FRAME_INTERVAL_S..=MAX_FRAME_INTERVAL_S).contains(&dt) {
                 return Err(RecordingError::InvalidValue {
-                    field: "motion.t_s",
+                    parameter: Parameter::Times,
                     frame: frames - 1,
                     value: t[frames - 1],
                     reason: format!("the mean frame interval is {dt} s; {interval_range}"),
@@ -240,14 +247,14 @@ fn clock(time: &Timebase<'_>, frames: usize) -> Result<(Vec<f64>, f64), Recordin
 
 /// One marker's points as lab triples.
 fn points(
-    field: &'static str,
+    parameter: Parameter,
     given: &[Option<Point>],
     dims: usize,
 ) -> Result<Vec<Option<[f64; 3]>>, RecordingError> {
     let mut out = Vec::with_capacity(given.len());
     for (i, p) in given.iter().enumerate() {
         out.push(match p {
-            Some(p) => Some(point(field, i, p, dims)?),
+            Some(p) => Some(point(parameter, i, p, dims)?),
             None => None,
         });
     }
@@ -256,14 +263,14 @@ fn points(
 
 /// One point as a lab triple, checked.
 fn point(
-    field: &'static str,
+    parameter: Parameter,
     frame: usize,
     p: &Point,
     dims: usize,
 ) -> Result<[f64; 3], RecordingError> {
     if p.dimensions() != dims {
         return Err(RecordingError::MixedDimensions {
-            field,
+            parameter,
             frame,
             found: p.dimensions(),
             expected: dims,
@@ -278,7 +285,7 @@ fn point(
             .find(|c| c.is_nan() || c.abs() > MAX_COORDINATE_M)
             .unwrap_or(f64::NAN);
         return Err(RecordingError::InvalidValue {
-            field,
+            parameter,
             frame,
             value: bad,
             reason: format!("coordinates must be finite and within {MAX_COORDINATE_M} m of 0"),

@@ -892,7 +892,7 @@ fn provenance(
         model_free: on(recorded::Basis::ModelFree),
         model_based: on(recorded::Basis::ModelBased),
         fallback: p.fallback.as_ref().map(|f| {
-            let (field, reason) = super::in_request(f.field, &f.reason, form);
+            let (field, reason) = super::in_request(&f.error, form);
             Fallback {
                 estimator: f.from.to_string(),
                 field,
@@ -927,7 +927,7 @@ impl InverseResults {
                         identified,
                         None,
                         None,
-                        Some(FieldError::new(e.field(), e.to_string())),
+                        Some(FieldError::new(e.parameter().name(), e.to_string())),
                     ),
                 }
             }
@@ -982,7 +982,7 @@ impl InverseResults {
                     .filled
                     .iter()
                     .map(|g| FilledGap {
-                        marker: g.marker.to_string(),
+                        marker: super::json_field(g.marker),
                         first_frame: g.first_frame,
                         last_frame: g.last_frame,
                     })
