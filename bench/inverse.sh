@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # POST /inverse over HTTP, one request at a time on loopback: one second of a 3-D recording at
 # 1000 Hz (grip, head and hub per frame, 0.2 mm marker noise; examples/inverse_body.rs), the
-# default filter, answered in JSON (issue 9's target: a median of at most 2 ms).
+# default filter, answered in JSON (target: a median of at most 2 ms).
 #
 #   bench/inverse.sh                  # 3 rounds of 10 s
 #   ROUNDS=5 DURATION=20 bench/inverse.sh

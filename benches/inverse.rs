@@ -1,4 +1,4 @@
-//! `POST /inverse` in process (issue 9's target: one second of a 3-D recording at 1000 Hz,
+//! `POST /inverse` in process (target: one second of a 3-D recording at 1000 Hz,
 //! default filter, answered in JSON in ≤ 2 ms over HTTP; `bench/inverse.sh` measures that).
 //!
 //! * `analyze` — the solver's analysis alone, of the recording as the route hands it over;

@@ -1,4 +1,4 @@
-//! Reading recordings (issue 9's target: a 10 MB C3D file parsed in ≤ 20 ms).
+//! Reading recordings (target: a 10 MB C3D file parsed in ≤ 20 ms).
 //!
 //! The C3D file is laid out from the specification by the tests' writer: 40 floating-point
 //! markers and 16 analog channels at 1000 Hz, 14,900 frames (14.9 s), 10.5 MB, of which the

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Proves the container image: the Dockerfile builds; the image answers GET /healthz and one
 # GET /couples with the paper's numbers, passes its own HEALTHCHECK and runs as a non-root
-# user; and `docker stop`, with the stop timeout the README documents, while more heavy
+# user; and `docker stop`, with the stop timeout docs/operations.md documents, while more heavy
 # requests are in flight than the drain delay can finish, answers every one of them in full
 # and exits 0.
 #

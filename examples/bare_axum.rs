@@ -7,7 +7,7 @@
 //! and write timeout), the same logging set-up and, unless `--no-layers` is given, the same
 //! middleware stack. With the layers, the difference in throughput between the two is the
 //! cost of the `/couples` handler itself: parsing the query, the physics, and serialising the
-//! answer; without them (`--no-layers`, the issue's "bare axum handler"), it is the cost of
+//! answer; without them (`--no-layers`, a bare axum handler), it is the cost of
 //! the handler and of the middleware together.
 //!
 //! ```text

@@ -133,7 +133,7 @@ impl Metrics {
         );
         registry.register(
             "nearimpact_heavy_running",
-            "Heavy computations (batches, sweeps, simulations, fits) computing now",
+            "Heavy computations (batches, sweeps, simulations, fits, recorded swings) computing now",
             heavy_running.clone(),
         );
         registry.register(

@@ -1,7 +1,8 @@
 //! Admission of CPU-heavy work: a bounded gate sized to the machine.
 //!
-//! Every computation that runs on the blocking pool (a batch `POST /couples`, a sweep, a
-//! simulation, a fit) first takes a place at the [`Admission`] gate: at most `running` of them
+//! Every heavy computation (a batch `POST /couples`, a sweep, a simulation, a fit, on the
+//! blocking pool; a recorded swing's analysis, on rayon's) first takes a place at the
+//! [`Admission`] gate: at most `running` of them
 //! compute at once and at most `queue` more wait for a turn. A request that finds every place
 //! taken is answered at once with a 503 and `Retry-After`, instead of waiting without bound
 //! behind work the machine cannot finish in time. A place is held until the computation ends
@@ -11,8 +12,8 @@
 //! they stay fast while heavy work is shed.
 //!
 //! The gate reaches the handlers through a task-local set by [`scope`], a middleware of the
-//! service's own, so that the one function that starts heavy work (`routes::run_blocking`)
-//! finds it without every handler passing it along; no stock layer holds a place past the
+//! service's own, so that the functions that start heavy work (`routes::run_blocking`,
+//! `routes::run_on_rayon`) find it without every handler passing it along; no stock layer holds a place past the
 //! handler, until the response's body has been written, as this one must.
 
 use std::cell::RefCell;

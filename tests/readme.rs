@@ -1,4 +1,4 @@
-//! The README renders as written: every line that looks like a table row belongs to a table
+//! The README is short, and every document renders as written: every line that looks like a table row belongs to a table
 //! that a CommonMark + GFM parser (pulldown-cmark) recognises, so no row falls out of its table
 //! as plain text (a blank line inside a table does that silently).
 
@@ -37,15 +37,41 @@ fn stray_rows(markdown: &str) -> Vec<(usize, String)> {
     stray
 }
 
+/// The README is the front door; the manual is in `docs/`.
+const README_BUDGET_CHARS: usize = 15_000;
+
+/// The Markdown files of the project a reader meets: the README, `CONTRIBUTING.md`,
+/// `BENCHMARKS.md` and `docs/`.
+fn documents() -> Vec<(String, String)> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut paths = vec![
+        root.join("README.md"),
+        root.join("CONTRIBUTING.md"),
+        root.join("BENCHMARKS.md"),
+    ];
+    let mut docs: Vec<_> = std::fs::read_dir(root.join("docs"))
+        .expect("docs/ exists")
+        .map(|entry| entry.expect("a docs/ entry").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "md"))
+        .collect();
+    docs.sort();
+    paths.extend(docs);
+    paths
+        .into_iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(&path).expect("read a document");
+            (path.display().to_string(), text)
+        })
+        .collect()
+}
+
 #[test]
-fn every_table_row_of_the_readme_is_in_a_table() {
+fn the_readme_is_a_front_door_of_at_most_15000_characters() {
     let readme = include_str!("../README.md");
-    let (tables, _) = tables_and_code(readme);
-    assert!(tables.len() >= 5, "the README's tables were not found");
-    let stray = stray_rows(readme);
+    let chars = readme.chars().count();
     assert!(
-        stray.is_empty(),
-        "README lines outside any table: {stray:#?}"
+        chars <= README_BUDGET_CHARS,
+        "the README has {chars} characters, over {README_BUDGET_CHARS}: move detail into docs/"
     );
 }
 
@@ -58,11 +84,17 @@ fn a_blank_line_inside_a_table_is_caught() {
 }
 
 #[test]
-fn docs_tables_are_whole_too() {
-    for doc in [
-        include_str!("../docs/api.md"),
-        include_str!("../docs/model.md"),
-    ] {
-        assert!(stray_rows(doc).is_empty(), "{:#?}", stray_rows(doc));
+fn every_table_row_of_every_document_is_in_a_table() {
+    let found = documents();
+    assert!(found.len() >= 8, "the documents were not found");
+    let mut tables = 0;
+    for (name, text) in &found {
+        tables += tables_and_code(text).0.len();
+        let stray = stray_rows(text);
+        assert!(
+            stray.is_empty(),
+            "{name}: lines outside any table: {stray:#?}"
+        );
     }
+    assert!(tables >= 10, "the documents' tables were not found");
 }

@@ -1,4 +1,4 @@
-//! Regenerates the figures shown in the README, under `docs/figures/`, from the paper's cases
+//! Regenerates the figures shown in the documentation, under `docs/figures/`, from the paper's cases
 //! (the list is in [`nearimpact_render::gallery::readme_figures`]):
 //!
 //! ```text

@@ -1,8 +1,8 @@
-//! The figures shown in the project's README, drawn from the paper's cases.
+//! The figures shown in the documentation, drawn from the paper's cases.
 //!
 //! `cargo run -p nearimpact-render --example figures` writes them under `docs/figures/`; a test
 //! checks that the committed files are byte for byte what [`readme_figures`] draws, so the
-//! pictures in the README cannot drift from the code.
+//! pictures in the documentation cannot drift from the code.
 
 use nearimpact_solver::recorded::{
     analyze, HubTrack, InverseOptions, Point, Recording, RecordingError, Timebase,
@@ -21,7 +21,7 @@ pub const SWEEP_XI: [f64; 9] = [0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4];
 /// Points along the accessible line per curve of the sweep figures.
 pub const SWEEP_Y_STEPS: usize = 101;
 
-/// Why a README figure could not be drawn.
+/// Why a documentation figure could not be drawn.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum GalleryError {
     /// The solver rejected one of the paper's cases (a bug: they are all valid).
@@ -42,7 +42,7 @@ impl From<RecordingError> for GalleryError {
 }
 
 /// The project's example recording, `examples/recordings/swing.json`: the body of
-/// `POST /inverse` in the README.
+/// `POST /inverse` in the documentation.
 const EXAMPLE_RECORDING: &str = include_str!("../../examples/recordings/swing.json");
 
 /// A marker's points, frame by frame.
@@ -72,7 +72,7 @@ fn example_recording() -> Result<(Vec<f64>, [Track; 3]), GalleryError> {
     ))
 }
 
-/// One README figure: its file name under `docs/figures/` and its PNG bytes.
+/// One documentation figure: its file name under `docs/figures/` and its PNG bytes.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct GalleryFigure {
     /// The file name, e.g. `couples.png`.
@@ -81,7 +81,7 @@ pub struct GalleryFigure {
     pub png: Vec<u8>,
 }
 
-/// Draws the README's figures, all at the default 1000 × 700 px, from the paper's cases:
+/// Draws the documentation's figures, all at the default 1000 × 700 px, from the paper's cases:
 ///
 /// * `geometry.png` — Fig. 3: the poses with the head on the target line, 100 mph,
 ///   δ = 7.84 cm, ξ = 1;

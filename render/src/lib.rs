@@ -18,7 +18,7 @@
 //!   [`figures::sweep`] (Figs. 3–9), [`figures::simulation`] (Figs. 10–14),
 //!   [`figures::fit`] (Fig. 15), [`figures::recorded`] (Figs. 10–14 from a recorded swing).
 //! * [`error`] — the one error type.
-//! * [`gallery`] — the figures of the project's README, from the paper's cases.
+//! * [`gallery`] — the figures of the documentation, from the paper's cases.
 //!
 //! Figure numbers refer to the paper (R. D. Grober, "Forces and Torques Near to Impact in the
 //! Golf Swing", 2020); equation numbers to the project's `model.md`.

@@ -1,4 +1,4 @@
-//! The README's figures under `docs/figures/` are what the code draws today.
+//! The documentation's figures under `docs/figures/` are what the code draws today.
 
 use std::path::PathBuf;
 
@@ -34,7 +34,7 @@ fn the_committed_readme_figures_are_the_ones_the_code_draws() {
 
 #[test]
 fn every_committed_figure_is_one_the_code_draws() {
-    // A figure dropped from the gallery must not linger in the README's folder.
+    // A figure dropped from the gallery must not linger in the documentation's folder.
     let names: Vec<&str> = readme_figures()
         .expect("the paper's cases draw")
         .iter()

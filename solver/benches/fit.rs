@@ -1,6 +1,6 @@
 //! The fit of model.md §6 against MacKenzie's measurement.
 //!
-//! * `fit/paper_grid_4x161x301` — the target (≤ 2 ms on 2 cores): δ = 2, 3, 4, 5 in,
+//! * `fit/paper_grid_4x161x301` — the target (≤ 2 ms on 2 cores): δ = 2, 3, 4, 5 in,
 //!   ξ 0.6–1.4 in 161 steps, y_frac 0–1 in 301 steps, no refinement, no surface returned.
 //! * `fit/paper_grid_4x161x301_with_surface` — the same with the `log10 E` surface returned.
 //! * `fit/default_search_refined` — the service's default: 4 × 81 × 101 plus Nelder–Mead.

@@ -1,4 +1,4 @@
-//! One impact evaluation (issue target: ≤ 50 ns).
+//! One impact evaluation (target: ≤ 50 ns).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nearimpact_solver::{

@@ -1,4 +1,4 @@
-//! Benchmarks of the pendulum fit to a recording (issue 9: the whole HTTP answer for one
+//! Benchmarks of the pendulum fit to a recording (the whole HTTP answer for one
 //! second of recording within 2 ms median, so one fit should take well under 1 ms): 30 ms
 //! at 1000 Hz cut at impact, noise-free and with 0.2 mm of marker noise, and through impact.
 

@@ -1,4 +1,4 @@
-//! Benchmark of the recorded-motion analysis (issue 9's target: one second of a 3-D recording
+//! Benchmark of the recorded-motion analysis (target: one second of a 3-D recording
 //! at 1000 Hz — grip, head and hub per frame — answered over HTTP in at most 2 ms median,
 //! so the analysis itself should take well under 1 ms).
 //!

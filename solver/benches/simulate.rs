@@ -1,4 +1,4 @@
-//! Benchmarks of the simulation (issue 2's target: the default ±10 ms window at tolerance
+//! Benchmarks of the simulation (target: the default ±10 ms window at tolerance
 //! `1e-10`, 41 samples, in at most 50 µs).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -8,7 +8,7 @@ fn paper_swing() -> Swing {
     Swing::new(SwingParams::default()).expect("the paper's swing is valid")
 }
 
-/// The issue's target case: the paper's swing, ±10 ms, 41 samples, tolerance 1e-10.
+/// The target case: the paper's swing, ±10 ms, 41 samples, tolerance 1e-10.
 fn default_window(c: &mut Criterion) {
     let (model, swing, opts) = (Model::paper(), paper_swing(), SimOptions::default());
     c.bench_function("simulate ±10 ms, 41 samples, tol 1e-10", |b| {

@@ -71,7 +71,7 @@ pub use simulate::{
     MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,
 };
 
-/// The Rust example in the repository's README, compiled and run as a doc test.
-#[doc = include_str!("../../README.md")]
+/// The Rust example of `docs/solver.md`, compiled and run as a doc test.
+#[doc = include_str!("../../docs/solver.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;

@@ -3,7 +3,7 @@
 //! understand. `#[derive(ToSchema)]` states each field alone; these are added to the derived
 //! schemas by name when the document is built.
 //!
-//! The form, found by generating clients from small schemas (the README's "Clients" section
+//! The form, found by generating clients from small schemas (docs/clients.md
 //! has the experiment): the object keeps every property, typed and bounded, and
 //! `additionalProperties: false`; an `allOf` holds one `oneOf` per group, whose disjoint
 //! branches each list the fields they require, typed, and every other field of the group as

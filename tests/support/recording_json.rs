@@ -39,7 +39,7 @@ fn rounded(v: f64, decimals: i32) -> f64 {
     (v * scale).round() / scale
 }
 
-/// The benchmark's recording (issue 9): one second of the paper's swing at 1000 Hz in a
+/// The benchmark's recording: one second of the paper's swing at 1000 Hz in a
 /// tilted 3-D lab, grip, head and hub per frame with 0.2 mm of marker noise, 0.5 s either side
 /// of impact (1001 frames). Written as a lab's export writes it: coordinates to 0.1 µm (as
 /// `examples/recordings/swing.json`; motion-capture systems export mm to 3 or 4 decimals),

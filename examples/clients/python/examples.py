@@ -1,4 +1,4 @@
-"""The README's examples of every endpoint, through a client generated from the document.
+"""The documented examples of every endpoint, through a client generated from the document.
 
 Generate the client (not committed) and run this against a server:
 

@@ -1,3 +1,3 @@
-# openapi-python-client configuration for the generated client of the README and CI.
+# openapi-python-client configuration for the generated client of docs/clients.md and CI.
 # No post-generation hooks: the generated code is used as it is, not committed or formatted.
 post_hooks: []

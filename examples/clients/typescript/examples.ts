@@ -1,4 +1,4 @@
-// The README's examples of every endpoint, through openapi-fetch and the types openapi-typescript
+// The documented examples of every endpoint, through openapi-fetch and the types openapi-typescript
 // generates from openapi/openapi.json (into generated/, not committed):
 //
 //   npm ci && npm run generate && npm run build
