@@ -1,5 +1,6 @@
 -- wrk script: report the latency percentiles and the count of answers with a status of 400 or
--- more. With the environment variable BODY naming a file, each request POSTs that JSON document.
+-- more. With the environment variable BODY naming a file, each request POSTs that document, as
+-- JSON unless CONTENT_TYPE names another type (`text/csv`).
 --
 -- The answers are counted by wrk itself (`summary.errors.status`), not by a Lua `response`
 -- function: with one, wrk copies every answer's headers and body into Lua strings, which cost
@@ -10,7 +11,7 @@ local body_file = os.getenv("BODY")
 if body_file then
    local file = assert(io.open(body_file, "r"))
    wrk.method = "POST"
-   wrk.headers["Content-Type"] = "application/json"
+   wrk.headers["Content-Type"] = os.getenv("CONTENT_TYPE") or "application/json"
    wrk.body = file:read("*a")
    file:close()
 end

@@ -104,6 +104,19 @@ pub fn sensitivity(model: &Model, swing: &Swing) -> Result<Sensitivity> {
     })
 }
 
+/// The principal square root of `z` with `Re z > 0` (every root the closed form takes: sums
+/// of squares, `2 R1 δ − δ²` and the discriminant `Q²(Q² + S² − P²)`, positive inside the
+/// model's range): `s = sqrt((|z| + Re z) / 2)`, `Im √z = Im z / 2s`, with no angle
+/// (num-complex's general `sqrt` goes through polar form: an `atan2`, a `sin` and a `cos`
+/// each time). Elsewhere, num-complex's.
+fn sqrt(z: C) -> C {
+    if z.re <= 0.0 {
+        return z.sqrt();
+    }
+    let s = (0.5 * (z.norm() + z.re)).sqrt();
+    C::new(s, z.im / (2.0 * s))
+}
+
 /// `[Kα, Kθ, |F|, Mα]` at `[v, δ, ξ, y_frac]`: §1's pose, §2's kinematics, §3's couples and
 /// §4's force and moment, line for line as in `geometry`, `impact` and `dynamics`.
 fn closed_form(model: &Model, [v, delta, xi, y_frac]: [C; 4]) -> [C; 4] {
@@ -114,13 +127,13 @@ fn closed_form(model: &Model, [v, delta, xi, y_frac]: [C; 4]) -> [C; 4] {
 
     // §1: the target line and the pose on it ("+" root).
     let x_l = -delta + (r1 + r2);
-    let y_max = (delta * (2.0 * r1) - delta * delta).sqrt();
+    let y_max = sqrt(delta * (2.0 * r1) - delta * delta);
     let y = y_frac * y_max;
     let pp = x_l * x_l + y * y + (r1 * r1 - r2 * r2);
     let q = x_l * (2.0 * r1);
     let s = y * (2.0 * r1);
     let n = q * q + s * s;
-    let root = (n - pp * pp).sqrt();
+    let root = sqrt(n - pp * pp);
     let sin_theta = (pp * s + q * root) / n;
     let cos_theta = (pp * q - s * root) / n;
     let sin_phi = (y - sin_theta * r1) / r2;
@@ -150,7 +163,7 @@ fn closed_form(model: &Model, [v, delta, xi, y_frac]: [C; 4]) -> [C; 4] {
         + (-pdd * sin_phi - pd * pd * cos_phi) * club;
     let fy =
         (tdd * cos_theta - td * td * sin_theta) * arm + (pdd * cos_phi - pd * pd * sin_phi) * club;
-    let force = (fx * fx + fy * fy).sqrt();
+    let force = sqrt(fx * fx + fy * fy);
     let l = p.club_cm_distance_m;
     let moment = -cos_phi * l * fy + sin_phi * l * fx;
     [k_alpha, k_theta, force, moment]

@@ -232,9 +232,11 @@ fn answer_one(
     };
     choice.answer_table(&answer, || match &answer.sensitivity {
         None => impact_csv(std::slice::from_ref(&answer.state)),
-        Some(sensitivity) => {
-            csv::to_csv([Value::Object(state_record(0, &answer.state, Some(sensitivity))?)])
-        }
+        Some(sensitivity) => csv::to_csv([Value::Object(state_record(
+            0,
+            &answer.state,
+            Some(sensitivity),
+        )?)]),
     })
 }
 
@@ -432,9 +434,7 @@ pub(crate) async fn post_couples(
                 warnings.extend(swing_warnings);
                 let response = CouplesBatch { results, warnings };
                 // A batch serialises as `CouplesResponse::Batch` does: that enum is untagged.
-                choice.answer_table(&response, || {
-                    batch_csv(&response.results, with_sensitivity)
-                })
+                choice.answer_table(&response, || batch_csv(&response.results, with_sensitivity))
             })
             .await?
         }

@@ -19,6 +19,7 @@ use http_body_util::{BodyExt, Collected, LengthLimitError, Limited};
 use nearimpact_render::{csv as table, RenderError};
 use nearimpact_solver as solver;
 use nearimpact_solver::Model;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
 use utoipa::ToSchema;
@@ -26,7 +27,8 @@ use utoipa::ToSchema;
 use crate::error::{ApiError, FieldError, Problem};
 use crate::extract::{from_query_str, in_words};
 use crate::negotiate::{negotiate, Offer};
-use crate::routes::run_blocking;
+use crate::respond::respond_json_pieces;
+use crate::routes::run_on_rayon;
 use crate::schema::golf::Warning;
 use crate::schema::impact::impact_state;
 use crate::schema::rules::Rule;
@@ -364,7 +366,9 @@ where
             .headers()
             .get(CONTENT_TYPE)
             .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
-        let essence = declared.as_deref().and_then(|d| d.parse::<mime::Mime>().ok());
+        let essence = declared
+            .as_deref()
+            .and_then(|d| d.parse::<mime::Mime>().ok());
         let is_json = essence.as_ref().is_some_and(|m| {
             m.type_() == mime::APPLICATION
                 && (m.subtype() == mime::JSON || m.suffix() == Some(mime::JSON))
@@ -466,23 +470,65 @@ pub(crate) async fn shots(
     let reference = SwingInput::try_from(&query.swing(Speed::paper()))?;
     impact_state(&model, &reference, "")?;
     let max_batch = state.config.max_batch;
-    run_blocking(move || {
+    run_on_rayon(move || {
         let session = match body {
             ShotsBody::Json(bytes) => read_messages(&bytes, max_batch)?,
             ShotsBody::Csv(bytes) => read_session(&bytes, query.speed_unit, max_batch)?,
         };
-        let shots = session
+        let shots: Vec<ShotAnswer> = session
             .shots
-            .into_iter()
+            .into_par_iter()
+            .with_min_len(SHOTS_PER_PIECE)
             .map(|shot| answer(&model, &query, shot))
             .collect();
-        let response = ShotsResponse {
-            shots,
-            heartbeats: session.heartbeats,
-        };
-        choice.answer_table(&response, || shots_csv(&response.shots))
+        let heartbeats = session.heartbeats;
+        choice.answer_with(
+            || respond_json_pieces(json_pieces(&shots, heartbeats)),
+            || shots_csv(&shots),
+            |figure, _, _| {
+                // `negotiate` offers no image for this route.
+                Err(RenderError::Drawing(format!(
+                    "figure `{figure}` asked of a route that draws none"
+                )))
+            },
+        )
     })
     .await?
+}
+
+/// Shots answered and written as one piece of the answer on one of rayon's threads: a session
+/// of 1,000 shots is four pieces, so that both cores of a small machine write its 1.7 MB of
+/// JSON (bench/shots.sh; the writing of the numbers is most of the time).
+const SHOTS_PER_PIECE: usize = 250;
+
+/// [`ShotsResponse`]'s JSON, in pieces written in parallel: `{"shots":[`, the shots
+/// [`SHOTS_PER_PIECE`] at a time, and `],"heartbeats":n}`.
+fn json_pieces(shots: &[ShotAnswer], heartbeats: usize) -> Result<Vec<Vec<u8>>, serde_json::Error> {
+    // About 1.8 kB per shot: one allocation for each piece.
+    const BYTES_PER_SHOT: usize = 2048;
+    let body: Vec<Result<Vec<u8>, serde_json::Error>> = shots
+        .par_chunks(SHOTS_PER_PIECE)
+        .enumerate()
+        .map(|(i, chunk)| {
+            let mut piece = Vec::with_capacity(BYTES_PER_SHOT * chunk.len() + 16);
+            piece.extend_from_slice(if i == 0 { b"{\"shots\":[" } else { b"," });
+            for (j, shot) in chunk.iter().enumerate() {
+                if j > 0 {
+                    piece.push(b',');
+                }
+                serde_json::to_writer(&mut piece, shot)?;
+            }
+            Ok(piece)
+        })
+        .collect();
+    let mut pieces = body.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let head = if pieces.is_empty() {
+        "{\"shots\":["
+    } else {
+        ""
+    };
+    pieces.push(format!("{head}],\"heartbeats\":{heartbeats}}}").into_bytes());
+    Ok(pieces)
 }
 
 /// A club speed as a shot sent it.
@@ -586,10 +632,10 @@ fn answer(model: &Model, query: &ShotsQuery, shot: Shot) -> ShotAnswer {
             out.club_speed_m_s = Some(state.club_speed_m_s);
             out.impact = Some(state);
             out.sensitivity = Some(sensitivity);
+            // The speed's under the shot's name, the geometry's under the query's.
             out.warnings = swing
                 .warnings("")
                 .into_iter()
-                .filter(|w| w.field.starts_with("club_speed"))
                 .map(|w| {
                     let e = rename(FieldError::new(w.field, w.message));
                     Warning {
@@ -905,7 +951,12 @@ fn read_session(
     };
     let header = match records.next() {
         Some(record) => record.map_err(csv_error)?,
-        None => return Err(ApiError::invalid("(body)", "empty: a session CSV needs a header row and one row per shot")),
+        None => {
+            return Err(ApiError::invalid(
+                "(body)",
+                "empty: a session CSV needs a header row and one row per shot",
+            ))
+        }
     };
     let names: Vec<String> = header.iter().map(|h| h.trim().to_string()).collect();
     let Some((column, name_unit)) = names
@@ -1079,7 +1130,10 @@ mod tests {
         assert_eq!(speed_column("ClubSpeed"), Some(None));
         assert_eq!(speed_column("CLUB  SPEED"), Some(None));
         assert_eq!(speed_column("Club (mph)"), Some(Some(SpeedUnit::Mph)));
-        assert_eq!(speed_column("Club Speed (km/h)"), Some(Some(SpeedUnit::KmH)));
+        assert_eq!(
+            speed_column("Club Speed (km/h)"),
+            Some(Some(SpeedUnit::KmH))
+        );
         assert_eq!(speed_column("Club Speed [m/s]"), Some(Some(SpeedUnit::MS)));
         assert_eq!(speed_column("club_speed_mph"), Some(Some(SpeedUnit::Mph)));
         assert_eq!(speed_column("club_speed_m_s"), Some(Some(SpeedUnit::MS)));

@@ -58,8 +58,8 @@ async fn assert_impact_is_get_couples(app: &TestApp, shot: &Value, geometry: &st
 }
 
 #[tokio::test]
-async fn an_open_connect_stream_answers_each_shot_counts_the_heartbeat_and_refuses_the_padded_shot(
-) {
+async fn an_open_connect_stream_answers_each_shot_counts_the_heartbeat_and_refuses_the_padded_shot()
+{
     let app = spawn_app().await;
     let answer = ok_json(app.shots("", "application/json", OPEN_CONNECT).await).await;
     assert_eq!(answer["heartbeats"], 1, "{answer}");
@@ -87,7 +87,10 @@ async fn an_open_connect_stream_answers_each_shot_counts_the_heartbeat_and_refus
     assert_impact_is_get_couples(&app, &shots[0], "").await;
     assert_impact_is_get_couples(&app, &shots[2], "").await;
     // Shot 2 says it has no club data and pads ClubData with zeros: an error, not 0 mph.
-    assert_eq!(shots[1]["error"]["field"], "ShotDataOptions.ContainsClubData");
+    assert_eq!(
+        shots[1]["error"]["field"],
+        "ShotDataOptions.ContainsClubData"
+    );
     assert!(shots[1].get("impact").is_none(), "{}", shots[1]);
     assert!(shots[1].get("club_speed_m_s").is_none(), "{}", shots[1]);
 }
@@ -115,7 +118,11 @@ async fn a_session_csv_with_a_mph_units_row_is_read_in_mph_and_its_empty_speed_i
         assert_eq!(shot["used"][0]["unit_from"], "units row");
         assert_impact_is_get_couples(&app, shot, geometry).await;
         // The query's geometry reached the model.
-        assert_relative_eq!(num(&shot["impact"], "delta_m"), 3.0 * 0.0254, max_relative = 1e-15);
+        assert_relative_eq!(
+            num(&shot["impact"], "delta_m"),
+            3.0 * 0.0254,
+            max_relative = 1e-15
+        );
         assert_relative_eq!(num(&shot["impact"], "xi"), 1.1);
         assert_relative_eq!(num(&shot["impact"], "y_frac"), 0.4, max_relative = 1e-15);
     }
@@ -168,7 +175,11 @@ async fn each_named_column_shape_is_found_and_a_bare_unit_needs_the_query() {
         assert_eq!(shot["used"][0]["field"], header, "{answer}");
         assert_eq!(shot["used"][0]["unit"], unit, "{answer}");
         let factor = if unit == "mph" { M_S_PER_MPH } else { 1.0 };
-        assert_relative_eq!(num(shot, "club_speed_m_s"), 45.0 * factor, max_relative = 1e-15);
+        assert_relative_eq!(
+            num(shot, "club_speed_m_s"),
+            45.0 * factor,
+            max_relative = 1e-15
+        );
     }
     // No unit anywhere: the query must say it.
     let refused = problem(
@@ -177,7 +188,11 @@ async fn each_named_column_shape_is_found_and_a_bare_unit_needs_the_query() {
     )
     .await;
     assert_eq!(fields(&refused), ["speed_unit"]);
-    let answer = ok_json(app.shots("?speed_unit=mph", "text/csv", "Club Speed\n101\n").await).await;
+    let answer = ok_json(
+        app.shots("?speed_unit=mph", "text/csv", "Club Speed\n101\n")
+            .await,
+    )
+    .await;
     assert_eq!(answer["shots"][0]["used"][0]["unit_from"], "speed_unit");
 }
 
@@ -187,7 +202,12 @@ async fn the_sensitivity_is_exact_and_obeys_the_speed_squared_identity() {
     let answer = ok_json(app.shots("?delta_in=3", "text/csv", SESSION_NAMED).await).await;
     for shot in answer["shots"].as_array().unwrap() {
         let v = num(shot, "club_speed_m_s");
-        for output in ["k_alpha_n_m", "k_theta_n_m", "force_n", "moment_of_force_n_m"] {
+        for output in [
+            "k_alpha_n_m",
+            "k_theta_n_m",
+            "force_n",
+            "moment_of_force_n_m",
+        ] {
             // model.md §2–4: every one scales with v² at fixed geometry.
             assert_relative_eq!(
                 num(&shot["sensitivity"][output], "club_speed_m_s"),
@@ -258,7 +278,8 @@ async fn malformed_messages_and_rows_are_errors_of_their_shot_alone() {
 async fn a_body_neither_json_nor_csv_and_geometry_the_model_cannot_use_are_refused_whole() {
     let app = spawn_app().await;
     let p = problem(
-        app.send_raw(Method::POST, "/shots", Some("text/plain"), "101").await,
+        app.send_raw(Method::POST, "/shots", Some("text/plain"), "101")
+            .await,
         StatusCode::UNSUPPORTED_MEDIA_TYPE,
     )
     .await;
@@ -269,8 +290,13 @@ async fn a_body_neither_json_nor_csv_and_geometry_the_model_cannot_use_are_refus
     )
     .await;
     problem(
-        app.send_raw(Method::POST, "/shots", Some("text/csv"), vec![0xff, 0xfe, 0x00])
-            .await,
+        app.send_raw(
+            Method::POST,
+            "/shots",
+            Some("text/csv"),
+            vec![0xff, 0xfe, 0x00],
+        )
+        .await,
         StatusCode::BAD_REQUEST,
     )
     .await;
@@ -307,8 +333,12 @@ async fn a_body_neither_json_nor_csv_and_geometry_the_model_cannot_use_are_refus
     assert_eq!(fields(&p), ["y_in"]);
     assert!(p["type"].as_str().unwrap().ends_with("infeasible"), "{p}");
     let p = problem(
-        app.shots("?delta_in=3&delta_m=0.07&figure=couples", "text/csv", SESSION_MPH)
-            .await,
+        app.shots(
+            "?delta_in=3&delta_m=0.07&figure=couples",
+            "text/csv",
+            SESSION_MPH,
+        )
+        .await,
         StatusCode::UNPROCESSABLE_ENTITY,
     )
     .await;
@@ -327,14 +357,23 @@ async fn a_session_over_max_batch_is_a_422_naming_the_limit() {
         StatusCode::UNPROCESSABLE_ENTITY,
     )
     .await;
-    assert!(p["type"].as_str().unwrap().ends_with("limit-exceeded"), "{p}");
-    assert!(p["detail"].as_str().unwrap().contains("max_batch = 2"), "{p}");
+    assert!(
+        p["type"].as_str().unwrap().ends_with("limit-exceeded"),
+        "{p}"
+    );
+    assert!(
+        p["detail"].as_str().unwrap().contains("max_batch = 2"),
+        "{p}"
+    );
     let p = problem(
         app.shots("", "application/json", OPEN_CONNECT).await,
         StatusCode::UNPROCESSABLE_ENTITY,
     )
     .await;
-    assert!(p["detail"].as_str().unwrap().contains("max_batch = 2"), "{p}");
+    assert!(
+        p["detail"].as_str().unwrap().contains("max_batch = 2"),
+        "{p}"
+    );
     // Within the limit, it answers.
     let two = "Club Speed (mph)\n100\n101\n";
     ok_json(app.shots("", "text/csv", two).await).await;
@@ -386,15 +425,25 @@ async fn accept_text_csv_gives_one_row_per_shot_with_the_jsons_numbers() {
 #[tokio::test]
 async fn get_and_post_couples_give_the_same_sensitivity_block_with_sensitivity_true() {
     let app = spawn_app().await;
-    let from_get =
-        ok_json(app.get_couples("club_speed_mph=103.1&sensitivity=true").await).await;
+    let from_get = ok_json(
+        app.get_couples("club_speed_mph=103.1&sensitivity=true")
+            .await,
+    )
+    .await;
     let shots = ok_json(app.shots("", "application/json", OPEN_CONNECT).await).await;
     assert_eq!(from_get["sensitivity"], shots["shots"][0]["sensitivity"]);
-    assert_eq!(from_get["k_alpha_n_m"], shots["shots"][0]["impact"]["k_alpha_n_m"]);
+    assert_eq!(
+        from_get["k_alpha_n_m"],
+        shots["shots"][0]["impact"]["k_alpha_n_m"]
+    );
     // Without it, or with `false`, no block.
     let plain = ok_json(app.get_couples("club_speed_mph=103.1").await).await;
     assert!(plain.get("sensitivity").is_none());
-    let off = ok_json(app.get_couples("club_speed_mph=103.1&sensitivity=false").await).await;
+    let off = ok_json(
+        app.get_couples("club_speed_mph=103.1&sensitivity=false")
+            .await,
+    )
+    .await;
     assert!(off.get("sensitivity").is_none());
 
     let swing = json!({"club_speed_mph": 103.1});
@@ -456,4 +505,26 @@ async fn a_couples_table_with_sensitivity_has_its_sixteen_columns() {
         let value: f64 = row[at].parse().unwrap();
         assert_eq!(value, num(&json["sensitivity"]["force_n"], "y_frac"));
     }
+}
+
+#[tokio::test]
+async fn a_speed_far_outside_golf_is_answered_with_a_warning_naming_the_shots_field() {
+    let app = spawn_app().await;
+    let body = json!({"ShotNumber": 4, "ClubData": {"Speed": 400.0}});
+    let answer = ok_json(
+        app.shots("?xi=5", "application/json", &body.to_string())
+            .await,
+    )
+    .await;
+    let shot = &answer["shots"][0];
+    assert!(shot["impact"].is_object(), "{answer}");
+    let warned: Vec<&str> = shot["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["field"].as_str().unwrap())
+        .collect();
+    // 400 mph (golf: up to about 157) under the shot's name, ξ = 5 (golf: about 0.5–2) under
+    // the query's.
+    assert_eq!(warned, ["ClubData.Speed", "xi"], "{answer}");
 }
