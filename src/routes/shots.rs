@@ -20,6 +20,7 @@ use nearimpact_render::{csv as table, RenderError};
 use nearimpact_solver as solver;
 use nearimpact_solver::Model;
 use rayon::prelude::*;
+use serde::de::{DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
 use utoipa::ToSchema;
@@ -676,32 +677,238 @@ const ENVELOPE: [&str; 5] = [
 /// more messages than `max_batch`.
 fn read_messages(bytes: &[u8], max_batch: usize) -> Result<Session, ApiError> {
     // Not `from_json_slice`, which takes an object only: a stream of messages is an array.
-    // Any value is well-formed JSON of type `Value`, so the only error is the syntax's.
-    let body: Value = serde_json::from_slice(bytes).map_err(|err| ApiError::MalformedJson {
+    // `Body` takes any JSON value, so the only error is the syntax's.
+    let body: Body = serde_json::from_slice(bytes).map_err(|err| ApiError::MalformedJson {
         detail: err.to_string(),
     })?;
-    let messages = match body {
-        Value::Array(messages) => messages,
-        Value::Object(message) => vec![Value::Object(message)],
-        other => {
-            return Err(ApiError::invalid(
+    let messages =
+        match body {
+            Body::Many(messages) => messages,
+            Body::One(message) => vec![message],
+            Body::Neither(sent) => return Err(ApiError::invalid(
                 "(body)",
                 format!(
-                    "{}: must be an Open Connect shot message (an object) or an array of them",
-                    shown(&other)
+                    "{sent}: must be an Open Connect shot message (an object) or an array of them"
                 ),
-            ))
-        }
-    };
+            )),
+        };
     over_batch(messages.len(), max_batch, "messages")?;
     let mut session = Session::default();
-    for (i, message) in messages.iter().enumerate() {
+    for (i, message) in messages.into_iter().enumerate() {
         match read_message(i, message) {
             Some(shot) => session.shots.push(shot),
             None => session.heartbeats += 1,
         }
     }
     Ok(session)
+}
+
+/// A body of Open Connect messages, read in one pass without a tree of the whole (which cost
+/// a third of a 1,000-message request: bench/shots.sh).
+enum Body {
+    One(Message),
+    Many(Vec<Message>),
+    /// Neither an object nor an array: how it was sent.
+    Neither(String),
+}
+
+/// One message as the answer needs it: the values it reads, and the names of the others.
+#[derive(Debug, Default)]
+struct Message {
+    /// Not an object: how it was sent.
+    not_object: Option<String>,
+    shot_number: Option<Value>,
+    options: Option<Value>,
+    /// `ClubData`: `None` when absent or null.
+    club: Option<Nested>,
+    /// `BallData.…`, `ClubData.…` but `Speed`, and any other key outside the envelope.
+    not_used: Vec<String>,
+}
+
+/// `ClubData` as read: its `Speed` (`None` when it has none), or how it was sent when it is
+/// not an object.
+#[derive(Debug)]
+enum Nested {
+    Object(Option<Value>),
+    NotObject(String),
+}
+
+/// A value that is not an object, as a message shows it (shortened past 40 characters).
+fn sent_as<T: Serialize>(value: T) -> String {
+    shown(&serde_json::to_value(value).unwrap_or(Value::Null))
+}
+
+/// The visitor methods of the values that are not objects: `self.other(text)` with the value
+/// as sent.
+macro_rules! not_an_object {
+    () => {
+        fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Self::Value, E> {
+            Ok(self.other(sent_as(v)))
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+            Ok(self.other(sent_as(v)))
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+            Ok(self.other(sent_as(v)))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+            Ok(self.other(sent_as(v)))
+        }
+        fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+            Ok(self.other(sent_as(v)))
+        }
+        fn visit_unit<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+            Ok(self.other("null".into()))
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            while seq.next_element::<IgnoredAny>()?.is_some() {}
+            Ok(self.other("an array".into()))
+        }
+    };
+}
+
+impl<'de> Deserialize<'de> for Body {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Top;
+        impl Top {
+            fn other(self, sent: String) -> Body {
+                Body::Neither(sent)
+            }
+        }
+        impl<'de> Visitor<'de> for Top {
+            type Value = Body;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("Open Connect shot messages")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Body, A::Error> {
+                MessageVisitor.visit_map(map).map(Body::One)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Body, A::Error> {
+                let mut messages = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
+                while let Some(message) = seq.next_element::<Message>()? {
+                    messages.push(message);
+                }
+                Ok(Body::Many(messages))
+            }
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<Body, E> {
+                Ok(self.other(sent_as(v)))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Body, E> {
+                Ok(self.other(sent_as(v)))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Body, E> {
+                Ok(self.other(sent_as(v)))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Body, E> {
+                Ok(self.other(sent_as(v)))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Body, E> {
+                Ok(self.other(sent_as(v)))
+            }
+            fn visit_unit<E: serde::de::Error>(self) -> Result<Body, E> {
+                Ok(self.other("null".into()))
+            }
+        }
+        d.deserialize_any(Top)
+    }
+}
+
+impl<'de> Deserialize<'de> for Message {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(MessageVisitor)
+    }
+}
+
+struct MessageVisitor;
+
+impl MessageVisitor {
+    fn other(self, sent: String) -> Message {
+        Message {
+            not_object: Some(sent),
+            ..Message::default()
+        }
+    }
+}
+
+impl<'de> Visitor<'de> for MessageVisitor {
+    type Value = Message;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an Open Connect shot message")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Message, A::Error> {
+        let mut m = Message::default();
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "ShotNumber" => m.shot_number = Some(map.next_value()?),
+                "ShotDataOptions" => m.options = Some(map.next_value()?),
+                "ClubData" | "BallData" => {
+                    let seed = NestedSeed {
+                        name: if key == "ClubData" {
+                            "ClubData"
+                        } else {
+                            "BallData"
+                        },
+                        not_used: &mut m.not_used,
+                    };
+                    let read = map.next_value_seed(seed)?;
+                    if key == "ClubData" {
+                        m.club = read;
+                    } else if let Some(Nested::NotObject(_)) = read {
+                        m.not_used.push(key);
+                    }
+                }
+                k if ENVELOPE.contains(&k) => {
+                    map.next_value::<IgnoredAny>()?;
+                }
+                _ => {
+                    map.next_value::<IgnoredAny>()?;
+                    m.not_used.push(key);
+                }
+            }
+        }
+        Ok(m)
+    }
+    not_an_object!();
+}
+
+/// `ClubData` or `BallData`: `Speed` kept for the first, the other keys' names added to
+/// `not_used` as `ClubData.Loft`; `None` for a null.
+struct NestedSeed<'a> {
+    name: &'static str,
+    not_used: &'a mut Vec<String>,
+}
+
+impl NestedSeed<'_> {
+    fn other(self, sent: String) -> Option<Nested> {
+        (sent != "null").then_some(Nested::NotObject(sent))
+    }
+}
+
+impl<'de> DeserializeSeed<'de> for NestedSeed<'_> {
+    type Value = Option<Nested>;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for NestedSeed<'_> {
+    type Value = Option<Nested>;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}", self.name)
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut speed = None;
+        while let Some(key) = map.next_key::<String>()? {
+            if self.name == "ClubData" && key == "Speed" {
+                speed = Some(map.next_value::<Value>()?);
+            } else {
+                map.next_value::<IgnoredAny>()?;
+                self.not_used.push(format!("{}.{key}", self.name));
+            }
+        }
+        Ok(Some(Nested::Object(speed)))
+    }
+    not_an_object!();
 }
 
 /// A 422 for a session of `n` shots over `max_batch`.
@@ -736,23 +943,20 @@ fn typed<T: serde::de::DeserializeOwned>(field: &str, value: &Value) -> Result<T
 }
 
 /// One message: `None` for a heartbeat, else the shot.
-fn read_message(index: usize, message: &Value) -> Option<Shot> {
+fn read_message(index: usize, message: Message) -> Option<Shot> {
     let position = index as u64 + 1;
-    let Value::Object(fields) = message else {
+    if let Some(sent) = message.not_object {
         return Some(Shot {
             number: position,
             speed: Err(FieldError::new(
                 format!("[{index}]"),
-                format!(
-                    "{}: must be an Open Connect shot message (an object)",
-                    shown(message)
-                ),
+                format!("{sent}: must be an Open Connect shot message (an object)"),
             )),
             not_used: Vec::new(),
         });
-    };
+    }
     let mut errors: Vec<FieldError> = Vec::new();
-    let number = match fields.get("ShotNumber") {
+    let number = match &message.shot_number {
         None | Some(Value::Null) => position,
         Some(n) => typed::<u64>("ShotNumber", n).unwrap_or_else(|e| {
             errors.push(e);
@@ -760,12 +964,14 @@ fn read_message(index: usize, message: &Value) -> Option<Shot> {
         }),
     };
     let mut flag = |name: &str| -> Option<bool> {
-        let options = fields.get("ShotDataOptions")?;
+        let options = message.options.as_ref()?;
         let Value::Object(options) = options else {
-            errors.push(FieldError::new(
-                "ShotDataOptions",
-                format!("{}: must be an object", shown(options)),
-            ));
+            if !options.is_null() {
+                errors.push(FieldError::new(
+                    "ShotDataOptions",
+                    format!("{}: must be an object", shown(options)),
+                ));
+            }
             return None;
         };
         let field = format!("ShotDataOptions.{name}");
@@ -779,23 +985,7 @@ fn read_message(index: usize, message: &Value) -> Option<Shot> {
     if heartbeat == Some(true) {
         return None;
     }
-    let mut not_used = Vec::new();
-    for (key, value) in fields {
-        if ENVELOPE.contains(&key.as_str()) {
-            continue;
-        }
-        match value {
-            Value::Object(inner) if key == "BallData" || key == "ClubData" => not_used.extend(
-                inner
-                    .keys()
-                    .filter(|k| !(key == "ClubData" && *k == "Speed"))
-                    .map(|k| format!("{key}.{k}")),
-            ),
-            _ if key == "ClubData" => {}
-            _ => not_used.push(key.clone()),
-        }
-    }
-    let speed = club_speed(fields, contains_club_data);
+    let speed = club_speed(message.club, contains_club_data);
     let speed = match (errors.into_iter().next(), speed) {
         (Some(e), _) => Err(e),
         (None, speed) => speed,
@@ -803,7 +993,7 @@ fn read_message(index: usize, message: &Value) -> Option<Shot> {
     Some(Shot {
         number,
         speed,
-        not_used,
+        not_used: message.not_used,
     })
 }
 
@@ -812,7 +1002,7 @@ const NO_CLUB_DATA: &str = "a shot without club data: the couples need the club-
                             which the launch monitor did not measure for this shot";
 
 /// `ClubData.Speed`, in mph, or why the message has no club speed.
-fn club_speed(fields: &Map<String, Value>, contains: Option<bool>) -> Result<Speed, FieldError> {
+fn club_speed(club: Option<Nested>, contains: Option<bool>) -> Result<Speed, FieldError> {
     const FIELD: &str = "ClubData.Speed";
     if contains == Some(false) {
         return Err(FieldError::new(
@@ -820,26 +1010,26 @@ fn club_speed(fields: &Map<String, Value>, contains: Option<bool>) -> Result<Spe
             format!("false: {NO_CLUB_DATA} (any values in ClubData are padding)"),
         ));
     }
-    let club = match fields.get("ClubData") {
-        None | Some(Value::Null) => {
+    let speed = match club {
+        None => {
             return Err(FieldError::new(
                 "ClubData",
                 format!("missing: {NO_CLUB_DATA}"),
             ))
         }
-        Some(Value::Object(club)) => club,
-        Some(other) => {
+        Some(Nested::NotObject(sent)) => {
             return Err(FieldError::new(
                 "ClubData",
-                format!("{}: must be an object", shown(other)),
+                format!("{sent}: must be an object"),
             ))
         }
+        Some(Nested::Object(speed)) => speed,
     };
-    let value = match club.get("Speed") {
+    let value = match speed {
         None | Some(Value::Null) => {
             return Err(FieldError::new(FIELD, format!("missing: {NO_CLUB_DATA}")))
         }
-        Some(v) => typed::<f64>(FIELD, v)?,
+        Some(v) => typed::<f64>(FIELD, &v)?,
     };
     speed_value(FIELD, value, SpeedUnit::Mph, "Open Connect v1")
 }

@@ -239,7 +239,10 @@ async fn malformed_messages_and_rows_are_errors_of_their_shot_alone() {
         "not a message",
         {"ShotNumber": 10, "ClubData": {"Speed": 95.0}, "ShotDataOptions": {"IsHeartBeat": "no"}},
         {"ShotNumber": -1, "ClubData": {"Speed": 95.0}},
-        {"ClubData": {"Speed": 95.0}, "ShotDataOptions": {"ContainsClubData": true}}
+        {"ClubData": {"Speed": 95.0}, "ShotDataOptions": {"ContainsClubData": true}},
+        null,
+        [1, 2],
+        {"ShotNumber": 11, "ClubData": [95.0]}
     ]);
     let answer = ok_json(app.shots("", "application/json", &body.to_string()).await).await;
     let shots = answer["shots"].as_array().unwrap();
@@ -256,7 +259,10 @@ async fn malformed_messages_and_rows_are_errors_of_their_shot_alone() {
             "[3]",
             "ShotDataOptions.IsHeartBeat",
             "ShotNumber",
-            "(none)"
+            "(none)",
+            "[7]",
+            "[8]",
+            "ClubData"
         ],
         "{answer}"
     );
