@@ -681,17 +681,18 @@ fn read_messages(bytes: &[u8], max_batch: usize) -> Result<Session, ApiError> {
     let body: Body = serde_json::from_slice(bytes).map_err(|err| ApiError::MalformedJson {
         detail: err.to_string(),
     })?;
-    let messages =
-        match body {
-            Body::Many(messages) => messages,
-            Body::One(message) => vec![message],
-            Body::Neither(sent) => return Err(ApiError::invalid(
+    let messages = match body {
+        Body::Many(messages) => messages,
+        Body::One(message) => vec![*message],
+        Body::Neither(sent) => {
+            return Err(ApiError::invalid(
                 "(body)",
                 format!(
                     "{sent}: must be an Open Connect shot message (an object) or an array of them"
                 ),
-            )),
-        };
+            ))
+        }
+    };
     over_batch(messages.len(), max_batch, "messages")?;
     let mut session = Session::default();
     for (i, message) in messages.into_iter().enumerate() {
@@ -706,7 +707,7 @@ fn read_messages(bytes: &[u8], max_batch: usize) -> Result<Session, ApiError> {
 /// A body of Open Connect messages, read in one pass without a tree of the whole (which cost
 /// a third of a 1,000-message request: bench/shots.sh).
 enum Body {
-    One(Message),
+    One(Box<Message>),
     Many(Vec<Message>),
     /// Neither an object nor an array: how it was sent.
     Neither(String),
@@ -781,7 +782,9 @@ impl<'de> Deserialize<'de> for Body {
                 f.write_str("Open Connect shot messages")
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Body, A::Error> {
-                MessageVisitor.visit_map(map).map(Body::One)
+                MessageVisitor
+                    .visit_map(map)
+                    .map(|m| Body::One(Box::new(m)))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Body, A::Error> {
                 let mut messages = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
@@ -1045,7 +1048,8 @@ fn speed_value(
     if value == 0.0 {
         return Err(FieldError::new(field, format!("0: {NO_CLUB_DATA}")));
     }
-    if !(value > 0.0) || !value.is_finite() {
+    // A NaN (a CSV may say `NaN`) is not finite.
+    if value < 0.0 || !value.is_finite() {
         return Err(FieldError::new(
             field,
             format!(
