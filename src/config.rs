@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use clap::{Parser, ValueEnum};
+use clap::{Args, FromArgMatches, Parser, ValueEnum};
 
 /// Default cap on swings in one batch `POST /couples`, and on rows in one `POST /couples/sweep`.
 pub const DEFAULT_MAX_BATCH: usize = 10_000;
@@ -10,25 +10,17 @@ pub const DEFAULT_MAX_BATCH: usize = 10_000;
 pub const DEFAULT_MAX_SAMPLES: usize = nearimpact_solver::DEFAULT_MAX_SAMPLES;
 /// Default cap on grid cells (δ values × ξ steps × y steps) in one `POST /fit`.
 pub const DEFAULT_MAX_FIT_CELLS: usize = nearimpact_solver::DEFAULT_MAX_FIT_CELLS;
-/// Default time a request may take before the service answers 503, s.
-pub const DEFAULT_REQUEST_TIMEOUT_S: u64 = 30;
 /// Largest request body accepted, bytes (8 MiB); larger bodies get a 413.
 pub const BODY_LIMIT_BYTES: usize = 8 * 1024 * 1024;
 /// Largest body of `POST /inverse`, bytes (32 MiB): a recording, as JSON or an uploaded file.
 pub const UPLOAD_LIMIT_BYTES: usize = 32 * 1024 * 1024;
 /// Default cap on the frames of one recording in `POST /inverse`.
 pub const DEFAULT_MAX_FRAMES: usize = nearimpact_solver::recorded::DEFAULT_MAX_FRAMES;
-/// Default time a client has to send a request's head, s.
-pub const DEFAULT_HEADER_READ_TIMEOUT_S: u64 = 10;
-/// Default time requests in flight have to finish once the listener is closed, s.
-pub const DEFAULT_SHUTDOWN_GRACE_S: u64 = 30;
-/// Default time between SIGTERM and closing the listener, s: the service goes on serving,
-/// with `/readyz` at 503, while load balancers take it out of their rotation.
-pub const DEFAULT_DRAIN_DELAY_S: u64 = 5;
 /// Default cap on open connections.
 pub const DEFAULT_MAX_CONNECTIONS: usize = 1024;
 
-/// What the service needs to know to build its router.
+/// What the service needs to know to build its router: the options of the command line
+/// and their environment variables, each stated once here.
 ///
 /// # Example
 /// ```
@@ -37,63 +29,102 @@ pub const DEFAULT_MAX_CONNECTIONS: usize = 1024;
 /// let app = nearimpact::app(&config);
 /// # let _ = app;
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Args)]
 pub struct Config {
-    /// Most swings in one batch `POST /couples`, and rows (`ξ` values × `y` steps) in one
-    /// `POST /couples/sweep` (default: `10000`).
+    /// Most swings in one batch POST /couples, and rows (ξ values × y steps) in one
+    /// POST /couples/sweep.
+    #[arg(long, env = "NEARIMPACT_MAX_BATCH", default_value_t = DEFAULT_MAX_BATCH)]
     pub max_batch: usize,
-    /// Most samples in one `POST /simulate` (default: `200000`).
+    /// Most samples in one POST /simulate.
+    #[arg(long, env = "NEARIMPACT_MAX_SAMPLES", default_value_t = DEFAULT_MAX_SAMPLES)]
     pub max_samples: usize,
-    /// Most grid cells in one `POST /fit` (default: `4000000`).
+    /// Most grid cells (δ values × ξ steps × y steps) in one POST /fit.
+    #[arg(long, env = "NEARIMPACT_MAX_FIT_CELLS", default_value_t = DEFAULT_MAX_FIT_CELLS)]
     pub max_fit_cells: usize,
-    /// Most frames in one recording of `POST /inverse` (default: `200000`).
+    /// Most frames in one recording of POST /inverse.
+    #[arg(long, env = "NEARIMPACT_MAX_FRAMES", default_value_t = DEFAULT_MAX_FRAMES)]
     pub max_frames: usize,
-    /// Time a request may take before it is answered with a 503 (default: 30 s).
+    /// Seconds a request may take before it is answered with a 503.
+    #[arg(long = "request-timeout-s", env = "NEARIMPACT_REQUEST_TIMEOUT_S",
+          default_value = "30", value_parser = positive_seconds)]
     pub request_timeout: Duration,
-    /// Largest request body, bytes (default: 8 MiB).
+    /// Largest request body, bytes (8 MiB; not an option).
+    #[arg(skip = BODY_LIMIT_BYTES)]
     pub body_limit_bytes: usize,
-    /// Origins allowed by CORS; `*` allows any; empty sends no CORS headers (default: empty).
+    /// An origin allowed to call the API from a browser (repeatable; `*` allows any; none
+    /// sends no CORS headers).
+    #[arg(
+        long = "cors-origin",
+        env = "NEARIMPACT_CORS_ORIGINS",
+        value_delimiter = ',',
+        value_parser = parse_origin
+    )]
     pub cors_origins: Vec<String>,
     /// Heavy computations (batches, sweeps, simulations, fits) that may run at once
-    /// (default: the cores available).
+    /// [default: the cores available].
+    #[arg(long, env = "NEARIMPACT_HEAVY_RUNNING",
+          default_value_t = crate::overload::default_heavy_running(),
+          hide_default_value = true,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub heavy_running: usize,
     /// Heavy requests that may wait for a turn; past running + waiting, a heavy request gets
-    /// a 503 with `Retry-After` at once (default: twice `heavy_running`).
-    pub heavy_queue: usize,
-    /// Time a client has to send a request's head (default: 10 s).
+    /// a 503 with Retry-After at once [default: twice --heavy-running].
+    #[arg(long, env = "NEARIMPACT_HEAVY_QUEUE")]
+    pub heavy_queue: Option<usize>,
+    /// Seconds a client has to send a request's head before its connection is closed.
+    #[arg(long = "header-read-timeout-s", env = "NEARIMPACT_HEADER_READ_TIMEOUT_S",
+          default_value = "10", value_parser = positive_seconds)]
     pub header_read_timeout: Duration,
-    /// Time from the first shutdown signal to closing the listener (default: 5 s). Meanwhile
-    /// `/readyz` answers 503 and every request is served as usual, so that a load balancer
-    /// that has not yet taken the service out of its rotation still finds it answering; each
-    /// HTTP/1 answer carries `Connection: close` and HTTP/2 connections are sent GOAWAY, so
-    /// that clients reconnect (through the balancer, to another replica). A second signal
-    /// ends the delay at once.
+    /// Seconds from SIGTERM or Ctrl-C to closing the listener, for load balancers to take the
+    /// service out of rotation: /readyz answers 503, requests are served as usual, answers
+    /// carry Connection: close (HTTP/2 connections are sent GOAWAY). A second signal ends the
+    /// delay at once.
+    #[arg(long = "drain-delay-s", env = "NEARIMPACT_DRAIN_DELAY_S",
+          default_value = "5", value_parser = seconds)]
     pub drain_delay: Duration,
-    /// Time the requests in flight have to finish once the listener is closed (default:
-    /// 30 s).
+    /// Seconds the requests in flight have to finish once the listener is closed.
+    #[arg(long = "shutdown-grace-s", env = "NEARIMPACT_SHUTDOWN_GRACE_S",
+          default_value = "30", value_parser = seconds)]
     pub shutdown_grace: Duration,
-    /// Most connections open at once; past it, new connections wait in the listen backlog
-    /// (default: 1024).
+    /// Most connections open at once; more wait in the listen backlog.
+    #[arg(long, env = "NEARIMPACT_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub max_connections: usize,
 }
 
+impl Config {
+    /// Heavy requests that may wait for a turn: `--heavy-queue`, or twice `heavy_running`.
+    pub fn heavy_queue_places(&self) -> usize {
+        self.heavy_queue
+            .unwrap_or(self.heavy_running.saturating_mul(2))
+    }
+}
+
 impl Default for Config {
+    /// The configuration of a command line without options, whatever the environment says.
     fn default() -> Self {
-        Config {
-            max_batch: DEFAULT_MAX_BATCH,
-            max_samples: DEFAULT_MAX_SAMPLES,
-            max_fit_cells: DEFAULT_MAX_FIT_CELLS,
-            max_frames: DEFAULT_MAX_FRAMES,
-            request_timeout: Duration::from_secs(DEFAULT_REQUEST_TIMEOUT_S),
-            body_limit_bytes: BODY_LIMIT_BYTES,
-            cors_origins: Vec::new(),
-            heavy_running: crate::overload::default_heavy_running(),
-            heavy_queue: crate::overload::default_heavy_queue(),
-            header_read_timeout: Duration::from_secs(DEFAULT_HEADER_READ_TIMEOUT_S),
-            drain_delay: Duration::from_secs(DEFAULT_DRAIN_DELAY_S),
-            shutdown_grace: Duration::from_secs(DEFAULT_SHUTDOWN_GRACE_S),
-            max_connections: DEFAULT_MAX_CONNECTIONS,
-        }
+        let command =
+            Config::augment_args(clap::Command::new("nearimpact")).mut_args(|arg| arg.env(None));
+        command
+            .try_get_matches_from(["nearimpact"])
+            .map_err(|e| e.to_string())
+            .and_then(|m| Config::from_arg_matches(&m).map_err(|e| e.to_string()))
+            .unwrap_or_else(|err| unreachable!("the defaults parse: {err}"))
+    }
+}
+
+/// A whole number of seconds.
+fn seconds(text: &str) -> Result<Duration, String> {
+    text.parse::<u64>()
+        .map(Duration::from_secs)
+        .map_err(|_| format!("`{text}` is not a whole number of seconds"))
+}
+
+/// A whole number of seconds, 1 or more.
+fn positive_seconds(text: &str) -> Result<Duration, String> {
+    match seconds(text)? {
+        d if d.is_zero() => Err("must be at least 1 s".to_string()),
+        d => Ok(d),
     }
 }
 
@@ -106,16 +137,17 @@ pub enum LogFormat {
     Json,
 }
 
-/// The command line of the `nearimpact` binary.
+/// The command line of the `nearimpact` binary: where to listen and how to log, and the
+/// service's [`Config`].
 ///
 /// # Example
 /// ```
 /// use clap::Parser;
 /// let cli = nearimpact::Cli::try_parse_from(["nearimpact", "--bind", "127.0.0.1:0"]).unwrap();
 /// assert_eq!(cli.bind.port(), 0);
-/// assert_eq!(cli.config().max_fit_cells, 4_000_000);
+/// assert_eq!(cli.config.max_fit_cells, 4_000_000);
 /// let busy = nearimpact::Cli::try_parse_from(["nearimpact", "--heavy-running", "3"]).unwrap();
-/// assert_eq!((busy.config().heavy_running, busy.config().heavy_queue), (3, 6));
+/// assert_eq!((busy.config.heavy_running, busy.config.heavy_queue_places()), (3, 6));
 /// assert!(nearimpact::Cli::try_parse_from(["nearimpact", "--heavy-running", "0"]).is_err());
 /// assert!(nearimpact::Cli::try_parse_from(["nearimpact", "--cors-origin", "example/"]).is_err());
 /// ```
@@ -140,55 +172,9 @@ pub struct Cli {
         default_value = "text"
     )]
     pub log_format: LogFormat,
-    /// An origin allowed to call the API from a browser (repeatable; `*` allows any).
-    #[arg(
-        long = "cors-origin",
-        env = "NEARIMPACT_CORS_ORIGINS",
-        value_delimiter = ',',
-        value_parser = parse_origin
-    )]
-    pub cors_origins: Vec<String>,
-    /// Most swings in one batch POST /couples, and rows in one POST /couples/sweep.
-    #[arg(long, env = "NEARIMPACT_MAX_BATCH", default_value_t = DEFAULT_MAX_BATCH)]
-    pub max_batch: usize,
-    /// Most samples in one POST /simulate.
-    #[arg(long, env = "NEARIMPACT_MAX_SAMPLES", default_value_t = DEFAULT_MAX_SAMPLES)]
-    pub max_samples: usize,
-    /// Most grid cells (δ values × ξ steps × y steps) in one POST /fit.
-    #[arg(long, env = "NEARIMPACT_MAX_FIT_CELLS", default_value_t = DEFAULT_MAX_FIT_CELLS)]
-    pub max_fit_cells: usize,
-    /// Most frames in one recording of POST /inverse.
-    #[arg(long, env = "NEARIMPACT_MAX_FRAMES", default_value_t = DEFAULT_MAX_FRAMES)]
-    pub max_frames: usize,
-    /// Seconds a request may take before it is answered with a 503.
-    #[arg(long, env = "NEARIMPACT_REQUEST_TIMEOUT_S", default_value_t = DEFAULT_REQUEST_TIMEOUT_S,
-          value_parser = clap::value_parser!(u64).range(1..))]
-    pub request_timeout_s: u64,
-    /// Heavy computations (batches, sweeps, simulations, fits) that may run at once
-    /// [default: the cores available].
-    #[arg(long, env = "NEARIMPACT_HEAVY_RUNNING",
-          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
-    pub heavy_running: Option<usize>,
-    /// Heavy requests that may wait for a turn; past running + waiting, a heavy request gets
-    /// a 503 with Retry-After at once [default: twice --heavy-running].
-    #[arg(long, env = "NEARIMPACT_HEAVY_QUEUE")]
-    pub heavy_queue: Option<usize>,
-    /// Seconds a client has to send a request's head before its connection is closed.
-    #[arg(long, env = "NEARIMPACT_HEADER_READ_TIMEOUT_S", default_value_t = DEFAULT_HEADER_READ_TIMEOUT_S,
-          value_parser = clap::value_parser!(u64).range(1..))]
-    pub header_read_timeout_s: u64,
-    /// Seconds from SIGTERM or Ctrl-C to closing the listener, for load balancers to take the
-    /// service out of rotation: /readyz answers 503, requests are served as usual, answers
-    /// carry Connection: close. A second signal ends the delay at once.
-    #[arg(long, env = "NEARIMPACT_DRAIN_DELAY_S", default_value_t = DEFAULT_DRAIN_DELAY_S)]
-    pub drain_delay_s: u64,
-    /// Seconds the requests in flight have to finish once the listener is closed.
-    #[arg(long, env = "NEARIMPACT_SHUTDOWN_GRACE_S", default_value_t = DEFAULT_SHUTDOWN_GRACE_S)]
-    pub shutdown_grace_s: u64,
-    /// Most connections open at once; more wait in the listen backlog.
-    #[arg(long, env = "NEARIMPACT_MAX_CONNECTIONS", default_value_t = DEFAULT_MAX_CONNECTIONS,
-          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
-    pub max_connections: usize,
+    /// The service's configuration.
+    #[command(flatten)]
+    pub config: Config,
     /// Instead of serving, ask a server at `--bind` for GET /healthz and exit 0 if it answers
     /// 200 (for container health checks, where no HTTP client is installed).
     #[arg(long)]
@@ -208,32 +194,5 @@ fn parse_origin(origin: &str) -> Result<String, String> {
             "`{origin}` is not an origin: give scheme, host and optional port, such as \
              `https://dashboard.example`, with no path, or `*` for any"
         ))
-    }
-}
-
-impl Cli {
-    /// The service configuration this command line asks for.
-    pub fn config(&self) -> Config {
-        Config {
-            max_batch: self.max_batch,
-            max_samples: self.max_samples,
-            max_fit_cells: self.max_fit_cells,
-            max_frames: self.max_frames,
-            request_timeout: Duration::from_secs(self.request_timeout_s),
-            body_limit_bytes: BODY_LIMIT_BYTES,
-            cors_origins: self.cors_origins.clone(),
-            heavy_running: self
-                .heavy_running
-                .unwrap_or_else(crate::overload::default_heavy_running),
-            heavy_queue: match (self.heavy_queue, self.heavy_running) {
-                (Some(queue), _) => queue,
-                (None, Some(running)) => running.saturating_mul(2),
-                (None, None) => crate::overload::default_heavy_queue(),
-            },
-            header_read_timeout: Duration::from_secs(self.header_read_timeout_s),
-            drain_delay: Duration::from_secs(self.drain_delay_s),
-            shutdown_grace: Duration::from_secs(self.shutdown_grace_s),
-            max_connections: self.max_connections,
-        }
     }
 }

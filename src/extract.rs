@@ -26,11 +26,12 @@ use std::collections::HashSet;
 use std::fmt;
 use std::sync::Arc;
 
-use axum::body::Bytes;
+use axum::body::{Body, Bytes};
 use axum::extract::{FromRef, FromRequest, Request};
 use axum::http::header::CONTENT_TYPE;
 use axum::http::HeaderMap;
 use http_body_util::{BodyExt, Collected, LengthLimitError, Limited};
+use mediatype::{names, MediaType};
 use serde::de::{DeserializeOwned, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Value};
 use serde_path_to_error::Segment;
@@ -78,33 +79,14 @@ pub trait Check: Sized {
     fn check(self) -> Result<Self::Checked, ApiError>;
 }
 
-/// A JSON request body, deserialised into `T`.
-///
-/// Rejections: no or another `Content-Type` → 415; body over the limit → 413; not JSON → 400
-/// with line and column; well-formed JSON of the wrong shape (a string for a number, an
-/// unknown field, a missing required field) → 422 naming each field.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Json<T>(pub T);
-
-impl<S, T> FromRequest<S> for Json<T>
-where
-    T: DeserializeOwned,
-    S: Send + Sync,
-    Arc<AppState>: FromRef<S>,
-{
-    type Rejection = ApiError;
-
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        let bytes = read_body(req, &Arc::<AppState>::from_ref(state)).await?;
-        from_json_slice(&bytes).map(Json)
-    }
-}
-
 /// A JSON request body, deserialised into `T` and checked by [`Check::check`]: the handler
 /// gets the checked request, and the client every error of the request's shape and values
 /// at once.
 ///
-/// Rejections: as [`Json`]'s, with the errors of [`Check::check`] added to those of the shape.
+/// Rejections: no or another `Content-Type` → 415; body over the limit → 413; a body cut
+/// short → 400; not JSON → 400 with line and column; well-formed JSON of the wrong shape (a
+/// string for a number, an unknown field, a missing required field) → 422 naming each field,
+/// with the errors of [`Check::check`] added.
 pub struct Checked<T: Check>(pub T::Checked);
 
 impl<T: Check> fmt::Debug for Checked<T> {
@@ -129,23 +111,14 @@ where
 
 /// The body of a JSON request: declared as JSON, within the body limit and the cap on objects.
 async fn read_body(req: Request, state: &AppState) -> Result<Bytes, ApiError> {
-    check_json_content_type(req.headers())?;
-    let limit_bytes = state.config.body_limit_bytes;
-    let body = Limited::new(req.into_body(), limit_bytes);
-    let bytes = body
-        .collect()
-        .await
-        .map(Collected::to_bytes)
-        .map_err(|err| {
-            if err.is::<LengthLimitError>() {
-                ApiError::PayloadTooLarge { limit_bytes }
-            } else {
-                // The client stopped sending half way, or sent a broken chunked body.
-                ApiError::MalformedJson {
-                    detail: format!("the body could not be read: {err}"),
-                }
-            }
-        })?;
+    let (kind, declared) = body_kind(req.headers());
+    if kind != BodyKind::Json {
+        return Err(ApiError::UnsupportedMediaType {
+            found: declared,
+            expected: crate::error::JSON_BODY,
+        });
+    }
+    let bytes = read_limited(req.into_body(), state.config.body_limit_bytes).await?;
     let max_batch = state.config.max_batch;
     let max_objects = max_batch.saturating_add(OBJECTS_BEYOND_BATCH);
     if count_objects(&bytes, max_objects).is_none() {
@@ -161,27 +134,56 @@ async fn read_body(req: Request, state: &AppState) -> Result<Bytes, ApiError> {
     Ok(bytes)
 }
 
-/// `application/json`, or any `application/...+json`, with or without parameters.
-fn check_json_content_type(headers: &HeaderMap) -> Result<(), ApiError> {
+/// A whole request body, up to `limit_bytes`: the one reader of every route's body.
+///
+/// # Errors
+/// [`ApiError::PayloadTooLarge`] past the limit; [`ApiError::MalformedBody`] for a body that
+/// could not be read to its end (the client stopped sending half way, or sent a broken
+/// chunked body).
+pub(crate) async fn read_limited(body: Body, limit_bytes: usize) -> Result<Bytes, ApiError> {
+    Limited::new(body, limit_bytes)
+        .collect()
+        .await
+        .map(Collected::to_bytes)
+        .map_err(|err| {
+            if err.is::<LengthLimitError>() {
+                ApiError::PayloadTooLarge { limit_bytes }
+            } else {
+                ApiError::MalformedBody {
+                    detail: format!("the body could not be read: {err}"),
+                }
+            }
+        })
+}
+
+/// What a request declares its body to be.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum BodyKind {
+    /// `application/json`, or any `application/...+json`, with or without parameters.
+    Json,
+    /// `multipart/form-data`.
+    Multipart,
+    /// Anything else, or no `Content-Type`.
+    Other,
+}
+
+/// The kind of body a request's `Content-Type` declares, and the header as sent.
+pub(crate) fn body_kind(headers: &HeaderMap) -> (BodyKind, Option<String>) {
     let Some(value) = headers.get(CONTENT_TYPE) else {
-        return Err(ApiError::UnsupportedMediaType {
-            found: None,
-            expected: crate::error::JSON_BODY,
-        });
+        return (BodyKind::Other, None);
     };
     let declared = String::from_utf8_lossy(value.as_bytes()).into_owned();
-    let is_json = declared.parse::<mime::Mime>().is_ok_and(|m| {
-        m.type_() == mime::APPLICATION
-            && (m.subtype() == mime::JSON || m.suffix() == Some(mime::JSON))
-    });
-    if is_json {
-        Ok(())
-    } else {
-        Err(ApiError::UnsupportedMediaType {
-            found: Some(declared),
-            expected: crate::error::JSON_BODY,
-        })
-    }
+    let kind = match MediaType::parse(&declared) {
+        Ok(m)
+            if m.ty == names::APPLICATION
+                && (m.subty == names::JSON || m.suffix == Some(names::JSON)) =>
+        {
+            BodyKind::Json
+        }
+        Ok(m) if m.ty == names::MULTIPART && m.subty == names::FORM_DATA => BodyKind::Multipart,
+        _ => BodyKind::Other,
+    };
+    (kind, Some(declared))
 }
 
 /// A request that did not read: its error, and the request read with the offending values set
@@ -1061,14 +1063,15 @@ mod tests {
     #[test]
     fn json_content_types_with_parameters_and_suffixes_are_accepted() {
         let mut headers = HeaderMap::new();
-        assert!(check_json_content_type(&headers).is_err());
+        let is_json = |h: &HeaderMap| body_kind(h).0 == BodyKind::Json;
+        assert!(!is_json(&headers));
         for ok in [
             "application/json",
             "Application/JSON; charset=utf-8",
             "application/problem+json",
         ] {
             headers.insert(CONTENT_TYPE, HeaderValue::from_static(ok));
-            assert!(check_json_content_type(&headers).is_ok(), "{ok}");
+            assert!(is_json(&headers), "{ok}");
         }
         for bad in [
             "text/plain",
@@ -1076,7 +1079,7 @@ mod tests {
             "application/jsonx",
         ] {
             headers.insert(CONTENT_TYPE, HeaderValue::from_static(bad));
-            assert!(check_json_content_type(&headers).is_err(), "{bad}");
+            assert!(!is_json(&headers), "{bad}");
         }
     }
 

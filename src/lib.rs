@@ -115,7 +115,7 @@ impl Ops {
     fn new(config: &Config) -> Arc<Self> {
         let gate = Arc::new(overload::Admission::new(
             config.heavy_running,
-            config.heavy_queue,
+            config.heavy_queue_places(),
         ));
         Arc::new(Ops {
             metrics: Arc::new(metrics::Metrics::new(Arc::clone(&gate))),

@@ -98,7 +98,7 @@ async fn serve(cli: Cli) -> Result<(), Failure> {
         .map_err(|err| Failure::Start(err.to_string()))?;
     let addr = listener.local_addr().map_err(Failure::Serve)?;
     tracing::info!("listening on http://{addr}");
-    nearimpact::run(listener, cli.config(), signals)
+    nearimpact::run(listener, cli.config, signals)
         .await
         .map_err(Failure::Serve)?;
     tracing::info!("stopped");

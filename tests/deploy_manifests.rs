@@ -184,7 +184,7 @@ fn the_probes_the_port_and_the_scrape_annotations_agree_with_the_binarys_bind_an
 fn the_termination_grace_period_covers_the_drain_delay_and_the_shutdown_grace() {
     let Some(objects) = rendered() else { return };
     let container = container(&objects);
-    let config: Config = container_cli(container).config();
+    let config: Config = container_cli(container).config;
     let pod = &object(&objects, "Deployment")["spec"]["template"]["spec"];
     let termination = Duration::from_secs(
         pod["terminationGracePeriodSeconds"]
@@ -209,7 +209,7 @@ fn the_termination_grace_period_covers_the_drain_delay_and_the_shutdown_grace() 
 fn the_resources_are_those_the_admission_gate_allows() {
     let Some(objects) = rendered() else { return };
     let container = container(&objects);
-    let config = container_cli(container).config();
+    let config = container_cli(container).config;
     let resources = &container["resources"];
     for kind in ["requests", "limits"] {
         let cpu = quantity(&resources[kind]["cpu"]);
@@ -224,7 +224,8 @@ fn the_resources_are_those_the_admission_gate_allows() {
         "memory requested = its limit"
     );
     let heavy = config.heavy_running as u64 * LARGEST_FIT_PEAK_BYTES
-        + (config.heavy_running + config.heavy_queue) as u64 * config.body_limit_bytes as u64
+        + (config.heavy_running + config.heavy_queue_places()) as u64
+            * config.body_limit_bytes as u64
         + PROCESS_BASE_BYTES;
     let limit = quantity(&resources["limits"]["memory"]);
     assert!(

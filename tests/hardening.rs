@@ -211,7 +211,7 @@ async fn metrics_count_requests_by_route_template_and_status() {
 async fn readyz_reports_ready_and_the_size_of_the_gate() {
     let app = spawn_app_with(Config {
         heavy_running: 3,
-        heavy_queue: 5,
+        heavy_queue: Some(5),
         ..Config::default()
     })
     .await;
@@ -237,7 +237,7 @@ async fn heavy_requests_past_the_gate_are_shed_at_once_while_light_ones_are_answ
     let app = std::sync::Arc::new(
         spawn_app_with(Config {
             heavy_running: 1,
-            heavy_queue: 1,
+            heavy_queue: Some(1),
             ..Config::default()
         })
         .await,
@@ -421,7 +421,7 @@ async fn a_body_of_more_objects_than_any_batch_needs_is_refused_before_it_is_par
 async fn a_client_that_stops_reading_a_large_answer_is_cut_off_and_frees_its_place() {
     let app = spawn_app_with(Config {
         heavy_running: 1,
-        heavy_queue: 0,
+        heavy_queue: Some(0),
         request_timeout: Duration::from_secs(3),
         ..Config::default()
     })

@@ -14,8 +14,6 @@ use std::sync::Arc;
 use axum::body::Bytes;
 use axum::extract::multipart::{Multipart, MultipartError, MultipartRejection};
 use axum::extract::{FromRef, FromRequest, Request};
-use axum::http::header::CONTENT_TYPE;
-use http_body_util::{BodyExt, Collected, LengthLimitError, Limited};
 use serde::Deserialize;
 use utoipa::ToSchema;
 
@@ -28,7 +26,7 @@ use super::request::{
 use super::response::{Event, Source, SourceFormat};
 use crate::config::UPLOAD_LIMIT_BYTES;
 use crate::error::{ApiError, FieldError};
-use crate::extract::from_json_slice;
+use crate::extract::{body_kind, from_json_slice, read_limited, BodyKind};
 use crate::recording::c3d::{read_c3d, C3dOptions, Markers};
 use crate::recording::csv::{read_csv, CsvOptions};
 use crate::recording::{self, Dimensions, LengthUnit, RecordingError, UnitsSource};
@@ -171,26 +169,11 @@ where
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        let declared = req
-            .headers()
-            .get(CONTENT_TYPE)
-            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
-        let essence = declared
-            .as_deref()
-            .and_then(|d| d.parse::<mime::Mime>().ok())
-            .map(|m| {
-                (
-                    m.type_().to_string(),
-                    m.subtype().to_string(),
-                    m.suffix().map(|s| s.to_string()),
-                )
-            });
+        let (kind, declared) = body_kind(req.headers());
         let max_frames = Arc::<AppState>::from_ref(state).config.max_frames;
-        match essence {
-            Some((t, s, suffix))
-                if t == "application" && (s == "json" || suffix.as_deref() == Some("json")) =>
-            {
-                let bytes = read_limited(req).await?;
+        match kind {
+            BodyKind::Json => {
+                let bytes = read_limited(req.into_body(), UPLOAD_LIMIT_BYTES).await?;
                 let (parsed, exceeded) =
                     with_frame_limit(max_frames, || from_json_slice::<InverseRequest>(&bytes));
                 parsed.map(|r| Upload::Json(Box::new(r))).map_err(|e| {
@@ -201,13 +184,13 @@ where
                     }
                 })
             }
-            Some((t, s, _)) if t == "multipart" && s == "form-data" => {
+            BodyKind::Multipart => {
                 let multipart = Multipart::from_request(req, state)
                     .await
                     .map_err(multipart_rejection)?;
                 read_parts(multipart).await
             }
-            _ => Err(ApiError::UnsupportedMediaType {
+            BodyKind::Other => Err(ApiError::UnsupportedMediaType {
                 found: declared,
                 expected: ACCEPTED_TYPES,
             }),
@@ -228,25 +211,6 @@ fn frames_over(err: ApiError, max_frames: usize) -> ApiError {
         limit: format!("max_frames = {max_frames}"),
         requested: format!("more than {max_frames} frames"),
     }
-}
-
-/// The whole body, up to the upload limit.
-async fn read_limited(req: Request) -> Result<Bytes, ApiError> {
-    Limited::new(req.into_body(), UPLOAD_LIMIT_BYTES)
-        .collect()
-        .await
-        .map(Collected::to_bytes)
-        .map_err(|err| {
-            if err.is::<LengthLimitError>() {
-                ApiError::PayloadTooLarge {
-                    limit_bytes: UPLOAD_LIMIT_BYTES,
-                }
-            } else {
-                ApiError::MalformedBody {
-                    detail: format!("the body could not be read: {err}"),
-                }
-            }
-        })
 }
 
 fn multipart_rejection(err: MultipartRejection) -> ApiError {
