@@ -1,6 +1,7 @@
 //! The Kubernetes manifests (`deploy/kubernetes`, rendered by `kubectl kustomize`) against the
 //! binary they run: its options, routes, limits and shutdown. Skipped, saying so, where
-//! kubectl is not installed.
+//! kubectl is not installed — unless `NEARIMPACT_KUBECTL_TESTS=require` (as CI sets it), where
+//! a missing kubectl fails them.
 
 use std::path::Path;
 use std::process::Command;
@@ -19,16 +20,26 @@ const LARGEST_FIT_PEAK_BYTES: u64 = 240_000_000;
 /// The process itself, before any request, with room for its buffers, bytes.
 const PROCESS_BASE_BYTES: u64 = 16_000_000;
 
+/// Set to `require`, a missing kubectl fails the tests instead of skipping them.
+const REQUIRE: &str = "NEARIMPACT_KUBECTL_TESTS";
+
 /// The rendered manifests, one JSON value per object; `None` (with the reason printed) where
 /// kubectl is missing.
+///
+/// # Panics
+/// Where kubectl is missing and [`REQUIRE`] is `require`.
 fn rendered() -> Option<Vec<Value>> {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/kubernetes");
     let output = match Command::new("kubectl").arg("kustomize").arg(&base).output() {
         Ok(output) => output,
         Err(err) => {
-            eprintln!(
-                "skipped: kubectl cannot be run ({err}); install kubectl to check the manifests"
+            let why =
+                format!("kubectl cannot be run ({err}); install kubectl to check the manifests");
+            assert!(
+                std::env::var(REQUIRE).as_deref() != Ok("require"),
+                "{REQUIRE}=require: {why}"
             );
+            eprintln!("skipped: {why}");
             return None;
         }
     };
