@@ -1260,57 +1260,151 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
 
 // ---------------------------------------------------------------- totality
 
-/// A point of `dims` coordinates now and then of the other kind, mostly in a capture
-/// volume, sometimes any `f64` at all, and sometimes missing.
-fn point_strategy(dims: usize) -> impl Strategy<Value = Option<Point>> {
-    let coord = prop_oneof![8 => -3.0..3.0f64, 1 => any::<f64>()];
-    let odd = 5 - dims;
-    let size = prop_oneof![9 => Just(dims), 1 => Just(odd)];
-    let point = size.prop_flat_map(move |d| prop::collection::vec(coord.clone(), d));
-    prop::option::weighted(0.9, point).prop_map(|v| {
-        v.map(|c| {
-            if c.len() == 2 {
-                Point::Plane([c[0], c[1]])
-            } else {
-                Point::Lab([c[0], c[1], c[2]])
-            }
-        })
-    })
+/// One change to a recording of the model's own swing: each case of
+/// [`any_recording_gives_finite_numbers_or_a_typed_error`] changes one dimension of it (or
+/// none), so that the analysis meets recordings it can use as well as ones it must refuse.
+#[derive(Debug, Clone)]
+enum Change {
+    /// The swing as recorded.
+    Nothing,
+    /// Its frames at another rate than the one they were recorded at, Hz.
+    FrameRate(f64),
+    /// A filter cutoff, Hz.
+    Cutoff(f64),
+    /// A time of impact, s (the recording runs from about -0.1 s to 0.02 s).
+    Impact(f64),
+    /// A run of one marker's points (the head's, or the grip's) replaced: by any number at
+    /// all, or missing (`None`: a gap).
+    Points {
+        head: bool,
+        first: usize,
+        count: usize,
+        value: Option<f64>,
+    },
+    /// One point in the swing plane among the lab's.
+    MixedDimensions(usize),
+    /// Only the first frames.
+    Truncated(usize),
 }
 
-/// Grip and head paths of one length.
-fn paths_strategy() -> impl Strategy<Value = (Vec<Option<Point>>, Vec<Option<Point>>)> {
-    (2usize..=3, 0usize..60).prop_flat_map(|(dims, frames)| {
+fn change_strategy() -> impl Strategy<Value = Change> {
+    prop_oneof![
+        Just(Change::Nothing),
+        prop_oneof![5.0..5e6f64, 900.0..1100.0f64].prop_map(Change::FrameRate),
+        prop_oneof![0.1..600.0f64, -10.0..0.1f64].prop_map(Change::Cutoff),
+        (-0.2..0.05f64).prop_map(Change::Impact),
         (
-            prop::collection::vec(point_strategy(dims), frames),
-            prop::collection::vec(point_strategy(dims), frames),
+            any::<bool>(),
+            0usize..130,
+            1usize..40,
+            prop_oneof![
+                Just(None),
+                any::<f64>().prop_map(Some),
+                (-3.0..3.0f64).prop_map(Some)
+            ],
         )
-    })
+            .prop_map(|(head, first, count, value)| Change::Points {
+                head,
+                first,
+                count,
+                value
+            }),
+        (0usize..130).prop_map(Change::MixedDimensions),
+        (0usize..130).prop_map(Change::Truncated),
+    ]
+}
+
+/// Whatever is changed in a recording, the analysis returns finite numbers or a typed error
+/// that words itself, never a panic; and the cases reach both: the recording as made always
+/// analyses, and at least a quarter of all cases do and a quarter do not.
+#[test]
+fn any_recording_gives_finite_numbers_or_a_typed_error() {
+    use proptest::test_runner::{RngAlgorithm, TestRng, TestRunner};
+    const CASES: u32 = 96;
+    let made = lab(1000.0, 0.02, 2e-4, 3).record().unwrap();
+    let (analysed, refused) = (std::cell::Cell::new(0u32), std::cell::Cell::new(0u32));
+    let config = ProptestConfig {
+        cases: CASES,
+        ..ProptestConfig::default()
+    };
+    let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let outcome = runner.run(&change_strategy(), |change| {
+        let (mut t, mut hands, mut head) =
+            (made.t_s.clone(), made.hands_m.clone(), made.head_m.clone());
+        let mut opts = InverseOptions {
+            impact_t_s: Some(0.0),
+            ..InverseOptions::default()
+        };
+        let mut rate = None;
+        match change {
+            Change::Nothing => {}
+            Change::FrameRate(hz) => rate = Some(hz),
+            Change::Cutoff(hz) => opts.filter = FilterChoice::CutoffHz(hz),
+            Change::Impact(t_s) => opts.impact_t_s = Some(t_s),
+            Change::Points {
+                head: on_head,
+                first,
+                count,
+                value,
+            } => {
+                let marker = if on_head { &mut head } else { &mut hands };
+                for p in marker.iter_mut().skip(first).take(count) {
+                    *p = value.map(|v| Point::Lab([v, v, v]));
+                }
+            }
+            Change::MixedDimensions(frame) => {
+                if let Some(p) = hands.get_mut(frame) {
+                    *p = Some(Point::Plane([0.5, 0.5]));
+                }
+            }
+            Change::Truncated(frames) => {
+                t.truncate(frames);
+                hands.truncate(frames);
+                head.truncate(frames);
+            }
+        }
+        let time = rate.map_or(Timebase::Times(&t), Timebase::FrameRateHz);
+        let rec = Recording {
+            time,
+            hands_m: &hands,
+            head_m: &head,
+            hub_m: None,
+        };
+        match analyze(&rec, &opts) {
+            Ok(a) => {
+                analysed.set(analysed.get() + 1);
+                prop_assert!(
+                    a.impact.k_alpha_n_m.is_finite()
+                        && a.impact.uncertainty.k_alpha_n_m.is_finite()
+                );
+                prop_assert!(a
+                    .frames
+                    .iter()
+                    .all(|f| f.force_n.is_finite() && f.k_alpha_n_m.is_finite()));
+            }
+            Err(e) => {
+                refused.set(refused.get() + 1);
+                prop_assert!(!matches!(change, Change::Nothing), "the swing as made: {e}");
+                prop_assert!(!e.to_string().is_empty());
+            }
+        }
+        Ok(())
+    });
+    if let Err(failure) = outcome {
+        panic!("{failure}");
+    }
+    let (analysed, refused) = (analysed.get(), refused.get());
+    println!("{analysed} of {CASES} recordings analysed, {refused} refused with a typed error");
+    assert_eq!(analysed + refused, CASES);
+    assert!(
+        4 * analysed >= CASES && 4 * refused >= CASES,
+        "{analysed} analysed, {refused} refused"
+    );
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
-
-    /// Whatever the points and options, the analysis returns finite numbers or a typed error,
-    /// never a panic.
-    #[test]
-    fn any_recording_gives_finite_numbers_or_a_typed_error(
-        (hands, head) in paths_strategy(),
-        rate in prop_oneof![Just(1000.0), 5.0..5e6f64],
-        cutoff in prop_oneof![Just(None), (0.1..600.0f64).prop_map(Some)],
-        impact in prop_oneof![Just(None), (-0.01..0.1f64).prop_map(Some)],
-    ) {
-        let rec = Recording { time: Timebase::FrameRateHz(rate), hands_m: &hands, head_m: &head, hub_m: None };
-        let opts = InverseOptions {
-            filter: cutoff.map_or(FilterChoice::Auto, FilterChoice::CutoffHz),
-            impact_t_s: impact,
-            ..InverseOptions::default()
-        };
-        if let Ok(a) = analyze(&rec, &opts) {
-            prop_assert!(a.impact.k_alpha_n_m.is_finite() && a.impact.uncertainty.k_alpha_n_m.is_finite());
-            prop_assert!(a.frames.iter().all(|f| f.force_n.is_finite()));
-        }
-    }
 
     /// The model's swing with a hub marker that wanders anywhere (up to a metre from the
     /// hub, frame by frame), any pendulum window and hub limit, and any estimator: finite
