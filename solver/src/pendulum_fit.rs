@@ -1488,6 +1488,10 @@ fn all_finite(f: &PendulumFit) -> bool {
         && !f.radius_of_curvature_m.is_nan()
 }
 
+#[cfg(all(test, feature = "testing"))]
+#[path = "pendulum_fit_oracle.rs"]
+mod oracle;
+
 #[cfg(test)]
 mod tests {
     use super::*;
