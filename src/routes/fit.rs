@@ -20,13 +20,13 @@ use crate::routes::inverse::response::{Basis, DetectedBy, Uncertainty};
 use crate::routes::run_blocking;
 use crate::schema::golf::{self, Warning};
 use crate::schema::impact::first_non_finite;
-use crate::schema::model::{model_field, model_with_warnings};
+use crate::schema::model::{model_bounds, model_field, model_with_warnings};
 use crate::schema::rules::Rule;
 use crate::schema::swing::one_of;
 use crate::schema::{
     converted_message, described_as, every_error, is_infeasible, optional_numbers,
     optional_whole_number, or_stand_in, present, required, solver_error, solver_error_with,
-    with_groups, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH,
+    with_groups, Bounds, ImpactState, ModelSpec, M_PER_IN, M_S_PER_MPH,
 };
 use crate::AppState;
 
@@ -503,14 +503,15 @@ fn deltas(
         };
         // The document's bound is on the value sent, which may be in inches.
         let sent = (scale != 1.0).then_some(sent);
-        if model.is_none() && is_infeasible(&err, sent) {
+        let bounds = Bounds::of::<FitSearchSpec>(name, FIT_SEARCH_RULES);
+        if model.is_none() && is_infeasible(&err, sent, bounds) {
             continue;
         }
         let message = match sent {
             Some(sent) => converted_message(&err, &leaf, sent),
             None => described_as(&err, &leaf),
         };
-        errors.push(solver_error_with(&err, field, message, sent));
+        errors.push(solver_error_with(&err, field, message, sent, bounds));
     }
     match errors.into_iter().reduce(ApiError::and) {
         None => Ok((name, delta_m)),
@@ -698,20 +699,29 @@ fn measured_from(
     }
     let sent_of =
         |err: &SolverError| speed_sent.filter(|_| err.parameter() == Parameter::ClubSpeed);
+    // The field as sent: the speed in the unit the request chose.
+    let sent_field = |err: &SolverError| match err.parameter() {
+        Parameter::ClubSpeed => Some(speed_name),
+        other => measured_field(other),
+    };
+    let bounds_of =
+        |err: &SolverError| sent_field(err).map_or_else(Bounds::default, measured_bounds);
     let checked = every_error(
         measured,
         |m: Measured| m.validate().map(|()| m),
         reset_measured,
-        |err| !is_infeasible(err, sent_of(err)),
-        |err| match (measured_field(err.parameter()), sent_of(err)) {
+        |err| !is_infeasible(err, sent_of(err), bounds_of(err)),
+        |err| match (sent_field(err), sent_of(err)) {
             (Some(_), Some(sent)) => solver_error_with(
                 err,
                 speed_name,
                 converted_message(err, speed_name, sent),
                 Some(sent),
+                bounds_of(err),
             ),
-            (Some("club_speed_m_s"), None) => solver_error(err, speed_name),
-            (field, _) => solver_error(err, field.unwrap_or(err.parameter().name())),
+            (field, _) => {
+                solver_error(err, field.unwrap_or(err.parameter().name()), bounds_of(err))
+            }
         },
     );
     with_groups(errors, checked).map(|measured| (measured, speed_name))
@@ -740,6 +750,20 @@ fn measured_field(parameter: Parameter) -> Option<&'static str> {
         Parameter::ClubSpeed => "club_speed_m_s",
         _ => return None,
     })
+}
+
+/// The bounds the document states for the `measured` object's field `field`.
+fn measured_bounds(field: &str) -> Bounds {
+    Bounds::of::<MeasuredSpec>(field, MEASURED_RULES)
+}
+
+/// The bounds the document states for the `search` object's field `field` (`xi.min`).
+fn search_bounds(field: &str) -> Bounds {
+    match field.split_once('.') {
+        Some(("xi", part)) => Bounds::of::<XiRange>(part, &[]),
+        Some(("y_frac", part)) => Bounds::of::<FractionRange>(part, &[]),
+        _ => Bounds::of::<FitSearchSpec>(field, FIT_SEARCH_RULES),
+    }
 }
 
 /// The field of the `search` object that gives the solver's `parameter` (`δ` in metres;
@@ -773,19 +797,31 @@ fn locate_fit_error(err: &SolverError, names: &FitNames, search: &FitSearch) -> 
                 search.y_frac.steps
             ),
         },
-        _ if parameter == Parameter::ClubSpeed => {
-            solver_error(err, format!("measured.{}", names.speed))
-        }
-        _ if parameter == Parameter::Delta => solver_error(err, format!("search.{}", names.delta)),
+        _ if parameter == Parameter::ClubSpeed => solver_error(
+            err,
+            format!("measured.{}", names.speed),
+            measured_bounds(names.speed),
+        ),
+        _ if parameter == Parameter::Delta => solver_error(
+            err,
+            format!("search.{}", names.delta),
+            Bounds::of::<FitSearchSpec>(names.delta, FIT_SEARCH_RULES),
+        ),
         _ => match (
             measured_field(parameter),
             model_field(parameter),
             search_field(parameter),
         ) {
-            (Some(field), _, _) => solver_error(err, format!("measured.{field}")),
-            (_, Some(field), _) => solver_error(err, format!("model.{field}")),
-            (_, _, Some("")) | (None, None, None) => solver_error(err, "search"),
-            (_, _, Some(field)) => solver_error(err, format!("search.{field}")),
+            (Some(field), _, _) => {
+                solver_error(err, format!("measured.{field}"), measured_bounds(field))
+            }
+            (_, Some(field), _) => {
+                solver_error(err, format!("model.{field}"), model_bounds(parameter))
+            }
+            (_, _, Some("")) | (None, None, None) => solver_error(err, "search", Bounds::default()),
+            (_, _, Some(field)) => {
+                solver_error(err, format!("search.{field}"), search_bounds(field))
+            }
         },
     }
 }

@@ -32,7 +32,7 @@ use crate::respond::respond_json_pieces;
 use crate::routes::run_on_rayon;
 use crate::AppState;
 
-use crate::schema::model::model_field;
+use crate::schema::model::{model_bounds, model_field};
 use crate::schema::solver_error_with;
 use request::{
     inverse_options, ImpactEstimatorSpec, InverseRequest, OwnedRecording, MAX_COORDINATE_M,
@@ -282,7 +282,10 @@ fn locate(err: &RecordingError, form: SourceFormat) -> ApiError {
         },
         RecordingError::Solver(e) => match model_field(e.parameter()) {
             // The model's own names: the message is about the `model` object's values.
-            Some(name) => solver_error_with(e, format!("model.{name}"), e.to_string(), None),
+            Some(name) => {
+                let bounds = model_bounds(e.parameter());
+                solver_error_with(e, format!("model.{name}"), e.to_string(), None, bounds)
+            }
             // The pendulum fit's own errors (only it calls the solver), with `pendulum_fit`
             // asked for: the recording is not one it can fit.
             None => ApiError::infeasible(

@@ -19,8 +19,8 @@ use crate::schema::golf::Warning;
 use crate::schema::impact::{first_non_finite, impact_state, locate};
 use crate::schema::model::model_with_warnings;
 use crate::schema::{
-    described_as, present, required, solver_error_with, solver_record, ImpactState, ModelSpec,
-    SwingInput, SwingSpec,
+    described_as, present, required, solver_error_with, solver_record, Bounds, ImpactState,
+    ModelSpec, SwingInput, SwingSpec,
 };
 use crate::AppState;
 
@@ -377,7 +377,10 @@ fn locate_simulation_error(
             ),
         },
         _ => match option_field(err.parameter()) {
-            Some(field) => solver_error_with(err, field, described_as(err, field), None),
+            Some(field) => {
+                let bounds = Bounds::of::<SimulateRequest>(field, &[]);
+                solver_error_with(err, field, described_as(err, field), None, bounds)
+            }
             None => locate(err, swing, "swing"),
         },
     }

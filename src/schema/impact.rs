@@ -5,7 +5,7 @@ use serde::Serialize;
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError};
-use crate::schema::model::model_field;
+use crate::schema::model::{model_bounds, model_field};
 use crate::schema::swing::SwingInput;
 use crate::schema::{solver_error, solver_record};
 
@@ -126,7 +126,7 @@ pub(crate) fn overflow_error(output_field: &str, swing: &SwingInput, swing_path:
 /// or empty for a query string) or under `model`.
 pub(crate) fn locate(err: &solver::SolverError, swing: &SwingInput, swing_path: &str) -> ApiError {
     if let Some(field) = model_field(err.parameter()) {
-        solver_error(err, field).within("model")
+        solver_error(err, field, model_bounds(err.parameter())).within("model")
     } else {
         swing.error(err).within(swing_path)
     }

@@ -82,11 +82,15 @@ pub(crate) fn required<T>(value: Option<T>, field: &str, what: &str) -> Result<T
     value.ok_or_else(|| ApiError::invalid(field, format!("required: give {what}")))
 }
 
-/// A solver error about the input at `field` (already in the request's naming):
-/// `infeasible` when the input is within the bounds the document states for it alone,
+/// A solver error about the input at `field` (already in the request's naming), whose
+/// document states `bounds` for it: `infeasible` when the input is within them,
 /// so that only its combination with others rules it out; `invalid-input` otherwise.
-pub(crate) fn solver_error(err: &SolverError, field: impl Into<String>) -> ApiError {
-    solver_error_with(err, field, describe(err), None)
+pub(crate) fn solver_error(
+    err: &SolverError,
+    field: impl Into<String>,
+    bounds: Bounds,
+) -> ApiError {
+    solver_error_with(err, field, describe(err), None, bounds)
 }
 
 /// As [`solver_error`], with `message` in place of the solver's; `sent` is the value as the
@@ -97,8 +101,9 @@ pub(crate) fn solver_error_with(
     field: impl Into<String>,
     message: String,
     sent: Option<f64>,
+    bounds: Bounds,
 ) -> ApiError {
-    if is_infeasible(err, sent) {
+    if is_infeasible(err, sent, bounds) {
         ApiError::infeasible(field, message)
     } else {
         ApiError::invalid(field, message)
@@ -259,16 +264,15 @@ where
 }
 
 /// Whether a solver error is about inputs that are each within the bounds the OpenAPI
-/// document states for them alone, so that only their combination with other inputs, or the
-/// model, rules them out: such a request is `infeasible`, not invalid. (Limits are neither:
-/// their errors are `limit-exceeded`.) `sent` is the value as the request gave it, when the
-/// solver saw it converted to SI: a positive speed in mph so small that it is 0 in m/s keeps
-/// the document's bound and is beyond double precision.
-pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
+/// document states for them alone (`bounds`, of the value the request sent), so that only
+/// their combination with other inputs, or the model, rules them out: such a request is
+/// `infeasible`, not invalid. (Limits are neither: their errors are `limit-exceeded`.) `sent`
+/// is the value as the request gave it, when the solver saw it converted to SI: a positive
+/// speed in mph so small that it is 0 in m/s keeps the document's bound and is beyond double
+/// precision.
+pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>, bounds: Bounds) -> bool {
     match err {
-        SolverError::InvalidParameter {
-            parameter, value, ..
-        } => within_own_bounds(*parameter, sent.unwrap_or(*value)),
+        SolverError::InvalidParameter { value, .. } => bounds.admit(sent.unwrap_or(*value)),
         SolverError::LimitExceeded { .. } => false,
         SolverError::OffTargetLine { .. }
         | SolverError::Singular { .. }
@@ -279,22 +283,69 @@ pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>) -> bool {
     }
 }
 
-/// Whether `value` is within the bounds the document states for the solver's field `field`
-/// alone (the contract test holds the two to each other, request by request): `y_frac` in
-/// [0, 1]; `y_m`, `Is` and `t_end_s` ≥ 0; `t_start_s` ≤ 0; the measured moment and couple
-/// ≠ 0; a range's `steps` ≥ 1; the override couples any number; every other number > 0.
-fn within_own_bounds(parameter: Parameter, value: f64) -> bool {
-    use Parameter as P;
-    let within = match parameter {
-        P::LineFraction | P::LineFractionMin | P::LineFractionMax => (0.0..=1.0).contains(&value),
-        P::LinePosition | P::SquaringInertia | P::EndTime => value >= 0.0,
-        P::StartTime => value <= 0.0,
-        P::MomentOfForce | P::CoupleAlpha => value != 0.0,
-        P::XiSteps | P::LineFractionSteps => value >= 1.0,
-        P::OverrideCoupleTheta | P::OverrideCoupleAlpha => true,
-        _ => value > 0.0,
-    };
-    value.is_finite() && within
+/// The bounds the OpenAPI document states for one number of a request, read from the schema
+/// its type derives (`#[schema(exclusive_minimum = 0)]`, a custom schema's `minimum`) and the
+/// rules added to it ([`rules::Rule::NotZero`]): stated once, there, and read by the checks
+/// that tell a value out of them (`invalid-input`) from one within them that the model rules
+/// out (`infeasible`). None stated: any finite number.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Bounds {
+    minimum: Option<f64>,
+    exclusive_minimum: Option<f64>,
+    maximum: Option<f64>,
+    exclusive_maximum: Option<f64>,
+    not_zero: bool,
+}
+
+impl Bounds {
+    /// The bounds of `T`'s property at `path` (`min`; `couples.k_theta_n_m` through nested
+    /// objects; an array's items), with `rules` (only [`rules::Rule::NotZero`] bounds a value).
+    /// A property behind a `$ref` states none here.
+    pub(crate) fn of<T: utoipa::PartialSchema + 'static>(
+        path: &str,
+        rules: &[rules::Rule],
+    ) -> Bounds {
+        use std::collections::HashMap;
+        use std::sync::{LazyLock, Mutex};
+        type Key = (std::any::TypeId, String);
+        static READ: LazyLock<Mutex<HashMap<Key, Bounds>>> = LazyLock::new(Mutex::default);
+        let key = (std::any::TypeId::of::<T>(), path.to_string());
+        if let Some(bounds) = READ.lock().ok().and_then(|read| read.get(&key).copied()) {
+            return bounds;
+        }
+        let schema = serde_json::to_value(T::schema()).unwrap_or_default();
+        let node = path
+            .split('.')
+            .try_fold(&schema, |node, name| node.get("properties")?.get(name))
+            .map(|node| node.get("items").unwrap_or(node));
+        let number = |key: &str| {
+            node.and_then(|n| n.get(key))
+                .and_then(serde_json::Value::as_f64)
+        };
+        let bounds = Bounds {
+            minimum: number("minimum"),
+            exclusive_minimum: number("exclusiveMinimum"),
+            maximum: number("maximum"),
+            exclusive_maximum: number("exclusiveMaximum"),
+            not_zero: rules
+                .iter()
+                .any(|r| matches!(r, rules::Rule::NotZero(field) if *field == path)),
+        };
+        if let Ok(mut read) = READ.lock() {
+            read.insert(key, bounds);
+        }
+        bounds
+    }
+
+    /// Whether `value` is within the bounds.
+    fn admit(self, value: f64) -> bool {
+        value.is_finite()
+            && self.minimum.is_none_or(|m| value >= m)
+            && self.exclusive_minimum.is_none_or(|m| value > m)
+            && self.maximum.is_none_or(|m| value <= m)
+            && self.exclusive_maximum.is_none_or(|m| value < m)
+            && !(self.not_zero && value == 0.0)
+    }
 }
 
 /// Defines a response record that mirrors one of the solver's: a struct of numbers (each

@@ -6,7 +6,7 @@ use utoipa::ToSchema;
 
 use crate::error::ApiError;
 use crate::schema::golf::{self, Warning};
-use crate::schema::{described_as, every_error, is_infeasible, present, solver_error_with};
+use crate::schema::{described_as, every_error, is_infeasible, present, solver_error_with, Bounds};
 
 /// The model's physical parameters. Every field is optional and defaults to the paper's
 /// Appendix A value (club from Nesbit). Values each within their bounds that cannot go
@@ -91,13 +91,19 @@ impl TryFrom<&ModelSpec> for Model {
             params,
             Model::new,
             reset_model,
-            |err| !is_infeasible(err, None),
+            |err| !is_infeasible(err, None, model_bounds(err.parameter())),
             |err| {
                 let field = model_field(err.parameter()).unwrap_or_default();
-                solver_error_with(err, field, described_as(err, field), None)
+                let bounds = model_bounds(err.parameter());
+                solver_error_with(err, field, described_as(err, field), None, bounds)
             },
         )
     }
+}
+
+/// The bounds the document states for the `model` object's field that gives `parameter`.
+pub(crate) fn model_bounds(parameter: Parameter) -> Bounds {
+    model_field(parameter).map_or_else(Bounds::default, |f| Bounds::of::<ModelSpec>(f, &[]))
 }
 
 /// The model's field `field` back to the paper's value, for [`every_error`].

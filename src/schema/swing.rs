@@ -10,7 +10,7 @@ use crate::extract::Check;
 use crate::schema::golf::{self, Warning};
 use crate::schema::rules::Rule;
 use crate::schema::{
-    converted_message, describe, every_error, present, solver_error_with, with_groups,
+    converted_message, describe, every_error, present, solver_error_with, with_groups, Bounds,
 };
 
 /// Metres per second in one mile per hour (exact: 1609.344 m / 3600 s).
@@ -241,20 +241,35 @@ impl SwingNames {
         (self.name_of(parameter) != Some(parameter.name())).then_some(sent)
     }
 
+    /// The bounds the document states for the field that gave `parameter`, as sent.
+    fn bounds(&self, parameter: Parameter) -> Bounds {
+        self.name_of(parameter)
+            .map_or_else(Bounds::default, |name| {
+                Bounds::of::<SwingSpec>(name, SWING_RULES)
+            })
+    }
+
     /// Whether `err` is about one value alone (out of its own bounds), not about values
     /// together.
     fn alone(&self, err: &SolverError) -> bool {
-        !crate::schema::is_infeasible(err, self.sent(err.parameter()))
+        let parameter = err.parameter();
+        !crate::schema::is_infeasible(err, self.sent(parameter), self.bounds(parameter))
     }
 
     fn error(&self, err: &SolverError) -> ApiError {
         let parameter = err.parameter();
         match (self.name_of(parameter), self.sent(parameter)) {
             (Some(name), Some(sent)) => {
-                solver_error_with(err, name, converted_message(err, name, sent), Some(sent))
+                let message = converted_message(err, name, sent);
+                solver_error_with(err, name, message, Some(sent), self.bounds(parameter))
             }
-            (Some(name), None) => solver_error_with(err, name, describe(err), None),
-            (None, _) => solver_error_with(err, parameter.name(), describe(err), None),
+            (Some(name), None) => {
+                solver_error_with(err, name, describe(err), None, self.bounds(parameter))
+            }
+            (None, _) => {
+                let bounds = Bounds::default();
+                solver_error_with(err, parameter.name(), describe(err), None, bounds)
+            }
         }
     }
 }
