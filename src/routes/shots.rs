@@ -12,10 +12,9 @@ use std::sync::Arc;
 
 use axum::body::Bytes;
 use axum::extract::{FromRef, FromRequest, RawQuery, Request, State};
-use axum::http::header::CONTENT_TYPE;
 use axum::http::HeaderMap;
 use axum::response::Response;
-use http_body_util::{BodyExt, Collected, LengthLimitError, Limited};
+use mediatype::{names, MediaType};
 use nearimpact_render::{csv as table, RenderError};
 use nearimpact_solver as solver;
 use nearimpact_solver::Model;
@@ -26,7 +25,7 @@ use serde_json::{json, Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
-use crate::extract::{from_query_str, in_words};
+use crate::extract::{body_kind, from_query_str, in_words, read_limited, BodyKind};
 use crate::negotiate::{negotiate, Offer};
 use crate::respond::respond_json_pieces;
 use crate::routes::run_on_rayon;
@@ -363,20 +362,12 @@ where
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        let declared = req
-            .headers()
-            .get(CONTENT_TYPE)
-            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
-        let essence = declared
+        let (kind, declared) = body_kind(req.headers());
+        let is_json = kind == BodyKind::Json;
+        let is_csv = declared
             .as_deref()
-            .and_then(|d| d.parse::<mime::Mime>().ok());
-        let is_json = essence.as_ref().is_some_and(|m| {
-            m.type_() == mime::APPLICATION
-                && (m.subtype() == mime::JSON || m.suffix() == Some(mime::JSON))
-        });
-        let is_csv = essence
-            .as_ref()
-            .is_some_and(|m| m.type_() == mime::TEXT && m.subtype() == mime::CSV);
+            .and_then(|d| MediaType::parse(d).ok())
+            .is_some_and(|m| m.ty == names::TEXT && m.subty == names::CSV);
         if !is_json && !is_csv {
             return Err(ApiError::UnsupportedMediaType {
                 found: declared,
@@ -384,19 +375,7 @@ where
             });
         }
         let limit_bytes = Arc::<AppState>::from_ref(state).config.body_limit_bytes;
-        let bytes = Limited::new(req.into_body(), limit_bytes)
-            .collect()
-            .await
-            .map(Collected::to_bytes)
-            .map_err(|err| {
-                if err.is::<LengthLimitError>() {
-                    ApiError::PayloadTooLarge { limit_bytes }
-                } else {
-                    ApiError::MalformedBody {
-                        detail: format!("the body could not be read: {err}"),
-                    }
-                }
-            })?;
+        let bytes = read_limited(req.into_body(), limit_bytes).await?;
         Ok(if is_json {
             ShotsBody::Json(bytes)
         } else {
