@@ -1,19 +1,22 @@
-//! Reading recordings (issue 9's target: a 10 MB C3D file parsed in ≤ 20 ms).
+//! Reading recordings: a 10 MB C3D file read for a swing's four markers, the same file
+//! through `POST /inspect` in process (target: ≤ 20 ms), and a CSV table of the same length.
 //!
 //! The C3D file is laid out from the specification by the tests' writer: 40 floating-point
-//! markers and 16 analog channels at 1000 Hz, 14,900 frames (14.9 s), 10.5 MB, of which the
-//! recording picks four markers (grip pair, head, hub). Beside it, `c3dio` alone on the whole
-//! file, and a CSV table of the same length.
+//! markers and 16 analog channels at 1000 Hz, 14,900 frames (14.9 s), 10.5 MB.
 
 #[path = "../tests/support/c3d_writer.rs"]
 mod c3d_writer;
 
 use std::fmt::Write as _;
 
+use axum::body::Body;
+use axum::http::Request;
 use c3d_writer::{grid, write, Spec};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use nearimpact::recording::c3d::{read_c3d, C3dOptions, Markers};
-use nearimpact::recording::csv::{read_csv, CsvOptions};
+use http_body_util::BodyExt;
+use nearimpact_recording::c3d::{read_c3d, C3dOptions, Markers};
+use nearimpact_recording::csv::{read_csv, CsvOptions};
+use tower::ServiceExt;
 
 const MARKERS: usize = 40;
 const FRAMES: usize = 14_900;
@@ -60,9 +63,33 @@ fn bench_recording(c: &mut Criterion) {
     group.bench_function("c3d_10mb_four_markers", |b| {
         b.iter(|| read_c3d(black_box(&bytes), &options).map(|r| r.t_s.len()))
     });
-    group.bench_function("c3dio_alone_10mb_all_points", |b| {
-        b.iter(|| c3dio::C3d::from_bytes(black_box(&bytes)).map_or(0, |c| c.points.rows()))
+
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .expect("a runtime");
+    let app = nearimpact::app(&nearimpact::Config::default());
+    let body = axum::body::Bytes::from(bytes.clone());
+    group.bench_function("inspect_10mb_c3d_in_process", |b| {
+        b.iter(|| {
+            runtime.block_on(async {
+                let request = Request::post("/inspect")
+                    .header("content-type", "application/octet-stream")
+                    .body(Body::from(body.clone()))
+                    .expect("a request");
+                let response = app.clone().oneshot(request).await.expect("an answer");
+                assert_eq!(response.status(), 200);
+                response
+                    .into_body()
+                    .collect()
+                    .await
+                    .expect("a body")
+                    .to_bytes()
+                    .len()
+            })
+        })
     });
+
     let text = table(FRAMES);
     eprintln!("CSV table: {} bytes", text.len());
     group.bench_function("csv_14900_frames", |b| {

@@ -56,7 +56,8 @@ pub struct Problem {
     /// this document, but its values together describe nothing the model can compute: `y`
     /// past the end of the accessible line, the arms in line, `sin α ≈ 0`, a centre of mass
     /// beyond the club's end, a range whose `max` is below its `min`, a result beyond double
-    /// precision), `limit-exceeded` (more work than a limit of the service allows),
+    /// precision), `unreadable-file` (an uploaded file broken beyond what peer readers
+    /// tolerate), `limit-exceeded` (more work than a limit of the service allows),
     /// `not-acceptable`, `not-found`, `method-not-allowed`, `overloaded`, `timeout` or
     /// `internal`.
     #[serde(rename = "type")]
@@ -118,6 +119,14 @@ pub enum ApiError {
     #[error("{}", inputs_that_are(.errors, "physically infeasible"))]
     Infeasible {
         /// Each offending input.
+        errors: Vec<FieldError>,
+    },
+    /// 422: an uploaded file broken beyond what peer readers tolerate (truncated, not C3D, a
+    /// malformed header or parameter section, a table that is not a recording's): each error
+    /// names the part of the file.
+    #[error("the file cannot be read: {}", .errors.iter().map(|e| e.message.as_str()).collect::<Vec<_>>().join("; "))]
+    UnreadableFile {
+        /// The field (`file`) and what is wrong with it, naming the part of the file.
         errors: Vec<FieldError>,
     },
     /// 422: the request asks for more work than a configured limit allows.
@@ -320,6 +329,7 @@ impl ApiError {
             ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::InvalidInput { .. }
             | ApiError::Infeasible { .. }
+            | ApiError::UnreadableFile { .. }
             | ApiError::LimitExceeded { .. } => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::NotAcceptable { .. } => StatusCode::NOT_ACCEPTABLE,
             ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
@@ -342,6 +352,7 @@ impl ApiError {
             ApiError::PayloadTooLarge { .. } => ("payload-too-large", "Payload too large"),
             ApiError::InvalidInput { .. } => ("invalid-input", "Invalid input"),
             ApiError::Infeasible { .. } => ("infeasible", "Infeasible input"),
+            ApiError::UnreadableFile { .. } => ("unreadable-file", "Unreadable file"),
             ApiError::LimitExceeded { .. } => ("limit-exceeded", "Limit exceeded"),
             ApiError::NotAcceptable { .. } => ("not-acceptable", "Not acceptable"),
             ApiError::NotFound { .. } => ("not-found", "Not found"),
@@ -351,7 +362,9 @@ impl ApiError {
             ApiError::Internal => ("internal", "Internal error"),
         };
         let errors = match self {
-            ApiError::InvalidInput { errors } | ApiError::Infeasible { errors } => errors.clone(),
+            ApiError::InvalidInput { errors }
+            | ApiError::Infeasible { errors }
+            | ApiError::UnreadableFile { errors } => errors.clone(),
             ApiError::LimitExceeded {
                 field,
                 limit,

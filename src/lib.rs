@@ -60,7 +60,6 @@ pub mod logging;
 pub mod metrics;
 mod negotiate;
 pub mod overload;
-pub mod recording;
 mod request_log;
 mod respond;
 pub mod routes;

@@ -1,4 +1,5 @@
-//! Reading recordings from C3D files and CSV tables (`src/recording`).
+//! Reading recordings from C3D files and CSV tables (`nearimpact-recording`), and the
+//! service's answer to what they cannot read.
 //!
 //! Expectations come from outside the code under test: the C3D reference sample files and
 //! what their README says (with counts given by the Python `c3d` package's reader), files
@@ -10,13 +11,12 @@
 mod c3d_writer;
 
 use c3d_writer::{coordinate, grid, write, Proc, Spec, Value};
-use nearimpact::error::FieldError;
-use nearimpact::recording::c3d::{read_c3d, C3dFile, C3dOptions, Markers, Processor, Storage};
-use nearimpact::recording::csv::{read_csv, CsvOptions};
-use nearimpact::recording::{
-    Dimensions, Hub, LengthUnit, Point, Recording, RecordingError, UnitsSource,
-};
 use nearimpact::ApiError;
+use nearimpact_recording::c3d::{read_c3d, C3dFile, C3dOptions, Markers, Processor, Storage};
+use nearimpact_recording::csv::{read_csv, CsvOptions};
+use nearimpact_recording::{
+    Dimensions, Hub, LengthUnit, Part, Point, Recording, RecordingError, Residuals, UnitsSource,
+};
 use proptest::prelude::*;
 
 fn fixture(name: &str) -> Vec<u8> {
@@ -31,7 +31,7 @@ fn open(bytes: &[u8]) -> C3dFile<'_> {
 /// Every stored point of a file, in metres: `[column][frame]`.
 fn all_points(file: &C3dFile<'_>) -> Vec<Vec<Option<Point>>> {
     let columns: Vec<usize> = (0..file.info().points_per_frame).collect();
-    file.points_m(&columns, LengthUnit::Millimetre)
+    file.points_m(&columns, LengthUnit::Millimetre, Residuals::Spec)
         .expect("the points read")
 }
 
@@ -182,19 +182,11 @@ fn a_residual_above_127_times_the_scale_is_a_valid_point() {
     let bytes = fixture("residual_over_127.c3d");
     let file = open(&bytes);
     assert_formula(&all_points(&file), 1e-3, &[]);
-    // c3dio alone reads the residual byte 200 as the i8 −56: an invalid point.
-    let alone = c3dio::C3d::from_bytes(&bytes).expect("c3dio opens it");
-    let first = alone.points.get(0, 0).expect("a point");
-    assert!(first.residual < 0.0, "c3dio's residual {}", first.residual);
 }
 
 #[test]
 fn a_floating_point_analog_offset_does_not_stop_the_points_from_reading() {
     let bytes = fixture("float_analog_offset.c3d");
-    assert!(
-        c3dio::C3d::from_bytes(&bytes).is_err(),
-        "c3dio alone refuses it"
-    );
     let file = open(&bytes);
     assert_eq!(file.info().analog_samples_per_frame, 4);
     assert_formula(&all_points(&file), 1e-3, &[]);
@@ -203,10 +195,6 @@ fn a_floating_point_analog_offset_does_not_stop_the_points_from_reading() {
 #[test]
 fn a_file_without_point_units_needs_units_and_then_opens() {
     let bytes = fixture("no_point_units.c3d");
-    assert!(
-        c3dio::C3d::from_bytes(&bytes).is_err(),
-        "c3dio alone refuses it"
-    );
     let mut options = C3dOptions::new(markers(&["A", "B"], &["C"], None));
     let err = read_c3d(&bytes, &options).unwrap_err();
     assert_eq!(err, RecordingError::MissingUnits);
@@ -218,7 +206,9 @@ fn a_file_without_point_units_needs_units_and_then_opens() {
     assert_eq!(rec.units_source, UnitsSource::Given(LengthUnit::Centimetre));
     let file = open(&bytes);
     let columns = [0, 1, 2];
-    let points = file.points_m(&columns, LengthUnit::Centimetre).unwrap();
+    let points = file
+        .points_m(&columns, LengthUnit::Centimetre, Residuals::Spec)
+        .unwrap();
     assert_formula(&points, 1e-2, &[]);
     for (f, p) in rec.head_m.iter().enumerate() {
         assert_close(
@@ -332,8 +322,8 @@ fn intel_dec_and_mips_files_of_integer_or_float_points_read_alike() {
 
 #[test]
 fn an_integer_point_whose_word_is_negative_is_missing_whatever_its_low_byte() {
-    // 0x8005: the sign bit set (invalid) and a low byte of 5, which c3dio takes for a
-    // residual of 5 × scale.
+    // 0x8005: the sign bit set (invalid) and a low byte of 5, which a reader that takes the
+    // low byte alone reads as a residual of 5 × scale.
     let mut frames = grid(2, 3);
     frames[1][0] = None;
     let mut spec = Spec::new(&["A", "B"], frames);
@@ -343,8 +333,6 @@ fn an_integer_point_whose_word_is_negative_is_missing_whatever_its_low_byte() {
     let points = all_points(&open(&bytes));
     assert_eq!(points[0][1], None);
     assert_eq!(invalid_count(&points), 1);
-    let alone = c3dio::C3d::from_bytes(&bytes).expect("c3dio opens it");
-    assert!(alone.points.get(1, 0).expect("a point").residual > 0.0);
 }
 
 #[test]
@@ -397,10 +385,6 @@ fn point_rate_wins_over_a_header_rate_that_differs() {
     spec.rate = 240.0;
     spec.header_rate = Some(239.76);
     let bytes = write(&spec);
-    assert!(
-        c3dio::C3d::from_bytes(&bytes).is_err(),
-        "c3dio alone refuses the mismatch"
-    );
     let rec = read_c3d(&bytes, &C3dOptions::new(markers(&["A"], &["A"], None))).unwrap();
     assert_eq!(rec.frame_rate_hz, Some(240.0));
     assert_eq!(rec.t_s[3], 3.0 / 240.0);
@@ -524,8 +508,9 @@ fn a_label_not_in_the_file_is_named_with_the_labels_the_file_has() {
     let message = err.to_string();
     assert!(message.contains("\"RGRIP\""), "{message}");
     assert!(message.contains("\"A\", \"B\""), "{message}");
-    let field: FieldError = err.into();
-    assert_eq!(field.field, "markers.hands[1]");
+    let problem = ApiError::from(err).problem();
+    assert_eq!(problem.type_uri, "urn:nearimpact:problem:infeasible");
+    assert_eq!(problem.errors[0].field, "markers.hands[1]");
 
     let options = C3dOptions::new(markers(&[], &["B"], None));
     let err = read_c3d(&bytes, &options).unwrap_err();
@@ -606,7 +591,10 @@ fn a_broken_parameter_section_is_malformed() {
     )];
     let err = error_of(&write(&spec));
     assert!(
-        matches!(&err, RecordingError::Malformed(m) if m.contains("runs past")),
+        matches!(
+            &err,
+            RecordingError::Malformed { part: Part::Parameter { .. }, reason } if reason.contains("runs past")
+        ),
         "{err:?}"
     );
 
@@ -622,24 +610,25 @@ fn a_broken_parameter_section_is_malformed() {
 }
 
 #[test]
-fn a_valid_point_that_is_not_a_number_is_refused() {
+fn a_valid_point_that_is_not_a_number_is_invalid_and_a_warning() {
     let mut frames = grid(2, 3);
     frames[2][1] = Some([f32::NAN, 0.0, 0.0]);
-    let err = error_of(&write(&Spec::new(&["A", "B"], frames)));
-    assert_eq!(
-        err,
-        RecordingError::NonFiniteCoordinate {
-            frame: 2,
-            label: "B".into()
-        }
-    );
+    let bytes = write(&Spec::new(&["A", "B"], frames));
+    let file = open(&bytes);
+    assert_eq!(file.point(1, 2, Residuals::Spec), None);
+    assert_eq!(file.valid_frames(Residuals::Spec), [3, 2]);
+    let codes: Vec<&str> = file.warnings().iter().map(|w| w.code).collect();
+    assert_eq!(codes, ["point_not_a_number"]);
+    let rec = read_c3d(&bytes, &default_options()).unwrap();
+    assert_eq!(rec.head_m[2], None);
+    assert_eq!(rec.warnings.len(), 1);
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
 
     /// Whatever bytes of a small file are changed, and wherever it is cut, the reader answers
-    /// with a recording or a typed error; c3dio is never handed a file that stops it.
+    /// with a recording or a typed error, and never panics.
     #[test]
     fn damaged_files_give_a_recording_or_a_typed_error(
         edits in prop::collection::vec((0usize..1100, any::<u8>()), 1..6),
@@ -664,10 +653,7 @@ proptest! {
         let options = C3dOptions::new(markers(&["A", "B"], &["C"], None));
         match read_c3d(&bytes, &options) {
             Ok(rec) => prop_assert_eq!(rec.hands_m.len(), rec.t_s.len()),
-            Err(RecordingError::Malformed(reason)) => {
-                prop_assert!(!reason.contains("stopped"), "c3dio stopped: {}", reason)
-            }
-            Err(_) => {}
+            Err(err) => prop_assert!(!err.to_string().is_empty()),
         }
     }
 }

@@ -191,6 +191,7 @@ fn json_source(rec: &OwnedRecording) -> Source {
             .unwrap_or_else(|| rec.t_s.as_deref().map_or(0.0, mean_rate)),
         units: "m".to_string(),
         events: Vec::new(),
+        warnings: Vec::new(),
     }
 }
 

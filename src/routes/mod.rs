@@ -3,6 +3,7 @@
 
 pub mod couples;
 pub mod fit;
+pub mod inspect;
 pub mod inverse;
 pub mod meta;
 pub mod ops;
@@ -38,6 +39,7 @@ pub(crate) fn router() -> OpenApiRouter<Arc<AppState>> {
             // reads its limit from this layer, the JSON form from the same constant.
             OpenApiRouter::new()
                 .routes(routes!(inverse::inverse))
+                .routes(routes!(inspect::inspect))
                 .layer(DefaultBodyLimit::max(crate::config::UPLOAD_LIMIT_BYTES)),
         )
         .merge(page::router())

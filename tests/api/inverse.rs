@@ -15,6 +15,7 @@ use crate::common::{fields, num, ok_json, problem, spawn_app, spawn_app_with, Te
 use crate::recording_json::motion_json;
 
 const INFEASIBLE: &str = "urn:nearimpact:problem:infeasible";
+const UNREADABLE: &str = "urn:nearimpact:problem:unreadable-file";
 const INVALID: &str = "urn:nearimpact:problem:invalid-input";
 const LIMIT: &str = "urn:nearimpact:problem:limit-exceeded";
 
@@ -786,29 +787,23 @@ async fn a_c3d_label_not_in_the_file_is_named_with_the_labels_it_has() {
 }
 
 #[tokio::test]
-async fn a_truncated_or_malformed_file_is_infeasible_naming_the_file() {
+async fn a_truncated_or_malformed_file_is_an_unreadable_file_naming_the_file() {
     let app = spawn_app().await;
     let c3d = example("swing.c3d");
-    let cases: [(&str, Vec<u8>); 3] = [
-        ("truncated", c3d[..c3d.len() / 2].to_vec()),
+    let markers = c3d_markers();
+    let cases: [(&str, Vec<u8>, Option<&Value>); 3] = [
+        ("truncated", c3d[..c3d.len() / 2].to_vec(), Some(&markers)),
         (
             "not a C3D file",
             (0..4096u32).map(|i| (i * 7919 % 251) as u8).collect(),
+            Some(&markers),
         ),
-        ("is not a recording column", b"time,x\n0,1\n".to_vec()),
+        ("is not a recording column", b"time,x\n0,1\n".to_vec(), None),
     ];
-    for (words, file) in cases {
-        let response = app
-            .inverse_file(file, Some(&c3d_markers()), "application/json")
-            .await;
-        let doc = problem(response, StatusCode::UNPROCESSABLE_ENTITY).await;
-        assert_eq!(doc["type"], INFEASIBLE, "{doc}");
-        let named = fields(&doc);
-        assert!(named == ["file"] || named == ["markers"], "{doc}");
-        assert!(
-            doc["errors"].to_string().contains(words) || named == ["markers"],
-            "{words}: {doc}"
-        );
+    for (words, file, request) in cases {
+        let doc = refused_file(&app, file, request, UNREADABLE, "file").await;
+        assert!(doc["errors"].to_string().contains(words), "{words}: {doc}");
+        assert_eq!(doc["title"], "Unreadable file", "{doc}");
     }
 }
 

@@ -141,6 +141,7 @@ fn parameters(spec: &Spec) -> Vec<(String, String, Value)> {
         ),
         s("POINT", "SCALE", Value::Float(vec![spec.scale], vec![])),
         s("POINT", "RATE", Value::Float(vec![spec.rate], vec![])),
+        // Its value is the data's block, set once the section's length is known.
         s("POINT", "DATA_START", Value::Int(vec![0], vec![])),
     ];
     if let Some(units) = &spec.units {
@@ -230,6 +231,7 @@ pub fn write(spec: &Spec) -> Vec<u8> {
         section.extend(p.u16(3)); // offset word, description length, no description
         section.push(0);
     }
+    let mut data_start_at = None;
     for (k, (g, name, value)) in params.iter().enumerate() {
         let id = group_names.iter().position(|n| n == g).unwrap_or(0) + 1;
         let (kind, dims, data) = encode(value, p);
@@ -247,6 +249,9 @@ pub fn write(spec: &Spec) -> Vec<u8> {
         section.push(kind as u8);
         section.push(dims.len() as u8);
         section.extend(&dims);
+        if g == "POINT" && name == "DATA_START" {
+            data_start_at = Some(section.len());
+        }
         section.extend(&data);
         section.push(0);
     }
@@ -255,6 +260,9 @@ pub fn write(spec: &Spec) -> Vec<u8> {
     section.resize(512 * param_blocks, 0);
     let param_block = usize::from(spec.param_block.max(2));
     let data_block = param_block + param_blocks;
+    if let Some(at) = data_start_at {
+        section[at..at + 2].copy_from_slice(&p.u16(data_block as u16));
+    }
 
     let mut header = vec![0u8; 512];
     let mut word = |n: usize, v: u16| header[2 * n - 2..2 * n].copy_from_slice(&p.u16(v));

@@ -846,6 +846,9 @@ pub struct Source {
     pub units: String,
     /// C3D: the file's events, on the recording's clock (empty otherwise).
     pub events: Vec<Event>,
+    /// Every departure from the C3D specification the reader met and what it did (empty
+    /// for a file that keeps to it, and for JSON and CSV).
+    pub warnings: Vec<crate::routes::inspect::FileWarning>,
 }
 
 /// What rests on what in the response of `a`, given which optional blocks it `has`.
@@ -1047,6 +1050,7 @@ mod tests {
                 frame_rate_hz: 1000.0,
                 units: "m".into(),
                 events: Vec::new(),
+                warnings: Vec::new(),
             };
             let response = InverseResponse {
                 frames: analysis.frames.iter().map(FrameRecord::from).collect(),

@@ -5,9 +5,10 @@
 //! theirs). The JSON form is read whole under that limit; the upload through axum's
 //! `Multipart` (the route's `DefaultBodyLimit` layer sets its limit). Every failure is a
 //! problem document: a body over the limit 413, a broken multipart body 400, a body of
-//! another type 415, a part or an option that breaks the document 422 `invalid-input`, and a
-//! file the service cannot read as a recording 422 `infeasible` (the document types the file
-//! as bytes, so what is in them is beyond its rules).
+//! another type 415, a part or an option that breaks the document 422 `invalid-input`, a
+//! file broken beyond what peer readers tolerate 422 `unreadable-file` naming the part of the
+//! file, and a file that does not fit the request (a label it lacks, no `units` where it
+//! states none) 422 `infeasible`. The files are read by `nearimpact-recording`.
 
 use std::sync::Arc;
 
@@ -29,9 +30,12 @@ use super::response::{Event, Source, SourceFormat};
 use crate::config::UPLOAD_LIMIT_BYTES;
 use crate::error::{ApiError, FieldError};
 use crate::extract::from_json_slice;
-use crate::recording::c3d::{read_c3d, C3dOptions, Markers};
-use crate::recording::csv::{read_csv, CsvOptions};
-use crate::recording::{self, Dimensions, LengthUnit, RecordingError, UnitsSource};
+use nearimpact_recording::c3d::{C3dFile, Markers};
+use nearimpact_recording::csv::{read_csv, CsvOptions};
+use nearimpact_recording::{self as recording, Dimensions, LengthUnit, RecordingError, Residuals};
+use nearimpact_recording::{UnitsSource, MAX_LISTED_LABELS};
+
+use crate::routes::inspect::FileWarning;
 use crate::schema::{present, ModelSpec};
 use crate::AppState;
 
@@ -75,6 +79,28 @@ pub enum UnitsSpec {
     Foot,
 }
 
+/// Which of a C3D file's points are valid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ResidualsSpec {
+    /// A point whose residual word is negative is invalid, as the C3D specification says
+    /// (default).
+    #[default]
+    Spec,
+    /// Every stored point with finite coordinates is taken: for files whose writer flags
+    /// every point invalid while storing real coordinates.
+    Ignore,
+}
+
+impl From<ResidualsSpec> for Residuals {
+    fn from(r: ResidualsSpec) -> Self {
+        match r {
+            ResidualsSpec::Spec => Residuals::Spec,
+            ResidualsSpec::Ignore => Residuals::Ignore,
+        }
+    }
+}
+
 impl From<UnitsSpec> for LengthUnit {
     fn from(u: UnitsSpec) -> Self {
         match u {
@@ -106,6 +132,11 @@ pub struct FileRequest {
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false)]
     pub(crate) units: Option<UnitsSpec>,
+    /// C3D: which points are valid (default: `"spec"`, those whose residual word is not
+    /// negative; `"ignore"` takes every stored point).
+    #[serde(default, deserialize_with = "present")]
+    #[schema(nullable = false)]
+    pub(crate) residuals: Option<ResidualsSpec>,
     /// CSV: the frame rate, Hz, from 10 to 1000000, for a table without a `t_s` column
     /// (row `i` at `i / frame_rate_hz`). A C3D file's rate is its `POINT:RATE`.
     #[serde(default, deserialize_with = "present")]
@@ -140,8 +171,8 @@ pub struct InverseUpload {
     /// The recording: a C3D file or a CSV table whose columns are the JSON form's names
     /// (`t_s`, `hands_x_m`, `hands_y_m`, `hands_z_m`, `head_x_m`, …, `hub_x_m`, …; an empty
     /// cell is a missing point). Which it is is read from its content (a C3D file's header
-    /// marks its second byte 0x50), not from its name. A file that is neither, or that
-    /// cannot be read as a recording, is `infeasible`.
+    /// marks its second byte 0x50), not from its name. A file that is neither, or is broken
+    /// beyond what peer readers tolerate, is `unreadable-file`.
     #[schema(value_type = String, format = Binary, content_media_type = "application/octet-stream")]
     file: Vec<u8>,
     /// How to read and analyse it (optional): a JSON object.
@@ -231,7 +262,7 @@ fn frames_over(err: ApiError, max_frames: usize) -> ApiError {
 }
 
 /// The whole body, up to the upload limit.
-async fn read_limited(req: Request) -> Result<Bytes, ApiError> {
+pub(crate) async fn read_limited(req: Request) -> Result<Bytes, ApiError> {
     Limited::new(req.into_body(), UPLOAD_LIMIT_BYTES)
         .collect()
         .await
@@ -249,13 +280,13 @@ async fn read_limited(req: Request) -> Result<Bytes, ApiError> {
         })
 }
 
-fn multipart_rejection(err: MultipartRejection) -> ApiError {
+pub(crate) fn multipart_rejection(err: MultipartRejection) -> ApiError {
     ApiError::MalformedBody {
         detail: format!("not a multipart/form-data body: {}", err.body_text()),
     }
 }
 
-fn multipart_error(err: MultipartError) -> ApiError {
+pub(crate) fn multipart_error(err: MultipartError) -> ApiError {
     if err.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
         ApiError::PayloadTooLarge {
             limit_bytes: UPLOAD_LIMIT_BYTES,
@@ -343,13 +374,19 @@ pub(crate) fn file_kind(bytes: &[u8]) -> Result<FileKind, RecordingError> {
     ))
 }
 
-/// The file's recording in the solver's terms, how it was read, and the options.
+/// The file's recording in the solver's terms, and how it was read.
+///
+/// # Errors
+/// [`ApiError::UnreadableFile`] for a file broken beyond what peer readers tolerate;
+/// [`ApiError::Infeasible`] for a file that does not fit the request (options of the other
+/// format, a label it lacks, no `markers` for a C3D file: the answer lists its labels and
+/// their descriptions); [`ApiError::LimitExceeded`] over `max_frames`.
 pub(crate) fn read_file(
     bytes: &[u8],
     request: &FileRequest,
     max_frames: usize,
 ) -> Result<(OwnedRecording, Source), ApiError> {
-    let kind = file_kind(bytes).map_err(file_error)?;
+    let kind = file_kind(bytes)?;
     let misplaced = |field: &str, why: &str| ApiError::infeasible(field, why.to_string());
     let rec = match kind {
         FileKind::C3d => {
@@ -360,51 +397,60 @@ pub(crate) fn read_file(
                      `frame_rate_hz` out (it is for a CSV table without a t_s column)",
                 ));
             }
+            let file = C3dFile::open(bytes, max_frames)?;
             let Some(m) = &request.markers else {
-                // Read the file for its labels, so that the answer can list them.
-                let labels = crate::recording::c3d::C3dFile::open(bytes, max_frames)
-                    .map(|f| crate::recording::c3d::list_labels(&f.info().labels))
-                    .map_err(file_error)?;
                 return Err(misplaced(
                     "markers",
                     &format!(
                         "required for a C3D file: name the labels of the grip, the head and \
                          optionally the hub, e.g. {{\"hands\": [\"LGRIP\", \"RGRIP\"], \
-                         \"head\": [\"HEAD\"]}}; the file's labels are: {labels}"
+                         \"head\": [\"HEAD\"]}}; the file's labels are: {}",
+                        described_labels(&file)
                     ),
                 ));
             };
-            let options = C3dOptions {
-                markers: Markers {
-                    hands: m.hands.clone(),
-                    head: m.head.clone(),
-                    hub: m.hub.clone(),
-                },
-                units: request.units.map(LengthUnit::from),
-                max_frames,
+            let markers = Markers {
+                hands: m.hands.clone(),
+                head: m.head.clone(),
+                hub: m.hub.clone(),
             };
-            read_c3d(bytes, &options).map_err(file_error)?
+            let units = request.units.map(LengthUnit::from);
+            file.recording(
+                &markers,
+                units,
+                request.residuals.unwrap_or_default().into(),
+            )?
         }
         FileKind::Csv => {
-            if request.markers.is_some() {
-                return Err(misplaced(
+            for (given, field, why) in [
+                (
+                    request.markers.is_some(),
                     "markers",
                     "the file is a CSV table, whose columns name the markers: leave `markers` \
                      out (it is for a C3D file)",
-                ));
-            }
-            if request.units.is_some_and(|u| u != UnitsSpec::Metre) {
-                return Err(misplaced(
+                ),
+                (
+                    request.units.is_some_and(|u| u != UnitsSpec::Metre),
                     "units",
                     "the file is a CSV table, in metres as its column names (`…_m`) say: \
                      leave `units` out (it is for a C3D file without POINT:UNITS)",
-                ));
+                ),
+                (
+                    request.residuals.is_some(),
+                    "residuals",
+                    "the file is a CSV table, whose empty cells are its missing points: leave \
+                     `residuals` out (it is for a C3D file)",
+                ),
+            ] {
+                if given {
+                    return Err(misplaced(field, why));
+                }
             }
             let options = CsvOptions {
                 frame_rate_hz: request.frame_rate_hz,
                 max_frames,
             };
-            read_csv(bytes, &options).map_err(file_error)?
+            read_csv(bytes, &options)?
         }
     };
     let source = Source {
@@ -428,18 +474,58 @@ pub(crate) fn read_file(
                 time_s: e.time_s,
             })
             .collect(),
+        warnings: rec.warnings.iter().map(FileWarning::from).collect(),
     };
     Ok((owned(rec), source))
 }
 
-/// A file's problem as the service answers it: `limit-exceeded` over the frame limit, and
-/// `infeasible` for the rest, naming the part to fix.
-fn file_error(err: RecordingError) -> ApiError {
-    match err {
-        RecordingError::TooManyFrames { .. } => ApiError::from(err),
-        other => ApiError::Infeasible {
-            errors: vec![FieldError::from(other)],
-        },
+/// A C3D file's labels for a message, each with its description where the file gives one:
+/// `"LGRIP" (left grip), "HEAD"`; the first [`MAX_LISTED_LABELS`], then how many more.
+fn described_labels(file: &C3dFile<'_>) -> String {
+    let labels = file.point_labels();
+    if file.info().labels.is_empty() {
+        return format!(
+            "none (the file has no POINT:LABELS; its {} points are named POINT1 to POINT{})",
+            labels.len(),
+            labels.len()
+        );
+    }
+    let descriptions = file.point_descriptions();
+    let mut list = labels
+        .iter()
+        .zip(&descriptions)
+        .take(MAX_LISTED_LABELS)
+        .map(|(l, d)| match d {
+            Some(d) if d != l => format!("\"{l}\" ({d})"),
+            _ => format!("\"{l}\""),
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    if labels.len() > MAX_LISTED_LABELS {
+        list.push_str(&format!(" and {} more", labels.len() - MAX_LISTED_LABELS));
+    }
+    list
+}
+
+impl From<RecordingError> for ApiError {
+    /// A 422: `limit-exceeded` over the frame limit, `unreadable-file` for a file broken
+    /// beyond what peer readers tolerate, and `infeasible` for a file that does not fit the
+    /// request, each naming the part of the request to fix.
+    fn from(err: RecordingError) -> Self {
+        let error = FieldError::new(err.field(), err.to_string());
+        match err {
+            RecordingError::TooManyFrames { frames, max } => ApiError::LimitExceeded {
+                field: "file".to_string(),
+                limit: format!("max_frames = {max}"),
+                requested: format!("a recording of {frames} frames"),
+            },
+            err if err.is_unreadable() => ApiError::UnreadableFile {
+                errors: vec![error],
+            },
+            _ => ApiError::Infeasible {
+                errors: vec![error],
+            },
+        }
     }
 }
 

@@ -1,21 +1,43 @@
-//! Recorded swings read from files: marker positions over time, from a **C3D** file (the
-//! motion-capture standard) or a **CSV** table, into one plain [`Recording`].
+//! Motion-capture recordings read from files, as peer readers read them: **C3D** files (the
+//! motion-capture standard, <https://www.c3d.org>) and **CSV** tables. No HTTP here: a reader
+//! delivers what the file holds (its [`c3d::C3dInfo`], every point or `None` where it is
+//! invalid, the [`Warning`]s of every departure from the specification it tolerated) or one
+//! typed [`RecordingError`] naming the part of the file at fault (the header, the parameter
+//! section and the byte, a frame).
 //!
-//! `POST /inverse` takes a recording in three forms (JSON, CSV, C3D; `docs/api.md`, "Recorded
-//! swings"); this module reads the two file forms. It knows nothing of the analysis: it
-//! delivers metres and seconds, `None` where a point is missing, and a typed
-//! [`RecordingError`] naming the part of the input at fault and what to do about it. Whether
-//! the times increase, whether gaps can be filled and whether the club is rigid are questions
-//! for the analysis, which receives the JSON form's arrays in the same shape.
+//! What is tolerated is what the two peer readers on PyPI (ezc3d 1.7, c3d 0.6) tolerate on the
+//! real files of the field: a header and `POINT:FRAMES` that disagree (the file holds what one
+//! of them says: that many frames are read), a missing `POINT:FRAMES`, `POINT:RATE`,
+//! `POINT:SCALE` or `POINT:DATA_START` (the header's), a parameter section longer than the
+//! blocks it declares (read to the data's start), more than 65,535 frames
+//! (`POINT:LONG_FRAMES`, `TRIAL:ACTUAL_START_FIELD`/`ACTUAL_END_FIELD`), labels beyond 255
+//! (`LABELS2`, …), duplicate labels, DEC and MIPS files, and a floating-point
+//! `ANALOG:OFFSET`. The points are read where the header and the parameter section say they
+//! are; every read is bounds-checked and every allocation bounded by the file's length, so no
+//! file can make a reader panic, loop or run out of memory (`fuzz/` runs them on mutated
+//! files).
+//!
+//! ## Why not the `c3dio` crate
+//!
+//! `c3dio` 0.8, alone on the 50 files of the test corpus (the 46 real files and 4 samples),
+//! reads 41 in the shape a peer reads them; it refuses 6 that a peer reads (three for an
+//! analog block of another length than it computes, three BTS files without `POINT:UNITS` or
+//! `ANALOG:RATE`), reads the PhaseSpace file (no parameters at all) as 0 points × 0 frames
+//! where c3d reads 40 × 701, takes a float's residual byte as an `i8` (a valid point of
+//! residual above 127 × scale reads as invalid), ignores `EVENT:TIMES`, and stops (panics) on
+//! malformed parameter sections. Working around those needed a rebuilt copy of each file and
+//! a `catch_unwind`; the header and the parameter section were already walked here, and the
+//! points are then a few lines more. So the points are decoded here too.
 //!
 //! ## Layout
 //!
-//! * this file — [`Recording`] and its parts, the length units, the limits and the errors.
-//! * [`c3d`] — C3D files, read with the `c3dio` crate and the work-arounds its faults need.
+//! * this file — [`Recording`] (the points of a swing's roles, for the analysis), the length
+//!   units, [`Warning`], [`Part`], the limits and the errors.
+//! * [`c3d`] — C3D files: the header, the parameter section, the points.
 //! * [`csv`] — CSV tables whose columns carry the JSON form's names.
 //!
 //! ```
-//! use nearimpact::recording::csv::{read_csv, CsvOptions};
+//! use nearimpact_recording::csv::{read_csv, CsvOptions};
 //! let table = "t_s,hands_x_m,hands_y_m,head_x_m,head_y_m\n\
 //!              0.000,0.60,-0.10,1.50,-0.40\n\
 //!              0.001,0.61,-0.08,,\n";
@@ -23,13 +45,15 @@
 //! assert_eq!(rec.t_s, [0.0, 0.001]);
 //! assert_eq!(rec.hands_m[1], Some([0.61, -0.08, 0.0]));
 //! assert_eq!(rec.head_m[1], None); // an empty cell is a missing point
-//! # Ok::<(), nearimpact::recording::RecordingError>(())
+//! # Ok::<(), nearimpact_recording::RecordingError>(())
 //! ```
+
+#![forbid(unsafe_code)]
 
 pub mod c3d;
 pub mod csv;
 
-use crate::error::{ApiError, FieldError};
+use std::fmt;
 
 /// Default cap on the frames of one recording: `200_000` (200 s at 1000 Hz).
 pub const DEFAULT_MAX_FRAMES: usize = 200_000;
@@ -66,6 +90,8 @@ pub struct Recording {
     pub events: Vec<Event>,
     /// Where the coordinates' unit came from.
     pub units_source: UnitsSource,
+    /// Every departure from the specification the reader tolerated.
+    pub warnings: Vec<Warning>,
 }
 
 /// The hub of a recording: one point per frame, or one fixed point.
@@ -143,7 +169,7 @@ impl LengthUnit {
     ///
     /// # Example
     /// ```
-    /// use nearimpact::recording::LengthUnit;
+    /// use nearimpact_recording::LengthUnit;
     /// assert_eq!(LengthUnit::parse("MM  "), Some(LengthUnit::Millimetre));
     /// assert_eq!(LengthUnit::parse("inches"), Some(LengthUnit::Inch));
     /// assert_eq!(LengthUnit::parse("furlong"), None);
@@ -208,9 +234,14 @@ pub enum RecordingError {
     /// The file is not a C3D file at all.
     #[error("not a C3D file: {0}")]
     NotC3d(String),
-    /// The file is a C3D file whose structure is broken.
-    #[error("malformed C3D file: {0}")]
-    Malformed(String),
+    /// The file is a C3D file whose structure is broken beyond what peer readers tolerate.
+    #[error("malformed C3D file, {part}: {reason}")]
+    Malformed {
+        /// Where in the file.
+        part: Part,
+        /// What is wrong there.
+        reason: String,
+    },
     /// The file holds no points (`POINT:USED` is 0).
     #[error("the file holds no 3-D points (its header counts 0 points per frame)")]
     NoPoints,
@@ -287,14 +318,6 @@ pub enum RecordingError {
         number: usize,
         /// The points per frame the file stores.
         points: usize,
-    },
-    /// A point whose coordinates are not finite numbers though the file marks it valid.
-    #[error("frame {frame} (0-based), point \"{label}\": the file marks it valid but its coordinates are not finite numbers")]
-    NonFiniteCoordinate {
-        /// The frame, 0-based.
-        frame: usize,
-        /// The point's label.
-        label: String,
     },
     /// More frames than the limit.
     #[error("the recording has {frames} frames, more than the limit of {max} (max_frames)")]
@@ -387,7 +410,7 @@ impl RecordingError {
     ///
     /// # Example
     /// ```
-    /// use nearimpact::recording::RecordingError;
+    /// use nearimpact_recording::RecordingError;
     /// assert_eq!(RecordingError::MissingUnits.field(), "units");
     /// assert_eq!(RecordingError::NoFrames.field(), "file");
     /// ```
@@ -404,27 +427,111 @@ impl RecordingError {
             _ => "file".to_string(),
         }
     }
-}
 
-impl From<RecordingError> for FieldError {
-    fn from(err: RecordingError) -> Self {
-        FieldError::new(err.field(), err.to_string())
+    /// Whether the error is the file's own structure (truncated, not C3D, malformed, a CSV
+    /// table that is not a recording's), rather than a request that does not fit the file.
+    ///
+    /// # Example
+    /// ```
+    /// use nearimpact_recording::RecordingError;
+    /// assert!(RecordingError::NotC3d("its second byte is 0".into()).is_unreadable());
+    /// assert!(!RecordingError::MissingUnits.is_unreadable());
+    /// ```
+    pub fn is_unreadable(&self) -> bool {
+        matches!(
+            self,
+            RecordingError::Truncated { .. }
+                | RecordingError::NotC3d(_)
+                | RecordingError::Malformed { .. }
+                | RecordingError::NoPoints
+                | RecordingError::NoFrames
+                | RecordingError::BadRate { field: "file", .. }
+                | RecordingError::UnknownColumn { .. }
+                | RecordingError::DuplicateColumn { .. }
+                | RecordingError::MissingColumn { .. }
+                | RecordingError::NotANumber { .. }
+                | RecordingError::PartialPoint { .. }
+                | RecordingError::MissingTime { .. }
+                | RecordingError::RaggedRow { .. }
+                | RecordingError::Table(_)
+        )
     }
 }
 
-impl From<RecordingError> for ApiError {
-    /// A 422: `limit-exceeded` for too many frames, `invalid-input` naming the field for the
-    /// rest.
-    fn from(err: RecordingError) -> Self {
-        match err {
-            RecordingError::TooManyFrames { frames, max } => ApiError::LimitExceeded {
-                field: "file".to_string(),
-                limit: format!("max_frames = {max}"),
-                requested: format!("a recording of {frames} frames"),
-            },
-            other => ApiError::InvalidInput {
-                errors: vec![other.into()],
-            },
+/// A departure from the specification that a reader met and tolerated, and what it did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Warning {
+    /// A stable name for the kind of departure, e.g. `frame_count_disagrees`.
+    pub code: &'static str,
+    /// What the file says and what was read, in words.
+    pub message: String,
+}
+
+impl Warning {
+    pub(crate) fn new(code: &'static str, message: impl Into<String>) -> Warning {
+        Warning {
+            code,
+            message: message.into(),
         }
     }
+}
+
+/// The part of a file an error is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// The header (the file's first 512 bytes).
+    Header,
+    /// The parameter section, at this byte from the file's start.
+    Parameter {
+        /// The byte of the record at fault, from the file's start.
+        at: usize,
+    },
+    /// The data, from this frame (0-based).
+    Frame(usize),
+}
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Part::Header => write!(f, "the header"),
+            Part::Parameter { at } => write!(f, "the parameter section at byte {at}"),
+            Part::Frame(frame) => write!(f, "frame {frame} (0-based)"),
+        }
+    }
+}
+
+/// How a point's fourth word (its residual) decides whether it is valid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Residuals {
+    /// A point whose residual word is negative is invalid, as the specification says
+    /// (default).
+    #[default]
+    Spec,
+    /// Every stored point with finite coordinates is taken, for files whose writer flags
+    /// every point invalid while storing real coordinates.
+    Ignore,
+}
+
+/// The file's labels for a message: comma-separated, the first [`MAX_LISTED_LABELS`] and then
+/// how many more.
+///
+/// # Example
+/// ```
+/// use nearimpact_recording::list_labels;
+/// assert_eq!(list_labels(&["LGRIP".into(), "HEAD".into()]), r#""LGRIP", "HEAD""#);
+/// ```
+pub fn list_labels(labels: &[String]) -> String {
+    if labels.is_empty() {
+        return "none (the file has no POINT:LABELS)".to_string();
+    }
+    let mut list = labels
+        .iter()
+        .take(MAX_LISTED_LABELS)
+        .map(|l| format!("\"{l}\""))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if labels.len() > MAX_LISTED_LABELS {
+        list.push_str(&format!(" and {} more", labels.len() - MAX_LISTED_LABELS));
+    }
+    list
 }

@@ -8,7 +8,7 @@
 //! missing in a row. Every other cell is a finite number in metres or seconds.
 //!
 //! ```
-//! use nearimpact::recording::csv::{read_csv, CsvOptions};
+//! use nearimpact_recording::csv::{read_csv, CsvOptions};
 //! let table = "hands_x_m,hands_y_m,head_x_m,head_y_m,hub_x_m,hub_y_m\n\
 //!              0.6,-0.1,1.5,-0.4,0,0\n\
 //!              0.6,-0.05,1.55,-0.2,0,0\n";
@@ -16,7 +16,7 @@
 //! let rec = read_csv(table.as_bytes(), &options)?;
 //! assert_eq!(rec.t_s, [0.0, 0.002]);
 //! assert!(rec.hub_m.is_some());
-//! # Ok::<(), nearimpact::recording::RecordingError>(())
+//! # Ok::<(), nearimpact_recording::RecordingError>(())
 //! ```
 
 use super::{Dimensions, Hub, Point, Recording, RecordingError, UnitsSource, DEFAULT_MAX_FRAMES};
@@ -277,6 +277,7 @@ pub fn read_csv(bytes: &[u8], options: &CsvOptions) -> Result<Recording, Recordi
         labels: Vec::new(),
         events: Vec::new(),
         units_source: UnitsSource::Metres,
+        warnings: Vec::new(),
     })
 }
 
