@@ -1230,6 +1230,7 @@ fn the_document_carries_the_version_a_server_and_readable_operation_ids() {
             "fit",
             "get_couples",
             "healthz",
+            "inspect",
             "inverse",
             "metrics",
             "model",

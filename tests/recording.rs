@@ -407,6 +407,183 @@ fn a_parameter_section_after_block_2_and_analog_channels_are_read_past() {
     }
 }
 
+/// The codes of a file's warnings.
+fn codes<'a>(file: &'a C3dFile<'_>) -> Vec<&'a str> {
+    file.warnings().iter().map(|w| w.code).collect()
+}
+
+/// `(group, name)` as the writer names a parameter.
+fn param(group: &str, name: &str) -> (String, String) {
+    (group.to_string(), name.to_string())
+}
+
+#[test]
+fn point_frames_past_the_data_reads_the_frames_the_header_counts_and_says_so() {
+    // The data and the header hold 514 frames; POINT:FRAMES says 515.
+    let mut spec = Spec::new(&["A", "B"], grid(2, 514));
+    spec.omit = vec![param("POINT", "FRAMES")];
+    spec.extra = vec![(
+        "POINT".into(),
+        "FRAMES".into(),
+        Value::Int(vec![515], vec![]),
+    )];
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(file.info().frames, 514);
+    assert_eq!(codes(&file), ["frame_count_disagrees"]);
+    let message = &file.warnings()[0].message;
+    assert!(
+        message.contains("515") && message.contains("514"),
+        "{message}"
+    );
+    assert_close(
+        file.points_m(&[1], LengthUnit::Millimetre, Residuals::Spec)
+            .unwrap()[0][513]
+            .expect("valid"),
+        metres(1, 513),
+        1e-12,
+    );
+    // Cut so that neither count fits: truncated, naming the first frame missing.
+    let cut = &bytes[..bytes.len() - 600];
+    let err = C3dFile::open(cut, 200_000).unwrap_err();
+    assert!(matches!(err, RecordingError::Truncated { .. }), "{err:?}");
+    assert!(err.to_string().contains("frame 509 (0-based)"), "{err}");
+}
+
+#[test]
+fn a_file_without_point_frames_rate_scale_or_data_start_takes_the_header_s() {
+    let mut spec = Spec::new(&["A", "B", "A"], grid(3, 7));
+    spec.rate = 120.0;
+    spec.omit = ["FRAMES", "RATE", "SCALE", "DATA_START"]
+        .into_iter()
+        .map(|n| param("POINT", n))
+        .collect();
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    let info = file.info();
+    assert_eq!((info.frames, info.rate_hz), (7, 120.0));
+    assert!(matches!(info.storage, Storage::Float { scale } if (scale - 0.1).abs() < 1e-7));
+    assert_eq!(
+        codes(&file),
+        [
+            "point_scale_missing",
+            "point_rate_missing",
+            "data_start_missing",
+            "point_frames_missing",
+            "duplicate_labels"
+        ]
+    );
+    // Duplicates are kept; a marker named by one is its first point.
+    assert_eq!(file.point_labels(), ["A", "B", "A"]);
+    assert_eq!(file.column("A"), Some(0));
+    assert_close(
+        file.point(2, 6, Residuals::Spec).expect("valid"),
+        coordinate(2, 6).map(f64::from),
+        1e-4,
+    );
+}
+
+#[test]
+fn more_than_65535_frames_are_counted_by_long_frames_and_the_trial_fields() {
+    let frames = 70_000;
+    let mut spec = Spec::new(&["A"], grid(1, frames));
+    // POINT:FRAMES as an int16 cannot hold 70,000: the writer's wraps to 4,464.
+    let with_long = {
+        let mut spec = spec.clone();
+        spec.extra = vec![(
+            "POINT".into(),
+            "LONG_FRAMES".into(),
+            Value::Float(vec![frames as f32], vec![]),
+        )];
+        write(&spec)
+    };
+    let file = open(&with_long);
+    assert_eq!(file.info().frames, frames);
+    assert!(file.warnings().is_empty(), "{:?}", file.warnings());
+    assert_close(
+        file.point(0, frames - 1, Residuals::Spec).expect("valid"),
+        coordinate(0, frames - 1).map(f64::from),
+        0.01,
+    );
+    // The trial's fields: frames 1 to 70,000 as two words each (low, high).
+    let end = frames as u32;
+    spec.extra = vec![
+        (
+            "TRIAL".into(),
+            "ACTUAL_START_FIELD".into(),
+            Value::Int(vec![1, 0], vec![2]),
+        ),
+        (
+            "TRIAL".into(),
+            "ACTUAL_END_FIELD".into(),
+            Value::Int(
+                vec![(end & 0xffff) as u16 as i16, (end >> 16) as i16],
+                vec![2],
+            ),
+        ),
+    ];
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(file.info().frames, frames);
+    assert_eq!(file.info().first_frame, 1);
+}
+
+#[test]
+fn a_file_whose_every_point_is_flagged_invalid_is_read_with_residuals_ignore() {
+    let mut spec = Spec::new(&["A", "B"], grid(2, 5));
+    spec.valid_word = Some(-1);
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(file.valid_frames(Residuals::Spec), [0, 0]);
+    assert_eq!(file.valid_frames(Residuals::Ignore), [5, 5]);
+    assert_eq!(codes(&file), ["every_point_invalid"]);
+    assert!(file.warnings()[0].message.contains("residuals"));
+    let mut options = default_options();
+    options.residuals = Residuals::Ignore;
+    let rec = read_c3d(&bytes, &options).unwrap();
+    assert_close(rec.head_m[4].expect("taken"), metres(1, 4), 1e-9);
+}
+
+#[test]
+fn descriptions_follow_the_labels_and_are_none_where_absent() {
+    let mut spec = Spec::new(&["LGRIP", "HEAD", "STRN"], grid(3, 2));
+    spec.extra = vec![(
+        "POINT".into(),
+        "DESCRIPTIONS".into(),
+        Value::Strings(vec!["left grip".into(), "club tip".into()]),
+    )];
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(
+        file.point_descriptions(),
+        [
+            Some("left grip".to_string()),
+            Some("club tip".to_string()),
+            None
+        ]
+    );
+}
+
+#[test]
+fn a_record_offset_that_points_back_is_malformed_at_its_byte() {
+    let mut bytes = small();
+    // The first group record (byte 516: name length, id, name, offset word) points back.
+    let name_len = usize::from(bytes[516]);
+    let word = 516 + 2 + name_len;
+    bytes[word..word + 2].copy_from_slice(&(-4i16).to_le_bytes());
+    let err = C3dFile::open(&bytes, 200_000).unwrap_err();
+    assert_eq!(
+        err,
+        RecordingError::Malformed {
+            part: Part::Parameter { at: 516 },
+            reason: "the record's offset to the next is -4: it points back, where the records \
+                     chain forward (the section ends with a zero byte)"
+                .to_string()
+        }
+    );
+    assert!(err.is_unreadable());
+}
+
 #[test]
 fn labels_match_without_trailing_padding_and_then_without_case() {
     let bytes = write(&Spec::new(&["LGRIP", "RGRIP", "Head"], grid(3, 2)));

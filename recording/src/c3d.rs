@@ -470,7 +470,7 @@ impl<'a> C3dFile<'a> {
             )));
         }
         let float_points = scale < 0.0;
-        let magnitude = f64::from(scale).abs();
+        let magnitude = shortest(scale).abs();
         if header_scale.is_finite() && header_scale != 0.0 && (header_scale < 0.0) != float_points {
             warnings.push(Warning::new(
                 "scale_disagrees",
@@ -521,7 +521,7 @@ impl<'a> C3dFile<'a> {
                 (header_rate, "the header's frame rate")
             }
         };
-        let rate = f64::from(rate);
+        let rate = shortest(rate);
         if !(rate.is_finite() && rate > 0.0) {
             return Err(RecordingError::BadRate {
                 field: "file",
@@ -891,9 +891,10 @@ impl<'a> C3dFile<'a> {
     ) -> usize {
         let points = self.info.points_per_frame * self.point_bytes;
         let fills = |total: usize| {
-            let stride = points + total * sample_bytes;
-            frames
-                .checked_mul(stride)
+            total
+                .checked_mul(sample_bytes)
+                .and_then(|analog| analog.checked_add(points))
+                .and_then(|stride| frames.checked_mul(stride))
                 .and_then(|n| n.checked_add(self.data_start))
                 .is_some_and(|end| end <= self.bytes.len() && self.bytes.len() - end < 512)
         };
@@ -992,14 +993,18 @@ impl<'a> C3dFile<'a> {
             return Err(RecordingError::NoFrames);
         }
         if let Some(h) = header_count {
-            if h != declared && h < usize::from(u16::MAX) && declared <= usize::from(u16::MAX) {
+            let sixteen_bits = usize::from(u16::MAX);
+            if h != declared && h > 0 && h < sixteen_bits && declared <= sixteen_bits {
+                // Both fit (the last block's padding holds a frame of zeros as well as data):
+                // the header's, as ezc3d and c3d read it.
                 warnings.push(Warning::new(
                     "frame_count_disagrees",
                     format!(
-                        "the header counts {h} frames and {source} {declared}: the file holds \
-                         both, and {declared} are read"
+                        "the header counts {h} frames and {source} {declared}: the header's \
+                         {h} are read, as ezc3d and c3d read them"
                     ),
                 ));
+                return Ok(h);
             }
         }
         Ok(declared)
@@ -1436,6 +1441,12 @@ fn mean_of(columns: &[Vec<Option<Point>>], frames: usize) -> Vec<Option<Point>> 
             Some(sum.map(|s| s / n))
         })
         .collect()
+}
+
+/// A single-precision number as the double of its shortest decimal (`0.01`, not
+/// `0.009999999776482582`): what the file's writer meant, and what a person reads.
+fn shortest(value: f32) -> f64 {
+    value.to_string().parse().unwrap_or(f64::from(value))
 }
 
 /// Bytes as characters, one each (C3D text is ASCII; anything above is taken as Latin-1).

@@ -292,19 +292,22 @@ fn within(value: f64, bound: f64) -> bool {
 /// part is JSON.
 pub(crate) fn document(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::encoding::EncodingBuilder;
-    let form = doc
-        .paths
-        .paths
-        .get_mut("/inverse")
-        .and_then(|item| item.post.as_mut())
-        .and_then(|op| op.request_body.as_mut())
-        .and_then(|body| body.content.get_mut("multipart/form-data"));
-    if let Some(form) = form {
-        form.encoding.insert(
-            "request".to_string(),
-            EncodingBuilder::new()
-                .content_type(Some("application/json"))
-                .build(),
-        );
+    // `POST /inspect` takes the same form.
+    for path in ["/inverse", "/inspect"] {
+        let form = doc
+            .paths
+            .paths
+            .get_mut(path)
+            .and_then(|item| item.post.as_mut())
+            .and_then(|op| op.request_body.as_mut())
+            .and_then(|body| body.content.get_mut("multipart/form-data"));
+        if let Some(form) = form {
+            form.encoding.insert(
+                "request".to_string(),
+                EncodingBuilder::new()
+                    .content_type(Some("application/json"))
+                    .build(),
+            );
+        }
     }
 }

@@ -3,6 +3,8 @@
 //! Expected numbers come from the paper (as restated in the project's model.md), from
 //! identities that hold whatever the inputs, or from independent calculations in the tests.
 
+#[path = "../support/c3d_writer.rs"]
+mod c3d_writer;
 #[path = "../common/mod.rs"]
 mod common;
 #[path = "../support/recording_json.rs"]
@@ -13,6 +15,7 @@ mod couples;
 mod docs;
 mod errors;
 mod fit;
+mod inspect;
 mod inverse;
 mod messages;
 mod openapi;

@@ -114,6 +114,44 @@ impl TestApp {
             .expect("the server answers")
     }
 
+    /// `POST /inspect` of a file as the form's `file` part, with `request` (when given) as
+    /// its `request` part, with `query` (e.g. `?points=true`), asking for `accept`.
+    #[allow(dead_code)] // used by the inspection tests only
+    pub async fn inspect_file(
+        &self,
+        file: Vec<u8>,
+        request: Option<&Value>,
+        query: &str,
+        accept: &str,
+    ) -> Response {
+        let mut form = reqwest::multipart::Form::new().part(
+            "file",
+            reqwest::multipart::Part::bytes(file).file_name("recording"),
+        );
+        if let Some(request) = request {
+            form = form.text("request", request.to_string());
+        }
+        self.client
+            .post(self.url(&format!("/inspect{query}")))
+            .header(reqwest::header::ACCEPT, accept)
+            .multipart(form)
+            .send()
+            .await
+            .expect("the server answers")
+    }
+
+    /// `POST /inspect` of a file as the body itself, declared as `content_type`.
+    #[allow(dead_code)] // used by the inspection tests only
+    pub async fn inspect_body(&self, file: Vec<u8>, content_type: &str, query: &str) -> Response {
+        self.send_raw(
+            Method::POST,
+            &format!("/inspect{query}"),
+            Some(content_type),
+            file,
+        )
+        .await
+    }
+
     /// `POST /couples/sweep`.
     #[allow(dead_code)] // used by the tables-and-pictures tests only
     pub async fn sweep(&self, body: &Value) -> Response {

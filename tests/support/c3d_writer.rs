@@ -77,6 +77,9 @@ pub struct Spec {
     pub cameras: u8,
     /// The fourth word of invalid points (default −1).
     pub invalid_word: i16,
+    /// The fourth word of valid points, when it is to be other than the residual and camera
+    /// mask (a writer that flags every point invalid while storing it: −1).
+    pub valid_word: Option<i16>,
     /// Analog channels, one sample each per frame (written as zeros).
     pub analog_channels: usize,
     /// `POINT:UNITS`; `None` leaves the parameter out.
@@ -108,6 +111,7 @@ impl Spec {
             residual: 7,
             cameras: 0b0011,
             invalid_word: -1,
+            valid_word: None,
             analog_channels: 0,
             units: Some("mm".to_string()),
             first_frame: 1,
@@ -294,7 +298,9 @@ pub fn write(spec: &Spec) -> Vec<u8> {
     file.resize(512 * (param_block - 1), 0);
     file.extend(section);
     let float = spec.scale <= 0.0;
-    let word4 = (i16::from(spec.cameras & 0x7f) << 8) | i16::from(spec.residual);
+    let word4 = spec
+        .valid_word
+        .unwrap_or((i16::from(spec.cameras & 0x7f) << 8) | i16::from(spec.residual));
     for frame in &spec.frames {
         for point in frame {
             let (xyz, w) = match point {

@@ -361,10 +361,12 @@ pub(crate) enum FileKind {
 /// [`RecordingError::NotC3d`] for bytes that are neither: not a C3D header, and not UTF-8
 /// text.
 pub(crate) fn file_kind(bytes: &[u8]) -> Result<FileKind, RecordingError> {
-    if bytes.get(1) == Some(&0x50) && bytes.len() >= 512 {
+    let text = std::str::from_utf8(bytes).is_ok();
+    // A C3D file cut inside its header is still one (and is truncated).
+    if bytes.get(1) == Some(&0x50) && (bytes.len() >= 512 || !text) {
         return Ok(FileKind::C3d);
     }
-    if std::str::from_utf8(bytes).is_ok() {
+    if text {
         return Ok(FileKind::Csv);
     }
     Err(RecordingError::NotC3d(
