@@ -47,7 +47,14 @@ def with_ezc3d(path):
             track.append(xyz if valid else None)
         points.append(track)
     header = c["header"]["points"]
+    system = []
+    for name in ("COMPANY", "SOFTWARE"):
+        try:
+            system += strings(c["parameters"]["MANUFACTURER"][name]["value"])[:1]
+        except (KeyError, IndexError):
+            pass
     return {
+        "system": " ".join(s for s in system if s),
         "labels": labels[:used],
         "rate_hz": float(header["frame_rate"]),
         "frames": frames,
@@ -75,7 +82,14 @@ def with_c3d(path):
                 points[m].append(xyz if row[3] >= 0 else None)
             frames += 1
         used = len(points or [])
+        system = []
+        for name in ("COMPANY", "SOFTWARE"):
+            try:
+                system.append(reader.get_string("MANUFACTURER:" + name).strip(" \0"))
+            except Exception:  # absent: the file names no system
+                pass
         return {
+            "system": " ".join(s for s in system if s),
             "labels": None if labels is None else labels[:used],
             "rate_hz": float(reader.point_rate),
             "frames": frames,
