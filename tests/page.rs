@@ -19,8 +19,8 @@ use reqwest::{header, StatusCode};
 const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web");
 
 /// What the page may weigh, all files together, uncompressed: it is for phones too. Raised
-/// from 80 KiB with "A recorded swing" (its section, and the reader of a C3D file's labels
-/// that lets the markers be picked before anything is sent): 94.6 KB, 32 KB compressed.
+/// from 80 KiB with "A recorded swing" (its section; a C3D file's labels are the service's,
+/// from `POST /inspect`).
 const BUDGET_BYTES: usize = 100 * 1024;
 
 /// The paths the page refers to: `src` and `href` attributes of the HTML, module imports
@@ -121,7 +121,6 @@ async fn every_file_the_page_loads_is_served_with_its_content_type() {
         "/page/swing.js",
         "/page/fit.js",
         "/page/recorded.js",
-        "/page/c3d.js",
     ] {
         assert!(paths.contains(&expected), "{expected} in {paths:?}");
     }

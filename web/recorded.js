@@ -1,11 +1,11 @@
-// "A recorded swing": a C3D or CSV file from disk, its markers picked from its own labels,
-// sent as multipart/form-data to POST /inverse; the values at impact with their standard
+// "A recorded swing": a C3D or CSV file from disk, its markers picked from its own labels
+// (read by the service, POST /inspect, with each label's description and valid frames and the
+// reader's warnings), sent as multipart/form-data to POST /inverse; the values at impact with their standard
 // errors, which are model-free and which model-based, the swing read off the recording with
 // the model beside it, and the torques figure (Fig. 14). Its URL parameters are the options
 // only (rec_…): a file cannot live in a URL.
 
-import { ApiError } from "./api.js";
-import { isC3d, readC3dLabels } from "./c3d.js";
+import { ApiError, postJson } from "./api.js";
 import { ask, clearErrors, readInputs, showFieldError, statusLine } from "./form.js";
 import { clearFigure, showFigure } from "./figures.js";
 import { G_M_S2, M_PER_IN, M_S_PER_MPH, fixed, rounded, withError } from "./format.js";
@@ -208,19 +208,27 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     return [...new Set(selects(role).map((s) => s.value).filter(Boolean))];
   }
 
-  /** Reads what `chosenFile` is: a C3D file's labels and units, or a CSV table's columns. */
+  /**
+   * What `chosenFile` is: for a C3D file (the key 0x50 in its second byte), what the service
+   * reads in it (POST /inspect: labels, descriptions, valid frames, units, warnings); for a
+   * CSV table, whether its header row has a `t_s` column.
+   */
   async function inspect(chosenFile) {
     if (!chosenFile) return null;
     const head = new Uint8Array(await chosenFile.slice(0, 2).arrayBuffer());
-    if (!isC3d(head)) {
+    if (head[1] !== 0x50) {
       const firstLine = (await chosenFile.slice(0, 4096).text()).split(/\r?\n/, 1)[0];
       const columns = firstLine.split(",").map((c) => c.trim().replace(/^"|"$/g, ""));
       return { kind: "csv", hasTime: columns.includes("t_s") };
     }
+    if (chosenFile.size > UPLOAD_LIMIT_BYTES) return { kind: "c3d", error: tooLarge(chosenFile.size) };
+    const body = new FormData();
+    body.append("file", chosenFile);
     try {
-      return { kind: "c3d", ...(await readC3dLabels(chosenFile)) };
+      return { kind: "c3d", ...(await postJson("/inspect", body)) };
     } catch (err) {
-      return { kind: "c3d", error: `This C3D file's labels could not be read: ${err.message}.` };
+      const why = err.errors?.[0]?.message ?? err.message;
+      return { kind: "c3d", error: `This C3D file could not be read: ${why}` };
     }
   }
 
@@ -233,13 +241,28 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     input("rec-markers").hidden = !c3d;
     input("rec-units-field").hidden = !c3d;
     input("rec-rate-field").hidden = info?.kind !== "csv" || info.hasTime;
+    const notes = input("rec-file-warnings");
+    notes.replaceChildren(...(c3d ? info.warnings : []).map((w) => element("li", w.message)));
+    notes.hidden = notes.childElementCount === 0;
     if (info?.error) showFieldError(file, info.error);
     if (!c3d) return;
+    // Each label once (a file may repeat one; the service takes its first point), with its
+    // description and the frames in which its point is valid.
+    const seen = new Set();
+    const labels = [];
+    info.labels.forEach((label, i) => {
+      if (seen.has(label)) return;
+      seen.add(label);
+      const description = info.descriptions[i] && info.descriptions[i] !== label ? ` — ${info.descriptions[i]}` : "";
+      labels.push({ label, text: `${label}${description} (${info.valid_frames[i]} of ${info.frames} frames)` });
+    });
+    const options = () => labels.map(({ label, text }) => option(label, text));
     for (const { role, required } of ROLES) {
       const [first, second] = selects(role);
-      first.replaceChildren(option("", required ? "choose a marker" : "none"), ...info.labels.map((l) => option(l, l)));
-      second.replaceChildren(option("", "none"), ...info.labels.map((l) => option(l, l)));
+      first.replaceChildren(option("", required ? "choose a marker" : "none"), ...options());
+      second.replaceChildren(option("", "none"), ...options());
     }
+    info.labels = labels.map(({ label }) => label);
     chooseMarkers(info.labels);
     input("rec-units-help").textContent = info.units
       ? `The file says “${info.units}”; a unit chosen here must agree with it.`

@@ -49,7 +49,7 @@ macro_rules! asset {
 const JS: &str = "text/javascript; charset=utf-8";
 
 /// The page and every file it loads.
-const ASSETS: [Asset; 12] = [
+const ASSETS: [Asset; 11] = [
     asset!("/", "index.html", "text/html; charset=utf-8"),
     asset!("style.css", "text/css; charset=utf-8"),
     asset!("icon.svg", "image/svg+xml"),
@@ -61,7 +61,6 @@ const ASSETS: [Asset; 12] = [
     asset!("swing.js", JS),
     asset!("fit.js", JS),
     asset!("recorded.js", JS),
-    asset!("c3d.js", JS),
 ];
 
 /// Nothing but the service itself: scripts, styles, fonts, frames, forms and requests from

@@ -69,6 +69,14 @@ async function inverse(bytes, name, request) {
   return { status: response.status, body: await response.json() };
 }
 
+/** What the service reads in a file (POST /inspect, the form's `file` part). */
+async function inspected(bytes, name) {
+  const form = new FormData();
+  form.append("file", new Blob([bytes]), name);
+  const response = await fetch(new URL("/inspect", base), { method: "POST", body: form });
+  return { status: response.status, body: await response.json() };
+}
+
 async function couples(swing) {
   const { status, body } = await api("/couples", { swing });
   assert.equal(status, 200, JSON.stringify(body));
@@ -393,15 +401,6 @@ check("one click takes a fitted row into One swing", async () => {
 const SWING_REQUEST = { filter: "auto", markers: { hands: ["LGRIP", "RGRIP"], head: ["HEAD"], hub: ["STRN"] } };
 let recorded; // the API's answer for swing.c3d and SWING_REQUEST
 
-/** The labels the page's own C3D reader finds in `path`, read in the page. */
-async function labelsInPage(p, path) {
-  const bytes = [...readFileSync(path)];
-  return p.evaluate(async (data) => {
-    const { readC3dLabels } = await import("/page/c3d.js");
-    return readC3dLabels(new Blob([new Uint8Array(data)]));
-  }, bytes);
-}
-
 /** Waits until the recorded section shows the answer whose Kα is `kAlpha`, its figure drawn. */
 async function waitForRecorded(p, kAlpha) {
   await p.waitForFunction(
@@ -421,21 +420,27 @@ async function markers(p) {
   return p.$$eval("#rec-markers select", (els) => Object.fromEntries(els.map((e) => [e.id, e.value])));
 }
 
-check("the page's C3D reader lists the labels of the example swing and of the format's samples", async () => {
-  // examples/recordings/README.md: LGRIP and RGRIP either side of the grip, HEAD, STRN, in mm.
-  assert.deepEqual(await labelsInPage(page, SWING_C3D), { points: 4, labels: ["LGRIP", "RGRIP", "HEAD", "STRN"], units: "mm" });
-  assert.deepEqual(await labelsInPage(page, fixture("no_point_units.c3d")), { points: 3, labels: ["A", "B", "C"], units: null });
-  // tests/fixtures/c3d/README.md: 48 labels of which 26 points are stored, 36 of 75, 49;
-  // the labels are those the service lists when no markers are named.
-  for (const [name, points] of [["sample_01_Eb015pr.c3d", 26], ["sample_02_pc_int.c3d", 36], ["short.c3d", 49]]) {
-    const read = await labelsInPage(page, fixture(name));
-    assert.equal(read.points, points, name);
-    assert.equal(read.labels.length, points, name);
-    assert.equal(read.units, "mm", name);
-    const { status, body } = await inverse(readFileSync(fixture(name)), name, {});
-    assert.equal(status, 422);
-    const listed = [...body.errors[0].message.split("the file's labels are: ")[1].matchAll(/"([^"]*)"/g)].map((m) => m[1]);
-    assert.deepEqual(read.labels, listed.slice(0, points), name);
+check("the markers offered are the labels the service reads, with their valid frames, and its warnings shown", async () => {
+  // examples/recordings/README.md: LGRIP and RGRIP either side of the grip, HEAD, STRN, in mm;
+  // tests/fixtures/c3d/README.md: 26 points of sample 1 stored, 36 of sample 2, 49 of short.c3d.
+  for (const [path, points] of [[SWING_C3D, 4], [fixture("sample_01_Eb015pr.c3d"), 26], [fixture("sample_02_pc_int.c3d"), 36], [fixture("short.c3d"), 49]]) {
+    const { status, body } = await inspected(readFileSync(path), "file.c3d");
+    assert.equal(status, 200, JSON.stringify(body));
+    assert.equal(body.labels.length, points, path);
+    const unique = [...new Set(body.labels)];
+    await page.setInputFiles("#rec-file", path);
+    await page.waitForFunction(
+      (want) => JSON.stringify([...document.querySelectorAll("#rec-hands option")].filter((e) => e.value).map((e) => e.value)) === want,
+      JSON.stringify(unique),
+    );
+    await page.waitForSelector("#rec-markers:not([hidden])");
+    const offered = await page.$$eval("#rec-hands option", (els) => els.filter((e) => e.value).map((e) => [e.value, e.textContent]));
+    const first = body.labels.indexOf(offered[0][0]);
+    assert.ok(offered[0][1].includes(`(${body.valid_frames[first]} of ${body.frames} frames)`), offered[0][1]);
+    // The reader's warnings beside the file (short.c3d repeats labels).
+    const notes = await page.$$eval("#rec-file-warnings li", (els) => els.map((e) => e.textContent));
+    assert.deepEqual(notes, body.warnings.map((w) => w.message), path);
+    assert.equal(await page.isVisible("#rec-file-warnings"), body.warnings.length > 0, path);
   }
 });
 
@@ -545,12 +550,21 @@ check("the recorded values at impact go into Fit a measurement, the swing read o
   assert.ok(Math.abs(taken.k_alpha_n_m - paper.k_alpha_n_m) < 0.1, `Kα = ${taken.k_alpha_n_m}`);
 });
 
-check("a broken file is refused beside the file input: by the page's reader, or in the service's words", async () => {
-  // A C3D file cut inside its parameter section: the page cannot list its labels, and sends nothing.
+check("a broken file is refused beside the file input, in the service's words", async () => {
+  // A C3D file cut inside its parameter section: the service cannot read it (its words beside
+  // the file), and no recording is sent.
   const before = sent();
-  await page.setInputFiles("#rec-file", { name: "cut.c3d", mimeType: "application/octet-stream", buffer: readFileSync(SWING_C3D).subarray(0, 600) });
+  const cut = readFileSync(SWING_C3D).subarray(0, 600);
+  const refused = await inspected(cut, "cut.c3d");
+  assert.equal(refused.status, 422);
+  assert.equal(refused.body.type, "urn:nearimpact:problem:unreadable-file");
+  expected = [(text, at) => text.includes("422") && at.endsWith("/inspect")];
+  await page.setInputFiles("#rec-file", { name: "cut.c3d", mimeType: "application/octet-stream", buffer: cut });
   await page.waitForSelector("#rec-file-error:not([hidden])");
-  assert.match(await page.$eval("#rec-file-error", (e) => e.textContent), /labels could not be read/);
+  assert.equal(
+    await page.$eval("#rec-file-error", (e) => e.textContent),
+    `This C3D file could not be read: ${refused.body.errors[0].message}`,
+  );
   assert.equal(await page.isVisible("#rec-markers"), false);
   assert.equal(await page.isVisible("#rec-results"), false, "no stale answer beside the error");
   await page.click("#rec-form button[type=submit]");
