@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Runs each fuzz target for SECONDS (default 30), seeded from the C3D samples and fixtures (and
+# the shared corpus's smaller files, where ../shared is there) and the example recordings;
+# prints each target's executions. A crash leaves its input in fuzz/artifacts/<target>/ and
+# fails the script: keep it under fuzz/regressions/<target>/ once fixed.
+set -euo pipefail
+cd "$(dirname "$0")"
+seconds="${1:-30}"
+
+seed() {
+    local target="$1"
+    shift
+    mkdir -p "corpus/$target"
+    for file in "$@"; do
+        [ -f "$file" ] && cp -n "$file" "corpus/$target/" 2>/dev/null || true
+    done
+}
+seed c3d ../examples/recordings/swing.c3d ../tests/fixtures/c3d/*.c3d regressions/c3d/*
+if [ -d ../../shared/fixtures/c3d ]; then
+    # The real files under 64 kB: the fuzzer mutates small inputs fastest.
+    while IFS= read -r file; do seed c3d "$file"; done \
+        < <(find ../../shared/fixtures/c3d -iname '*.c3d' -size -64k)
+fi
+seed csv ../examples/recordings/swing.csv
+
+status=0
+for target in c3d csv; do
+    log="$(mktemp)"
+    if cargo +nightly fuzz run "$target" "corpus/$target" -- \
+        -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
+        -print_final_stats=1 >"$log" 2>&1; then
+        verdict="no findings"
+    else
+        verdict="FINDING (see fuzz/artifacts/$target/)"
+        status=1
+    fi
+    runs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')"
+    echo "$target: $runs executions in $seconds s, $verdict"
+    [ "$status" -eq 0 ] || tail -40 "$log"
+    rm -f "$log"
+done
+exit "$status"
