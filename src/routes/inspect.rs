@@ -170,6 +170,11 @@ pub struct InspectResponse {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<Vec<Vec<Option<Vec<f64>>>>>)]
     pub points: Option<Vec<Vec<Option<Point>>>>,
+    /// CSV: the table's own times, s, for the points' table (a C3D file's frame `i` is at
+    /// `i / rate_hz`).
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub times_s: Option<Vec<f64>>,
 }
 
 /// The body of a request: the file and how to read it.
@@ -518,6 +523,7 @@ fn c3d_answer(
         warnings: file.warnings().iter().map(FileWarning::from).collect(),
         points_labels,
         points,
+        times_s: None,
     })
 }
 
@@ -555,6 +561,7 @@ fn csv_answer(
         warnings: rec.warnings.iter().map(FileWarning::from).collect(),
         points_labels: want.then(|| columns.iter().map(|&c| labels[c].clone()).collect()),
         points: want.then(|| columns.iter().map(|&c| tracks[c].1.to_vec()).collect()),
+        times_s: (table && rec.frame_rate_hz.is_none()).then(|| rec.t_s.clone()),
         labels,
     })
 }
@@ -572,7 +579,12 @@ fn points_csv(answer: &InspectResponse) -> String {
     }
     out.push('\n');
     for frame in 0..answer.frames {
-        let _ = write!(out, "{frame},{}", frame as f64 / answer.rate_hz);
+        let t_s = answer
+            .times_s
+            .as_ref()
+            .and_then(|t| t.get(frame).copied())
+            .unwrap_or(frame as f64 / answer.rate_hz);
+        let _ = write!(out, "{frame},{t_s}");
         for track in points {
             match track.get(frame).copied().flatten() {
                 Some([x, y, z]) => {

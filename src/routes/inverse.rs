@@ -105,8 +105,9 @@ pub(crate) enum InverseFigure {
         (status = 422, description = "Invalid input (`invalid-input`); a recording the analysis cannot \
             use (`infeasible`: too few frames, time not increasing or unevenly sampled, arrays of \
             different lengths, a gap too long to fill, a club that is not rigid, a C3D label not in \
-            the file, a truncated or malformed file, `impact_estimator` = `pendulum_fit` without a \
-            hub or where the fit cannot be used); more frames than `--max-frames` \
+            the file, `impact_estimator` = `pendulum_fit` without a hub or where the fit cannot be \
+            used); a file broken beyond what peer readers tolerate (`unreadable-file`, naming the \
+            part: header, parameter section and byte, frame); more frames than `--max-frames` \
             (`limit-exceeded`); an unknown figure or a size out of bounds. Each offending field is named.",
          content_type = "application/problem+json", body = Problem),
     )

@@ -140,6 +140,14 @@ async fn a_csv_table_is_read_with_its_roles_as_labels_in_metres() {
         doc["points"][1][0],
         json!([-0.2558694, -0.4073798, 0.62818])
     );
+    // As a table, its own times and numbers.
+    let response = app
+        .inspect_file(example("swing.csv"), None, "", "text/csv")
+        .await;
+    let text = response.text().await.unwrap();
+    let row: Vec<&str> = text.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(&row[..2], ["1", "0.001"]);
+    assert_eq!(&row[5..8], ["-0.2348806", "-0.3840786", "0.6026887"]);
 }
 
 #[tokio::test]
