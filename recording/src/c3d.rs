@@ -738,22 +738,8 @@ impl<'a> C3dFile<'a> {
             return None;
         }
         let at = self.data_start + frame * self.stride + column * self.point_bytes;
-        let b = Bytes {
-            bytes: self.bytes,
-            p: self.info.processor,
-        };
-        let (coordinates, residual_negative) = match self.info.storage {
-            Storage::Integer { scale } => {
-                let w = |i: usize| b.i16(at + 2 * i);
-                let x = [w(0)?, w(1)?, w(2)?].map(|c| f64::from(c) * scale);
-                (x, w(3)? < 0)
-            }
-            Storage::Float { .. } => {
-                let w = |i: usize| b.f32(at + 4 * i);
-                let x = [w(0)?, w(1)?, w(2)?].map(f64::from);
-                (x, w(3)? < 0.0)
-            }
-        };
+        let chunk = self.bytes.get(at..at + self.point_bytes)?;
+        let (coordinates, residual_negative) = self.decode(chunk)?;
         if residuals == Residuals::Spec && residual_negative {
             return None;
         }
@@ -761,6 +747,30 @@ impl<'a> C3dFile<'a> {
             .iter()
             .all(|c| c.is_finite())
             .then_some(coordinates)
+    }
+
+    /// A stored point's coordinates in the file's unit, and whether its residual word is
+    /// negative; `None` for a chunk shorter than a point.
+    fn decode(&self, chunk: &[u8]) -> Option<(Point, bool)> {
+        let p = self.info.processor;
+        match self.info.storage {
+            Storage::Integer { scale } => {
+                let w = |i: usize| -> Option<i16> {
+                    let b = chunk.get(2 * i..2 * i + 2)?;
+                    Some(p.i16([b[0], b[1]]))
+                };
+                let x = [w(0)?, w(1)?, w(2)?].map(|c| f64::from(c) * scale);
+                Some((x, w(3)? < 0))
+            }
+            Storage::Float { .. } => {
+                let w = |i: usize| -> Option<f32> {
+                    let b = chunk.get(4 * i..4 * i + 4)?;
+                    Some(p.f32([b[0], b[1], b[2], b[3]]))
+                };
+                let x = [w(0)?, w(1)?, w(2)?].map(f64::from);
+                Some((x, w(3)? < 0.0))
+            }
+        }
     }
 
     /// For each stored point, the number of frames in which it is valid by `residuals`.
@@ -1057,18 +1067,23 @@ impl<'a> C3dFile<'a> {
         let mut any = vec![0; points];
         let mut stored = 0usize;
         let mut not_numbers = 0usize;
+        let row_bytes = points * self.point_bytes;
         for frame in 0..self.info.frames {
-            for column in 0..points {
-                let valid = self.point(column, frame, Residuals::Spec).is_some();
-                let taken = self.point(column, frame, Residuals::Ignore);
-                spec[column] += usize::from(valid);
-                any[column] += usize::from(taken.is_some());
-                if taken.is_some_and(|p| p != [0.0; 3]) {
-                    stored += 1;
+            let row = self.data_start + frame * self.stride;
+            let Some(row) = self.bytes.get(row..row + row_bytes) else {
+                break;
+            };
+            for (column, chunk) in row.chunks_exact(self.point_bytes).enumerate() {
+                let Some((xyz, negative)) = self.decode(chunk) else {
+                    continue;
+                };
+                if !xyz.iter().all(|c| c.is_finite()) {
+                    not_numbers += usize::from(!negative);
+                    continue;
                 }
-                if !valid && taken.is_none() && self.residual_valid(column, frame) {
-                    not_numbers += 1;
-                }
+                any[column] += 1;
+                spec[column] += usize::from(!negative);
+                stored += usize::from(xyz != [0.0; 3]);
             }
         }
         if spec.iter().all(|&n| n == 0) && stored > 0 {
@@ -1092,19 +1107,6 @@ impl<'a> C3dFile<'a> {
         }
         self.valid_spec = spec;
         self.valid_any = any;
-    }
-
-    /// Whether the point's residual word is non-negative.
-    fn residual_valid(&self, column: usize, frame: usize) -> bool {
-        let at = self.data_start + frame * self.stride + column * self.point_bytes;
-        let b = Bytes {
-            bytes: self.bytes,
-            p: self.info.processor,
-        };
-        match self.info.storage {
-            Storage::Integer { .. } => b.i16(at + 6).is_some_and(|w| w >= 0),
-            Storage::Float { .. } => b.f32(at + 12).is_some_and(|w| w >= 0.0 || w.is_nan()),
-        }
     }
 
     fn param(&self, group: &str, name: &str) -> Option<&Param> {
