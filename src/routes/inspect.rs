@@ -14,21 +14,21 @@ use std::sync::Arc;
 use axum::body::Bytes;
 use axum::extract::multipart::Multipart;
 use axum::extract::{FromRef, FromRequest, RawQuery, Request};
-use axum::http::header::CONTENT_TYPE;
 use axum::http::HeaderMap;
 use axum::response::Response;
+use mediatype::{names, MediaType};
 use nearimpact_recording::c3d::C3dFile;
 use nearimpact_recording::csv::{read_csv, CsvOptions};
 use nearimpact_recording::{LengthUnit, Point, Recording, Residuals, Warning};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use crate::config::UPLOAD_LIMIT_BYTES;
 use crate::error::{ApiError, Problem};
-use crate::extract::from_json_slice;
+use crate::extract::{body_kind, from_json_slice, read_limited, BodyKind};
 use crate::negotiate::{negotiate, Offer};
 use crate::routes::inverse::upload::{
-    file_kind, mean_rate, multipart_error, multipart_rejection, read_limited, FileKind,
-    ResidualsSpec, UnitsSpec,
+    file_kind, mean_rate, multipart_error, multipart_rejection, FileKind, ResidualsSpec, UnitsSpec,
 };
 use crate::routes::run_blocking;
 use crate::schema::present;
@@ -192,20 +192,20 @@ where
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        let declared = req
-            .headers()
-            .get(CONTENT_TYPE)
-            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
-        let essence = declared
+        let (kind, declared) = body_kind(req.headers());
+        let bare = declared
             .as_deref()
-            .and_then(|d| d.parse::<mime::Mime>().ok())
-            .map(|m| (m.type_().to_string(), m.subtype().to_string()));
-        match essence.as_ref().map(|(t, s)| (t.as_str(), s.as_str())) {
-            Some(("application", "octet-stream")) | Some(("text", "csv")) => Ok(InspectBody {
-                bytes: read_limited(req).await?,
+            .and_then(|d| MediaType::parse(d).ok())
+            .is_some_and(|m| {
+                (m.ty == names::APPLICATION && m.subty == names::OCTET_STREAM)
+                    || (m.ty == names::TEXT && m.subty == names::CSV)
+            });
+        match kind {
+            _ if bare => Ok(InspectBody {
+                bytes: read_limited(req.into_body(), UPLOAD_LIMIT_BYTES).await?,
                 request: InspectRequest::default(),
             }),
-            Some(("multipart", "form-data")) => {
+            BodyKind::Multipart => {
                 let multipart = Multipart::from_request(req, state)
                     .await
                     .map_err(multipart_rejection)?;
