@@ -479,7 +479,11 @@ fn every_object_of_every_request_sent_as_an_array_is_a_422_naming_it() {
         let Some(body) = item["post"]["requestBody"].get("content") else {
             continue;
         };
-        let request = object_schema(&body["application/json"]["schema"], &doc).unwrap();
+        // A route that takes only files (`POST /inspect`) has no JSON body to vary.
+        let Some(json) = body.get("application/json") else {
+            continue;
+        };
+        let request = object_schema(&json["schema"], &doc).unwrap();
         let example = request["examples"][0].clone();
         let example = if example.is_null() {
             request["example"].clone()
