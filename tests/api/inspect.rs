@@ -225,13 +225,11 @@ async fn a_label_the_file_lacks_an_unknown_query_or_a_wrong_type_is_refused() {
     assert_eq!(fields(&doc), ["markers"], "{doc}");
 }
 
-#[tokio::test]
-async fn inverse_reports_the_reader_s_warnings_and_lists_labels_with_descriptions() {
-    let app = spawn_app().await;
-    // The example swing, with POINT:FRAMES one past the frames it holds.
+/// The example swing's points in mm, per frame: grip, head, sternum.
+fn swing_frames() -> Vec<Vec<Option<[f32; 3]>>> {
     let json: Value = serde_json::from_slice(&example("swing.json")).unwrap();
     let motion = &json["motion"];
-    let frames: Vec<Vec<Option<[f32; 3]>>> = (0..41)
+    (0..41)
         .map(|f| {
             ["hands_m", "head_m", "hub_m"]
                 .iter()
@@ -241,8 +239,56 @@ async fn inverse_reports_the_reader_s_warnings_and_lists_labels_with_description
                 })
                 .collect()
         })
-        .collect();
-    let mut spec = Spec::new(&["GRIP", "TIP", "STRN"], frames);
+        .collect()
+}
+
+#[tokio::test]
+async fn inverse_takes_residuals_ignore_for_a_file_whose_every_point_is_flagged_invalid() {
+    let app = spawn_app().await;
+    let mut spec = Spec::new(&["GRIP", "TIP", "STRN"], swing_frames());
+    spec.rate = 1000.0;
+    spec.valid_word = Some(-1);
+    let file = write(&spec);
+    let markers = json!({"hands": ["GRIP"], "head": ["TIP"], "hub": ["STRN"]});
+    // As the specification reads it, the file holds no point.
+    let response = app
+        .inverse_file(
+            file.clone(),
+            Some(&json!({"markers": markers})),
+            "application/json",
+        )
+        .await;
+    problem(response, StatusCode::UNPROCESSABLE_ENTITY).await;
+    let request = json!({"markers": markers, "residuals": "ignore"});
+    let doc = ok_json(
+        app.inverse_file(file, Some(&request), "application/json")
+            .await,
+    )
+    .await;
+    assert_eq!(doc["source"]["frames"], 41);
+    assert_eq!(doc["source"]["warnings"][0]["code"], "every_point_invalid");
+    // The same swing as the example's file, to its single precision.
+    let example = ok_json(
+        app.inverse_file(
+            example("swing.c3d"),
+            Some(&json!({"markers": {"hands": ["LGRIP", "RGRIP"], "head": ["HEAD"], "hub": ["STRN"]}})),
+            "application/json",
+        )
+        .await,
+    )
+    .await;
+    let (a, b) = (
+        doc["impact"]["k_alpha_n_m"].as_f64().unwrap(),
+        example["impact"]["k_alpha_n_m"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-3 * b.abs(), "{a} against {b}");
+}
+
+#[tokio::test]
+async fn inverse_reports_the_reader_s_warnings_and_lists_labels_with_descriptions() {
+    let app = spawn_app().await;
+    // The example swing, with POINT:FRAMES one past the frames it holds.
+    let mut spec = Spec::new(&["GRIP", "TIP", "STRN"], swing_frames());
     spec.rate = 1000.0;
     spec.omit = vec![("POINT".into(), "FRAMES".into())];
     spec.extra = vec![
