@@ -5,8 +5,9 @@ blanket 422 there would hide any rule the server enforces and the document leave
 check replaces it: a request generated to satisfy the document must be answered 2xx, or
 refused as a 422 whose problem `type` is one the document lists for what JSON Schema cannot
 state, `infeasible` (no state of the model for these values together: a ball past the end of
-the line, the arms in line, a result beyond double precision) or `limit-exceeded` (more work
-than the service's limits allow; CI runs the service with lowered limits). Any other answer,
+the line, the arms in line, a result beyond double precision), `limit-exceeded` (more work
+than the service's limits allow; CI runs the service with lowered limits) or `unreadable-file`
+(an uploaded file, typed as bytes, that no reader can read). Any other answer,
 `invalid-input` above all, fails CI.
 """
 
@@ -15,6 +16,7 @@ import schemathesis
 ALLOWED_PROBLEMS = {
     "urn:nearimpact:problem:infeasible",
     "urn:nearimpact:problem:limit-exceeded",
+    "urn:nearimpact:problem:unreadable-file",
 }
 
 
