@@ -60,6 +60,7 @@ pub mod logging;
 pub mod metrics;
 mod negotiate;
 pub mod overload;
+pub mod reading;
 pub mod recording;
 mod request_log;
 mod respond;

@@ -7,10 +7,10 @@
 //! array is almost always a mistake (a list sent where one item was meant), so it must be
 //! rejected like any other value of the wrong type.
 //!
-//! [`Object`] reads a struct from a JSON object only, and answers anything else with serde's
-//! usual "invalid type" error (`invalid type: sequence, expected struct CouplesOverride`),
-//! which the extractor puts in words ("an object with `k_theta_n_m`, `k_alpha_n_m` or both")
-//! and reports as a 422 naming the field. The extractor reads each request
+//! [`Object`] reads a struct from a JSON object only, and answers anything else as a value
+//! of the wrong type, expecting the object in words ("an object with `k_theta_n_m`,
+//! `k_alpha_n_m` or both", [`object_words`]), which the extractor reports as a 422 naming the
+//! field. The extractor reads each request
 //! through it; a struct nested in a request says so on its field, with [`object`],
 //! [`optional`] or [`optional_list`] as `deserialize_with` (a test sends an array in the place
 //! of every object the OpenAPI document describes).
@@ -50,10 +50,10 @@ struct ObjectVisitor<T>(PhantomData<T>);
 impl<'de, T: Deserialize<'de>> Visitor<'de> for ObjectVisitor<T> {
     type Value = T;
 
-    /// As the derived visitor says it: `struct` and the type's name.
+    /// What the object holds, in words ([`object_words`]).
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let name = std::any::type_name::<T>();
-        write!(f, "struct {}", name.rsplit("::").next().unwrap_or(name))
+        f.write_str(object_words(name.rsplit("::").next().unwrap_or(name)))
     }
 
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
@@ -85,7 +85,7 @@ where
 }
 
 /// As [`optional`], for an optional list of structs: absent, or an array of objects. Anything
-/// else is refused as not `a list of struct {name}`, which the extractor words for people.
+/// else is refused as not "a list, each item" of the struct's [`object_words`].
 ///
 /// # Errors
 /// As [`object`].
@@ -103,7 +103,7 @@ impl<'de, T: Deserialize<'de>> Visitor<'de> for ListVisitor<T> {
     type Value = Vec<T>;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("a list of ")?;
+        f.write_str("a list, each item ")?;
         ObjectVisitor::<T>(PhantomData).expecting(f)
     }
 
@@ -115,6 +115,97 @@ impl<'de, T: Deserialize<'de>> Visitor<'de> for ListVisitor<T> {
         }
         Ok(items)
     }
+}
+
+/// What each object of a request holds, by its type's name, as an error says the value must
+/// be: "an object with …".
+const OBJECTS: &[(&str, &str)] = &[
+    (
+        "SwingSpec",
+        "an object with the swing's fields (`club_speed_mph` or `club_speed_m_s`, `delta_m` or \
+         `delta_in`, `xi`, `y_frac`, `y_m` or `y_in`)",
+    ),
+    (
+        "SweepSwingSpec",
+        "an object with the sweep's speed and δ (`club_speed_mph` or `club_speed_m_s`, \
+         `delta_m` or `delta_in`)",
+    ),
+    (
+        "ModelSpec",
+        "an object with the model's parameters (`club_length_m`, `club_mass_kg`, …)",
+    ),
+    (
+        "MeasuredSpec",
+        "an object with what was measured (`force_n`, `moment_of_force_n_m`, `k_alpha_n_m`, \
+         and `club_speed_mph` or `club_speed_m_s`)",
+    ),
+    (
+        "FitSearchSpec",
+        "an object with the box to search (`delta_in` or `delta_m`, `xi`, `y_frac`)",
+    ),
+    (
+        "RangeSpec",
+        "an object with `min`, `max` and `steps`, such as {\"min\": 0, \"max\": 1, \"steps\": 101}",
+    ),
+    (
+        "SweepMark",
+        "an object with the marked swing's `xi` and `y_frac`",
+    ),
+    (
+        "CouplesOverride",
+        "an object with `k_theta_n_m`, `k_alpha_n_m` or both",
+    ),
+    (
+        "CouplesRequest",
+        "an object with `swing` (one swing) or `swings` (a list), and optionally `model`",
+    ),
+    (
+        "SweepRequest",
+        "an object with `swing` and `xi`, and optionally `y_frac`, `model` and `mark`",
+    ),
+    (
+        "SimulateRequest",
+        "an object with `swing`, and optionally `t_start_s`, `t_end_s`, `sample_interval_s`, \
+         `couples` and `model`",
+    ),
+    (
+        "Uncertainty",
+        "an object with one standard error of each value (`force_n`, `moment_of_force_n_m`, \
+         `k_alpha_n_m`, `club_torque_n_m`, `club_speed_m_s`)",
+    ),
+    (
+        "MotionSpec",
+        "an object with the recording (`t_s` or `frame_rate_hz`, `hands_m`, `head_m`, and \
+         optionally `hub_m`)",
+    ),
+    (
+        "MarkersSpec",
+        "an object with the C3D labels of each role (`hands`, `head`, and optionally `hub`)",
+    ),
+    (
+        "InverseRequest",
+        "an object with `motion`, and optionally `model`, `filter`, `impact_estimator`, \
+         `impact_t_s` and `gravity_m_s2`",
+    ),
+    (
+        "FileRequest",
+        "an object with the options of the file (`markers`, `units`, `frame_rate_hz`, `model`, \
+         `filter`, `impact_estimator`, `impact_t_s`, `gravity_m_s2`)",
+    ),
+    (
+        "FitRequest",
+        "an object with `measured`, and optionally `search`, `model`, `refine`, \
+         `realizable_only` and `include_grid`",
+    ),
+];
+
+/// What an object of the request type `name` holds, in words (`an object` for a type the
+/// table does not know).
+pub(crate) fn object_words(name: &str) -> &'static str {
+    OBJECTS
+        .iter()
+        .find(|(rust, _)| *rust == name)
+        .map_or("an object", |(_, words)| words)
 }
 
 /// How many more JSON objects than `max_batch` a body may hold: the objects around the batch
@@ -199,9 +290,9 @@ mod tests {
             }
         );
         for (json, expected) in [
-            (r#"[null, null, null]"#, "struct Outer"),
-            (r#"{"inner": [1.0, null]}"#, "struct Inner"),
-            (r#"{"list": [{"a": 1.0}, [2.0]]}"#, "struct Inner"),
+            (r#"[null, null, null]"#, "an object"),
+            (r#"{"inner": [1.0, null]}"#, "an object"),
+            (r#"{"list": [{"a": 1.0}, [2.0]]}"#, "an object"),
         ] {
             let err = parse(json).unwrap_err();
             assert!(err.is_data(), "{json}: {err}");
