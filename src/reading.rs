@@ -254,6 +254,24 @@ impl<'a> Node<'a> {
     }
 }
 
+/// Deserializer methods that read a number of `kind` ([`Node::number`]).
+macro_rules! asked_as {
+    ($($method:ident => $kind:expr),* $(,)?) => {$(
+        fn $method<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
+            self.number(visitor, $kind)
+        }
+    )*};
+}
+
+/// Deserializer methods of the probe that note `kind` ([`ProbeItem::note`]).
+macro_rules! noted_as {
+    ($($method:ident => $kind:expr),* $(,)?) => {$(
+        fn $method<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
+            Err(self.note($kind))
+        }
+    )*};
+}
+
 impl<'de> de::Deserializer<'de> for Node<'_> {
     type Error = ShapeError;
 
@@ -285,44 +303,12 @@ impl<'de> de::Deserializer<'de> for Node<'_> {
         }
     }
 
-    fn deserialize_f64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::Number)
-    }
-
-    fn deserialize_f32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::Number)
-    }
-
-    fn deserialize_u64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::WholeNumber)
-    }
-
-    fn deserialize_u32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::WholeNumber)
-    }
-
-    fn deserialize_u16<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::WholeNumber)
-    }
-
-    fn deserialize_u8<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::WholeNumber)
-    }
-
-    fn deserialize_i64<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::Integer)
-    }
-
-    fn deserialize_i32<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::Integer)
-    }
-
-    fn deserialize_i16<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::Integer)
-    }
-
-    fn deserialize_i8<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
-        self.number(visitor, Kind::Integer)
+    asked_as! {
+        deserialize_f64 => Kind::Number, deserialize_f32 => Kind::Number,
+        deserialize_u64 => Kind::WholeNumber, deserialize_u32 => Kind::WholeNumber,
+        deserialize_u16 => Kind::WholeNumber, deserialize_u8 => Kind::WholeNumber,
+        deserialize_i64 => Kind::Integer, deserialize_i32 => Kind::Integer,
+        deserialize_i16 => Kind::Integer, deserialize_i8 => Kind::Integer
     }
 
     fn deserialize_str<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, ShapeError> {
@@ -477,28 +463,10 @@ impl<'de> de::Deserializer<'de> for ProbeItem<'_> {
         Err(self.note(Kind::Words(expected_words(&visitor))))
     }
 
-    fn deserialize_f64<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
-        Err(self.note(Kind::Number))
-    }
-
-    fn deserialize_f32<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
-        Err(self.note(Kind::Number))
-    }
-
-    fn deserialize_u64<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
-        Err(self.note(Kind::WholeNumber))
-    }
-
-    fn deserialize_bool<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
-        Err(self.note(Kind::Boolean))
-    }
-
-    fn deserialize_str<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
-        Err(self.note(Kind::Text))
-    }
-
-    fn deserialize_string<V: Visitor<'de>>(self, _: V) -> Result<V::Value, ShapeError> {
-        Err(self.note(Kind::Text))
+    noted_as! {
+        deserialize_f64 => Kind::Number, deserialize_f32 => Kind::Number,
+        deserialize_u64 => Kind::WholeNumber, deserialize_bool => Kind::Boolean,
+        deserialize_str => Kind::Text, deserialize_string => Kind::Text
     }
 
     fn deserialize_struct<V: Visitor<'de>>(
