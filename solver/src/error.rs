@@ -153,12 +153,12 @@ impl Parameter {
             P::Force => "force_n",
             P::MomentOfForce => "moment_of_force_n_m",
             P::CoupleAlpha => "k_alpha_n_m",
-            P::XiMin => "xi.min",
-            P::XiMax => "xi.max",
-            P::XiSteps => "xi.steps",
-            P::LineFractionMin => "y_frac.min",
-            P::LineFractionMax => "y_frac.max",
-            P::LineFractionSteps => "y_frac.steps",
+            P::XiMin => "xi_min",
+            P::XiMax => "xi_max",
+            P::XiSteps => "xi_steps",
+            P::LineFractionMin => "y_frac_min",
+            P::LineFractionMax => "y_frac_max",
+            P::LineFractionSteps => "y_frac_steps",
             P::Search => "search",
             P::StartTime => "t_start_s",
             P::EndTime => "t_end_s",
@@ -245,6 +245,26 @@ pub enum SolverError {
         /// Why it was rejected: the rule it breaks, with its limit.
         reason: String,
     },
+    /// A range whose end is below its start.
+    RangeReversed {
+        /// The range's end.
+        max: Parameter,
+        /// Its value.
+        value: f64,
+        /// The range's start.
+        min: Parameter,
+        /// Its value, the least the end may be.
+        min_value: f64,
+    },
+    /// A range of one step whose ends differ: one step samples one value.
+    SingleStep {
+        /// The range's number of steps (1).
+        steps: Parameter,
+        /// The range's end.
+        max: Parameter,
+        /// The range's start, the value the end must have for one step.
+        min_value: f64,
+    },
     /// The requested position is not on the accessible part of the target line, `[0, y_max]`.
     OffTargetLine {
         /// The position asked for, m.
@@ -309,6 +329,8 @@ impl SolverError {
         match self {
             SolverError::InvalidParameter { parameter, .. }
             | SolverError::LimitExceeded { parameter, .. } => *parameter,
+            SolverError::RangeReversed { max, .. } => *max,
+            SolverError::SingleStep { steps, .. } => *steps,
             SolverError::OffTargetLine { .. } => Parameter::LinePosition,
             SolverError::Singular { .. } => Parameter::Delta,
             // The run that failed: backwards towards the start or forwards towards the end.
@@ -335,6 +357,26 @@ impl SolverError {
                 value,
                 reason,
             } => format!("{} = {value}: {reason}", name(*parameter)),
+            SolverError::RangeReversed {
+                max,
+                value,
+                min,
+                min_value,
+            } => format!(
+                "{} = {value}: must be at least {} = {min_value}",
+                name(*max),
+                name(*min)
+            ),
+            SolverError::SingleStep {
+                steps,
+                max,
+                min_value,
+            } => format!(
+                "{} = 1: a single step samples one value: give {} = {min_value} (or at least 2 \
+                 steps)",
+                name(*steps),
+                name(*max)
+            ),
             SolverError::OffTargetLine { y_m, y_max_m } => {
                 format!("y = {y_m} m is off the accessible target line [0, {y_max_m}] m")
             }

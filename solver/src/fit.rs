@@ -234,10 +234,11 @@ impl Range {
         finite(names.min, self.min)?;
         finite(names.max, self.max)?;
         if self.max < self.min {
-            return Err(SolverError::InvalidParameter {
-                parameter: names.max,
+            return Err(SolverError::RangeReversed {
+                max: names.max,
                 value: self.max,
-                reason: format!("must be at least {} = {}", names.min, self.min),
+                min: names.min,
+                min_value: self.min,
             });
         }
         if self.steps == 0 {
@@ -248,13 +249,10 @@ impl Range {
             });
         }
         if self.steps == 1 && self.max != self.min {
-            return Err(SolverError::InvalidParameter {
-                parameter: names.steps,
-                value: 1.0,
-                reason: format!(
-                    "a single step samples one value: give {} = {} (or at least 2 steps)",
-                    names.max, self.min
-                ),
+            return Err(SolverError::SingleStep {
+                steps: names.steps,
+                max: names.max,
+                min_value: self.min,
             });
         }
         Ok(())

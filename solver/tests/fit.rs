@@ -487,10 +487,7 @@ fn invalid_inputs_name_their_field() {
     ];
     for (measured, field) in measurements {
         let err = fit(&Model::paper(), &measured, &FitSearch::default()).unwrap_err();
-        assert!(
-            matches!(err, SolverError::InvalidParameter { parameter: p, .. } if p.name() == field),
-            "{measured:?}: {err:?}"
-        );
+        assert!(err.parameter().name() == field, "{measured:?}: {err:?}");
         assert_eq!(measured.validate().unwrap_err().parameter().name(), field);
     }
 
@@ -501,84 +498,84 @@ fn invalid_inputs_name_their_field() {
                 xi: range(f64::NAN, 1.4, 81),
                 ..d()
             },
-            "xi.min",
+            "xi_min",
         ),
         (
             FitSearch {
                 xi: range(0.0, 1.4, 81),
                 ..d()
             },
-            "xi.min",
+            "xi_min",
         ),
         (
             FitSearch {
                 xi: range(-0.5, 1.4, 81),
                 ..d()
             },
-            "xi.min",
+            "xi_min",
         ),
         (
             FitSearch {
                 xi: range(0.6, f64::INFINITY, 81),
                 ..d()
             },
-            "xi.max",
+            "xi_max",
         ),
         (
             FitSearch {
                 xi: range(1.4, 0.6, 81),
                 ..d()
             },
-            "xi.max",
+            "xi_max",
         ),
         (
             FitSearch {
                 xi: range(0.6, 1.4, 0),
                 ..d()
             },
-            "xi.steps",
+            "xi_steps",
         ),
         (
             FitSearch {
                 xi: range(0.6, 1.4, 1),
                 ..d()
             },
-            "xi.steps",
+            "xi_steps",
         ),
         (
             FitSearch {
                 y_frac: range(-0.1, 1.0, 101),
                 ..d()
             },
-            "y_frac.min",
+            "y_frac_min",
         ),
         (
             FitSearch {
                 y_frac: range(0.0, 1.1, 101),
                 ..d()
             },
-            "y_frac.max",
+            "y_frac_max",
         ),
         (
             FitSearch {
                 y_frac: range(0.0, f64::NAN, 101),
                 ..d()
             },
-            "y_frac.max",
+            "y_frac_max",
         ),
         (
             FitSearch {
                 y_frac: range(0.8, 0.2, 101),
                 ..d()
             },
-            "y_frac.max",
+            "y_frac_max",
         ),
         (
             FitSearch {
                 y_frac: range(0.0, 1.0, 0),
                 ..d()
             },
-            "y_frac.steps",
+            "y_frac_steps",
         ),
         (
             FitSearch {
@@ -619,10 +616,7 @@ fn invalid_inputs_name_their_field() {
     ];
     for (search, field) in searches {
         let err = fit(&Model::paper(), &Measured::MACKENZIE, &search).unwrap_err();
-        assert!(
-            matches!(err, SolverError::InvalidParameter { parameter: p, .. } if p.name() == field),
-            "{search:?}: {err:?}"
-        );
+        assert!(err.parameter().name() == field, "{search:?}: {err:?}");
     }
 }
 
@@ -786,12 +780,13 @@ proptest! {
             Err(SolverError::InvalidParameter { parameter, value, .. }) => {
                 let known = [
                     "force_n", "moment_of_force_n_m", "k_alpha_n_m", "club_speed_m_s",
-                    "delta_m", "xi.min", "xi.max", "xi.steps",
-                    "y_frac.min", "y_frac.max", "y_frac.steps",
+                    "delta_m", "xi_min", "xi_max", "xi_steps",
+                    "y_frac_min", "y_frac_max", "y_frac_steps",
                 ];
                 prop_assert!(known.contains(&parameter.name()), "{parameter} = {value}");
             }
             Err(SolverError::NoFeasibleCell { .. }) | Err(SolverError::Overflow { .. }) => {}
+            Err(SolverError::RangeReversed { .. }) | Err(SolverError::SingleStep { .. }) => {}
             Err(e) => prop_assert!(false, "unexpected error {e:?}"),
         }
     }

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
+use crate::error::readable_numbers;
 use crate::error::{both, ApiError, FieldError, Problem};
 use crate::extract::{Check, Checked};
 use crate::negotiate::{negotiate, Offer};
@@ -820,7 +821,11 @@ fn locate_fit_error(err: &SolverError, names: &FitNames, search: &FitSearch) -> 
             }
             (_, _, Some("")) | (None, None, None) => solver_error(err, "search", Bounds::default()),
             (_, _, Some(field)) => {
-                solver_error(err, format!("search.{field}"), search_bounds(field))
+                let message = readable_numbers(
+                    &err.message(&|p| search_field(p).unwrap_or(p.name()).to_string()),
+                );
+                let bounds = search_bounds(field);
+                solver_error_with(err, format!("search.{field}"), message, None, bounds)
             }
         },
     }

@@ -274,7 +274,9 @@ pub(crate) fn is_infeasible(err: &SolverError, sent: Option<f64>, bounds: Bounds
     match err {
         SolverError::InvalidParameter { value, .. } => bounds.admit(sent.unwrap_or(*value)),
         SolverError::LimitExceeded { .. } => false,
-        SolverError::OffTargetLine { .. }
+        SolverError::RangeReversed { .. }
+        | SolverError::SingleStep { .. }
+        | SolverError::OffTargetLine { .. }
         | SolverError::Singular { .. }
         | SolverError::Overflow { .. }
         | SolverError::NoFeasibleCell { .. }
