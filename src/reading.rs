@@ -16,9 +16,12 @@
 //! (`invalid type: string "100", expected f64`), so the wording would still read serde's
 //! English and the Rust type names; `deserr` gives typed errors, but needs its own derive on
 //! every request type beside serde's (the fast path stays serde's), a second set of field
-//! attributes to keep in step, and its own error type per route. This deserializer is the
-//! smaller: about 400 lines, no change to the request types, and every message of
-//! `tests/api/messages.rs` as it was.
+//! attributes to keep in step, and its own error type per route. This deserializer keeps every
+//! message of `tests/api/messages.rs` as it was with no change to the request types; it is
+//! about 800 lines, most of them the deserializer's methods, where the text-matching reader it
+//! replaced took some 700 in `extract.rs` (the mapping of serde's messages and of the Rust
+//! type names to words) and `deserr` would add its derive and attributes to every request
+//! type besides.
 
 use std::fmt;
 
