@@ -56,7 +56,8 @@ fn passes_for(len: usize) -> usize {
 }
 
 /// The message for a query parameter given twice (as `?figure=` and its kin say it).
-const PARAMETER_GIVEN_TWICE: &str = "given more than once: give each query parameter once";
+pub(crate) const PARAMETER_GIVEN_TWICE: &str =
+    "given more than once: give each query parameter once";
 
 /// What a request becomes once its values are checked: the conversions a route runs on its
 /// request, in one place, so that [`Checked`] can run them on a request whose shape errors were
@@ -438,24 +439,43 @@ pub fn from_query_str<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
     read_query(query).map_err(|shape| shape.error)
 }
 
+/// A query string's parameters, decoded, in the order given, each once (the first value
+/// kept), and an error for each given more than once: the one reading of a query string, which
+/// the routes' own parameters and the picture parameters are taken from.
+pub(crate) fn query_pairs(query: &str) -> (Vec<(String, String)>, Vec<FieldError>) {
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    let mut repeated: Vec<FieldError> = Vec::new();
+    for (name, value) in form_urlencoded::parse(query.as_bytes()) {
+        if !pairs.iter().any(|(given, _)| *given == name) {
+            pairs.push((name.into_owned(), value.into_owned()));
+        } else if !repeated.iter().any(|e| e.field == name) {
+            repeated.push(FieldError::new(name.as_ref(), PARAMETER_GIVEN_TWICE));
+        }
+    }
+    (pairs, repeated)
+}
+
 /// [`from_query_str`], keeping the query read without its offending parameters.
 pub(crate) fn read_query<T: DeserializeOwned>(query: &str) -> Result<T, Shape<T>> {
     // As for JSON: the errors are looked for only when there is one.
     if let Ok(value) = serde_urlencoded::from_str(query) {
         return Ok(value);
     }
-    let mut errors = Vec::new();
-    let mut pairs = Map::new();
-    for (name, value) in form_urlencoded::parse(query.as_bytes()) {
-        if pairs.contains_key(name.as_ref()) {
-            if !errors.iter().any(|e: &FieldError| e.field == name) {
-                errors.push(FieldError::new(name.as_ref(), PARAMETER_GIVEN_TWICE));
-            }
-        } else {
-            pairs.insert(name.into_owned(), Value::String(value.into_owned()));
-        }
-    }
-    let passes = passes_for(query.len());
+    let (pairs, repeated) = query_pairs(query);
+    read_query_pairs(pairs, repeated, query.len())
+}
+
+/// [`read_query`] of a query string already split ([`query_pairs`]), of `len` bytes.
+pub(crate) fn read_query_pairs<T: DeserializeOwned>(
+    pairs: Vec<(String, String)>,
+    errors: Vec<FieldError>,
+    len: usize,
+) -> Result<T, Shape<T>> {
+    let pairs: Map<String, Value> = pairs
+        .into_iter()
+        .map(|(name, value)| (name, Value::String(value)))
+        .collect();
+    let passes = passes_for(len);
     let (error, repaired) = reading::every_error::<T>(Value::Object(pairs), errors, passes, true);
     match (error, repaired) {
         (ApiError::InvalidInput { errors }, Some(value)) if errors.is_empty() => Ok(value),

@@ -189,9 +189,9 @@ fn picture_params(query: &str, offer: Offer) -> Result<Option<PictureParams>, Ap
     let mut figure = None;
     let mut width = None;
     let mut height = None;
-    let mut errors = Vec::new();
-    for (name, value) in form_urlencoded::parse(query.as_bytes()) {
-        let slot = match (name.as_ref(), endpoint) {
+    let (pairs, mut errors) = crate::extract::query_pairs(query);
+    for (name, value) in pairs {
+        let slot = match (name.as_str(), endpoint) {
             ("figure", Some(_)) => &mut figure,
             ("width", Some(_)) => &mut width,
             ("height", Some(_)) => &mut height,
@@ -210,14 +210,7 @@ fn picture_params(query: &str, offer: Offer) -> Result<Option<PictureParams>, Ap
                 continue;
             }
         };
-        if slot.is_some() {
-            errors.push(FieldError::new(
-                name.as_ref(),
-                "given more than once: give each query parameter once",
-            ));
-        } else {
-            *slot = Some(value.into_owned());
-        }
+        *slot = Some(value);
     }
     let Some(endpoint) = endpoint else {
         return match errors.is_empty() {

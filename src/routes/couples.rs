@@ -1,7 +1,6 @@
 //! `GET /couples` and `POST /couples`: the impact state of one swing or of a batch, as JSON
 //! or as a CSV table (one row per swing).
 
-use std::borrow::Cow;
 use std::sync::Arc;
 
 use axum::extract::{RawQuery, Request, State};
@@ -14,7 +13,7 @@ use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{both, ApiError, FieldError, Problem};
-use crate::extract::{checked, read_query, Check, Checked};
+use crate::extract::{checked, query_pairs, read_query_pairs, Check, Checked};
 use crate::negotiate::{header_only, impact_csv, negotiate, Choice, Offer};
 use crate::routes::run_blocking;
 use crate::schema::examples;
@@ -156,25 +155,27 @@ const DRAWS_NO_FIGURES: &str =
 const PICTURE_PARAMETERS: [&str; 3] = ["figure", "width", "height"];
 
 /// `query`'s picture parameters, refused with the same words by `GET` and `POST` (this route
-/// draws nothing), and the rest of it, for the route's own reading.
-fn without_picture_parameters(query: &str) -> (Result<(), ApiError>, Cow<'_, str>) {
-    if !PICTURE_PARAMETERS.iter().any(|name| query.contains(name)) {
-        return (Ok(()), Cow::Borrowed(query));
-    }
-    let mut errors: Vec<FieldError> = Vec::new();
-    let mut rest = form_urlencoded::Serializer::new(String::new());
-    for (name, value) in form_urlencoded::parse(query.as_bytes()) {
-        if !PICTURE_PARAMETERS.contains(&name.as_ref()) {
-            rest.append_pair(&name, &value);
-        } else if !errors.iter().any(|e| e.field == name) {
-            errors.push(FieldError::new(name.as_ref(), DRAWS_NO_FIGURES));
-        }
-    }
-    let refused = match errors.is_empty() {
+/// draws nothing), and the rest of it ([`query_pairs`]), for the route's own reading.
+fn without_picture_parameters(
+    query: &str,
+) -> (Result<(), ApiError>, Vec<(String, String)>, Vec<FieldError>) {
+    let (pairs, repeated) = query_pairs(query);
+    let is_picture = |name: &str| PICTURE_PARAMETERS.contains(&name);
+    let (pictures, rest): (Vec<_>, Vec<_>) = pairs.into_iter().partition(|(n, _)| is_picture(n));
+    let repeated = repeated
+        .into_iter()
+        .filter(|e| !is_picture(&e.field))
+        .collect();
+    let refused = match pictures.is_empty() {
         true => Ok(()),
-        false => Err(ApiError::InvalidInput { errors }),
+        false => Err(ApiError::InvalidInput {
+            errors: pictures
+                .into_iter()
+                .map(|(name, _)| FieldError::new(name, DRAWS_NO_FIGURES))
+                .collect(),
+        }),
     };
-    (refused, Cow::Owned(rest.finish()))
+    (refused, rest, repeated)
 }
 
 /// One swing's answer in the chosen representation: its JSON (with its warnings), or a
@@ -250,8 +251,9 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
     let swing = match SwingSpec::from_simple_query(query) {
         Some(spec) => SwingInput::try_from(&spec),
         None => {
-            let (refused, rest) = without_picture_parameters(query);
-            both(refused, checked(read_query::<SwingSpec>(&rest))).map(|((), swing)| swing)
+            let (refused, rest, repeated) = without_picture_parameters(query);
+            let read = read_query_pairs::<SwingSpec>(rest, repeated, query.len());
+            both(refused, checked(read)).map(|((), swing)| swing)
         }
     };
     let (swing, choice) = both(swing, negotiate(request.headers(), None, Offer::Table))?;
@@ -298,7 +300,16 @@ pub(crate) async fn post_couples(
     RawQuery(query): RawQuery,
     request: Result<Checked<CouplesRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
-    let (refused, rest) = without_picture_parameters(query.as_deref().unwrap_or_default());
+    let (refused, rest, repeated) =
+        without_picture_parameters(query.as_deref().unwrap_or_default());
+    let repeated = match repeated.is_empty() {
+        true => Ok(()),
+        false => Err(ApiError::InvalidInput { errors: repeated }),
+    };
+    let rest = form_urlencoded::Serializer::new(String::new())
+        .extend_pairs(&rest)
+        .finish();
+    let refused = both(refused, repeated).map(|_| ());
     let choice = both(refused, negotiate(&headers, Some(&rest), Offer::Table));
     let (Checked(request), ((), choice)) = both(request, choice)?;
     let CouplesInput {
