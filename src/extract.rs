@@ -439,11 +439,14 @@ pub fn from_query_str<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
     read_query(query).map_err(|shape| shape.error)
 }
 
+/// A query string's parameters, names and values, decoded.
+pub(crate) type QueryPairs = Vec<(String, String)>;
+
 /// A query string's parameters, decoded, in the order given, each once (the first value
 /// kept), and an error for each given more than once: the one reading of a query string, which
 /// the routes' own parameters and the picture parameters are taken from.
-pub(crate) fn query_pairs(query: &str) -> (Vec<(String, String)>, Vec<FieldError>) {
-    let mut pairs: Vec<(String, String)> = Vec::new();
+pub(crate) fn query_pairs(query: &str) -> (QueryPairs, Vec<FieldError>) {
+    let mut pairs: QueryPairs = Vec::new();
     let mut repeated: Vec<FieldError> = Vec::new();
     for (name, value) in form_urlencoded::parse(query.as_bytes()) {
         if !pairs.iter().any(|(given, _)| *given == name) {
@@ -467,7 +470,7 @@ pub(crate) fn read_query<T: DeserializeOwned>(query: &str) -> Result<T, Shape<T>
 
 /// [`read_query`] of a query string already split ([`query_pairs`]), of `len` bytes.
 pub(crate) fn read_query_pairs<T: DeserializeOwned>(
-    pairs: Vec<(String, String)>,
+    pairs: QueryPairs,
     errors: Vec<FieldError>,
     len: usize,
 ) -> Result<T, Shape<T>> {

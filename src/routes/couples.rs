@@ -13,7 +13,7 @@ use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{both, ApiError, FieldError, Problem};
-use crate::extract::{checked, query_pairs, read_query_pairs, Check, Checked};
+use crate::extract::{checked, query_pairs, read_query_pairs, Check, Checked, QueryPairs};
 use crate::negotiate::{header_only, impact_csv, negotiate, Choice, Offer};
 use crate::routes::run_blocking;
 use crate::schema::examples;
@@ -156,9 +156,7 @@ const PICTURE_PARAMETERS: [&str; 3] = ["figure", "width", "height"];
 
 /// `query`'s picture parameters, refused with the same words by `GET` and `POST` (this route
 /// draws nothing), and the rest of it ([`query_pairs`]), for the route's own reading.
-fn without_picture_parameters(
-    query: &str,
-) -> (Result<(), ApiError>, Vec<(String, String)>, Vec<FieldError>) {
+fn without_picture_parameters(query: &str) -> (Result<(), ApiError>, QueryPairs, Vec<FieldError>) {
     let (pairs, repeated) = query_pairs(query);
     let is_picture = |name: &str| PICTURE_PARAMETERS.contains(&name);
     let (pictures, rest): (Vec<_>, Vec<_>) = pairs.into_iter().partition(|(n, _)| is_picture(n));
