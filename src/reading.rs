@@ -1,7 +1,7 @@
 //! A request read again, off the fast path, for every error of its shape, each in words a
 //! person reads — without reading serde's messages.
 //!
-//! The request's JSON tree (from [`crate::extract`], which also finds the keys given twice) is
+//! The request's JSON tree (which the extractor has read, finding the keys given twice) is
 //! read into its type through [`Node`], a deserializer of the tree whose errors are typed
 //! ([`Fault`]): serde's derived code calls `missing_field`, `unknown_field` with the type's
 //! own field list, `duplicate_field`; the type asks for a number, a list or a struct by the

@@ -348,7 +348,8 @@ impl SolverError {
     /// ```
     /// use nearimpact_solver::{Swing, SwingParams};
     /// let err = Swing::new(SwingParams { xi: -1.0, ..SwingParams::default() }).unwrap_err();
-    /// assert_eq!(err.message(&|p| format!("swing.{p}")), "swing.xi = -1: must be greater than 0");
+    /// let named = err.message(&|p| format!("the swing's {p}"));
+    /// assert_eq!(named, "the swing's xi = -1: must be greater than 0");
     /// ```
     pub fn message(&self, name: Names<'_>) -> String {
         match self {
