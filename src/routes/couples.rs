@@ -14,7 +14,7 @@ use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{both, ApiError, FieldError, Problem};
-use crate::extract::{checked, read_query, Check, Checked};
+use crate::extract::{checked, query_pairs, read_query_pairs, Check, Checked, QueryPairs};
 use crate::negotiate::{header_only, impact_csv, negotiate, Choice, Offer};
 use crate::routes::run_blocking;
 use crate::routes::shots::{sensitivity_of, SensitivityAnswer};
@@ -161,25 +161,25 @@ const DRAWS_NO_FIGURES: &str =
 const PICTURE_PARAMETERS: [&str; 3] = ["figure", "width", "height"];
 
 /// `query`'s picture parameters, refused with the same words by `GET` and `POST` (this route
-/// draws nothing), and the rest of it, for the route's own reading.
-fn without_picture_parameters(query: &str) -> (Result<(), ApiError>, Cow<'_, str>) {
-    if !PICTURE_PARAMETERS.iter().any(|name| query.contains(name)) {
-        return (Ok(()), Cow::Borrowed(query));
-    }
-    let mut errors: Vec<FieldError> = Vec::new();
-    let mut rest = form_urlencoded::Serializer::new(String::new());
-    for (name, value) in form_urlencoded::parse(query.as_bytes()) {
-        if !PICTURE_PARAMETERS.contains(&name.as_ref()) {
-            rest.append_pair(&name, &value);
-        } else if !errors.iter().any(|e| e.field == name) {
-            errors.push(FieldError::new(name.as_ref(), DRAWS_NO_FIGURES));
-        }
-    }
-    let refused = match errors.is_empty() {
+/// draws nothing), and the rest of it ([`query_pairs`]), for the route's own reading.
+fn without_picture_parameters(query: &str) -> (Result<(), ApiError>, QueryPairs, Vec<FieldError>) {
+    let (pairs, repeated) = query_pairs(query);
+    let is_picture = |name: &str| PICTURE_PARAMETERS.contains(&name);
+    let (pictures, rest): (Vec<_>, Vec<_>) = pairs.into_iter().partition(|(n, _)| is_picture(n));
+    let repeated = repeated
+        .into_iter()
+        .filter(|e| !is_picture(&e.field))
+        .collect();
+    let refused = match pictures.is_empty() {
         true => Ok(()),
-        false => Err(ApiError::InvalidInput { errors }),
+        false => Err(ApiError::InvalidInput {
+            errors: pictures
+                .into_iter()
+                .map(|(name, _)| FieldError::new(name, DRAWS_NO_FIGURES))
+                .collect(),
+        }),
     };
-    (refused, Cow::Owned(rest.finish()))
+    (refused, rest, repeated)
 }
 
 /// The query parameter that adds the sensitivity block.
@@ -340,8 +340,9 @@ pub(crate) async fn get_couples(request: Request) -> Result<Response, ApiError> 
     let swing = match SwingSpec::from_simple_query(&query) {
         Some(spec) => SwingInput::try_from(&spec),
         None => {
-            let (refused, rest) = without_picture_parameters(&query);
-            both(refused, checked(read_query::<SwingSpec>(&rest))).map(|((), swing)| swing)
+            let (refused, rest, repeated) = without_picture_parameters(&query);
+            let read = read_query_pairs::<SwingSpec>(rest, repeated, query.len());
+            both(refused, checked(read)).map(|((), swing)| swing)
         }
     };
     let choice = negotiate(request.headers(), None, Offer::Table);
@@ -401,7 +402,15 @@ pub(crate) async fn post_couples(
     request: Result<Checked<CouplesRequest>, ApiError>,
 ) -> Result<Response, ApiError> {
     let (with_sensitivity, query) = sensitivity_parameter(query.as_deref().unwrap_or_default());
-    let (refused, rest) = without_picture_parameters(&query);
+    let (refused, rest, repeated) = without_picture_parameters(&query);
+    let repeated = match repeated.is_empty() {
+        true => Ok(()),
+        false => Err(ApiError::InvalidInput { errors: repeated }),
+    };
+    let rest = form_urlencoded::Serializer::new(String::new())
+        .extend_pairs(&rest)
+        .finish();
+    let refused = both(refused, repeated).map(|_| ());
     let choice = both(refused, negotiate(&headers, Some(&rest), Offer::Table));
     let (Checked(request), (((), choice), with_sensitivity)) =
         both(request, both(choice, with_sensitivity))?;

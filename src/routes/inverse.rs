@@ -105,8 +105,9 @@ pub(crate) enum InverseFigure {
         (status = 422, description = "Invalid input (`invalid-input`); a recording the analysis cannot \
             use (`infeasible`: too few frames, time not increasing or unevenly sampled, arrays of \
             different lengths, a gap too long to fill, a club that is not rigid, a C3D label not in \
-            the file, a truncated or malformed file, `impact_estimator` = `pendulum_fit` without a \
-            hub or where the fit cannot be used); more frames than `--max-frames` \
+            the file, `impact_estimator` = `pendulum_fit` without a hub or where the fit cannot be \
+            used); a file broken beyond what peer readers tolerate (`unreadable-file`, naming the \
+            part: header, parameter section and byte, frame); more frames than `--max-frames` \
             (`limit-exceeded`); an unknown figure or a size out of bounds. Each offending field is named.",
          content_type = "application/problem+json", body = Problem),
     )
@@ -193,6 +194,7 @@ fn json_source(rec: &OwnedRecording) -> Source {
             .unwrap_or_else(|| rec.t_s.as_deref().map_or(0.0, mean_rate)),
         units: "m".to_string(),
         events: Vec::new(),
+        warnings: Vec::new(),
     }
 }
 
@@ -341,19 +343,22 @@ fn within(value: f64, bound: f64) -> bool {
 /// part is JSON.
 pub(crate) fn document(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::encoding::EncodingBuilder;
-    let form = doc
-        .paths
-        .paths
-        .get_mut("/inverse")
-        .and_then(|item| item.post.as_mut())
-        .and_then(|op| op.request_body.as_mut())
-        .and_then(|body| body.content.get_mut("multipart/form-data"));
-    if let Some(form) = form {
-        form.encoding.insert(
-            "request".to_string(),
-            EncodingBuilder::new()
-                .content_type(Some("application/json"))
-                .build(),
-        );
+    // `POST /inspect` takes the same form.
+    for path in ["/inverse", "/inspect"] {
+        let form = doc
+            .paths
+            .paths
+            .get_mut(path)
+            .and_then(|item| item.post.as_mut())
+            .and_then(|op| op.request_body.as_mut())
+            .and_then(|body| body.content.get_mut("multipart/form-data"));
+        if let Some(form) = form {
+            form.encoding.insert(
+                "request".to_string(),
+                EncodingBuilder::new()
+                    .content_type(Some("application/json"))
+                    .build(),
+            );
+        }
     }
 }

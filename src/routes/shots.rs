@@ -25,7 +25,7 @@ use serde_json::{json, Map, Value};
 use utoipa::ToSchema;
 
 use crate::error::{ApiError, FieldError, Problem};
-use crate::extract::{body_kind, from_query_str, in_words, read_limited, BodyKind};
+use crate::extract::{body_kind, from_query_str, read_limited, BodyKind};
 use crate::negotiate::{negotiate, Offer};
 use crate::respond::respond_json_pieces;
 use crate::routes::run_on_rayon;
@@ -914,13 +914,14 @@ fn shown(value: &Value) -> String {
     }
 }
 
-/// `value` read as a `T`, or the error in words at `field`.
-fn typed<T: serde::de::DeserializeOwned>(field: &str, value: &Value) -> Result<T, FieldError> {
-    T::deserialize(value).map_err(|e| {
-        FieldError::new(
-            field,
-            in_words(field, &e.to_string(), Some(&value.to_string())),
-        )
+/// `value` read as a `T`, or at `field` that it must be `what`.
+fn typed<T: serde::de::DeserializeOwned>(
+    field: &str,
+    value: &Value,
+    what: &str,
+) -> Result<T, FieldError> {
+    T::deserialize(value).map_err(|_| {
+        FieldError::new(field, format!("{field} = {}: must be {what}", shown(value)))
     })
 }
 
@@ -940,7 +941,7 @@ fn read_message(index: usize, message: Message) -> Option<Shot> {
     let mut errors: Vec<FieldError> = Vec::new();
     let number = match &message.shot_number {
         None | Some(Value::Null) => position,
-        Some(n) => typed::<u64>("ShotNumber", n).unwrap_or_else(|e| {
+        Some(n) => typed::<u64>("ShotNumber", n, "a whole number, 0 or more").unwrap_or_else(|e| {
             errors.push(e);
             position
         }),
@@ -959,7 +960,7 @@ fn read_message(index: usize, message: Message) -> Option<Shot> {
         let field = format!("ShotDataOptions.{name}");
         match options.get(name)? {
             Value::Null => None,
-            v => typed::<bool>(&field, v).map_err(|e| errors.push(e)).ok(),
+            v => typed::<bool>(&field, v, "true or false").map_err(|e| errors.push(e)).ok(),
         }
     };
     let heartbeat = flag("IsHeartBeat");
@@ -1011,7 +1012,7 @@ fn club_speed(club: Option<Nested>, contains: Option<bool>) -> Result<Speed, Fie
         None | Some(Value::Null) => {
             return Err(FieldError::new(FIELD, format!("missing: {NO_CLUB_DATA}")))
         }
-        Some(v) => typed::<f64>(FIELD, &v)?,
+        Some(v) => typed::<f64>(FIELD, &v, "a number (mph), written without quotes")?,
     };
     speed_value(FIELD, value, SpeedUnit::Mph, "Open Connect v1")
 }
