@@ -920,9 +920,8 @@ fn typed<T: serde::de::DeserializeOwned>(
     value: &Value,
     what: &str,
 ) -> Result<T, FieldError> {
-    T::deserialize(value).map_err(|_| {
-        FieldError::new(field, format!("{field} = {}: must be {what}", shown(value)))
-    })
+    T::deserialize(value)
+        .map_err(|_| FieldError::new(field, format!("{field} = {}: must be {what}", shown(value))))
 }
 
 /// One message: `None` for a heartbeat, else the shot.
@@ -960,7 +959,9 @@ fn read_message(index: usize, message: Message) -> Option<Shot> {
         let field = format!("ShotDataOptions.{name}");
         match options.get(name)? {
             Value::Null => None,
-            v => typed::<bool>(&field, v, "true or false").map_err(|e| errors.push(e)).ok(),
+            v => typed::<bool>(&field, v, "true or false")
+                .map_err(|e| errors.push(e))
+                .ok(),
         }
     };
     let heartbeat = flag("IsHeartBeat");
