@@ -102,7 +102,8 @@
 //! # Ok::<(), nearimpact_solver::SolverError>(())
 //! ```
 
-use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, SMatrix, Vector3, Vector4, U7};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, OMatrix, SMatrix, Vector3, Vector4};
+type U9 = nalgebra::Const<UNKNOWNS>;
 
 use crate::dynamics::{club_force, couples_for, moment_of_force_n_m, AngularMotion};
 use crate::error::{finite, Result, SolverError};
@@ -196,12 +197,43 @@ pub struct PendulumOptions {
     /// How far from the impact frame the fit reaches on each side, s, in
     /// `(0, MAX_PENDULUM_WINDOW_S]` (default: [`DEFAULT_PENDULUM_WINDOW_S`] = `0.03`).
     pub window_s: f64,
+    /// The couples over the window (default: [`CoupleModel::Linear`]).
+    pub couples: CoupleModel,
 }
 
 impl Default for PendulumOptions {
     fn default() -> Self {
         PendulumOptions {
             window_s: DEFAULT_PENDULUM_WINDOW_S,
+            couples: CoupleModel::Linear,
+        }
+    }
+}
+
+/// How the fitted pendulum's couples may vary over the window.
+///
+/// A real swing's couples are not constant: on the model's motion with both couples
+/// changing by 20 % over the 30 ms before impact, the constant-couple fit cut at impact
+/// misses `Kα` by about 10 % (half the change over the window: the fit finds the couples of
+/// the window's middle) with standard errors of 0.5 %, so that the truth is never within
+/// two of them. Letting each couple change linearly in time (two more unknowns, `ġ` and
+/// `K̇α`) fits such a motion exactly and leaves the values at impact unbiased, for larger
+/// standard errors (`docs/recorded-accuracy.md`, "Departures from the model").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CoupleModel {
+    /// `Kθ` and `Kα` constant over the window: the paper's model.
+    Constant,
+    /// Each couple a straight line in time over the window; the values at impact are the
+    /// line's there.
+    Linear,
+}
+
+impl CoupleModel {
+    /// The API's name: `constant` or `linear`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            CoupleModel::Constant => "constant",
+            CoupleModel::Linear => "linear",
         }
     }
 }
@@ -301,6 +333,11 @@ pub struct PendulumFit {
     pub k_theta_n_m: Option<f64>,
     /// `Kα`, the couple at the hands of §3, N m.
     pub k_alpha_n_m: f64,
+    /// How the couples were allowed to vary over the window.
+    pub couples: CoupleModel,
+    /// `K̇α`, the rate of change of `Kα` over the window, N m/s (0 with
+    /// [`CoupleModel::Constant`]).
+    pub k_alpha_rate_n_m_s: f64,
     /// `F_x`, the force of the hands on the club (eqs. 52–55), N.
     pub force_x_n: f64,
     /// `F_y`, N.
@@ -331,6 +368,11 @@ pub struct PendulumFit {
     pub grip_residual_rms_m: f64,
     /// The same for the head alone, m.
     pub head_residual_rms_m: f64,
+    /// The residuals' correlation from one frame to the next, over the four coordinates:
+    /// near 0 (slightly below) where the model explains the frames to within their noise,
+    /// towards 1 where a misfit runs smoothly through the window, which the standard errors
+    /// (built on independent errors) do not own up to.
+    pub residual_autocorrelation: f64,
     /// Frames used, the impact frame included.
     pub frames_used: usize,
     /// Of which before the impact frame.
@@ -391,7 +433,7 @@ pub fn fit_pendulum(
     // against the noise the pass before read off its residuals (the first estimate includes
     // any misfit of the model's A, the second does not).
     // A pass is skipped when its weight would be within `REWEIGH` of the last pass's.
-    let pinned = Problem::new(&model, &frames, &start, PINNED_PRIOR_M);
+    let pinned = Problem::new(&model, &frames, &start, (PINNED_PRIOR_M, opts.couples));
     let mut fitted = minimize(pinned, PINNED_TOLERANCE)?;
     let mut last_prior_m = f64::INFINITY;
     for _ in 1..PASSES {
@@ -406,7 +448,10 @@ pub fn fit_pendulum(
             ..start
         };
         let done = fitted.evaluations;
-        fitted = minimize(Problem::new(&model, &frames, &restart, prior_m), TOLERANCE)?;
+        fitted = minimize(
+            Problem::new(&model, &frames, &restart, (prior_m, opts.couples)),
+            TOLERANCE,
+        )?;
         fitted.evaluations += done;
     }
     let not_converged = |reason: &str| SolverError::NotConverged {
@@ -451,6 +496,8 @@ pub fn fit_pendulum(
         head_acceleration_m_s2: values.head[2],
         k_theta_n_m: defined(values.k_theta_n_m),
         k_alpha_n_m: p[5],
+        couples: opts.couples,
+        k_alpha_rate_n_m_s: p[8],
         force_x_n: values.force_x_n,
         force_y_n: values.force_y_n,
         force_n: values.force_n,
@@ -464,6 +511,7 @@ pub fn fit_pendulum(
         residual_rms_m: noise.rms_m,
         grip_residual_rms_m: noise.grip_rms_m,
         head_residual_rms_m: noise.head_rms_m,
+        residual_autocorrelation: autocorrelation(&fitted.residuals, frames.len()),
         frames_used: frames.len(),
         frames_before: frames.impact,
         frames_after: frames.len() - 1 - frames.impact,
@@ -481,7 +529,7 @@ struct Minimum<'a> {
     problem: Problem<'a>,
     residuals: DVector<f64>,
     /// The Jacobian at the minimum, where the last test was made on it.
-    jacobian: Option<OMatrix<f64, Dyn, U7>>,
+    jacobian: Option<OMatrix<f64, Dyn, U9>>,
     evaluations: usize,
     convergence: Convergence,
 }
@@ -774,10 +822,12 @@ fn measured_model(model: &Model, frames: &Frames) -> Result<Model> {
 }
 
 /// How many unknowns the fit has.
-const UNKNOWNS: usize = 7;
+const UNKNOWNS: usize = 9;
 
 /// The unknowns: the state `(θ, φ, θ̇, φ̇)` at the impact frame, the hub's drive
-/// `g = (Kθ − Kα) / A` (rad/s²), `Kα` (N m), and `β = A_model / A` (see [`Drive`]).
+/// `g = (Kθ − Kα) / A` (rad/s²), `Kα` (N m), and `β = A_model / A` at the impact frame, then
+/// the rates of change of `g` (rad/s³) and of `Kα` (N m/s) (see [`Drive`]; held at 0 with
+/// [`CoupleModel::Constant`]).
 type Params = SMatrix<f64, UNKNOWNS, 1>;
 
 /// A square matrix over the unknowns.
@@ -816,8 +866,28 @@ fn initial_guess(model: &Model, frames: &Frames) -> Start {
     let g_scale = g.abs().max(omega * omega);
     let k_scale = k.k_alpha_n_m.abs().max(model.b_kg_m2() * omega * omega);
     Start {
-        p: Params::from([theta[0], phi[0], theta[1], phi[1], g, k.k_alpha_n_m, 1.0]),
-        scale: Params::from([1.0, 1.0, omega, omega, g_scale, k_scale, 1.0]),
+        p: Params::from([
+            theta[0],
+            phi[0],
+            theta[1],
+            phi[1],
+            g,
+            k.k_alpha_n_m,
+            1.0,
+            0.0,
+            0.0,
+        ]),
+        scale: Params::from([
+            1.0,
+            1.0,
+            omega,
+            omega,
+            g_scale,
+            k_scale,
+            1.0,
+            g_scale / span,
+            k_scale / span,
+        ]),
         omega_rad_s: omega,
     }
 }
@@ -888,6 +958,12 @@ struct Problem<'a> {
     p: Params,
     /// Weight of the prior on `β`: its residual is `prior_m (β − 1)`, m.
     prior_m: f64,
+    /// Weight of the rows that hold the couples' rates of change at 0, m per rate of its
+    /// scale (`scale` of the start): [`PINNED_PRIOR_M`] with [`CoupleModel::Constant`], 0 (free)
+    /// with [`CoupleModel::Linear`].
+    rate_prior_m: f64,
+    /// The scales of the two rates, for their rows.
+    rate_scale: [f64; 2],
     /// The state `(θ, φ, θ̇, φ̇)` at each frame for the current `p`.
     states: Vec<Vector4<f64>>,
 }
@@ -897,7 +973,12 @@ struct Problem<'a> {
 type Augmented = SMatrix<f64, 4, { UNKNOWNS + 1 }>;
 
 impl<'a> Problem<'a> {
-    fn new(model: &'a Model, frames: &'a Frames, start: &Start, prior_m: f64) -> Problem<'a> {
+    fn new(
+        model: &'a Model,
+        frames: &'a Frames,
+        start: &Start,
+        (prior_m, couples): (f64, CoupleModel),
+    ) -> Problem<'a> {
         let mut substeps: Vec<usize> = frames
             .tau_s
             .windows(2)
@@ -920,6 +1001,11 @@ impl<'a> Problem<'a> {
             substeps,
             p: start.p,
             prior_m,
+            rate_prior_m: match couples {
+                CoupleModel::Constant => PINNED_PRIOR_M,
+                CoupleModel::Linear => 0.0,
+            },
+            rate_scale: [start.scale[7], start.scale[8]],
             states: Vec::with_capacity(frames.len()),
         };
         problem.integrate_states();
@@ -930,13 +1016,13 @@ impl<'a> Problem<'a> {
         let (model, d) = (self.model, Drive::of(self.model, &self.p));
         let y0 = Vector4::new(self.p[0], self.p[1], self.p[2], self.p[3]);
         let mut states = std::mem::take(&mut self.states);
-        self.propagate(y0, |y| rate(model, &d, y), &mut states);
+        self.propagate(y0, |tau, y| rate(model, &d.at(tau), y), &mut states);
         self.states = states;
     }
 
     /// Integrates from the impact frame to every other frame, writing the state at each
     /// frame into `out` in frame order.
-    fn propagate<T>(&self, x0: T, f: impl Fn(&T) -> T, out: &mut Vec<T>)
+    fn propagate<T>(&self, x0: T, f: impl Fn(f64, &T) -> T, out: &mut Vec<T>)
     where
         T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
     {
@@ -945,8 +1031,8 @@ impl<'a> Problem<'a> {
         out.resize(tau.len(), x0);
         let advance = |mut x: T, from: f64, to: f64, m: usize| {
             let h = (to - from) / m as f64;
-            for _ in 0..m {
-                x = rk4_step(&f, x, h);
+            for k in 0..m {
+                x = rk4_step(&f, from + k as f64 * h, x, h);
             }
             x
         };
@@ -959,19 +1045,20 @@ impl<'a> Problem<'a> {
     }
 }
 
-/// One step of the classical fourth-order Runge–Kutta method.
-fn rk4_step<T>(f: &impl Fn(&T) -> T, x: T, h: f64) -> T
+/// One step of the classical fourth-order Runge–Kutta method from time `tau`.
+fn rk4_step<T>(f: &impl Fn(f64, &T) -> T, tau: f64, x: T, h: f64) -> T
 where
     T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
 {
-    let k1 = f(&x);
-    let k2 = f(&(x + k1 * (0.5 * h)));
-    let k3 = f(&(x + k2 * (0.5 * h)));
-    let k4 = f(&(x + k3 * h));
+    let k1 = f(tau, &x);
+    let k2 = f(tau + 0.5 * h, &(x + k1 * (0.5 * h)));
+    let k3 = f(tau + 0.5 * h, &(x + k2 * (0.5 * h)));
+    let k4 = f(tau + h, &(x + k3 * h));
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 
-/// The constant drive of the pendulum in the fit's unknowns.
+/// The drive of the pendulum in the fit's unknowns, at one time (its couples change
+/// linearly in time: [`Drive::at`]).
 ///
 /// §3's equations of motion with `θ`'s divided by `A`:
 ///
@@ -991,14 +1078,30 @@ struct Drive {
     k_alpha_n_m: f64,
     /// `1/A`, 1/(kg m²).
     inv_a: f64,
+    /// `ġ`, rad/s³.
+    g_rate_rad_s3: f64,
+    /// `K̇α`, N m/s.
+    k_alpha_rate_n_m_s: f64,
 }
 
 impl Drive {
+    /// At the impact frame.
     fn of(model: &Model, p: &Params) -> Drive {
         Drive {
             g_rad_s2: p[4],
             k_alpha_n_m: p[5],
             inv_a: p[6] / model.a_kg_m2(),
+            g_rate_rad_s3: p[7],
+            k_alpha_rate_n_m_s: p[8],
+        }
+    }
+
+    /// At `tau` from the impact frame: `g + ġ τ`, `Kα + K̇α τ`.
+    fn at(&self, tau: f64) -> Drive {
+        Drive {
+            g_rad_s2: self.g_rad_s2 + self.g_rate_rad_s3 * tau,
+            k_alpha_n_m: self.k_alpha_n_m + self.k_alpha_rate_n_m_s * tau,
+            ..*self
         }
     }
 }
@@ -1042,8 +1145,8 @@ fn rate(model: &Model, d: &Drive, y: &Vector4<f64>) -> Vector4<f64> {
 /// `∂a/∂α = N⁻¹ (∂r/∂α − ∂N/∂α a)`, and `∂/∂θ = ∂/∂α = −∂/∂φ`; `∂a/∂θ̇ = N⁻¹ (0,
 /// 2 C sin α θ̇)`; `∂a/∂φ̇ = N⁻¹ (−2 b C sin α φ̇, 0)`; `∂a/∂g = N⁻¹ (1, 0)`; `∂a/∂Kα =
 /// N⁻¹ (0, 1)`; `∂a/∂b = N⁻¹ (−C sin α φ̇² − Is θ̈ − (C cos α − Is) φ̈, 0)`, and
-/// `∂b/∂β = 1/A_model`.
-fn rate_augmented(model: &Model, d: &Drive, x: &Augmented) -> Augmented {
+/// `∂b/∂β = 1/A_model`; `∂a/∂ġ = τ ∂a/∂g`, `∂a/∂K̇α = τ ∂a/∂Kα`. `d` is the drive at `tau`.
+fn rate_augmented(model: &Model, d: &Drive, tau: f64, x: &Augmented) -> Augmented {
     let y = Vector4::new(x[(0, 0)], x[(1, 0)], x[(2, 0)], x[(3, 0)]);
     let (sin_alpha, cos_alpha) = (y[0] - y[1]).sin_cos();
     let (tdd, pdd) = drive_accelerations(model, d, (sin_alpha, cos_alpha), (y[2], y[3]));
@@ -1079,7 +1182,15 @@ fn rate_augmented(model: &Model, d: &Drive, x: &Augmented) -> Augmented {
             out[(2 + row, j)] = (0..4).map(|l| dj[l] * x[(l, j)]).sum::<f64>();
         }
     }
-    for (col, direct) in [(5, d_g), (6, d_k_alpha), (7, d_beta)] {
+    let d_g_rate = (tau * d_g.0, tau * d_g.1);
+    let d_k_alpha_rate = (tau * d_k_alpha.0, tau * d_k_alpha.1);
+    for (col, direct) in [
+        (5, d_g),
+        (6, d_k_alpha),
+        (7, d_beta),
+        (8, d_g_rate),
+        (9, d_k_alpha_rate),
+    ] {
         out[(2, col)] += direct.0;
         out[(3, col)] += direct.1;
     }
@@ -1112,7 +1223,7 @@ impl Problem<'_> {
     /// things worse and retreats from.
     fn residuals(&self) -> DVector<f64> {
         let n = self.frames.len();
-        let mut r = DVector::zeros(4 * n + 1);
+        let mut r = DVector::zeros(4 * n + PRIOR_ROWS);
         for (i, y) in self.states.iter().enumerate() {
             let (g, h) = positions(self.model, y);
             let (gd, hd) = (self.frames.grip[i], self.frames.head[i]);
@@ -1122,13 +1233,15 @@ impl Problem<'_> {
             r[4 * i + 3] = h[1] - hd[1];
         }
         r[4 * n] = self.prior_m * (self.p[6] - 1.0);
+        r[4 * n + 1] = self.rate_prior_m * self.p[7] / self.rate_scale[0];
+        r[4 * n + 2] = self.rate_prior_m * self.p[8] / self.rate_scale[1];
         if !r.iter().all(|x| x.is_finite()) {
             r.fill(BLOWN_UP_M);
         }
         r
     }
 
-    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U7>> {
+    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U9>> {
         let (model, d) = (self.model, Drive::of(self.model, &self.p));
         let mut x0 = Augmented::zeros();
         for i in 0..4 {
@@ -1136,11 +1249,17 @@ impl Problem<'_> {
             x0[(i, 1 + i)] = 1.0;
         }
         let mut states = Vec::with_capacity(self.frames.len());
-        self.propagate(x0, |x| rate_augmented(model, &d, x), &mut states);
+        self.propagate(
+            x0,
+            |tau, x| rate_augmented(model, &d.at(tau), tau, x),
+            &mut states,
+        );
         let (r1, r2) = (model.params().arm_length_m, model.params().club_length_m);
         let n = self.frames.len();
-        let mut jac = OMatrix::<f64, Dyn, U7>::zeros(4 * n + 1);
+        let mut jac = OMatrix::<f64, Dyn, U9>::zeros(4 * n + PRIOR_ROWS);
         jac[(4 * n, 6)] = self.prior_m;
+        jac[(4 * n + 1, 7)] = self.rate_prior_m / self.rate_scale[0];
+        jac[(4 * n + 2, 8)] = self.rate_prior_m / self.rate_scale[1];
         for (i, x) in states.iter().enumerate() {
             let (st, ct) = x[(0, 0)].sin_cos();
             let (sp, cp) = x[(1, 0)].sin_cos();
@@ -1170,6 +1289,9 @@ struct Noise {
 /// Unknowns fitted: the pendulum's and the two lengths.
 const FITTED: usize = UNKNOWNS + 2;
 
+/// Rows after the markers' residuals: the priors on `β` and on the two rates.
+const PRIOR_ROWS: usize = 3;
+
 impl Noise {
     /// From the residuals of `n` frames (the prior's, after them, is not noise).
     fn from_residuals(r: &DVector<f64>, n: usize) -> Noise {
@@ -1192,6 +1314,25 @@ impl Noise {
     /// The standard deviation of both markers' errors together, m.
     fn pooled_m(&self) -> f64 {
         (0.5 * (self.grip_var_m2 + self.head_var_m2)).sqrt()
+    }
+}
+
+/// `Σ rᵢ rᵢ₊₁ / Σ rᵢ²` over the frames of each of the four coordinates (0 without residuals).
+fn autocorrelation(r: &DVector<f64>, n: usize) -> f64 {
+    let (mut lagged, mut total) = (0.0, 0.0);
+    for i in 0..n {
+        for c in 0..4 {
+            let x = r[4 * i + c];
+            total += x * x;
+            if i + 1 < n {
+                lagged += x * r[4 * (i + 1) + c];
+            }
+        }
+    }
+    if total > 0.0 {
+        lagged / total
+    } else {
+        0.0
     }
 }
 
@@ -1218,7 +1359,7 @@ struct Sensitivity {
 }
 
 impl Sensitivity {
-    fn new(jac: &OMatrix<f64, Dyn, U7>, noise: &Noise) -> Option<Sensitivity> {
+    fn new(jac: &OMatrix<f64, Dyn, U9>, noise: &Noise) -> Option<Sensitivity> {
         let mut scaled = DMatrix::from_fn(jac.nrows(), UNKNOWNS, |i, j| jac[(i, j)]);
         let mut scale = Params::zeros();
         for j in 0..UNKNOWNS {
@@ -1234,10 +1375,10 @@ impl Sensitivity {
         let largest = svd.singular_values.max();
         let floor = SINGULAR_VALUE_FLOOR * largest;
         let s_inv_vt = Square::from_fn(|i, j| vt[(i, j)] / svd.singular_values[i].max(floor));
-        // The prior's row, last, weighs like a measurement as noisy as the markers.
+        // The priors' rows, last, weigh like measurements as noisy as the markers.
         let frames = jac.nrows() / 4;
         let variance_m2 = DVector::from_fn(jac.nrows(), |i, _| match i % 4 {
-            _ if i == 4 * frames => noise.pooled_m().powi(2),
+            _ if i >= 4 * frames => noise.pooled_m().powi(2),
             0 | 1 => noise.grip_var_m2,
             _ => noise.head_var_m2,
         });
@@ -1523,6 +1664,8 @@ mod tests {
                 g_rad_s2: (k.k_theta_n_m - k.k_alpha_n_m) / a,
                 k_alpha_n_m: k.k_alpha_n_m,
                 inv_a: 1.0 / a,
+                g_rate_rad_s3: 0.0,
+                k_alpha_rate_n_m_s: 0.0,
             };
             let angles = 0.7f64.sin_cos();
             let (t, p) = accelerations(&model, &k, angles, (21.0, 43.0));
@@ -1543,11 +1686,13 @@ mod tests {
             .unwrap();
             let frames = frames();
             let start = Start {
-                p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0, 0.3]),
-                scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0]),
+                p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0, 0.3, 3000.0, -500.0]),
+                scale: Params::from([
+                    1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0, 10000.0, 10000.0,
+                ]),
                 omega_rad_s: 45.0,
             };
-            let mut problem = Problem::new(&model, &frames, &start, 0.3);
+            let mut problem = Problem::new(&model, &frames, &start, (0.3, CoupleModel::Constant));
             let jac = problem.jacobian().unwrap();
             for j in 0..UNKNOWNS {
                 let h = 1e-6 * start.scale[j];

@@ -495,7 +495,7 @@ fn fit_err(rec: &Recording, impact_index: usize, window_s: f64) -> SolverError {
         &Model::paper(),
         &rec.motion(),
         impact_index,
-        &PendulumOptions { window_s },
+        &PendulumOptions { window_s, ..PendulumOptions::default() },
     )
     .expect_err("a bad recording is refused")
 }
@@ -592,6 +592,7 @@ fn a_window_with_too_many_frames_is_refused_before_any_work() {
     };
     let opts = PendulumOptions {
         window_s: MAX_PENDULUM_WINDOW_S,
+        ..PendulumOptions::default()
     };
     let err = fit_pendulum(&Model::paper(), &motion, 1000, &opts).unwrap_err();
     assert!(
@@ -681,7 +682,7 @@ proptest! {
         }
         let n = t.len();
         let motion = InPlaneMotion { t_s: &t, grip_m: &grip[..n], head_m: &head[..n] };
-        match fit_pendulum(&Model::paper(), &motion, impact, &PendulumOptions { window_s }) {
+        match fit_pendulum(&Model::paper(), &motion, impact, &PendulumOptions { window_s, ..PendulumOptions::default() }) {
             Ok(f) => {
                 let u = f.uncertainty;
                 for x in [f.force_n, f.moment_of_force_n_m, f.k_alpha_n_m, f.club_speed_m_s,

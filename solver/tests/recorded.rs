@@ -1337,7 +1337,7 @@ proptest! {
         let opts = InverseOptions {
             impact_t_s: Some(0.0),
             impact_estimator: choice,
-            pendulum: PendulumEstimator { window_s, max_hub_acceleration_m_s2: limit },
+            pendulum: PendulumEstimator { window_s, max_hub_acceleration_m_s2: limit, ..PendulumEstimator::default() },
             ..InverseOptions::default()
         };
         match analyze(&rec.recording(), &opts) {

@@ -101,7 +101,8 @@ pub use input::{
     DEFAULT_MAX_FRAMES, DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
 };
 pub use pendulum::{
-    hub_motion, HubMotion, PendulumEstimate, PendulumEstimator, DEFAULT_MAX_HUB_ACCELERATION_M_S2,
+    hub_motion, misfit_factor, HubMotion, PendulumEstimate, PendulumEstimator,
+    DEFAULT_ESTIMATOR_WINDOW_S, DEFAULT_MAX_HUB_ACCELERATION_M_S2, MISFIT_AUTOCORRELATION_Z,
 };
 pub use plane::{Axes, PlaneFit};
 pub use smooth::{CutoffSource, FilterReport};
@@ -109,7 +110,7 @@ pub use validate::{
     MAX_COORDINATE_M, MAX_FRAME_INTERVAL_S, MIN_FRAMES, MIN_FRAME_INTERVAL_S, SAMPLING_TOLERANCE,
 };
 
-use crate::pendulum_fit::PendulumFit;
+use crate::pendulum_fit::{CoupleModel, PendulumFit};
 use poly::PolyDesign;
 use smooth::ZeroLag;
 use validate::Hub;
@@ -234,6 +235,50 @@ pub struct ClubCheck {
     pub max_length_range_m: f64,
 }
 
+/// Something the values need to be read with: a misfit, a disagreement, a rate too low.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisWarning {
+    /// A short code: [`MODEL_MISFIT`], [`ESTIMATORS_DISAGREE`], [`RATE_TOO_LOW`].
+    pub code: &'static str,
+    /// What was found, with the numbers, in words.
+    pub message: String,
+}
+
+/// [`AnalysisWarning::code`] where the pendulum fit's residuals run smoothly through its
+/// window (the model does not explain the frames to within their noise) and its standard
+/// errors were widened for it: `model_misfit`.
+pub const MODEL_MISFIT: &str = "model_misfit";
+/// [`AnalysisWarning::code`] where the model-based and model-free values at impact differ by
+/// more than [`DISAGREEMENT_Z`] standard errors of their difference: `estimators_disagree`.
+pub const ESTIMATORS_DISAGREE: &str = "estimators_disagree";
+/// [`AnalysisWarning::code`] where `Kα`'s standard error is over half its value, so that the
+/// recording does not tell the couple from its noise: `rate_too_low` (the message names the
+/// frame rate that would).
+pub const RATE_TOO_LOW: &str = "rate_too_low";
+
+/// How many standard errors of their difference the model-based and model-free values at
+/// impact may differ before the answer says so: `2`. The difference's error is taken as
+/// `√(SE₁² + SE₂²)`, larger than the truth's for two estimates from the same frames, so the
+/// warning errs towards silence.
+pub const DISAGREEMENT_Z: f64 = 2.0;
+
+/// The largest `SE(Kα) / |Kα|` given without a [`RATE_TOO_LOW`] warning: `0.5`.
+pub const MAX_RELATIVE_SE: f64 = 0.5;
+
+/// The model-free estimate beside the model-based one, as a check on the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelFreeCheck {
+    /// The model-free estimator: `local_polynomial`.
+    pub estimator: &'static str,
+    /// Its `|F|`, `Mα`, `Kα` at impact, N, N m, N m.
+    pub values: [f64; 3],
+    /// Their standard errors.
+    pub standard_errors: [f64; 3],
+    /// The largest of the three differences from the model-based values, in standard errors
+    /// of the difference (`√(SE₁² + SE₂²)`).
+    pub largest_z: f64,
+}
+
 /// Why the default estimator did not give the values at impact.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EstimatorFallback {
@@ -262,6 +307,13 @@ pub struct Provenance {
     /// Where the default (the pendulum fit, with a hub) could not be used and the local
     /// polynomial stood in: why.
     pub fallback: Option<EstimatorFallback>,
+    /// With the pendulum fit: how its couples may vary over the window.
+    pub couples: Option<CoupleModel>,
+    /// With the pendulum fit: the factor its standard errors were multiplied by for a misfit
+    /// the residuals show (1 where they look like noise; [`pendulum::misfit_factor`]).
+    pub misfit_factor: Option<f64>,
+    /// With the default's pendulum fit: the model-free estimate beside it.
+    pub model_free_check: Option<ModelFreeCheck>,
 }
 
 /// Everything [`analyze`] finds.
@@ -300,6 +352,8 @@ pub struct Analysis {
     /// Which estimator gave the values at impact, which values are model-based and which
     /// model-free, and why the default was not used where it was not.
     pub provenance: Provenance,
+    /// What the values need to be read with ([`AnalysisWarning`]).
+    pub warnings: Vec<AnalysisWarning>,
 }
 
 /// Analyses a recording with the options' estimator at impact
@@ -337,6 +391,7 @@ pub fn analyze_alongside<R: Send>(
 
 /// Step 8's and step 9's part of an [`Analysis`].
 struct AtImpactValues {
+    warnings: Vec<AnalysisWarning>,
     impact: ImpactValues,
     estimate: ClubEstimate,
     identification: Option<Identification>,
@@ -352,6 +407,7 @@ struct AtImpact {
     basis: Basis,
     pendulum: Option<PendulumFit>,
     fallback: Option<EstimatorFallback>,
+    misfit_factor: Option<f64>,
 }
 
 /// Step 8's estimator: the caller's, or the options' choice.
@@ -367,6 +423,7 @@ fn estimate_at_impact(
             basis: e.basis(),
             pendulum: None,
             fallback,
+            misfit_factor: None,
         })
     };
     let fitted = |p: PendulumEstimate| AtImpact {
@@ -375,6 +432,7 @@ fn estimate_at_impact(
         basis: opts.pendulum.basis(),
         pendulum: Some(p.fit),
         fallback: None,
+        misfit_factor: Some(p.misfit_factor),
     };
     if let Some(e) = given {
         return plain(e, None);
@@ -657,7 +715,12 @@ fn run<R: Send>(
             field: "motion",
             frames: end + 1,
             needed: MIN_FRAMES,
-            reason: format!("frames before the ball contact at {} s", t[end]),
+            reason: format!(
+                "frames up to the ball contact at {} s ({:.1} ms at {rate_hz:.0} Hz; the values                  at impact need {:.1} ms of frames before it)",
+                t[end],
+                end as f64 * dt * 1e3,
+                (MIN_FRAMES - 1) as f64 * dt * 1e3
+            ),
         });
     }
     let centre = given
@@ -866,8 +929,79 @@ fn run<R: Send>(
             basis,
             pendulum,
             fallback,
+            misfit_factor,
         } = estimate_at_impact(&input, opts, caller)?;
         let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
+        let mut warnings = Vec::new();
+        if let Some(f) = misfit_factor.filter(|f| *f > 1.0) {
+            let rho = pendulum.map_or(f64::NAN, |p| p.residual_autocorrelation);
+            warnings.push(AnalysisWarning {
+                code: MODEL_MISFIT,
+                message: format!(
+                    "the pendulum fit's residuals are correlated from frame to frame ({rho:.2}):                      the model does not explain the frames to within their noise, and the                      standard errors at impact were multiplied by {f:.2} for it"
+                ),
+            });
+        }
+        // The model-free estimate beside the default's model-based one.
+        let model_free_check = (caller.is_none()
+            && opts.impact_estimator == EstimatorChoice::Auto
+            && basis == Basis::ModelBased)
+            .then(|| opts.estimator.estimate(&input).ok())
+            .flatten()
+            .map(|free| {
+                let (l, u) = values_at_impact(&free, &opts.model, gravity);
+                let values = [l.force_magnitude_n, l.moment_of_force_n_m, l.k_alpha_n_m];
+                let standard_errors = [u.force_n, u.moment_of_force_n_m, u.k_alpha_n_m];
+                let based = [
+                    (loads.force_magnitude_n, uncertainty.force_n),
+                    (loads.moment_of_force_n_m, uncertainty.moment_of_force_n_m),
+                    (loads.k_alpha_n_m, uncertainty.k_alpha_n_m),
+                ];
+                let largest_z = based
+                    .iter()
+                    .zip(values.iter().zip(&standard_errors))
+                    .map(|((v, e), (w, f))| (v - w).abs() / e.hypot(*f))
+                    .fold(0.0, f64::max);
+                ModelFreeCheck {
+                    estimator: opts.estimator.name(),
+                    values,
+                    standard_errors,
+                    largest_z,
+                }
+            });
+        if let Some(c) = model_free_check.filter(|c| c.largest_z > DISAGREEMENT_Z) {
+            warnings.push(AnalysisWarning {
+                code: ESTIMATORS_DISAGREE,
+                message: format!(
+                    "the model-based values at impact (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N) and                      the model-free ones of the {} (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N)                      differ by up to {:.1} standard errors: the swing departs from the model                      in a way its fit does not show, or the model-free estimate is biased",
+                    loads.k_alpha_n_m,
+                    uncertainty.k_alpha_n_m,
+                    loads.force_magnitude_n,
+                    uncertainty.force_n,
+                    c.estimator,
+                    c.values[2],
+                    c.standard_errors[2],
+                    c.values[0],
+                    c.standard_errors[0],
+                    c.largest_z
+                ),
+            });
+        }
+        let relative = uncertainty.k_alpha_n_m / loads.k_alpha_n_m.abs();
+        if !(relative <= MAX_RELATIVE_SE) {
+            // The standard error falls as the square root of the number of frames.
+            let needed = rate_hz * (relative / MAX_RELATIVE_SE).powi(2);
+            warnings.push(AnalysisWarning {
+                code: RATE_TOO_LOW,
+                message: format!(
+                    "Kα at impact, {:.1} ± {:.1} N m, cannot be told from the recording's noise                      and the model's error (its standard error is over half its value): at this                      noise the recording would need about {:.0} Hz instead of {:.0} Hz",
+                    loads.k_alpha_n_m,
+                    uncertainty.k_alpha_n_m,
+                    needed.min(1e6),
+                    rate_hz
+                ),
+            });
+        }
         let k = &estimate.kinematics;
         let impact = ImpactValues {
             frame: first + impact_index,
@@ -900,6 +1034,7 @@ fn run<R: Send>(
             .map(|_| identify::identify(&estimate, &loads, &opts.model));
 
         Ok(AtImpactValues {
+            warnings,
             impact,
             estimate,
             identification,
@@ -910,11 +1045,15 @@ fn run<R: Send>(
                 impact: basis,
                 identified: basis,
                 fallback,
+                couples: pendulum.map(|p| p.couples),
+                misfit_factor,
+                model_free_check,
             },
         })
     };
     let (at_impact, (frames, along)) = rayon::join(at_impact, per_frame);
     let AtImpactValues {
+        warnings,
         impact,
         estimate,
         identification,
@@ -936,6 +1075,7 @@ fn run<R: Send>(
         pendulum,
         hub_motion,
         provenance,
+        warnings,
     };
     if !is_finite(&analysis) {
         return Err(RecordingError::Degenerate {

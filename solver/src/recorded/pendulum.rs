@@ -42,8 +42,7 @@
 //! measured here: the study's recordings are the model's motion, which has none.
 
 use crate::pendulum_fit::{
-    fit_pendulum, InPlaneMotion, PendulumFit, PendulumOptions, DEFAULT_PENDULUM_WINDOW_S,
-    MAX_PENDULUM_WINDOW_S,
+    fit_pendulum, CoupleModel, InPlaneMotion, PendulumFit, PendulumOptions, MAX_PENDULUM_WINDOW_S,
 };
 
 use super::club::ClubKinematics;
@@ -52,6 +51,22 @@ use super::error::RecordingError;
 use super::estimate::COVARIANCE_ORDER;
 use super::estimate::{Basis, ClubEstimate, EstimatorInput, ImpactEstimator};
 use super::poly::PolyDesign;
+
+/// Default [`PendulumEstimator::window_s`]: `0.045` s on each side of impact that the
+/// recording has. With couples changing linearly in time ([`CoupleModel::Linear`], the
+/// default) a longer window than the constant-couple fit's 30 ms costs no bias on a motion
+/// whose couples drift, and it buys precision: cut at impact at 1000 Hz with 0.2 mm of
+/// noise the median `Kα` error is 0.5 % against 1.8 % over 30 ms, and at 100 Hz the window
+/// still holds the five frames the fit needs (`docs/recorded-accuracy.md`).
+pub const DEFAULT_ESTIMATOR_WINDOW_S: f64 = 0.045;
+
+/// Residual autocorrelation, in units of its spread for independent errors (`1/√(4n)` over
+/// `n` frames), past which the fit's misfit is taken to run through the window: `2`.
+pub const MISFIT_AUTOCORRELATION_Z: f64 = 2.0;
+
+/// Largest residual autocorrelation the inflation of the errors takes: `0.95` (a factor of
+/// 39 on the variances).
+const MAX_AUTOCORRELATION: f64 = 0.95;
 
 /// Default [`PendulumEstimator::max_hub_acceleration_m_s2`]: `9.81` m/s², one `g` (see the
 /// module documentation, "A moving hub").
@@ -67,24 +82,27 @@ const WINDOW_SLACK: f64 = 1e-9;
 /// ```
 /// use nearimpact_solver::recorded::PendulumEstimator;
 /// let e = PendulumEstimator::default();
-/// assert_eq!(e.window_s, 0.03);
+/// assert_eq!(e.window_s, 0.045);
 /// assert!(PendulumEstimator { window_s: 0.5, ..e }.check().is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PendulumEstimator {
     /// How far from the impact frame the fit reaches on each side the recording has, s, in
-    /// `(0, MAX_PENDULUM_WINDOW_S]` (default: [`DEFAULT_PENDULUM_WINDOW_S`] = `0.03`).
+    /// `(0, MAX_PENDULUM_WINDOW_S]` (default: [`DEFAULT_ESTIMATOR_WINDOW_S`] = `0.045`).
     pub window_s: f64,
     /// The largest acceleration of the hub over the window the fit accepts, m/s² (default:
     /// [`DEFAULT_MAX_HUB_ACCELERATION_M_S2`]); see the module documentation.
     pub max_hub_acceleration_m_s2: f64,
+    /// How the couples may vary over the window (default: [`CoupleModel::Linear`]).
+    pub couples: CoupleModel,
 }
 
 impl Default for PendulumEstimator {
     fn default() -> Self {
         PendulumEstimator {
-            window_s: DEFAULT_PENDULUM_WINDOW_S,
+            window_s: DEFAULT_ESTIMATOR_WINDOW_S,
             max_hub_acceleration_m_s2: DEFAULT_MAX_HUB_ACCELERATION_M_S2,
+            couples: CoupleModel::Linear,
         }
     }
 }
@@ -140,6 +158,55 @@ pub struct PendulumEstimate {
     pub fit: PendulumFit,
     /// How the hub moved over the window.
     pub hub: HubMotion,
+    /// The factor applied to the fit's standard errors for a misfit that runs through the
+    /// window (1 where the residuals look independent): `√((1 + ρ)/(1 − ρ))` for a residual
+    /// autocorrelation `ρ` beyond [`MISFIT_AUTOCORRELATION_Z`] of its spread.
+    pub misfit_factor: f64,
+}
+
+/// The factor on a fit's standard errors for its residuals' autocorrelation: where the
+/// residuals of consecutive frames are correlated beyond chance, the model leaves a smooth
+/// misfit, and the errors of values read off the fitted motion grow as those of the mean of
+/// an autoregressive series do, by `√((1 + ρ)/(1 − ρ))`.
+pub fn misfit_factor(fit: &PendulumFit) -> f64 {
+    let rho = fit.residual_autocorrelation;
+    let spread = 1.0 / (4.0 * fit.frames_used as f64).sqrt();
+    if rho.is_finite() && rho > MISFIT_AUTOCORRELATION_Z * spread {
+        let r = rho.min(MAX_AUTOCORRELATION);
+        ((1.0 + r) / (1.0 - r)).sqrt()
+    } else {
+        1.0
+    }
+}
+
+/// `fit` with every standard error multiplied by `factor` (the covariance by its square).
+fn inflated(mut fit: PendulumFit, factor: f64) -> PendulumFit {
+    if factor == 1.0 {
+        return fit;
+    }
+    let u = &mut fit.uncertainty;
+    for v in [
+        &mut u.force_n,
+        &mut u.moment_of_force_n_m,
+        &mut u.k_alpha_n_m,
+        &mut u.club_torque_n_m,
+        &mut u.club_couple_n_m,
+        &mut u.theta_ddot_rad_s2,
+        &mut u.phi_ddot_rad_s2,
+        &mut u.club_speed_m_s,
+        &mut u.radius_of_curvature_m,
+    ] {
+        *v *= factor;
+    }
+    for v in [&mut u.k_theta_n_m, &mut u.arm_inertia_kg_m2].into_iter().flatten() {
+        *v *= factor;
+    }
+    for row in fit.kinematics_covariance.iter_mut() {
+        for v in row.iter_mut() {
+            *v *= factor * factor;
+        }
+    }
+    fit
 }
 
 /// The frames `[first, last]` of `t_s` within `window_s` of frame `impact`.
@@ -291,12 +358,16 @@ impl PendulumEstimator {
             input.impact_index,
             &PendulumOptions {
                 window_s: self.window_s,
+                couples: self.couples,
             },
         )?;
+        let factor = misfit_factor(&fit);
+        let fit = inflated(fit, factor);
         Ok(PendulumEstimate {
             estimate: estimate_of(&fit, &hub, input.impact_index),
             fit,
             hub,
+            misfit_factor: factor,
         })
     }
 }

@@ -18,6 +18,7 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
+use crate::dynamics::{accelerations, Couples};
 use crate::error::{Result, SolverError};
 use crate::impact::{ImpactState, LinePosition, Swing, SwingParams};
 use crate::model::Model;
@@ -189,7 +190,23 @@ pub struct SyntheticSwing {
     /// plus `M2 a`, `Mα` plus its moment `−⟨R2⟩ u × M2 a`, `Kα` minus that moment (`Tα` is
     /// unchanged; model.md §8). The [`SyntheticRecording::samples`] stay the model's.
     pub hub_acceleration_m_s2: [f64; 2],
+    /// A departure from the model's constant couples: both change linearly in time, by this
+    /// fraction of their values at impact over [`COUPLE_CHANGE_SPAN_S`] (default: `0`, the
+    /// model's constant couples). `K(t) = K(0) (1 + couple_change · t / 0.03 s)`: with `0.2`
+    /// the couples 30 ms before impact are 80 % of those at impact. The motion is integrated
+    /// from the model's state at impact under those couples (classical Runge–Kutta, 32 steps
+    /// per frame), so the state, the couples and the loads at impact — the truth — stay the
+    /// model's while the motion around it departs from any constant-couple pendulum. The
+    /// [`SyntheticRecording::samples`] then hold the new motion's angles, rates and
+    /// positions; their other fields stay the constant-couple motion's.
+    pub couple_change: f64,
 }
+
+/// The span over which [`SyntheticSwing::couple_change`] is the couples' change, s: `0.03`.
+pub const COUPLE_CHANGE_SPAN_S: f64 = 0.03;
+
+/// Integration steps per frame interval for [`SyntheticSwing::couple_change`]: `32`.
+const RAMP_SUBSTEPS: usize = 32;
 
 impl Default for SyntheticSwing {
     fn default() -> Self {
@@ -207,6 +224,7 @@ impl Default for SyntheticSwing {
             hands_noise_m: None,
             hub_velocity_m_s: [0.0, 0.0],
             hub_acceleration_m_s2: [0.0, 0.0],
+            couple_change: 0.0,
         }
     }
 }
@@ -423,6 +441,16 @@ impl SyntheticSwing {
                 ..*s
             }));
         }
+        if self.couple_change != 0.0 {
+            if !self.couple_change.is_finite() || self.contact_speed_factor.is_some() {
+                return Err(SolverError::InvalidParameter {
+                    field: "couple_change",
+                    value: self.couple_change,
+                    reason: "must be finite, and without a contact_speed_factor".into(),
+                });
+            }
+            ramp_couples(&self.model, &sim.impact, self.couple_change, h, &mut samples);
+        }
         let impact_index = samples.iter().position(|s| s.t_s == 0.0).unwrap_or(0);
         let mut rng = StdRng::seed_from_u64(self.seed);
         let mut jitter = |p: [f64; 2], t: f64, noise: &Normal<f64>| -> Point {
@@ -482,6 +510,76 @@ impl SyntheticSwing {
         // Tα is unchanged, so Kα = Tα − Mα takes the opposite of the moment's change.
         s.k_alpha_n_m -= moment;
         s
+    }
+}
+
+/// Re-integrates `samples` (1/`h` apart, `t = 0` among them) from the impact state under
+/// couples changing linearly in time (see [`SyntheticSwing::couple_change`]), and puts the
+/// new motion's angles, rates and positions in them.
+fn ramp_couples(model: &Model, at: &ImpactState, change: f64, h: f64, samples: &mut [Sample]) {
+    let p = model.params();
+    let (r1, r2, r2cm) = (p.arm_length_m, p.club_length_m, p.club_cm_distance_m);
+    let couples = |t: f64| {
+        let f = 1.0 + change * t / COUPLE_CHANGE_SPAN_S;
+        Couples {
+            k_theta_n_m: at.k_theta_n_m * f,
+            k_alpha_n_m: at.k_alpha_n_m * f,
+        }
+    };
+    // State (θ, φ, θ̇, φ̇); its rate under the couples at time t.
+    let rate = |t: f64, y: [f64; 4]| -> [f64; 4] {
+        let alpha = y[0] - y[1];
+        let (tdd, pdd) = accelerations(model, &couples(t), alpha.sin_cos(), (y[2], y[3]));
+        [y[2], y[3], tdd, pdd]
+    };
+    let step = |t: f64, y: [f64; 4], dt: f64| -> [f64; 4] {
+        let add = |a: [f64; 4], b: [f64; 4], c: f64| [0, 1, 2, 3].map(|i| a[i] + c * b[i]);
+        let k1 = rate(t, y);
+        let k2 = rate(t + 0.5 * dt, add(y, k1, 0.5 * dt));
+        let k3 = rate(t + 0.5 * dt, add(y, k2, 0.5 * dt));
+        let k4 = rate(t + dt, add(y, k3, dt));
+        [0, 1, 2, 3].map(|i| y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    };
+    let start = [at.theta_rad, at.phi_rad, at.theta_dot_rad_s, at.phi_dot_rad_s];
+    let Some(i0) = samples.iter().position(|s| s.t_s == 0.0) else {
+        return;
+    };
+    let put = |s: &mut Sample, y: [f64; 4]| {
+        let (tdd, pdd) = {
+            let r = rate(s.t_s, y);
+            (r[2], r[3])
+        };
+        let (st, ct) = y[0].sin_cos();
+        let (sp, cp) = y[1].sin_cos();
+        s.theta_rad = y[0];
+        s.phi_rad = y[1];
+        s.alpha_rad = y[0] - y[1];
+        s.theta_dot_rad_s = y[2];
+        s.phi_dot_rad_s = y[3];
+        s.theta_ddot_rad_s2 = tdd;
+        s.phi_ddot_rad_s2 = pdd;
+        s.hands_x_m = r1 * ct;
+        s.hands_y_m = r1 * st;
+        s.head_x_m = r1 * ct + r2 * cp;
+        s.head_y_m = r1 * st + r2 * sp;
+        s.cm_x_m = r1 * ct + r2cm * cp;
+        s.cm_y_m = r1 * st + r2cm * sp;
+    };
+    for direction in [1.0, -1.0] {
+        let (mut t, mut y) = (0.0, start);
+        let dt = direction * h / RAMP_SUBSTEPS as f64;
+        let range: Vec<usize> = if direction > 0.0 {
+            (i0 + 1..samples.len()).collect()
+        } else {
+            (0..i0).rev().collect()
+        };
+        for i in range {
+            for _ in 0..RAMP_SUBSTEPS {
+                y = step(t, y, dt);
+                t += dt;
+            }
+            put(&mut samples[i], y);
+        }
     }
 }
 
