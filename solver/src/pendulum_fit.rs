@@ -197,7 +197,8 @@ pub struct PendulumOptions {
     /// How far from the impact frame the fit reaches on each side, s, in
     /// `(0, MAX_PENDULUM_WINDOW_S]` (default: [`DEFAULT_PENDULUM_WINDOW_S`] = `0.03`).
     pub window_s: f64,
-    /// The couples over the window (default: [`CoupleModel::Linear`]).
+    /// The couples over the window (default: [`CoupleModel::Constant`], the paper's model;
+    /// the recorded-motion estimator takes [`CoupleModel::Linear`]).
     pub couples: CoupleModel,
 }
 
@@ -205,7 +206,7 @@ impl Default for PendulumOptions {
     fn default() -> Self {
         PendulumOptions {
             window_s: DEFAULT_PENDULUM_WINDOW_S,
-            couples: CoupleModel::Linear,
+            couples: CoupleModel::Constant,
         }
     }
 }

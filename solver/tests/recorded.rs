@@ -429,7 +429,7 @@ fn the_pendulums_kinematics_give_its_own_loads_and_standard_errors() {
     }
     assert_eq!(
         (a.estimate.first_frame, a.estimate.last_frame),
-        (rec.impact_index - 30, rec.impact_index)
+        (rec.impact_index - 45, rec.impact_index)
     );
 }
 

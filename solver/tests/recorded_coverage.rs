@@ -1,0 +1,106 @@
+//! Whether the standard errors at impact are honest: over seeded noisy recordings of the
+//! model's own motion, and of swings that depart from it, the truth lies within two standard
+//! errors as often as that claims — not less (errors too small), and the errors not so large
+//! that the typical miss is a small fraction of them.
+
+use nearimpact_solver::recorded::testing::{Capture, SyntheticHub, SyntheticSwing};
+use nearimpact_solver::recorded::{analyze, InverseOptions, RATE_TOO_LOW};
+
+/// Recordings per case: `30`, enough to tell 95 % coverage from 70 % and few enough for the
+/// debug test suite.
+const RECORDINGS: u64 = 30;
+
+/// The share of recordings whose `Kα` lies within two standard errors of the truth, the
+/// median of `|error| / SE` (0.67 for honest Gaussian errors) and how many answers warned
+/// that the rate is too low.
+fn coverage(swing: impl Fn(u64) -> SyntheticSwing) -> (f64, f64, usize) {
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let mut z = Vec::new();
+    let mut rate_warnings = 0;
+    for seed in 0..RECORDINGS {
+        let rec = swing(seed).record().unwrap();
+        let a = analyze(&rec.recording(), &opts).unwrap();
+        let truth = rec.truth.k_alpha_n_m;
+        z.push((a.impact.k_alpha_n_m - truth).abs() / a.impact.uncertainty.k_alpha_n_m);
+        rate_warnings += a.warnings.iter().filter(|w| w.code == RATE_TOO_LOW).count();
+    }
+    let covered = z.iter().filter(|z| **z <= 2.0).count() as f64 / z.len() as f64;
+    z.sort_by(f64::total_cmp);
+    (covered, z[z.len() / 2], rate_warnings)
+}
+
+fn cut_at_impact(rate_hz: f64, noise_m: f64, seed: u64) -> SyntheticSwing {
+    SyntheticSwing::study(Capture {
+        rate_hz,
+        after_s: 0.0,
+        noise_m,
+        seed,
+    })
+}
+
+fn assert_honest(name: &str, (covered, median_z, _): (f64, f64, usize)) {
+    assert!(
+        covered >= 0.8,
+        "{name}: the truth within 2 SE in {:.0} % of the recordings",
+        100.0 * covered
+    );
+    assert!(
+        (0.3..=1.1).contains(&median_z),
+        "{name}: median |error| / SE {median_z:.2} (honest errors give 0.67)"
+    );
+}
+
+#[test]
+fn the_model_cut_at_impact_is_within_two_standard_errors_at_least_80_percent_of_the_time() {
+    let c = coverage(|seed| cut_at_impact(1000.0, 2e-4, seed));
+    assert_honest("1000 Hz, 0.2 mm, cut at impact", c);
+    assert_eq!(c.2, 0, "no rate warning at 1000 Hz");
+}
+
+#[test]
+fn couples_changing_20_percent_over_30_ms_keep_the_standard_errors_honest() {
+    for change in [0.2, -0.2] {
+        let c = coverage(|seed| SyntheticSwing {
+            couple_change: change,
+            ..cut_at_impact(1000.0, 2e-4, seed)
+        });
+        assert_honest(&format!("couples changing {change} over 30 ms"), c);
+    }
+}
+
+#[test]
+fn a_hub_drifting_at_half_a_metre_per_second_keeps_the_standard_errors_honest() {
+    let c = coverage(|seed| SyntheticSwing {
+        hub_velocity_m_s: [0.5, 0.0],
+        ..cut_at_impact(1000.0, 2e-4, seed)
+    });
+    assert_honest("hub drifting at 0.5 m/s", c);
+}
+
+#[test]
+fn a_couple_the_noise_hides_is_said_to_need_a_faster_recording() {
+    // Without a hub, cut at impact, 1 mm of noise at 200 Hz: the model-free estimate's error
+    // is larger than the couple, and the answer names the rate it would need.
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let rec = SyntheticSwing {
+        hub: SyntheticHub::None,
+        ..cut_at_impact(200.0, 1e-3, 3)
+    }
+    .record()
+    .unwrap();
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    let u = a.impact.uncertainty.k_alpha_n_m;
+    assert!(u > 0.5 * a.impact.k_alpha_n_m.abs(), "SE {u}");
+    let w = a
+        .warnings
+        .iter()
+        .find(|w| w.code == RATE_TOO_LOW)
+        .expect("a rate warning");
+    assert!(w.message.contains("Hz instead of 200 Hz"), "{}", w.message);
+}
