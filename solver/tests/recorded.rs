@@ -72,11 +72,9 @@ fn with_hub(swing: SyntheticSwing, hub: SyntheticHub) -> SyntheticSwing {
 }
 
 /// The estimator the default analysis uses for this hub, and its basis.
-fn default_estimator(hub: SyntheticHub) -> (&'static str, Basis) {
-    match hub {
-        SyntheticHub::None => ("local_polynomial", Basis::ModelFree),
-        _ => ("pendulum_fit", Basis::ModelBased),
-    }
+fn default_estimator(_hub: SyntheticHub) -> (&'static str, Basis) {
+    // Without a hub the pendulum swings about the hub estimated from the hands.
+    ("pendulum_fit", Basis::ModelBased)
 }
 
 #[test]
@@ -237,14 +235,13 @@ fn with_0_2_mm_noise_at_1000_hz_the_median_couple_error_cut_at_impact_is_below_5
     assert!(m <= 0.05, "median Kα error {:.2} %", 100.0 * m);
 }
 
-/// Cut at impact without a hub, model-free: the target is a median `Kα` error of 5 %
-/// at 0.2 mm and 1000 Hz; the local polynomial at the end of the data reaches about 8 % (the
-/// accuracy study) and the target is met only with a hub, by the pendulum fit. This holds
-/// the model-free figure near where the study puts it, so that a regression shows.
+/// Cut at impact without a hub: the pendulum about the hub estimated from the hands (the
+/// accuracy study: about 0.5 % at 0.2 mm and 1000 Hz, where the model-free local polynomial
+/// at the end of the data reaches about 8 %).
 #[test]
-fn with_0_2_mm_noise_cut_at_impact_without_a_hub_the_median_couple_error_stays_below_12_percent() {
+fn with_0_2_mm_noise_cut_at_impact_without_a_hub_the_median_couple_error_is_below_2_percent() {
     let m = median_couple_error(0.0, SyntheticHub::None);
-    assert!(m <= 0.12, "median Kα error {:.2} %", 100.0 * m);
+    assert!(m <= 0.02, "median Kα error {:.2} %", 100.0 * m);
 }
 
 #[test]
@@ -379,8 +376,18 @@ fn the_analysis_says_which_values_are_model_based() {
     .record()
     .unwrap();
     let c = analyze(&no_hub.recording(), &opts).unwrap();
-    assert_eq!(c.provenance.estimator, "local_polynomial");
-    assert!(c.pendulum.is_none() && c.hub_motion.is_none() && c.provenance.fallback.is_none());
+    // Without a hub, the default swings the pendulum about the hub estimated from the hands.
+    assert_eq!(c.provenance.estimator, "pendulum_fit");
+    assert!(c.provenance.hands_hub.unwrap().used && c.provenance.fallback.is_none());
+    let free = InverseOptions {
+        impact_estimator: EstimatorChoice::LocalPolynomial,
+        ..opts
+    };
+    let d = analyze(&no_hub.recording(), &free).unwrap();
+    assert_eq!(d.provenance.estimator, "local_polynomial");
+    assert!(d.pendulum.is_none() && d.hub_motion.is_none() && d.provenance.fallback.is_none());
+    assert!(d.identification.is_none() && !d.provenance.hands_hub.unwrap().used);
+    // Asked for by name, the pendulum fit wants a recorded hub.
     let forced = InverseOptions {
         impact_estimator: EstimatorChoice::PendulumFit,
         ..opts
@@ -1028,20 +1035,43 @@ fn a_frame_rate_a_fixed_hub_and_times_give_the_same_answer() {
 }
 
 #[test]
-fn without_a_hub_the_impact_is_complete_and_nothing_is_identified() {
+fn without_a_hub_the_hub_is_estimated_from_the_hands_and_the_swing_identified() {
     let swing = SyntheticSwing {
         hub: SyntheticHub::None,
         ..lab(1000.0, 0.05, 0.0, 0)
     };
     let (a, truth) = at_zero(&swing);
-    assert!(a.identification.is_none());
-    assert!(a.frames.iter().all(|f| f.theta_rad.is_none()));
     for e in errors(&a, &truth) {
         assert!(e < 0.005);
     }
-    // The origin is the grip at impact (placed by a short lab-frame fit; the estimate comes
-    // from the estimator's own, so the two agree to a few micrometres).
-    assert!(a.impact.hands_x_m.abs() < 1e-5 && a.impact.hands_y_m.abs() < 1e-5);
+    // The grip circles the model's hub: the centre found is the hub, the radius the arm.
+    let h = a.provenance.hands_hub.unwrap();
+    assert!(h.used && h.marker_distance_m.is_none());
+    let hub_lab = match Embedding::tilted_lab().place([0.0, 0.0]) {
+        Point::Lab(p) => p,
+        Point::Plane(_) => unreachable!("the tilted lab is 3-D"),
+    };
+    let off = (0..3)
+        .map(|i| (h.centre_m[i] - hub_lab[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(off < 1e-6, "estimated hub {off} m from the model's");
+    assert!((h.radius_m - Model::paper().params().arm_length_m).abs() < 1e-6);
+    let id = a.identification.unwrap().identified;
+    assert!(rel(id.delta_m, truth.delta_m) < 1e-3, "{id:?}");
+    assert!(a.frames.iter().all(|f| f.theta_rad.is_some()));
+    // The origin is the estimated hub, as it is a recorded one.
+    assert!(rel(a.impact.hands_x_m.hypot(a.impact.hands_y_m), h.radius_m) < 1e-6);
+}
+
+#[test]
+fn with_a_hub_marker_the_hub_from_the_hands_is_reported_beside_it() {
+    let (a, _) = at_zero(&lab(1000.0, 0.0, 2e-4, 5));
+    let h = a.provenance.hands_hub.unwrap();
+    assert!(!h.used);
+    let d = h.marker_distance_m.unwrap();
+    // Noise of 0.2 mm: the two within a few of the centre's standard errors.
+    assert!(d < 5.0 * h.centre_se_m[0] && h.centre_se_m[0] < 0.01, "{h:?}");
 }
 
 // ---------------------------------------------------------------- bad recordings

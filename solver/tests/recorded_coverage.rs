@@ -72,6 +72,19 @@ fn couples_changing_20_percent_over_30_ms_keep_the_standard_errors_honest() {
 }
 
 #[test]
+fn without_a_hub_marker_the_hub_from_the_hands_keeps_the_standard_errors_honest() {
+    for drift in [0.0, 0.5] {
+        let c = coverage(|seed| SyntheticSwing {
+            hub: SyntheticHub::None,
+            hub_velocity_m_s: [drift, 0.0],
+            ..cut_at_impact(1000.0, 2e-4, seed)
+        });
+        assert_honest(&format!("no hub marker, hub drifting at {drift} m/s"), c);
+        assert_eq!(c.2, 0, "no rate warning at 1000 Hz");
+    }
+}
+
+#[test]
 fn a_hub_drifting_at_half_a_metre_per_second_keeps_the_standard_errors_honest() {
     let c = coverage(|seed| SyntheticSwing {
         hub_velocity_m_s: [0.5, 0.0],
@@ -82,15 +95,15 @@ fn a_hub_drifting_at_half_a_metre_per_second_keeps_the_standard_errors_honest() 
 
 #[test]
 fn a_couple_the_noise_hides_is_said_to_need_a_faster_recording() {
-    // Without a hub, cut at impact, 1 mm of noise at 200 Hz: the model-free estimate's error
-    // is larger than the couple, and the answer names the rate it would need.
+    // Without a hub, cut at impact, 3 mm of noise at 100 Hz: the estimate's error is larger
+    // than half the couple, and the answer names the rate it would need.
     let opts = InverseOptions {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
     let rec = SyntheticSwing {
         hub: SyntheticHub::None,
-        ..cut_at_impact(200.0, 1e-3, 3)
+        ..cut_at_impact(100.0, 3e-3, 3)
     }
     .record()
     .unwrap();
@@ -102,5 +115,5 @@ fn a_couple_the_noise_hides_is_said_to_need_a_faster_recording() {
         .iter()
         .find(|w| w.code == RATE_TOO_LOW)
         .expect("a rate warning");
-    assert!(w.message.contains("Hz instead of 200 Hz"), "{}", w.message);
+    assert!(w.message.contains("Hz instead of 100 Hz"), "{}", w.message);
 }

@@ -525,7 +525,7 @@ pub struct Uncertainty {
 }
 
 /// The kinematics as the vector of [`COVARIANCE_ORDER`].
-fn to_vector(k: &ClubKinematics) -> [f64; 9] {
+pub(crate) fn to_vector(k: &ClubKinematics) -> [f64; 9] {
     [
         k.grip_m[0],
         k.grip_velocity_m_s[0],

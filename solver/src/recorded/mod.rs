@@ -72,6 +72,7 @@
 //! * `poly` — the least-squares polynomials shared by the gap filler and the estimator.
 //! * `testing` (feature `testing`) — recordings made from the model's own motion.
 
+pub mod circle;
 pub mod club;
 pub mod detect;
 pub mod error;
@@ -314,6 +315,37 @@ pub struct Provenance {
     pub misfit_factor: Option<f64>,
     /// With the default's pendulum fit: the model-free estimate beside it.
     pub model_free_check: Option<ModelFreeCheck>,
+    /// The hub estimated from the hands: used as the hub where the recording has none (with
+    /// the default estimator), and beside a recorded one as a check.
+    pub hands_hub: Option<HandsHub>,
+}
+
+/// The hub estimated from the hands ([`circle`]): the centre of the grip's circle in the
+/// swing plane over the frames of the pendulum's window before impact (model-based: the
+/// model's arms are a rigid rod about a fixed hub).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandsHub {
+    /// First frame fitted (the recording's numbering).
+    pub first_frame: usize,
+    /// Last frame fitted: the impact frame.
+    pub last_frame: usize,
+    /// The centre, in the recording's coordinates, m.
+    pub centre_m: [f64; 3],
+    /// The circle's radius (the arm's length), m.
+    pub radius_m: f64,
+    /// The centre's two principal standard errors, m, largest first.
+    pub centre_se_m: [f64; 2],
+    /// RMS distance of the grip from the circle, m.
+    pub residual_rms_m: f64,
+    /// Its residuals' correlation from frame to frame (towards 1: the grip's path is not a
+    /// circle about a fixed point).
+    pub residual_autocorrelation: f64,
+    /// The arc the grip turns through over the frames, rad.
+    pub arc_rad: f64,
+    /// Whether it stood in for a hub the recording does not have.
+    pub used: bool,
+    /// With a recorded hub: its distance from the hub marker at impact, m.
+    pub marker_distance_m: Option<f64>,
 }
 
 /// Everything [`analyze`] finds.
@@ -668,7 +700,7 @@ fn run<R: Send>(
     alongside: impl FnOnce(&[Frame]) -> R + Send,
 ) -> Result<(Analysis, R), RecordingError> {
     let c = validate::check(rec, opts)?;
-    let (paths, gap_report) = fill_gaps(&c, opts)?;
+    let (mut paths, gap_report) = fill_gaps(&c, opts)?;
     let first = gap_report.dropped_at_start;
     let club = check_rigid(&c, opts.max_length_range_m)?;
     let dt = c.dt_s;
@@ -807,6 +839,33 @@ fn run<R: Send>(
         (value, rate)
     };
     let (head_at, head_velocity) = local(&paths.head);
+    // The hub from the hands: the centre of the grip's circle over the pendulum's window
+    // before impact, in provisional axes about the grip at impact; where the recording has
+    // no hub and the default estimator is asked for, it stands in for one.
+    let hub_circle = {
+        let pre = plane::axes(&normal, local(&paths.hands).0, &head_at, &head_velocity)?;
+        let a = impact_index.saturating_sub(frames_in(opts.pendulum.window_s, dt));
+        let points: Vec<[f64; 2]> = paths.hands[a..=impact_index]
+            .iter()
+            .map(|p| pre.project(p))
+            .collect();
+        circle::fit_circle(&points).map(|fit| {
+            let lift = |v: [f64; 2]| {
+                [0, 1, 2].map(|i| v[0] * pre.x_axis[i] + v[1] * pre.y_axis[i])
+            };
+            let offset = lift(fit.centre_m);
+            let centre_lab = [0, 1, 2].map(|i| pre.origin_m[i] + offset[i]);
+            let directions = fit.principal_errors().map(|(sd, d)| (sd, lift(d)));
+            (fit, centre_lab, directions, (first + a, first + impact_index))
+        })
+    };
+    let hub_estimated = paths.hub.is_none()
+        && caller.is_none()
+        && opts.impact_estimator == EstimatorChoice::Auto
+        && hub_circle.is_some();
+    if hub_estimated {
+        paths.hub = hub_circle.map(|(_, lab, _, _)| HubPath::Fixed(lab));
+    }
     let origin = match &paths.hub {
         Some(HubPath::Fixed(p)) => *p,
         Some(HubPath::PerFrame(h)) => local(h).0,
@@ -814,6 +873,18 @@ fn run<R: Send>(
     };
     // The head's velocity from a Cartesian fit sets provisional axes; the local polynomial of
     // the shaft angle in them, less biased at impact, then sets the final y direction.
+    let hands_hub = hub_circle.map(|(fit, lab, _, (first_frame, last_frame))| HandsHub {
+        first_frame,
+        last_frame,
+        centre_m: lab,
+        radius_m: fit.radius_m,
+        centre_se_m: fit.principal_errors().map(|(sd, _)| sd),
+        residual_rms_m: fit.residual_rms_m,
+        residual_autocorrelation: fit.residual_autocorrelation,
+        arc_rad: fit.arc_rad,
+        used: hub_estimated,
+        marker_distance_m: (!hub_estimated && c.hub.is_some()).then(|| distance(&origin, &lab)),
+    });
     let provisional = plane::axes(&normal, origin, &head_at, &head_velocity)?;
     let in_plane = |axes: &Axes| -> InPlane {
         let project =
@@ -931,6 +1002,47 @@ fn run<R: Send>(
             fallback,
             misfit_factor,
         } = estimate_at_impact(&input, opts, caller)?;
+        let mut estimate = estimate;
+        if let (true, Basis::ModelBased, Some((_, _, directions, _))) =
+            (hub_estimated, basis, hub_circle.as_ref())
+        {
+            // The hub's error carried into the values at impact: the fit again with the hub
+            // one standard error away along each principal direction of its covariance (the
+            // frames moved the other way, the hub staying the origin), the change added to
+            // the covariance.
+            for &(sd, lab_direction) in directions {
+                let d = axes.project_vector(&lab_direction);
+                let step = [sd * d[0], sd * d[1]];
+                if !(sd > 0.0 && step.iter().all(|x| x.is_finite())) {
+                    continue;
+                }
+                let moved = |path: &[[f64; 2]]| -> Vec<[f64; 2]> {
+                    path.iter().map(|p| [p[0] - step[0], p[1] - step[1]]).collect()
+                };
+                let (grip_moved, head_moved) = (moved(&grip2), moved(&head2));
+                let shifted = EstimatorInput {
+                    grip_m: &grip_moved,
+                    head_m: &head_moved,
+                    ..input
+                };
+                let Ok(other) = opts.pendulum.fit(&shifted) else {
+                    continue;
+                };
+                let mut k = other.estimate.kinematics;
+                k.grip_m = [k.grip_m[0] + step[0], k.grip_m[1] + step[1]];
+                let (a, b) = (
+                    estimate::to_vector(&k),
+                    estimate::to_vector(&estimate.kinematics),
+                );
+                let delta: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+                for (i, row) in estimate.covariance.iter_mut().enumerate() {
+                    for (j, v) in row.iter_mut().enumerate() {
+                        *v += delta[i] * delta[j];
+                    }
+                }
+            }
+        }
+        let estimate = estimate;
         let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
         let mut warnings = Vec::new();
         if let Some(f) = misfit_factor.filter(|f| *f > 1.0) {
@@ -1046,6 +1158,7 @@ fn run<R: Send>(
                 identified: basis,
                 fallback,
                 couples: pendulum.map(|p| p.couples),
+                hands_hub,
                 misfit_factor,
                 model_free_check,
             },
