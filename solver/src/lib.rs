@@ -62,9 +62,9 @@ pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};
 pub use impact::{impact, impact_kinematics, ImpactState, LinePosition, Swing, SwingParams};
 pub use model::{Model, ModelParams};
 pub use pendulum_fit::{
-    fit_pendulum, CoupleModel, Convergence, InPlaneMotion, PendulumFit, PendulumOptions, PendulumUncertainty,
-    DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES,
-    PENDULUM_KINEMATICS_ORDER,
+    fit_pendulum, Convergence, CoupleModel, InPlaneMotion, PendulumFit, PendulumOptions,
+    PendulumUncertainty, DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S,
+    MIN_PENDULUM_FRAMES, PENDULUM_KINEMATICS_ORDER,
 };
 pub use simulate::{
     simulate, Sample, SimOptions, Simulation, DEFAULT_MAX_SAMPLES, DEFAULT_MAX_WINDOW_S,

@@ -1688,9 +1688,7 @@ mod tests {
             let frames = frames();
             let start = Start {
                 p: Params::from([0.15, -0.3, 20.0, 45.0, 200.0, -40.0, 0.3, 3000.0, -500.0]),
-                scale: Params::from([
-                    1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0, 10000.0, 10000.0,
-                ]),
+                scale: Params::from([1.0, 1.0, 45.0, 45.0, 200.0, 200.0, 1.0, 10000.0, 10000.0]),
                 omega_rad_s: 45.0,
             };
             let mut problem = Problem::new(&model, &frames, &start, (0.3, CoupleModel::Constant));

@@ -495,7 +495,10 @@ fn fit_err(rec: &Recording, impact_index: usize, window_s: f64) -> SolverError {
         &Model::paper(),
         &rec.motion(),
         impact_index,
-        &PendulumOptions { window_s, ..PendulumOptions::default() },
+        &PendulumOptions {
+            window_s,
+            ..PendulumOptions::default()
+        },
     )
     .expect_err("a bad recording is refused")
 }

@@ -1071,7 +1071,10 @@ fn with_a_hub_marker_the_hub_from_the_hands_is_reported_beside_it() {
     assert!(!h.used);
     let d = h.marker_distance_m.unwrap();
     // Noise of 0.2 mm: the two within a few of the centre's standard errors.
-    assert!(d < 5.0 * h.centre_se_m[0] && h.centre_se_m[0] < 0.01, "{h:?}");
+    assert!(
+        d < 5.0 * h.centre_se_m[0] && h.centre_se_m[0] < 0.01,
+        "{h:?}"
+    );
 }
 
 // ---------------------------------------------------------------- bad recordings

@@ -221,11 +221,25 @@ async fn a_swing_in_the_plane_mirrored_and_without_a_hub_still_shows_a_negative_
         0.005,
     );
     assert_eq!(answer["source"]["dimensions"], 2);
-    for key in ["plane", "identified", "model", "agreement"] {
-        assert!(answer.get(key).is_none(), "{key} without a hub or in 2-D");
+    assert!(answer.get("plane").is_none(), "no plane in 2-D");
+    // Without a hub marker the hub comes from the hands: the mirrored plane's hub found,
+    // the swing identified about it, and the frames carry the arm's angles.
+    let hands = &answer["provenance"]["hands_hub"];
+    let hub_x = hands["centre_m"][0].as_f64().unwrap_or(f64::NAN);
+    close("hub x", hub_x, 0.3, 1e-4);
+    for key in ["identified", "model", "agreement"] {
+        assert!(
+            answer.get(key).is_some(),
+            "{key} about the hub from the hands"
+        );
     }
-    // Without a hub the frames carry no arm angles.
-    assert!(answer["frames"][0].get("theta_rad").is_none());
+    close(
+        "δ",
+        num(&answer["identified"], "delta_m"),
+        truth.delta_m,
+        1e-3,
+    );
+    assert!(answer["frames"][0].get("theta_rad").is_some());
 }
 
 // The estimator at impact and what rests on what
@@ -328,7 +342,7 @@ async fn the_pendulum_fit_is_the_default_with_a_hub_and_says_what_is_model_based
 }
 
 #[tokio::test]
-async fn the_local_polynomial_is_model_free_and_the_only_estimator_without_a_hub() {
+async fn the_local_polynomial_is_model_free_and_without_a_hub_the_hub_comes_from_the_hands() {
     let app = spawn_app().await;
     let (motion, truth) = motion_of(&SyntheticSwing::default());
     let answer = inverse_ok(
@@ -357,14 +371,31 @@ async fn the_local_polynomial_is_model_free_and_the_only_estimator_without_a_hub
         0.005,
     );
 
-    // Without a hub, auto is the local polynomial, and the pendulum fit is refused.
+    // Without a hub, auto swings the pendulum about the hub estimated from the hands, and
+    // says so; the pendulum fit asked for by name wants a recorded hub.
     let swing = SyntheticSwing {
         hub: SyntheticHub::None,
         ..SyntheticSwing::default()
     };
-    let (motion, _) = motion_of(&swing);
+    let (motion, truth) = motion_of(&swing);
     let answer = inverse_ok(&app, &json!({"motion": motion})).await;
-    assert_eq!(answer["provenance"]["estimator"], "local_polynomial");
+    let p = &answer["provenance"];
+    assert_eq!(p["estimator"], "pendulum_fit", "{p}");
+    assert_eq!(p["hub"], "hands", "{p}");
+    let hands = &p["hands_hub"];
+    assert_eq!(hands["used"], true, "{p}");
+    assert!(hands.get("marker_distance_m").is_none(), "{p}");
+    assert!(num(hands, "last_frame") > num(hands, "first_frame"), "{p}");
+    close("arm from the hands", num(hands, "radius_m"), 0.7644, 1e-4);
+    close(
+        "Kα",
+        num(&answer["impact"], "k_alpha_n_m"),
+        truth.k_alpha_n_m,
+        0.005,
+    );
+    let local = json!({"motion": motion, "impact_estimator": "local_polynomial"});
+    let answer = inverse_ok(&app, &local).await;
+    assert_eq!(answer["provenance"]["hub"], "none");
     assert!(answer.get("hub_motion").is_none());
     let body = json!({"motion": motion, "impact_estimator": "pendulum_fit"});
     let doc = refused(&app, &body, INFEASIBLE, "impact_estimator").await;
@@ -395,6 +426,29 @@ async fn the_local_polynomial_is_model_free_and_the_only_estimator_without_a_hub
     assert!(message(&doc).contains("markers.hub"), "{doc}");
     let body = json!({"motion": motion, "impact_estimator": "pendulum"});
     refused(&app, &body, INVALID, "impact_estimator").await;
+}
+
+#[tokio::test]
+async fn the_answer_says_how_its_couples_were_fitted_and_checks_the_hub_marker_against_the_hands() {
+    let app = spawn_app().await;
+    let (motion, _) = motion_of(&SyntheticSwing {
+        noise_m: 2e-4,
+        after_s: 0.0,
+        ..SyntheticSwing::default()
+    });
+    let answer = inverse_ok(&app, &json!({"motion": motion, "impact_t_s": 0.0})).await;
+    let p = &answer["provenance"];
+    assert_eq!(p["couples"], "linear", "{p}");
+    assert!(num(p, "misfit_factor") >= 1.0, "{p}");
+    assert_eq!(p["hub"], "marker");
+    let hands = &p["hands_hub"];
+    assert_eq!(hands["used"], false);
+    let se = hands["centre_se_m"][0].as_f64().unwrap_or(f64::NAN);
+    assert!(num(hands, "marker_distance_m") < 5.0 * se, "{hands}");
+    let check = &p["model_free_check"];
+    assert_eq!(check["estimator"], "local_polynomial");
+    assert!(num(&check["uncertainty"], "k_alpha_n_m") > 0.0, "{check}");
+    assert!(answer["warnings"].is_array(), "{answer}");
 }
 
 /// `swing.csv` without its hub columns.

@@ -138,8 +138,8 @@ pub fn fit_circle(points: &[[f64; 2]]) -> Option<CircleFit> {
     let mut arc = 0.0;
     for w in local.windows(2) {
         let turn = angle(&w[1]) - angle(&w[0]);
-        arc += (turn + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
+        arc +=
+            (turn + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
     }
     Some(CircleFit {
         centre_m: [c[0] + mean[0], c[1] + mean[1]],
@@ -152,7 +152,10 @@ pub fn fit_circle(points: &[[f64; 2]]) -> Option<CircleFit> {
     })
     .filter(|f| {
         f.centre_m.iter().all(|x| x.is_finite())
-            && f.centre_covariance_m2.iter().flatten().all(|x| x.is_finite())
+            && f.centre_covariance_m2
+                .iter()
+                .flatten()
+                .all(|x| x.is_finite())
     })
 }
 
@@ -183,7 +186,10 @@ mod tests {
         let [(sd1, _), (sd2, _)] = c.principal_errors();
         assert!(sd1 >= sd2 && sd1 < 0.01, "{sd1} {sd2}");
         assert!(c.centre_m[0].hypot(c.centre_m[1]) < 5.0 * sd1, "{c:?}");
-        assert!(c.residual_autocorrelation < -0.5, "alternating noise: {c:?}");
+        assert!(
+            c.residual_autocorrelation < -0.5,
+            "alternating noise: {c:?}"
+        );
         assert!((c.arc_rad - 1.0).abs() < 1e-3);
     }
 }

@@ -850,13 +850,16 @@ fn run<R: Send>(
             .map(|p| pre.project(p))
             .collect();
         circle::fit_circle(&points).map(|fit| {
-            let lift = |v: [f64; 2]| {
-                [0, 1, 2].map(|i| v[0] * pre.x_axis[i] + v[1] * pre.y_axis[i])
-            };
+            let lift = |v: [f64; 2]| [0, 1, 2].map(|i| v[0] * pre.x_axis[i] + v[1] * pre.y_axis[i]);
             let offset = lift(fit.centre_m);
             let centre_lab = [0, 1, 2].map(|i| pre.origin_m[i] + offset[i]);
             let directions = fit.principal_errors().map(|(sd, d)| (sd, lift(d)));
-            (fit, centre_lab, directions, (first + a, first + impact_index))
+            (
+                fit,
+                centre_lab,
+                directions,
+                (first + a, first + impact_index),
+            )
         })
     };
     let hub_estimated = paths.hub.is_none()
@@ -1017,7 +1020,9 @@ fn run<R: Send>(
                     continue;
                 }
                 let moved = |path: &[[f64; 2]]| -> Vec<[f64; 2]> {
-                    path.iter().map(|p| [p[0] - step[0], p[1] - step[1]]).collect()
+                    path.iter()
+                        .map(|p| [p[0] - step[0], p[1] - step[1]])
+                        .collect()
                 };
                 let (grip_moved, head_moved) = (moved(&grip2), moved(&head2));
                 let shifted = EstimatorInput {

@@ -198,7 +198,10 @@ fn inflated(mut fit: PendulumFit, factor: f64) -> PendulumFit {
     ] {
         *v *= factor;
     }
-    for v in [&mut u.k_theta_n_m, &mut u.arm_inertia_kg_m2].into_iter().flatten() {
+    for v in [&mut u.k_theta_n_m, &mut u.arm_inertia_kg_m2]
+        .into_iter()
+        .flatten()
+    {
         *v *= factor;
     }
     for row in fit.kinematics_covariance.iter_mut() {

@@ -449,7 +449,13 @@ impl SyntheticSwing {
                     reason: "must be finite, and without a contact_speed_factor".into(),
                 });
             }
-            ramp_couples(&self.model, &sim.impact, self.couple_change, h, &mut samples);
+            ramp_couples(
+                &self.model,
+                &sim.impact,
+                self.couple_change,
+                h,
+                &mut samples,
+            );
         }
         let impact_index = samples.iter().position(|s| s.t_s == 0.0).unwrap_or(0);
         let mut rng = StdRng::seed_from_u64(self.seed);
@@ -540,7 +546,12 @@ fn ramp_couples(model: &Model, at: &ImpactState, change: f64, h: f64, samples: &
         let k4 = rate(t + dt, add(y, k3, dt));
         [0, 1, 2, 3].map(|i| y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
     };
-    let start = [at.theta_rad, at.phi_rad, at.theta_dot_rad_s, at.phi_dot_rad_s];
+    let start = [
+        at.theta_rad,
+        at.phi_rad,
+        at.theta_dot_rad_s,
+        at.phi_dot_rad_s,
+    ];
     let Some(i0) = samples.iter().position(|s| s.t_s == 0.0) else {
         return;
     };

@@ -37,6 +37,9 @@ pub struct InverseResults {
     /// Which estimator gave the values at impact, and which blocks are model-free and which
     /// model-based.
     pub provenance: Provenance,
+    /// What the values need to be read with: a misfit of the model, a disagreement between
+    /// the model-based and model-free values, a frame rate too low to tell the couple.
+    pub warnings: Vec<InverseWarning>,
     /// Where the pendulum fit gave the values at impact: the whole fit (model-based).
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
@@ -310,6 +313,108 @@ pub struct Provenance {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
     pub fallback: Option<Fallback>,
+    /// With the pendulum fit: how its couples may vary over its window, `linear` (each a
+    /// straight line in time, the default) or `constant` (the paper's model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub couples: Option<String>,
+    /// With the pendulum fit: the factor its standard errors were multiplied by because its
+    /// residuals run smoothly from frame to frame (the model does not explain the frames to
+    /// within their noise); 1 where they look like noise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub misfit_factor: Option<f64>,
+    /// With `auto` and the pendulum fit: the model-free estimate beside it, as a check.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub model_free_check: Option<ModelFreeCheck>,
+    /// Where the hub (the model's pivot) came from: `marker` (the recording's), `hands`
+    /// (estimated from the grip's circle: the recording has no hub), or `none`.
+    pub hub: HubSource,
+    /// The hub estimated from the hands (with a hub marker too, beside it as a check).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub hands_hub: Option<HandsHub>,
+}
+
+/// Where the hub came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum HubSource {
+    /// The recording's hub marker (or fixed point).
+    Marker,
+    /// The centre of the grip's circle before impact (`hands_hub`).
+    Hands,
+    /// No hub: the values at impact are model-free.
+    None,
+}
+
+/// The model-free values at impact beside the model-based ones.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct ModelFreeCheck {
+    /// The model-free estimator: `local_polynomial`.
+    pub estimator: String,
+    /// Its `|F|`, N.
+    pub force_n: f64,
+    /// Its `Mα`, N m.
+    pub moment_of_force_n_m: f64,
+    /// Its `Kα`, N m.
+    pub k_alpha_n_m: f64,
+    /// One standard error of each.
+    pub uncertainty: CheckUncertainty,
+    /// The largest of the three differences from `impact`, in standard errors of the
+    /// difference (`√(SE₁² + SE₂²)`); over 2 the answer warns (`estimators_disagree`).
+    pub largest_z: f64,
+}
+
+/// One standard error of each value of a [`ModelFreeCheck`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct CheckUncertainty {
+    /// Of `|F|`, N.
+    pub force_n: f64,
+    /// Of `Mα`, N m.
+    pub moment_of_force_n_m: f64,
+    /// Of `Kα`, N m.
+    pub k_alpha_n_m: f64,
+}
+
+/// The hub estimated from the hands: the centre of the circle the grip runs along in the
+/// swing plane over the frames before impact (model-based: the model's arms are a rigid rod
+/// about a fixed hub).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct HandsHub {
+    /// The first frame fitted (the recording's numbering, from 0).
+    pub first_frame: usize,
+    /// The last frame fitted: the impact frame.
+    pub last_frame: usize,
+    /// The centre in the recording's coordinates, m (`[x, y, 0]` for a 2-D recording).
+    pub centre_m: [f64; 3],
+    /// The circle's radius (the arm's length), m.
+    pub radius_m: f64,
+    /// The centre's two principal standard errors, m, largest first.
+    pub centre_se_m: [f64; 2],
+    /// RMS distance of the grip from the circle, m.
+    pub residual_rms_m: f64,
+    /// The arc the grip turns through over the frames, rad.
+    pub arc_rad: f64,
+    /// Whether it stood in for a hub the recording does not have.
+    pub used: bool,
+    /// With a hub marker: the distance between the marker at impact and this centre, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub marker_distance_m: Option<f64>,
+}
+
+/// Something the values need to be read with.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct InverseWarning {
+    /// `model_misfit` (the pendulum's residuals run smoothly through its window: its errors
+    /// were widened), `estimators_disagree` (model-based and model-free values at impact
+    /// differ beyond their errors), `rate_too_low` (`Kα`'s standard error is over half its
+    /// value; the message names the frame rate that would tell it).
+    pub code: String,
+    /// What was found, with the numbers.
+    pub message: String,
 }
 
 /// Why the default estimator was not used.
@@ -884,6 +989,25 @@ fn provenance(
             .map(|b| b.to_string())
             .collect()
     };
+    let hands_hub = p.hands_hub.map(|h| HandsHub {
+        first_frame: h.first_frame,
+        last_frame: h.last_frame,
+        centre_m: h.centre_m,
+        radius_m: h.radius_m,
+        centre_se_m: h.centre_se_m,
+        residual_rms_m: h.residual_rms_m,
+        arc_rad: h.arc_rad,
+        used: h.used,
+        marker_distance_m: h.marker_distance_m,
+    });
+    let hub = match (
+        hands_hub.is_some_and(|h| h.used),
+        a.identification.is_some(),
+    ) {
+        (true, _) => HubSource::Hands,
+        (false, true) => HubSource::Marker,
+        (false, false) => HubSource::None,
+    };
     Provenance {
         requested,
         estimator: p.estimator.to_string(),
@@ -891,6 +1015,22 @@ fn provenance(
         identified: p.identified.into(),
         model_free: on(recorded::Basis::ModelFree),
         model_based: on(recorded::Basis::ModelBased),
+        couples: p.couples.map(|c| c.as_str().to_string()),
+        misfit_factor: p.misfit_factor,
+        model_free_check: p.model_free_check.map(|c| ModelFreeCheck {
+            estimator: c.estimator.to_string(),
+            force_n: c.values[0],
+            moment_of_force_n_m: c.values[1],
+            k_alpha_n_m: c.values[2],
+            uncertainty: CheckUncertainty {
+                force_n: c.standard_errors[0],
+                moment_of_force_n_m: c.standard_errors[1],
+                k_alpha_n_m: c.standard_errors[2],
+            },
+            largest_z: c.largest_z,
+        }),
+        hub,
+        hands_hub,
         fallback: p.fallback.as_ref().map(|f| {
             let (field, reason) = super::in_request(f.field, &f.reason, form);
             Fallback {
@@ -953,6 +1093,14 @@ impl InverseResults {
         InverseResults {
             impact: ImpactValues::from(&a.impact),
             provenance,
+            warnings: a
+                .warnings
+                .iter()
+                .map(|w| InverseWarning {
+                    code: w.code.to_string(),
+                    message: w.message.clone(),
+                })
+                .collect(),
             pendulum,
             hub_motion,
             plane: a.plane.map(|p| Plane {
