@@ -10,6 +10,7 @@ use nearimpact_solver::recorded::{
     analyze, analyze_alongside, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics,
     CutoffSource, DetectedBy, EstimatorChoice, EstimatorInput, FilterChoice, HubTrack,
     ImpactEstimator, InverseOptions, PendulumEstimator, Point, Recording, RecordingError, Timebase,
+    CLUB_LENGTH_SPREAD, CONTACT_ELSEWHERE, LABELS_SWAPPED,
 };
 use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
 use proptest::prelude::*;
@@ -855,20 +856,31 @@ fn without_a_drop_the_impact_is_the_frame_of_peak_head_speed() {
 }
 
 #[test]
-fn a_given_impact_after_a_contact_is_refused() {
+fn a_given_impact_overrides_the_detector_and_a_contact_elsewhere_is_a_warning() {
     let rec = SyntheticSwing {
         contact_speed_factor: Some(0.7),
         ..lab(1000.0, 0.05, 0.0, 0)
     }
     .record()
     .unwrap();
+    // Given after the contact the detector sees: the given impact is used, the contact
+    // taken for a false one, and the answer says so.
     let opts = InverseOptions {
         impact_t_s: Some(0.01),
         ..InverseOptions::default()
     };
-    let err = analyze(&rec.recording(), &opts).unwrap_err();
-    assert_eq!(err.field(), "impact_t_s");
-    assert!(err.to_string().contains("after the ball contact"), "{err}");
+    let a = analyze(&rec.recording(), &opts).unwrap();
+    assert_eq!(
+        (a.impact.detected_by, a.impact.t_s),
+        (DetectedBy::Given, 0.01)
+    );
+    let w = a.warnings.iter().find(|w| w.code == CONTACT_ELSEWHERE);
+    assert!(
+        w.is_some_and(|w| w.message.contains("before the given")),
+        "{:?}",
+        a.warnings
+    );
+    // Given before it: the frames still end at the contact, and the answer says where.
     let before = InverseOptions {
         impact_t_s: Some(-0.002),
         ..InverseOptions::default()
@@ -878,6 +890,168 @@ fn a_given_impact_after_a_contact_is_refused() {
         (a.impact.detected_by, a.impact.t_s),
         (DetectedBy::Given, -0.002)
     );
+    assert_eq!(a.frames.last().unwrap().t_s, 0.0);
+    let w = a.warnings.iter().find(|w| w.code == CONTACT_ELSEWHERE);
+    assert!(
+        w.is_some_and(|w| w.message.contains("after the given")),
+        "{:?}",
+        a.warnings
+    );
+    // Given at the contact: no warning.
+    let at = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let a = analyze(&rec.recording(), &at).unwrap();
+    assert!(a.warnings.iter().all(|w| w.code != CONTACT_ELSEWHERE));
+}
+
+/// A recording at `rate_hz` through impact (no ball) with 0.2 mm of noise, its points as
+/// owned lab vectors to spoil.
+fn spoilable(
+    rate_hz: f64,
+    seed: u64,
+) -> (
+    nearimpact_solver::recorded::testing::SyntheticRecording,
+    f64,
+) {
+    let rec = lab(rate_hz, 0.05, 2e-4, seed).record().unwrap();
+    let truth = rec.truth.k_alpha_n_m;
+    (rec, truth)
+}
+
+fn shift(p: &mut Option<Point>, by: [f64; 3]) {
+    if let Some(Point::Lab(q)) = p {
+        for (c, d) in q.iter_mut().zip(by) {
+            *c += d;
+        }
+    }
+}
+
+#[test]
+fn spikes_a_dropout_and_swapped_labels_are_no_contact() {
+    for rate in [500.0, 1000.0, 2000.0] {
+        for seed in 0..3 {
+            let (mut rec, _) = spoilable(rate, seed);
+            let i0 = rec.impact_index;
+            // A head point 1.5 cm off, 20 ms before impact and 10 ms after it.
+            let k = (0.02 * rate) as usize;
+            shift(&mut rec.head_m[i0 - k], [0.015, 0.0, 0.0]);
+            shift(&mut rec.head_m[i0 + k / 2], [0.0, -0.015, 0.01]);
+            // A dropout of 4 ms of the head 30 ms before impact.
+            let gap = (0.004 * rate) as usize;
+            for p in &mut rec.head_m[i0 - 3 * k / 2..i0 - 3 * k / 2 + gap] {
+                *p = None;
+            }
+            // Two frames with grip and head swapped 5 ms after impact.
+            let s = i0 + k / 4;
+            for j in [s, s + 1] {
+                let (g, h) = (rec.hands_m[j], rec.head_m[j]);
+                rec.hands_m[j] = h;
+                rec.head_m[j] = g;
+            }
+            let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+            assert_eq!(
+                a.impact.detected_by,
+                DetectedBy::PeakSpeed,
+                "{rate} Hz, seed {seed}: {:?}",
+                a.warnings
+            );
+            assert_eq!(a.frames_after_contact, 0);
+            let swapped = a.warnings.iter().find(|w| w.code == LABELS_SWAPPED);
+            assert!(
+                swapped.is_some_and(|w| w.message.contains("2 frame(s)")),
+                "{:?}",
+                a.warnings
+            );
+        }
+    }
+}
+
+#[test]
+fn swapped_labels_are_swapped_back_and_change_nothing() {
+    let (mut rec, _) = spoilable(1000.0, 4);
+    let clean = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    for j in [
+        rec.impact_index - 3,
+        rec.impact_index + 7,
+        rec.impact_index + 8,
+    ] {
+        let (g, h) = (rec.hands_m[j], rec.head_m[j]);
+        rec.hands_m[j] = h;
+        rec.head_m[j] = g;
+    }
+    let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    assert_eq!(a.impact.k_alpha_n_m, clean.impact.k_alpha_n_m);
+    assert_eq!(a.impact.uncertainty, clean.impact.uncertainty);
+    // All but the first frame swapped: the first frame is the swapped one.
+    let (mut rec, _) = spoilable(1000.0, 4);
+    let n = rec.hands_m.len();
+    for j in 1..n {
+        let (g, h) = (rec.hands_m[j], rec.head_m[j]);
+        rec.hands_m[j] = h;
+        rec.head_m[j] = g;
+    }
+    let b = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    assert_eq!(b.impact.k_alpha_n_m, clean.impact.k_alpha_n_m);
+}
+
+#[test]
+fn a_club_whose_markers_spread_is_refused_or_taken_as_rigid_with_a_warning() {
+    // The head marker slides 1.5 cm either way along the shaft with the frames (a system
+    // sampling its markers one after another, a flexing shaft): a spread of 3 cm.
+    let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
+    let mut spread = rec.clone();
+    for (i, (g, h)) in spread
+        .hands_m
+        .iter()
+        .zip(spread.head_m.iter_mut())
+        .enumerate()
+    {
+        if let (Some(Point::Lab(g)), Some(Point::Lab(h))) = (g, h) {
+            let d: Vec<f64> = (0..3).map(|k| h[k] - g[k]).collect();
+            let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let slide = 0.015 * (i as f64 * 0.7).sin();
+            for k in 0..3 {
+                h[k] += slide * d[k] / n;
+            }
+        }
+    }
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let err = analyze(&spread.recording(), &opts).unwrap_err();
+    assert!(matches!(err, RecordingError::NotRigid { .. }), "{err}");
+    assert!(err.to_string().contains("club.rigid"), "{err}");
+    let rigid = InverseOptions {
+        rigid_club: true,
+        ..opts
+    };
+    let a = analyze(&spread.recording(), &rigid).unwrap();
+    let exact = analyze(&rec.recording(), &opts).unwrap();
+    assert!(a.club.rigid_assumed && a.club.length_range_m > 0.025);
+    assert!(
+        (a.club.median_length_m - 1.092).abs() < 2e-3,
+        "{:?}",
+        a.club
+    );
+    let w = a.warnings.iter().find(|w| w.code == CLUB_LENGTH_SPREAD);
+    assert!(
+        w.is_some_and(|w| w.message.contains("mm")),
+        "{:?}",
+        a.warnings
+    );
+    // Its direction from the markers is the true shaft's: the values as without the slide,
+    // up to the median length's small difference.
+    assert!(
+        rel(a.impact.k_alpha_n_m, exact.impact.k_alpha_n_m) < 0.01,
+        "{} vs {}",
+        a.impact.k_alpha_n_m,
+        exact.impact.k_alpha_n_m
+    );
+    // The check is on the frames used: a recording cut at impact reports its own frames.
+    assert_eq!(exact.club.last_frame, rec.impact_index);
 }
 
 // ---------------------------------------------------------------- rigid club, gravity, filter

@@ -200,6 +200,7 @@ fn json_source(rec: &OwnedRecording) -> Source {
 fn field_in(field: &str, form: SourceFormat) -> (String, Option<&'static str>) {
     let named = |name: &'static str| (name.to_string(), Some(name));
     match (form, field) {
+        (_, "max_length_range_m") => named("club.tolerance_m"),
         (SourceFormat::Json, _) => (field.to_string(), None),
         (SourceFormat::C3d, "motion.hands_m") => named("markers.hands"),
         (SourceFormat::C3d, "motion.head_m") => named("markers.head"),

@@ -718,6 +718,50 @@ async fn a_club_whose_length_varies_too_much_to_be_rigid_is_infeasible() {
 }
 
 #[tokio::test]
+async fn the_club_option_takes_a_tolerance_or_takes_the_club_as_rigid_with_a_warning() {
+    let app = spawn_app().await;
+    // The head marker 4 cm off along x from frame 20 on: beyond the default 2 cm.
+    let body = |club: Value| {
+        let mut b = edited(|m| {
+            let mut head = array(m, "head_m");
+            for p in &mut head[20..] {
+                p[0] = json!(p[0].as_f64().unwrap() + 0.04);
+            }
+            m.insert("head_m".into(), Value::Array(head));
+        });
+        b["club"] = club;
+        b
+    };
+    refused(&app, &body(json!({})), INFEASIBLE, "club").await;
+    // A wider tolerance takes it, and says what it allowed.
+    let answer = inverse_ok(&app, &body(json!({"tolerance_m": 0.08}))).await;
+    close(
+        "tolerance",
+        num(&answer["club"], "max_length_range_m"),
+        0.08,
+        1e-12,
+    );
+    assert_eq!(answer["club"]["rigid"], false);
+    // Taken as rigid: its length the median distance, the spread a warning.
+    let answer = inverse_ok(&app, &body(json!({"rigid": true}))).await;
+    let club = &answer["club"];
+    assert_eq!(club["rigid"], true);
+    assert!(num(club, "length_range_m") > 0.02, "{club}");
+    assert!(num(club, "last_frame") >= num(club, "first_frame"));
+    let codes: Vec<&str> = answer["warnings"]
+        .as_array()
+        .map(|w| w.iter().filter_map(|w| w["code"].as_str()).collect())
+        .unwrap_or_default();
+    assert!(codes.contains(&"club_length_spread"), "{codes:?}");
+    // A tolerance of 0 or less, or an option that is not there, is named.
+    for bad in [json!({"tolerance_m": 0}), json!({"tolerance_m": -1})] {
+        let doc = refused(&app, &body(bad), INFEASIBLE, "club.tolerance_m").await;
+        assert!(message(&doc).contains("greater than 0"), "{doc}");
+    }
+    refused(&app, &body(json!({"stiff": true})), INVALID, "club.stiff").await;
+}
+
+#[tokio::test]
 async fn points_of_two_and_three_coordinates_mixed_are_infeasible_and_four_are_invalid() {
     let app = spawn_app().await;
     let mixed = edited(|m| {

@@ -10,6 +10,15 @@
 //! * the speed before it is at least half the recording's fastest (so that a club at rest,
 //!   whose speed is all noise, never qualifies).
 //!
+//! * the fall is also at least [`CONTACT_NOISE_Z`] times the noise of a difference of two such
+//!   means, read off the speeds themselves (marker noise of 1 mm at 2000 Hz puts a few m/s
+//!   of noise on each interval's speed, enough to fake a 10 % step now and then).
+//!
+//! The speeds are first passed through a running median of five intervals, which keeps a
+//! step where it is but removes what one or two bad frames do — a spike in the head's path,
+//! a dropout filled badly, a frame whose labels were swapped — each of which shows as two
+//! consecutive intervals of wild speed that a mean would turn into a step.
+//!
 //! Within that step the contact interval is the one whose speed fell most from the interval
 //! before it (a single sharp fall stands out of the noise better than any threshold); the
 //! impact frame is the frame that starts it, the last one the ball has not touched.
@@ -26,6 +35,11 @@ pub const CONTACT_WINDOW_S: f64 = 0.002;
 /// loses about 30 % to the ball; a swing's own deceleration after impact costs about 1 % in
 /// 2 ms).
 pub const CONTACT_DROP: f64 = 0.10;
+/// How many standard errors of the difference of the two mean speeds a contact's fall must
+/// exceed: `6`.
+pub const CONTACT_NOISE_Z: f64 = 6.0;
+/// Intervals of the running median the speeds pass through before the contact test: `5`.
+const MEDIAN_INTERVALS: usize = 5;
 
 /// How the impact frame was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,8 +80,41 @@ fn window_intervals(dt_s: f64) -> usize {
     ((CONTACT_WINDOW_S / dt_s).ceil() as usize).max(2)
 }
 
+/// The running median of five (fewer at the ends) of `speeds`.
+fn running_median(speeds: &[f64]) -> Vec<f64> {
+    let half = MEDIAN_INTERVALS / 2;
+    (0..speeds.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(speeds.len()));
+            let mut w: Vec<f64> = speeds[a..b].to_vec();
+            w.sort_by(f64::total_cmp);
+            w[w.len() / 2]
+        })
+        .collect()
+}
+
+/// The spread of the second differences of the interval speeds, m/s: their median absolute
+/// value over 0.6745 (a normal variable's). Robust to the contact's one step and to the
+/// swing's smooth change. With marker errors `ε` independent from frame to frame, an
+/// interval's speed errs by `(ε₊ − ε)/Δt` along the path, its second difference by
+/// `√20 σ/Δt`, and the difference of the means of `w` intervals on either side of a frame by
+/// `√6 σ/(w Δt)`: `√(6/20)/w` of this.
+fn second_difference_spread(speeds: &[f64]) -> f64 {
+    let mut d: Vec<f64> = speeds
+        .windows(3)
+        .map(|w| (w[0] - 2.0 * w[1] + w[2]).abs())
+        .collect();
+    if d.is_empty() {
+        return 0.0;
+    }
+    d.sort_by(f64::total_cmp);
+    d[d.len() / 2] / 0.6745
+}
+
 /// The impact frame of a contact, if the head's speed shows one.
-pub(crate) fn contact_frame(speeds: &[f64], dt_s: f64) -> Option<usize> {
+pub(crate) fn contact_frame(raw: &[f64], dt_s: f64) -> Option<usize> {
+    let speeds = &running_median(raw);
+    let noise = second_difference_spread(raw);
     let w = window_intervals(dt_s);
     if speeds.len() < 3 * w + 1 {
         return None;
@@ -87,7 +134,10 @@ pub(crate) fn contact_frame(speeds: &[f64], dt_s: f64) -> Option<usize> {
         let before = mean(k - w);
         let drop = before - mean(k);
         let trend = mean(k - 2 * w) - before;
-        before >= 0.5 * fastest && drop > CONTACT_DROP * before && trend < drop / 3.0
+        before >= 0.5 * fastest
+            && drop > CONTACT_DROP * before
+            && drop > CONTACT_NOISE_Z * noise * (6.0f64 / 20.0).sqrt() / w as f64
+            && trend < drop / 3.0
     })?;
     let sharpest = (k + 1 - w..k + w)
         .max_by(|&a, &b| (speeds[a - 1] - speeds[a]).total_cmp(&(speeds[b - 1] - speeds[b])))
@@ -142,6 +192,38 @@ mod tests {
         let mut speeds = vec![0.01, 0.002, 0.03, 0.0, 0.02, 0.001, 0.01, 0.0];
         speeds.extend((0..40).map(|k| k as f64));
         assert_eq!(contact_frame(&speeds, 0.001), None);
+    }
+
+    #[test]
+    fn spikes_swaps_and_noise_are_no_contact_and_do_not_hide_one() {
+        // A swing speeding up from 40 m/s with 1 mm of marker noise along the path at 2000 Hz
+        // (uniform, from a linear congruential sequence), a frame thrown 2 cm off (two
+        // intervals 40 m/s too fast and too slow), and two frames with grip and head swapped
+        // (a metre each way).
+        let mut state: u64 = 7;
+        let error: Vec<f64> = (0..401)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                1.7e-3 * ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0
+            })
+            .collect();
+        let mut speeds: Vec<f64> = (0..400)
+            .map(|k| 40.0 + 0.01 * k as f64 + (error[k + 1] - error[k]) / 0.0005)
+            .collect();
+        speeds[100] += 40.0;
+        speeds[101] -= 39.0;
+        for k in [250, 252] {
+            speeds[k] += 2000.0;
+        }
+        speeds[251] += 5.0;
+        assert_eq!(contact_frame(&speeds, 0.0005), None);
+        // The same with a contact at interval 300: found where it is.
+        for s in &mut speeds[300..] {
+            *s *= 0.7;
+        }
+        assert_eq!(contact_frame(&speeds, 0.0005), Some(300));
     }
 
     #[test]

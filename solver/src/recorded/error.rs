@@ -102,7 +102,7 @@ pub enum RecordingError {
         max_gap_s: f64,
     },
     /// The grip-to-head distance varies more than a rigid club's can.
-    #[error("club: the grip-to-head distance runs from {shortest_m:.4} m (frame {shortest_frame}) to {longest_m:.4} m (frame {longest_frame}), a range of {range_m:.4} m, more than the {tolerance_m} m a rigid club allows: a marker slipped or is mislabelled")]
+    #[error("club: the grip-to-head distance runs from {shortest_m:.4} m (frame {shortest_frame}) to {longest_m:.4} m (frame {longest_frame}), a range of {range_m:.4} m, more than the {tolerance_m} m a rigid club allows (club.tolerance_m): a marker slipped or is mislabelled, or the markers are not the club's ideal points (club.rigid takes the club as rigid, its length their median distance)")]
     NotRigid {
         /// `max − min` of the distance, m.
         range_m: f64,

@@ -135,9 +135,13 @@ pub struct InverseOptions {
     /// Longest gap in a marker's path that is filled, s; a longer one is an error (default:
     /// [`DEFAULT_MAX_GAP_S`]).
     pub max_gap_s: f64,
-    /// Largest spread (max − min) of the grip-to-head distance a rigid club may show, m
-    /// (default: [`DEFAULT_MAX_LENGTH_RANGE_M`]).
+    /// Largest spread (max − min) of the grip-to-head distance a rigid club may show over the
+    /// frames used, m (default: [`DEFAULT_MAX_LENGTH_RANGE_M`]).
     pub max_length_range_m: f64,
+    /// Take the club as rigid whatever the spread: its direction from the markers, its length
+    /// their median distance over the frames used, the spread a warning instead of a refusal
+    /// (default: `false`).
+    pub rigid_club: bool,
     /// The swing plane is fitted to the frames within this time of impact, s (default:
     /// [`DEFAULT_PLANE_WINDOW_S`]).
     pub plane_window_s: f64,
@@ -176,6 +180,7 @@ impl Default for InverseOptions {
             max_frames: DEFAULT_MAX_FRAMES,
             max_gap_s: DEFAULT_MAX_GAP_S,
             max_length_range_m: DEFAULT_MAX_LENGTH_RANGE_M,
+            rigid_club: false,
             plane_window_s: DEFAULT_PLANE_WINDOW_S,
             estimator: LocalPolynomial::default(),
             impact_estimator: EstimatorChoice::Auto,

@@ -225,15 +225,80 @@ pub struct ImpactValues {
     pub basis: Basis,
 }
 
-/// The rigid-club check.
+/// The rigid-club check, over the frames used.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClubCheck {
-    /// Mean grip-to-head distance over the recorded frames, m.
+    /// Mean grip-to-head distance over the recorded frames used, m.
     pub measured_length_m: f64,
+    /// Its median, m: the club's length with [`InverseOptions::rigid_club`].
+    pub median_length_m: f64,
     /// Its spread, max − min, m.
     pub length_range_m: f64,
     /// The spread allowed, m.
     pub max_length_range_m: f64,
+    /// The first frame checked (the recording's numbering).
+    pub first_frame: usize,
+    /// The last frame checked: the last frame used.
+    pub last_frame: usize,
+    /// Whether the club was taken as rigid whatever the spread.
+    pub rigid_assumed: bool,
+}
+
+/// Swaps the grip and head points back in every frame where each is nearer the other
+/// marker's point in the frame before (after that frame's own repair) than its own: a
+/// recording system that loses the labels for a frame or a few. Continuity alone cannot say
+/// which labelling is the right one; the head moves faster than the grip, so where the
+/// repaired "head" has travelled less than the "grip", every frame is swapped the other way.
+/// Returns the frames swapped.
+fn unswap_labels(c: &mut validate::Checked) -> Vec<usize> {
+    let mut flip = vec![false; c.t_s.len()];
+    let mut previous: Option<([f64; 3], [f64; 3])> = None;
+    for (i, (g, h)) in c.hands.iter().zip(&c.head).enumerate() {
+        let (Some(g), Some(h)) = (*g, *h) else {
+            continue;
+        };
+        let (g, h) = match previous {
+            Some((pg, ph))
+                if distance(&h, &pg) + distance(&g, &ph)
+                    < distance(&h, &ph) + distance(&g, &pg) =>
+            {
+                flip[i] = true;
+                (h, g)
+            }
+            _ => (g, h),
+        };
+        previous = Some((g, h));
+    }
+    // The path lengths of the repaired tracks.
+    let (mut grip_path, mut head_path) = (0.0, 0.0);
+    let mut last: Option<([f64; 3], [f64; 3])> = None;
+    for (f, (g, h)) in flip.iter().zip(c.hands.iter().zip(&c.head)) {
+        let (Some(g), Some(h)) = (*g, *h) else {
+            last = None;
+            continue;
+        };
+        let (g, h) = if *f { (h, g) } else { (g, h) };
+        if let Some((pg, ph)) = last {
+            grip_path += distance(&g, &pg);
+            head_path += distance(&h, &ph);
+        }
+        last = Some((g, h));
+    }
+    if head_path < grip_path {
+        for (f, (g, h)) in flip.iter_mut().zip(c.hands.iter().zip(&c.head)) {
+            if g.is_some() && h.is_some() {
+                *f = !*f;
+            }
+        }
+    }
+    let mut swapped = Vec::new();
+    for (i, f) in flip.iter().enumerate() {
+        if *f {
+            std::mem::swap(&mut c.hands[i], &mut c.head[i]);
+            swapped.push(i);
+        }
+    }
+    swapped
 }
 
 /// Something the values need to be read with: a misfit, a disagreement, a rate too low.
@@ -256,6 +321,14 @@ pub const ESTIMATORS_DISAGREE: &str = "estimators_disagree";
 /// recording does not tell the couple from its noise: `rate_too_low` (the message names the
 /// frame rate that would).
 pub const RATE_TOO_LOW: &str = "rate_too_low";
+/// [`AnalysisWarning::code`] where grip and head points were swapped back: `labels_swapped`.
+pub const LABELS_SWAPPED: &str = "labels_swapped";
+/// [`AnalysisWarning::code`] where the detector sees a ball contact other than at the given
+/// impact: `contact_elsewhere`.
+pub const CONTACT_ELSEWHERE: &str = "contact_elsewhere";
+/// [`AnalysisWarning::code`] where a club taken as rigid ([`InverseOptions::rigid_club`])
+/// spreads by more than the tolerance: `club_length_spread`.
+pub const CLUB_LENGTH_SPREAD: &str = "club_length_spread";
 
 /// How many standard errors of their difference the model-based and model-free values at
 /// impact may differ before the answer says so: `2`. The difference's error is taken as
@@ -622,14 +695,23 @@ fn fill_gaps(
     Ok((paths, report))
 }
 
-/// Step 3: the rigid-club check, on the frames where both grip and head were recorded
-/// (filled points are not evidence).
-fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, RecordingError> {
+/// Step 3: the rigid-club check, on the frames used (`first..=last` of the recording) where
+/// both grip and head were recorded (filled points are not evidence); with
+/// [`InverseOptions::rigid_club`] a spread is no refusal.
+fn check_rigid(
+    c: &validate::Checked,
+    (first, last): (usize, usize),
+    opts: &InverseOptions,
+) -> Result<ClubCheck, RecordingError> {
+    let max_range_m = opts.max_length_range_m;
     let (mut sum, mut count) = (0.0, 0usize);
     let (mut short, mut long) = ((f64::INFINITY, 0), (f64::NEG_INFINITY, 0));
-    for (i, (g, h)) in c.hands.iter().zip(&c.head).enumerate() {
+    let mut lengths = Vec::new();
+    let pairs = c.hands.iter().zip(&c.head).enumerate();
+    for (i, (g, h)) in pairs.skip(first).take(last + 1 - first) {
         if let (Some(g), Some(h)) = (g, h) {
             let l = distance(g, h);
+            lengths.push(l);
             sum += l;
             count += 1;
             if l < short.0 {
@@ -657,7 +739,9 @@ fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, Rec
         });
     }
     let range = long.0 - short.0;
-    if range > max_range_m {
+    lengths.sort_by(f64::total_cmp);
+    let median_length_m = lengths[lengths.len() / 2];
+    if range > max_range_m && !opts.rigid_club {
         return Err(RecordingError::NotRigid {
             range_m: range,
             tolerance_m: max_range_m,
@@ -669,8 +753,12 @@ fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, Rec
     }
     Ok(ClubCheck {
         measured_length_m: mean,
+        median_length_m,
         length_range_m: range,
         max_length_range_m: max_range_m,
+        first_frame: first,
+        last_frame: last,
+        rigid_assumed: opts.rigid_club,
     })
 }
 
@@ -699,10 +787,21 @@ fn run<R: Send>(
     caller: Option<&dyn ImpactEstimator>,
     alongside: impl FnOnce(&[Frame]) -> R + Send,
 ) -> Result<(Analysis, R), RecordingError> {
-    let c = validate::check(rec, opts)?;
+    let mut c = validate::check(rec, opts)?;
+    let mut warnings_before = Vec::new();
+    let swapped = unswap_labels(&mut c);
+    if let Some(&k) = swapped.first() {
+        warnings_before.push(AnalysisWarning {
+            code: LABELS_SWAPPED,
+            message: format!(
+                "the grip and head points were swapped back in {} frame(s), the first frame \
+                 {k}: each was nearer the other marker's point in the frame before",
+                swapped.len()
+            ),
+        });
+    }
     let (mut paths, gap_report) = fill_gaps(&c, opts)?;
     let first = gap_report.dropped_at_start;
-    let club = check_rigid(&c, opts.max_length_range_m)?;
     let dt = c.dt_s;
     let rate_hz = 1.0 / dt;
     let t = &paths.t_s;
@@ -710,7 +809,7 @@ fn run<R: Send>(
 
     // Step 4: contact, a given impact, and the frames that can be used.
     let speeds = detect::interval_speeds(t, &paths.head);
-    let contact = detect::contact_frame(&speeds, dt);
+    let detected = detect::contact_frame(&speeds, dt);
     let given = match opts.impact_t_s {
         None => None,
         Some(ti) => {
@@ -728,19 +827,42 @@ fn run<R: Send>(
             Some(detect::nearest_frame(t, ti))
         }
     };
-    if let (Some(g), Some(k)) = (given, contact) {
-        if g > k {
-            return Err(RecordingError::InvalidOption {
-                field: "impact_t_s",
-                value: opts.impact_t_s.unwrap_or(f64::NAN),
-                reason: format!(
-                    "is after the ball contact seen at {} s (the head's speed drops there); \
-                     frames after a contact never enter the values at impact",
-                    t[k]
+    // A given impact overrides the detector: a contact seen before it is taken for a false
+    // one (the frames after the given impact are searched again), one seen after it still
+    // ends the frames used; either way the answer says so.
+    let contact = match (given, detected) {
+        (Some(g), Some(k)) if k < g => {
+            let later = detect::contact_frame(&speeds[g..], dt).map(|j| g + j);
+            warnings_before.push(AnalysisWarning {
+                code: CONTACT_ELSEWHERE,
+                message: format!(
+                    "the head's speed drops as at a ball contact at {} s, before the given \
+                     impact at {} s: the given impact is used{}",
+                    t[k],
+                    t[g],
+                    later.map_or(String::new(), |j| format!(
+                        ", and the frames end at the contact seen at {} s after it",
+                        t[j]
+                    ))
                 ),
             });
+            later
         }
-    }
+        (Some(g), Some(k)) => {
+            if k > g {
+                warnings_before.push(AnalysisWarning {
+                    code: CONTACT_ELSEWHERE,
+                    message: format!(
+                        "a ball contact is seen at {} s, after the given impact at {} s: the \
+                         given impact is used, and no frame after the contact",
+                        t[k], t[g]
+                    ),
+                });
+            }
+            Some(k)
+        }
+        (_, k) => k,
+    };
     let end = contact.unwrap_or(m - 1);
     if end + 1 < MIN_FRAMES {
         return Err(RecordingError::TooFewFrames {
@@ -748,7 +870,8 @@ fn run<R: Send>(
             frames: end + 1,
             needed: MIN_FRAMES,
             reason: format!(
-                "frames up to the ball contact at {} s ({:.1} ms at {rate_hz:.0} Hz; the values                  at impact need {:.1} ms of frames before it)",
+                "frames up to the ball contact at {} s ({:.1} ms at {rate_hz:.0} Hz; the values \
+                 at impact need {:.1} ms of frames before it)",
                 t[end],
                 end as f64 * dt * 1e3,
                 (MIN_FRAMES - 1) as f64 * dt * 1e3
@@ -758,6 +881,35 @@ fn run<R: Send>(
     let centre = given
         .or(contact)
         .unwrap_or_else(|| detect::peak_frame(&speeds[..end]));
+
+    // Step 3, on the frames used: the rigid club.
+    let club = check_rigid(&c, (first, first + end), opts)?;
+    if opts.rigid_club {
+        // Its direction from the markers, its length their median distance.
+        let l = club.median_length_m;
+        for (g, h) in paths.hands.iter().zip(paths.head.iter_mut()) {
+            let d = [h[0] - g[0], h[1] - g[1], h[2] - g[2]];
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if n > 0.0 {
+                *h = [0, 1, 2].map(|i| g[i] + l * d[i] / n);
+            }
+        }
+        if club.length_range_m > club.max_length_range_m {
+            warnings_before.push(AnalysisWarning {
+                code: CLUB_LENGTH_SPREAD,
+                message: format!(
+                    "the grip-to-head distance spreads by {:.1} mm over frames {} to {} (more \
+                     than the {:.1} mm of a rigid club's markers): the club was taken as rigid, \
+                     {:.4} m long (the median)",
+                    club.length_range_m * 1e3,
+                    club.first_frame,
+                    club.last_frame,
+                    club.max_length_range_m * 1e3,
+                    l
+                ),
+            });
+        }
+    }
 
     // Step 5: the filter.
     let (filter, filter_report) = {
@@ -1049,13 +1201,15 @@ fn run<R: Send>(
         }
         let estimate = estimate;
         let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
-        let mut warnings = Vec::new();
+        let mut warnings = warnings_before.clone();
         if let Some(f) = misfit_factor.filter(|f| *f > 1.0) {
             let rho = pendulum.map_or(f64::NAN, |p| p.residual_autocorrelation);
             warnings.push(AnalysisWarning {
                 code: MODEL_MISFIT,
                 message: format!(
-                    "the pendulum fit's residuals are correlated from frame to frame ({rho:.2}):                      the model does not explain the frames to within their noise, and the                      standard errors at impact were multiplied by {f:.2} for it"
+                    "the pendulum fit's residuals are correlated from frame to frame ({rho:.2}): \
+                     the model does not explain the frames to within their noise, and the \
+                     standard errors at impact were multiplied by {f:.2} for it"
                 ),
             });
         }
@@ -1090,7 +1244,10 @@ fn run<R: Send>(
             warnings.push(AnalysisWarning {
                 code: ESTIMATORS_DISAGREE,
                 message: format!(
-                    "the model-based values at impact (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N) and                      the model-free ones of the {} (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N)                      differ by up to {:.1} standard errors: the swing departs from the model                      in a way its fit does not show, or the model-free estimate is biased",
+                    "the model-based values at impact (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N) and \
+                     the model-free ones of the {} (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N) \
+                     differ by up to {:.1} standard errors: the swing departs from the model \
+                     in a way its fit does not show, or the model-free estimate is biased",
                     loads.k_alpha_n_m,
                     uncertainty.k_alpha_n_m,
                     loads.force_magnitude_n,
@@ -1111,7 +1268,9 @@ fn run<R: Send>(
             warnings.push(AnalysisWarning {
                 code: RATE_TOO_LOW,
                 message: format!(
-                    "Kα at impact, {:.1} ± {:.1} N m, cannot be told from the recording's noise                      and the model's error (its standard error is over half its value): at this                      noise the recording would need about {:.0} Hz instead of {:.0} Hz",
+                    "Kα at impact, {:.1} ± {:.1} N m, cannot be told from the recording's noise \
+                     and the model's error (its standard error is over half its value): at this \
+                     noise the recording would need about {:.0} Hz instead of {:.0} Hz",
                     loads.k_alpha_n_m,
                     uncertainty.k_alpha_n_m,
                     needed.min(1e6),

@@ -10,6 +10,7 @@ use std::fmt;
 
 use nearimpact_solver::recorded::{
     EstimatorChoice, FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase,
+    DEFAULT_MAX_LENGTH_RANGE_M,
 };
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
@@ -416,6 +417,23 @@ impl PartialSchema for FilterSpec {
     }
 }
 
+/// How rigid the club must be: `{"tolerance_m": 0.02}` (the default) or `{"rigid": true}`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ClubSpec {
+    /// How far the grip-to-head distance may vary over the frames used, m, before the club
+    /// is refused as not rigid (`infeasible`, naming the range, the frames and this option)
+    /// (default: 0.02).
+    #[serde(default)]
+    #[schema(exclusive_minimum = 0.0, example = 0.02)]
+    pub(crate) tolerance_m: Option<f64>,
+    /// Take the club as rigid whatever the spread: its direction from the markers, its
+    /// length their median distance over the frames used, and a spread beyond the tolerance
+    /// a warning (`club_length_spread`) instead of a refusal (default: false).
+    #[serde(default)]
+    pub(crate) rigid: Option<bool>,
+}
+
 /// A vector of the recording's frame, m/s²: 2 or 3 components.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct VectorSpec(pub Point);
@@ -479,6 +497,7 @@ pub(crate) struct OptionsSpec {
     pub(crate) impact_estimator: Option<ImpactEstimatorSpec>,
     pub(crate) impact_t_s: Option<f64>,
     pub(crate) gravity_m_s2: Option<VectorSpec>,
+    pub(crate) club: Option<ClubSpec>,
 }
 
 /// A recording and how to analyse it.
@@ -505,8 +524,9 @@ pub struct InverseRequest {
     #[schema(nullable = false)]
     pub(crate) impact_estimator: Option<ImpactEstimatorSpec>,
     /// The time of impact, s, on the recording's clock; `null` or omitted detects it (the
-    /// last frame before ball contact, or the frame of peak head speed). A time outside the
-    /// recording, or after a contact, is `infeasible`.
+    /// last frame before ball contact, or the frame of peak head speed). Given, it is the
+    /// impact: a contact the detector sees elsewhere is a warning (`contact_elsewhere`),
+    /// never a refusal. A time outside the recording is `infeasible`.
     #[serde(default)]
     #[schema(example = json!(null))]
     pub(crate) impact_t_s: Option<f64>,
@@ -515,6 +535,10 @@ pub struct InverseRequest {
     #[serde(default)]
     #[schema(value_type = Option<VectorSpec>)]
     pub(crate) gravity_m_s2: Option<VectorSpec>,
+    /// How rigid the club must be (default: `{"tolerance_m": 0.02}`).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
+    #[schema(nullable = false)]
+    pub(crate) club: Option<ClubSpec>,
 }
 
 impl InverseRequest {
@@ -526,6 +550,7 @@ impl InverseRequest {
             impact_estimator: self.impact_estimator,
             impact_t_s: self.impact_t_s,
             gravity_m_s2: self.gravity_m_s2,
+            club: self.club,
         }
     }
 }
@@ -545,6 +570,11 @@ pub(crate) fn inverse_options(
         impact_t_s: spec.impact_t_s,
         gravity_m_s2: spec.gravity_m_s2.map(|g| g.0),
         max_frames,
+        max_length_range_m: spec
+            .club
+            .and_then(|c| c.tolerance_m)
+            .unwrap_or(DEFAULT_MAX_LENGTH_RANGE_M),
+        rigid_club: spec.club.and_then(|c| c.rigid).unwrap_or(false),
         ..InverseOptions::default()
     })
 }

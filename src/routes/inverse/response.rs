@@ -749,12 +749,22 @@ pub struct PlaneAxes {
 /// The rigid-club check.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
 pub struct Club {
-    /// The mean grip-to-head distance over the frames where both were recorded, m.
+    /// The mean grip-to-head distance over the frames used where both were recorded, m.
     pub measured_length_m: f64,
     /// Its spread, max − min, m: near 0 for a rigid club and well-placed markers.
     pub length_range_m: f64,
-    /// The spread allowed, m; more is `infeasible` (a slipped or swapped marker).
+    /// The spread allowed, m (`club.tolerance_m`); more is `infeasible` (a slipped or swapped
+    /// marker), or with `club.rigid` a warning.
     pub max_length_range_m: f64,
+    /// The median grip-to-head distance over the frames checked, m: the club's length with
+    /// `club.rigid`.
+    pub median_length_m: f64,
+    /// The first frame checked (the recording's numbering, from 0).
+    pub first_frame: usize,
+    /// The last frame checked: the last frame used.
+    pub last_frame: usize,
+    /// Whether the club was taken as rigid (`club.rigid`).
+    pub rigid: bool,
 }
 
 /// How the filter's cutoff was arrived at.
@@ -1118,6 +1128,10 @@ impl InverseResults {
                 measured_length_m: a.club.measured_length_m,
                 length_range_m: a.club.length_range_m,
                 max_length_range_m: a.club.max_length_range_m,
+                median_length_m: a.club.median_length_m,
+                first_frame: a.club.first_frame,
+                last_frame: a.club.last_frame,
+                rigid: a.club.rigid_assumed,
             },
             filter: Filter {
                 cutoff_hz: a.filter.cutoff_hz,

@@ -22,8 +22,8 @@ use utoipa::ToSchema;
 use nearimpact_solver::recorded::Point;
 
 use super::request::{
-    with_frame_limit, FilterSpec, HubSpec, ImpactEstimatorSpec, InverseRequest, OptionsSpec,
-    OwnedRecording, VectorSpec,
+    with_frame_limit, ClubSpec, FilterSpec, HubSpec, ImpactEstimatorSpec, InverseRequest,
+    OptionsSpec, OwnedRecording, VectorSpec,
 };
 use super::response::{Event, Source, SourceFormat};
 use crate::config::UPLOAD_LIMIT_BYTES;
@@ -130,6 +130,10 @@ pub struct FileRequest {
     #[serde(default)]
     #[schema(value_type = Option<VectorSpec>)]
     pub(crate) gravity_m_s2: Option<VectorSpec>,
+    /// As in the JSON body (default: `{"tolerance_m": 0.02}`).
+    #[serde(default, deserialize_with = "crate::strict::optional")]
+    #[schema(nullable = false)]
+    pub(crate) club: Option<ClubSpec>,
 }
 
 /// A recording uploaded as a file: the form's parts, and no others.
@@ -483,6 +487,7 @@ impl FileRequest {
             impact_estimator: self.impact_estimator,
             impact_t_s: self.impact_t_s,
             gravity_m_s2: self.gravity_m_s2,
+            club: self.club,
         }
     }
 }
