@@ -55,7 +55,7 @@ pub use dynamics::{
     accelerations, club_force, couples_for, energy_j, moment_of_force_n_m, AngularMotion, Couples,
     Force,
 };
-pub use error::{Result, SolverError};
+pub use error::{Parameter, Result, SolverError};
 pub use fit::{fit, ErrorGrid, Fit, FitResult, FitSearch, Measured, Range, DEFAULT_MAX_FIT_CELLS};
 pub use geometry::{Geometry, Pose, MIN_SIN_ALPHA};
 pub use hands::{drag_couple_n_m, force_per_hand_n, squaring_inertia_for};
@@ -71,7 +71,7 @@ pub use simulate::{
     MAX_INTEGRATION_STEPS, MAX_TOLERANCE, MIN_SAMPLES, MIN_TOLERANCE,
 };
 
-/// The Rust example in the repository's README, compiled and run as a doc test.
-#[doc = include_str!("../../README.md")]
+/// The Rust example of `docs/solver.md`, compiled and run as a doc test.
+#[doc = include_str!("../../docs/solver.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;

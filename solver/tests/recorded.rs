@@ -12,6 +12,7 @@ use nearimpact_solver::recorded::{
     ImpactEstimator, InverseOptions, PendulumEstimator, Point, Recording, RecordingError, Timebase,
     CLUB_LENGTH_SPREAD, CONTACT_ELSEWHERE, LABELS_SWAPPED,
 };
+use nearimpact_solver::Parameter;
 use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
 use proptest::prelude::*;
 
@@ -394,7 +395,7 @@ fn the_analysis_says_which_values_are_model_based() {
         ..opts
     };
     let err = analyze(&no_hub.recording(), &forced).unwrap_err();
-    assert_eq!(err.field(), "motion.hub_m");
+    assert_eq!(err.parameter(), Parameter::HubPosition);
 }
 
 /// The values at impact come from the pendulum's kinematics through §8, and so do their
@@ -487,13 +488,13 @@ fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
         .clone()
         .expect("the pendulum is refused");
     assert_eq!(
-        (fallback.from, fallback.field),
-        ("pendulum_fit", "motion.hub_m")
+        (fallback.from, fallback.error.parameter()),
+        ("pendulum_fit", Parameter::HubPosition)
     );
     assert!(
-        fallback.reason.contains("accelerates"),
+        fallback.error.to_string().contains("accelerates"),
         "{}",
-        fallback.reason
+        fallback.error
     );
     assert_eq!(
         (a.impact.estimator, a.provenance.impact),
@@ -512,7 +513,7 @@ fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
         ..InverseOptions::default()
     };
     let err = analyze(&rec.recording(), &forced).unwrap_err();
-    assert_eq!(err.field(), "motion.hub_m");
+    assert_eq!(err.parameter(), Parameter::HubPosition);
     // A larger limit accepts it, and the fit about the hub's track is exact.
     let lenient = InverseOptions {
         pendulum: PendulumEstimator {
@@ -541,7 +542,7 @@ fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
     let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
     let a = analyze(&rec.recording(), &short).unwrap();
     let fallback = a.provenance.fallback.unwrap();
-    assert_eq!(fallback.field, "window_s");
+    assert_eq!(fallback.error.parameter(), Parameter::PendulumWindow);
     assert_eq!(a.impact.estimator, "local_polynomial");
     let forced = InverseOptions {
         impact_estimator: EstimatorChoice::PendulumFit,
@@ -549,7 +550,7 @@ fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
     };
     let err = analyze(&rec.recording(), &forced).unwrap_err();
     assert!(matches!(err, RecordingError::Solver(_)), "{err:?}");
-    assert_eq!(err.field(), "window_s");
+    assert_eq!(err.parameter(), Parameter::PendulumWindow);
 }
 
 // ---------------------------------------------------------------- coordinates and signs
@@ -715,7 +716,7 @@ fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
         (b.gaps.filled[0].first_frame, b.gaps.filled[0].last_frame),
         (110, 112)
     );
-    assert_eq!(b.gaps.filled[0].marker, "motion.hands_m");
+    assert_eq!(b.gaps.filled[0].marker, Parameter::HandsPosition);
     assert_eq!(
         (b.gaps.filled[1].first_frame, b.gaps.filled[1].last_frame),
         (88, 93)
@@ -746,14 +747,14 @@ fn a_gap_longer_than_the_limit_names_the_marker_and_the_frames() {
     assert_eq!(
         err,
         RecordingError::GapTooLong {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             first_frame: 30,
             last_frame: 41,
             max_gap_frames: 10,
             max_gap_s: 0.01
         }
     );
-    assert_eq!(err.field(), "motion.head_m");
+    assert_eq!(err.parameter(), Parameter::HeadPosition);
 }
 
 #[test]
@@ -780,7 +781,7 @@ fn frames_before_every_marker_is_seen_are_dropped_and_reported() {
     assert!(matches!(
         err,
         RecordingError::MarkerMissing {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             ..
         }
     ));
@@ -1023,7 +1024,7 @@ fn a_club_whose_markers_spread_is_refused_or_taken_as_rigid_with_a_warning() {
     };
     let err = analyze(&spread.recording(), &opts).unwrap_err();
     assert!(matches!(err, RecordingError::NotRigid { .. }), "{err}");
-    assert!(err.to_string().contains("club.rigid"), "{err}");
+    assert!(err.to_string().contains("taken as rigid"), "{err}");
     let rigid = InverseOptions {
         rigid_club: true,
         ..opts
@@ -1092,7 +1093,7 @@ fn the_club_length_is_measured_and_a_slipping_marker_fails_the_rigid_club_check(
     };
     assert!((range_m - 0.03).abs() < 1e-9);
     assert_eq!((shortest_frame, longest_frame), (0, n - 1));
-    assert_eq!(err.field(), "club");
+    assert_eq!(err.parameter(), Parameter::Club);
 }
 
 #[test]
@@ -1298,7 +1299,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         matches!(err, RecordingError::TimeNotIncreasing { frame: 10, .. }),
         "{err:?}"
     );
-    assert_eq!(err.field(), "motion.t_s");
+    assert_eq!(err.parameter(), Parameter::Times);
 
     let mut skipped = t.clone();
     for v in &mut skipped[20..] {
@@ -1314,9 +1315,9 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert_eq!(
         err,
         RecordingError::LengthMismatch {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             found: 39,
-            reference: "motion.t_s",
+            reference: Parameter::Times,
             expected: 40
         }
     );
@@ -1327,7 +1328,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert_eq!(
         err,
         RecordingError::MixedDimensions {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             frame: 7,
             found: 3,
             expected: 2
@@ -1340,7 +1341,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert!(matches!(
         err,
         RecordingError::InvalidValue {
-            field: "motion.head_m",
+            parameter: Parameter::HeadPosition,
             frame: 12,
             ..
         }
@@ -1351,7 +1352,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     assert!(matches!(
         err,
         RecordingError::InvalidValue {
-            field: "motion.t_s",
+            parameter: Parameter::Times,
             frame: 3,
             ..
         }
@@ -1377,28 +1378,28 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 filter: FilterChoice::CutoffHz(500.0),
                 ..opts
             },
-            "filter.cutoff_hz",
+            Parameter::FilterCutoff,
         ),
         (
             InverseOptions {
                 impact_t_s: Some(1.0),
                 ..opts
             },
-            "impact_t_s",
+            Parameter::ImpactTime,
         ),
         (
             InverseOptions {
                 gravity_m_s2: Some(Point::Lab([0.0, 0.0, -9.81])),
                 ..opts
             },
-            "gravity_m_s2",
+            Parameter::Gravity,
         ),
         (
             InverseOptions {
                 max_gap_s: f64::NAN,
                 ..opts
             },
-            "max_gap_s",
+            Parameter::MaxGap,
         ),
         (
             InverseOptions {
@@ -1408,7 +1409,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 },
                 ..opts
             },
-            "pendulum.window_s",
+            Parameter::PendulumWindow,
         ),
         (
             InverseOptions {
@@ -1418,11 +1419,13 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
                 },
                 ..opts
             },
-            "pendulum.max_hub_acceleration_m_s2",
+            Parameter::PendulumMaxHubAcceleration,
         ),
     ] {
         assert_eq!(
-            analyze_parts(&t, &hands, &head, &bad).unwrap_err().field(),
+            analyze_parts(&t, &hands, &head, &bad)
+                .unwrap_err()
+                .parameter(),
             field
         );
     }
@@ -1434,8 +1437,8 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         hub_m: None,
     };
     assert_eq!(
-        analyze(&rate, &opts).unwrap_err().field(),
-        "motion.frame_rate_hz"
+        analyze(&rate, &opts).unwrap_err().parameter(),
+        Parameter::FrameRate
     );
 
     let hub = [Some(Point::Plane([0.0, 0.0])); 3];
@@ -1446,8 +1449,8 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         hub_m: Some(HubTrack::PerFrame(&hub)),
     };
     assert_eq!(
-        analyze(&short_hub, &opts).unwrap_err().field(),
-        "motion.hub_m"
+        analyze(&short_hub, &opts).unwrap_err().parameter(),
+        Parameter::HubPosition
     );
 
     // A club at rest: no plane to fit, no direction of motion.
@@ -1459,7 +1462,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
 
     // The grip and the head on one marker.
     let err = analyze_parts(&t, &hands, &hands, &opts).unwrap_err();
-    assert_eq!(err.field(), "club");
+    assert_eq!(err.parameter(), Parameter::Club);
 }
 
 // ---------------------------------------------------------------- totality
@@ -1558,7 +1561,7 @@ proptest! {
                     prop_assert_eq!(a.provenance.fallback.is_some(), a.pendulum.is_none());
                 }
             }
-            Err(e) => prop_assert!(!e.field().is_empty(), "{:?}", e),
+            Err(e) => prop_assert!(!e.parameter().name().is_empty(), "{:?}", e),
         }
     }
 
