@@ -8,7 +8,7 @@
 //! How well `|F|`, `Mα` and `Kα` at impact come back from recordings of the model's own
 //! motion (`recorded::testing`), against frame rate, marker noise, filter cutoff, the
 //! estimator's window and the hub's motion, through impact and cut at impact, for the three
-//! ways of reading them off: the pendulum fit (the default with a hub), the local polynomial
+//! ways of reading them off: the pendulum fit (the default), the local polynomial
 //! (the default without one) and plain filtered central differences. `RECORDINGS` (default
 //! 200) noisy recordings per row, seeds 0, 1, …
 
@@ -17,8 +17,8 @@ use nearimpact_solver::recorded::{
     analyze, analyze_with, ClubEstimate, EstimatorChoice, EstimatorInput, FilterChoice,
     ImpactEstimator, InverseOptions, LocalPolynomial, PendulumEstimator, RecordingError,
 };
-use nearimpact_solver::recorded::{testing::SyntheticHub, Basis};
-use nearimpact_solver::{ImpactState, LinePosition, Model, ModelParams, SwingParams};
+use nearimpact_solver::recorded::{testing::SyntheticHub, Basis, RATE_TOO_LOW};
+use nearimpact_solver::{CoupleModel, ImpactState, LinePosition, Model, ModelParams, SwingParams};
 
 const RATES_HZ: [f64; 3] = [500.0, 1000.0, 2000.0];
 const NOISE_M: [f64; 4] = [0.0, 1e-4, 2e-4, 5e-4];
@@ -102,12 +102,12 @@ impl Method {
     }
 }
 
-/// The pendulum fit (the default with a hub).
+/// The pendulum fit (the default).
 fn pendulum() -> Method {
     Method::analysis(at_zero())
 }
 
-/// The local polynomial (the default without a hub), on the same recordings.
+/// The local polynomial (the model-free check beside the default), on the same recordings.
 fn polynomial() -> Method {
     Method::analysis(InverseOptions {
         impact_estimator: EstimatorChoice::LocalPolynomial,
@@ -288,8 +288,9 @@ fn rate_and_noise(n: u64) {
     println!(
         "Each cell: median error of Kα (its 90th percentile) / Mα / F, in %; *2 SE*: the share \
          of noisy recordings whose truth lies within two standard errors, Kα / Mα / F, in %. \
-         *pendulum fit*: the default with a hub (`PendulumEstimator`, 30 ms either side of \
-         impact the recording has). *local polynomial*: the default without a hub \
+         *pendulum fit*: the default (`PendulumEstimator`, couples linear in time, 45 ms \
+         either side of impact the recording has). *local polynomial*: the model-free check \
+         beside it \
          (`LocalPolynomial::default()`, degree 6, its span chosen from the data up to 30 ms \
          either side or 100 ms before a cut). *filtered differences*: the per-frame values at \
          the impact frame, zero-lag Butterworth with the automatic cutoff and central \
@@ -419,14 +420,14 @@ fn windows(n: u64) {
     println!("## The estimators' windows\n");
     println!(
         "At 1000 Hz, median errors of Kα / Mα / F in % and, with noise, the 2-SE coverage of \
-         Kα. The pendulum fit over windows of 10 to 40 ms either side of impact (before it \
+         Kα. The pendulum fit over windows of 10 to 60 ms either side of impact (before it \
          when cut); the local polynomial of degree 4 and 6 over fixed spans (either side of \
          impact through it / before it when cut) and with the span chosen from the data. \
          Noise-free, the error is the method's bias; with noise, bias and variance trade.\n"
     );
     let base = study(1000.0, 0.05);
     let mut rows = Vec::new();
-    for window_ms in [10.0, 20.0, 30.0, 40.0] {
+    for window_ms in [10.0, 20.0, 30.0, 45.0, 60.0] {
         let opts = InverseOptions {
             pendulum: PendulumEstimator {
                 window_s: window_ms * 1e-3,
@@ -434,10 +435,47 @@ fn windows(n: u64) {
             },
             ..at_zero()
         };
-        let default = if window_ms == 30.0 { " (default)" } else { "" };
+        let default = if window_ms == 45.0 { " (default)" } else { "" };
         rows.push((
             format!("pendulum fit, {window_ms:.0} ms{default}"),
             base,
+            Method::analysis(opts),
+        ));
+    }
+    // The couples held constant (the paper's model, and this estimator's default before
+    // the linear couples), on the model's swing and on one whose couples change by 20 %
+    // over the 30 ms before impact; the default on the latter.
+    let ramp = SyntheticSwing {
+        couple_change: 0.2,
+        ..base
+    };
+    for (label, swing, couples, window_ms) in [
+        ("constant couples, 30 ms", base, CoupleModel::Constant, 30.0),
+        ("constant couples, 45 ms", base, CoupleModel::Constant, 45.0),
+        (
+            "constant couples, 30 ms, couples +20 % / 30 ms",
+            ramp,
+            CoupleModel::Constant,
+            30.0,
+        ),
+        (
+            "default, couples +20 % / 30 ms",
+            ramp,
+            CoupleModel::Linear,
+            45.0,
+        ),
+    ] {
+        let opts = InverseOptions {
+            pendulum: PendulumEstimator {
+                window_s: window_ms * 1e-3,
+                couples,
+                ..PendulumEstimator::default()
+            },
+            ..at_zero()
+        };
+        rows.push((
+            format!("pendulum fit, {label}"),
+            swing,
             Method::analysis(opts),
         ));
     }
@@ -681,6 +719,147 @@ fn other_models(n: u64) {
     four_captures(rows, n);
 }
 
+/// What the default answer (`analyze` with the impact given) gives on one row's recordings:
+/// the medians of `|F|`, `Mα`, `Kα`, the share within two standard errors of `Kα` among the
+/// answers given without a rate warning, and how often it warned.
+#[derive(Debug, Clone, Copy, Default)]
+struct Answered {
+    median: [f64; 3],
+    /// `Kα` within 2 SE, among the answers without a rate warning; `None` where every answer
+    /// warned.
+    coverage: Option<f64>,
+    rate_warned: usize,
+    any_warned: usize,
+    answers: usize,
+    failed: usize,
+}
+
+fn answered(recordings: &[SyntheticRecording]) -> Answered {
+    let opts = at_zero();
+    let mut errors: [Vec<f64>; 3] = Default::default();
+    let (mut covered, mut unwarned) = (0, 0);
+    let mut out = Answered::default();
+    for rec in recordings {
+        let Ok(a) = analyze(&rec.recording(), &opts) else {
+            out.failed += 1;
+            continue;
+        };
+        out.answers += 1;
+        let (i, u) = (a.impact, a.impact.uncertainty);
+        let values = [i.force_n, i.moment_of_force_n_m, i.k_alpha_n_m];
+        let t = truth(&rec.truth);
+        for k in 0..3 {
+            errors[k].push((values[k] / t[k] - 1.0).abs());
+        }
+        let rate = a.warnings.iter().any(|w| w.code == RATE_TOO_LOW);
+        out.rate_warned += usize::from(rate);
+        out.any_warned += usize::from(!a.warnings.is_empty());
+        if !rate {
+            unwarned += 1;
+            covered += usize::from((values[2] - t[2]).abs() <= 2.0 * u.k_alpha_n_m);
+        }
+    }
+    for (k, e) in errors.iter().enumerate() {
+        out.median[k] = quantile(e, 0.5);
+    }
+    out.coverage = (unwarned > 0).then(|| covered as f64 / unwarned as f64);
+    out
+}
+
+impl Answered {
+    /// `Kα / Mα / F | 2 SE | rate warnings | any warning`, the coverage in bold outside
+    /// 80–99 %.
+    fn cells(&self) -> String {
+        let share = |k: usize| {
+            if self.answers == 0 {
+                "—".to_string()
+            } else {
+                format!("{:.0}", 100.0 * k as f64 / self.answers as f64)
+            }
+        };
+        let coverage = match self.coverage {
+            Some(c) if (0.8..=0.99).contains(&c) => format!("{:.0}", 100.0 * c),
+            Some(c) => format!("**{:.0}**", 100.0 * c),
+            None => "—".into(),
+        };
+        let mut medians = format!(
+            "{} / {} / {}",
+            pct(self.median[2]),
+            pct(self.median[1]),
+            pct(self.median[0])
+        );
+        if self.failed > 0 {
+            medians += &format!(" ({} refused)", self.failed);
+        }
+        format!(
+            "{medians} | {coverage} | {} | {}",
+            share(self.rate_warned),
+            share(self.any_warned)
+        )
+    }
+}
+
+/// The swings of the departures table: the model's own, and two ways off it.
+const DEPARTURES: [(&str, f64, f64); 5] = [
+    ("the model", 0.0, 0.0),
+    ("couples +20 % / 30 ms", 0.2, 0.0),
+    ("couples −20 % / 30 ms", -0.2, 0.0),
+    ("hub drifting 0.5 m/s", 0.0, 0.5),
+    ("hub drifting 1 m/s", 0.0, 1.0),
+];
+const DEPARTURE_RATES_HZ: [f64; 6] = [100.0, 200.0, 250.0, 500.0, 1000.0, 2000.0];
+
+fn departures(n: u64) {
+    println!("## The default at every rate, with and without a hub marker, on and off the model\n");
+    println!(
+        "What `POST /inverse` answers by default (`analyze`, the impact given): with a hub \
+         marker the pendulum fit about its track, without one the pendulum fit about the hub \
+         estimated from the hands (the grip's circle), in both cases with the couples linear \
+         in time over 45 ms either side of impact the recording has. Swings off the model: \
+         both couples changing linearly in time by ±20 % of their values at impact over the \
+         30 ms before it (`couple_change`), or the hub (and with it the arms and club) \
+         drifting at 0.5 or 1 m/s across the target line. Each cell over {n} recordings: \
+         median error of Kα / Mα / F in %; *2 SE*: the share of the answers given without a \
+         rate warning whose Kα lies within two standard errors of the truth, in % (bold \
+         outside 80–99 %; — where every answer warned); *rate*: the share of answers warning \
+         that the rate is too low to tell Kα (`rate_too_low`: its standard error over half its \
+         value); *any*: the share with any warning (also `model_misfit`, \
+         `estimators_disagree`).\n"
+    );
+    for noise_m in [2e-4, 1e-3] {
+        for (window, after_s) in WINDOWS {
+            println!("### {} mm, {window}\n", noise_m * 1e3);
+            table_header(&[
+                "rate",
+                "swing",
+                "marker: Kα / Mα / F",
+                "2 SE",
+                "rate",
+                "any",
+                "no marker: Kα / Mα / F",
+                "2 SE",
+                "rate",
+                "any",
+            ]);
+            for rate in DEPARTURE_RATES_HZ {
+                for (name, change, drift) in DEPARTURES {
+                    let cells = [SyntheticHub::PerFrame, SyntheticHub::None].map(|hub| {
+                        let swing = SyntheticSwing {
+                            hub,
+                            couple_change: change,
+                            hub_velocity_m_s: [drift, 0.0],
+                            ..study(rate, after_s)
+                        };
+                        answered(&recordings(swing, noise_m, n)).cells()
+                    });
+                    println!("| {rate} Hz | {name} | {} | {} |", cells[0], cells[1]);
+                }
+            }
+            println!();
+        }
+    }
+}
+
 fn main() {
     let n: u64 = std::env::args()
         .nth(1)
@@ -701,6 +880,7 @@ fn main() {
     println!(
         "Printed by `cargo run --release -p nearimpact-solver --example recorded_accuracy`.\n"
     );
+    departures(n);
     rate_and_noise(n);
     cutoff(n);
     windows(n);

@@ -1268,7 +1268,7 @@ fn run<R: Send>(
             });
         }
         let relative = uncertainty.k_alpha_n_m / loads.k_alpha_n_m.abs();
-        if !(relative <= MAX_RELATIVE_SE) {
+        if relative.is_nan() || relative > MAX_RELATIVE_SE {
             // The standard error falls as the square root of the number of frames.
             let needed = rate_hz * (relative / MAX_RELATIVE_SE).powi(2);
             warnings.push(AnalysisWarning {
