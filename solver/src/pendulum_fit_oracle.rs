@@ -10,7 +10,7 @@
 //! `TOLERANCE` above it. [`UNKNOWNS_TOLERANCE`] and [`COST_TOLERANCE`] allow three times that.
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
-use nalgebra::{DVector, Dyn, OMatrix, Owned, U7};
+use nalgebra::{DVector, Dyn, OMatrix, Owned};
 
 use super::*;
 use crate::recorded::testing::{Embedding, SyntheticHub, SyntheticSwing};
@@ -30,10 +30,10 @@ const COST_TOLERANCE: f64 = 3.0 * TOLERANCE;
 /// [`Problem`] as the crate takes it.
 struct Oracle<'a>(Problem<'a>);
 
-impl LeastSquaresProblem<f64, Dyn, U7> for Oracle<'_> {
+impl LeastSquaresProblem<f64, Dyn, U9> for Oracle<'_> {
     type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, U7>;
-    type ParameterStorage = Owned<f64, U7>;
+    type JacobianStorage = Owned<f64, Dyn, U9>;
+    type ParameterStorage = Owned<f64, U9>;
 
     fn set_params(&mut self, x: &Params) {
         self.0.set_params(x);
@@ -48,7 +48,7 @@ impl LeastSquaresProblem<f64, Dyn, U7> for Oracle<'_> {
         r.iter().all(|x| x.is_finite()).then_some(r)
     }
 
-    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U7>> {
+    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U9>> {
         self.0.jacobian()
     }
 }
@@ -89,7 +89,13 @@ fn the_minimiser_finds_the_minimum_the_levenberg_marquardt_crate_finds() {
         (1.3, 0.9, 2000.0, false, 0.5e-3, false),
         (1.1, 0.05, 1000.0, true, 0.2e-3, true),
     ];
-    for (i, &(xi, y_frac, rate_hz, through, noise_m, pinned)) in cases.iter().enumerate() {
+    // Each case with the couples held constant and with them linear in time.
+    let both = [CoupleModel::Constant, CoupleModel::Linear];
+    for (i, (&(xi, y_frac, rate_hz, through, noise_m, pinned), couples)) in cases
+        .iter()
+        .flat_map(|c| both.iter().map(move |m| (c, *m)))
+        .enumerate()
+    {
         let rec = recording(xi, y_frac, rate_hz, through, noise_m, 7 + i as u64);
         let frames = Frames::select(&rec.motion(), rec.impact_index, &PendulumOptions::default())
             .expect("the window holds the frames");
@@ -103,14 +109,22 @@ fn the_minimiser_finds_the_minimum_the_levenberg_marquardt_crate_finds() {
             noise_m / ARM_INERTIA_PRIOR
         };
         let tolerance = if pinned { PINNED_TOLERANCE } else { TOLERANCE };
-        let ours = minimize(Problem::new(&model, &frames, &start, prior_m), tolerance)
-            .expect("the fit converges on the model's own motion");
+        let ours = minimize(
+            Problem::new(&model, &frames, &start, (prior_m, couples)),
+            tolerance,
+        )
+        .expect("the fit converges on the model's own motion");
         let (theirs, report) = LevenbergMarquardt::new()
             .with_ftol(ORACLE_TOLERANCE)
             .with_xtol(ORACLE_TOLERANCE)
             .with_gtol(ORACLE_TOLERANCE)
             .with_patience(1000)
-            .minimize(Oracle(Problem::new(&model, &frames, &start, prior_m)));
+            .minimize(Oracle(Problem::new(
+                &model,
+                &frames,
+                &start,
+                (prior_m, couples),
+            )));
         assert!(
             report.termination.was_successful(),
             "case {i}: {:?}",
