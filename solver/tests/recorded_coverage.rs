@@ -117,3 +117,35 @@ fn a_couple_the_noise_hides_is_said_to_need_a_faster_recording() {
         .expect("a rate warning");
     assert!(w.message.contains("Hz instead of 100 Hz"), "{}", w.message);
 }
+
+#[test]
+fn too_few_frames_before_a_contact_says_how_many_it_has_needs_and_at_what_rate() {
+    // Seven frames up to a ball contact at 1000 Hz: fewer than any estimate needs.
+    let rec = SyntheticSwing {
+        before_s: 0.006,
+        contact_speed_factor: Some(0.7),
+        ..SyntheticSwing::study(Capture {
+            rate_hz: 1000.0,
+            after_s: 0.05,
+            noise_m: 0.0,
+            seed: 0,
+        })
+    }
+    .record()
+    .unwrap();
+    let err = analyze(&rec.recording(), &InverseOptions::default()).unwrap_err();
+    match &err {
+        nearimpact_solver::recorded::RecordingError::TooFewFrames { frames, needed, .. } => {
+            assert_eq!(
+                (*frames, *needed),
+                (7, nearimpact_solver::recorded::MIN_FRAMES)
+            );
+        }
+        other => panic!("{other}"),
+    }
+    let text = err.to_string();
+    assert!(
+        text.contains("6.0 ms at 1000 Hz") && text.contains("7.0 ms"),
+        "{text}"
+    );
+}
