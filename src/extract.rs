@@ -599,6 +599,11 @@ const OBJECTS: &[(&str, &str)] = &[
         "an object with the model's parameters (`club_length_m`, `club_mass_kg`, …)",
     ),
     (
+        "ClubSpec",
+        "an object with `tolerance_m` or `rigid`, such as {\"tolerance_m\": 0.02} or \
+         {\"rigid\": true}",
+    ),
+    (
         "MeasuredSpec",
         "an object with what was measured (`force_n`, `moment_of_force_n_m`, `k_alpha_n_m`, \
          and `club_speed_mph` or `club_speed_m_s`)",

@@ -1090,7 +1090,14 @@ fn without_a_hub_a_recording_has_no_model_to_mark() {
         hub: nearimpact_solver::recorded::testing::SyntheticHub::None,
         ..common::paper_recording()
     };
-    let a = common::analyze_swing(&swing);
+    // The model-free estimate: without a hub marker the default swings the pendulum about
+    // the hub estimated from the hands, and so has a model to mark.
+    let opts = nearimpact_solver::recorded::InverseOptions {
+        impact_estimator: nearimpact_solver::recorded::EstimatorChoice::LocalPolynomial,
+        ..nearimpact_solver::recorded::InverseOptions::default()
+    };
+    let rec = swing.record().expect("the swing records");
+    let a = nearimpact_solver::recorded::analyze(&rec.recording(), &opts).expect("it analyses");
     assert!(a.identification.is_none());
     for figure in Endpoint::Inverse.figures() {
         let svg = recorded_svg(*figure, &a);
