@@ -60,7 +60,7 @@ pub mod logging;
 pub mod metrics;
 mod negotiate;
 pub mod overload;
-pub mod recording;
+pub mod reading;
 mod request_log;
 mod respond;
 pub mod routes;

@@ -1,4 +1,5 @@
-//! Reading recordings from C3D files and CSV tables (`src/recording`).
+//! Reading recordings from C3D files and CSV tables (`nearimpact-recording`), and the
+//! service's answer to what they cannot read.
 //!
 //! Expectations come from outside the code under test: the C3D reference sample files and
 //! what their README says (with counts given by the Python `c3d` package's reader), files
@@ -10,13 +11,12 @@
 mod c3d_writer;
 
 use c3d_writer::{coordinate, grid, write, Proc, Spec, Value};
-use nearimpact::error::FieldError;
-use nearimpact::recording::c3d::{read_c3d, C3dFile, C3dOptions, Markers, Processor, Storage};
-use nearimpact::recording::csv::{read_csv, CsvOptions};
-use nearimpact::recording::{
-    Dimensions, Hub, LengthUnit, Point, Recording, RecordingError, UnitsSource,
-};
 use nearimpact::ApiError;
+use nearimpact_recording::c3d::{read_c3d, C3dFile, C3dOptions, Markers, Processor, Storage};
+use nearimpact_recording::csv::{read_csv, CsvOptions};
+use nearimpact_recording::{
+    Dimensions, Hub, LengthUnit, Part, Point, Recording, RecordingError, Residuals, UnitsSource,
+};
 use proptest::prelude::*;
 
 fn fixture(name: &str) -> Vec<u8> {
@@ -31,7 +31,7 @@ fn open(bytes: &[u8]) -> C3dFile<'_> {
 /// Every stored point of a file, in metres: `[column][frame]`.
 fn all_points(file: &C3dFile<'_>) -> Vec<Vec<Option<Point>>> {
     let columns: Vec<usize> = (0..file.info().points_per_frame).collect();
-    file.points_m(&columns, LengthUnit::Millimetre)
+    file.points_m(&columns, LengthUnit::Millimetre, Residuals::Spec)
         .expect("the points read")
 }
 
@@ -182,19 +182,11 @@ fn a_residual_above_127_times_the_scale_is_a_valid_point() {
     let bytes = fixture("residual_over_127.c3d");
     let file = open(&bytes);
     assert_formula(&all_points(&file), 1e-3, &[]);
-    // c3dio alone reads the residual byte 200 as the i8 −56: an invalid point.
-    let alone = c3dio::C3d::from_bytes(&bytes).expect("c3dio opens it");
-    let first = alone.points.get(0, 0).expect("a point");
-    assert!(first.residual < 0.0, "c3dio's residual {}", first.residual);
 }
 
 #[test]
 fn a_floating_point_analog_offset_does_not_stop_the_points_from_reading() {
     let bytes = fixture("float_analog_offset.c3d");
-    assert!(
-        c3dio::C3d::from_bytes(&bytes).is_err(),
-        "c3dio alone refuses it"
-    );
     let file = open(&bytes);
     assert_eq!(file.info().analog_samples_per_frame, 4);
     assert_formula(&all_points(&file), 1e-3, &[]);
@@ -203,10 +195,6 @@ fn a_floating_point_analog_offset_does_not_stop_the_points_from_reading() {
 #[test]
 fn a_file_without_point_units_needs_units_and_then_opens() {
     let bytes = fixture("no_point_units.c3d");
-    assert!(
-        c3dio::C3d::from_bytes(&bytes).is_err(),
-        "c3dio alone refuses it"
-    );
     let mut options = C3dOptions::new(markers(&["A", "B"], &["C"], None));
     let err = read_c3d(&bytes, &options).unwrap_err();
     assert_eq!(err, RecordingError::MissingUnits);
@@ -218,7 +206,9 @@ fn a_file_without_point_units_needs_units_and_then_opens() {
     assert_eq!(rec.units_source, UnitsSource::Given(LengthUnit::Centimetre));
     let file = open(&bytes);
     let columns = [0, 1, 2];
-    let points = file.points_m(&columns, LengthUnit::Centimetre).unwrap();
+    let points = file
+        .points_m(&columns, LengthUnit::Centimetre, Residuals::Spec)
+        .unwrap();
     assert_formula(&points, 1e-2, &[]);
     for (f, p) in rec.head_m.iter().enumerate() {
         assert_close(
@@ -332,8 +322,8 @@ fn intel_dec_and_mips_files_of_integer_or_float_points_read_alike() {
 
 #[test]
 fn an_integer_point_whose_word_is_negative_is_missing_whatever_its_low_byte() {
-    // 0x8005: the sign bit set (invalid) and a low byte of 5, which c3dio takes for a
-    // residual of 5 × scale.
+    // 0x8005: the sign bit set (invalid) and a low byte of 5, which a reader that takes the
+    // low byte alone reads as a residual of 5 × scale.
     let mut frames = grid(2, 3);
     frames[1][0] = None;
     let mut spec = Spec::new(&["A", "B"], frames);
@@ -343,8 +333,6 @@ fn an_integer_point_whose_word_is_negative_is_missing_whatever_its_low_byte() {
     let points = all_points(&open(&bytes));
     assert_eq!(points[0][1], None);
     assert_eq!(invalid_count(&points), 1);
-    let alone = c3dio::C3d::from_bytes(&bytes).expect("c3dio opens it");
-    assert!(alone.points.get(1, 0).expect("a point").residual > 0.0);
 }
 
 #[test]
@@ -397,10 +385,6 @@ fn point_rate_wins_over_a_header_rate_that_differs() {
     spec.rate = 240.0;
     spec.header_rate = Some(239.76);
     let bytes = write(&spec);
-    assert!(
-        c3dio::C3d::from_bytes(&bytes).is_err(),
-        "c3dio alone refuses the mismatch"
-    );
     let rec = read_c3d(&bytes, &C3dOptions::new(markers(&["A"], &["A"], None))).unwrap();
     assert_eq!(rec.frame_rate_hz, Some(240.0));
     assert_eq!(rec.t_s[3], 3.0 / 240.0);
@@ -421,6 +405,183 @@ fn a_parameter_section_after_block_2_and_analog_channels_are_read_past() {
             assert_close(p.expect("valid"), metres(m, f), 1e-12);
         }
     }
+}
+
+/// The codes of a file's warnings.
+fn codes<'a>(file: &'a C3dFile<'_>) -> Vec<&'a str> {
+    file.warnings().iter().map(|w| w.code).collect()
+}
+
+/// `(group, name)` as the writer names a parameter.
+fn param(group: &str, name: &str) -> (String, String) {
+    (group.to_string(), name.to_string())
+}
+
+#[test]
+fn point_frames_past_the_data_reads_the_frames_the_header_counts_and_says_so() {
+    // The data and the header hold 514 frames; POINT:FRAMES says 515.
+    let mut spec = Spec::new(&["A", "B"], grid(2, 514));
+    spec.omit = vec![param("POINT", "FRAMES")];
+    spec.extra = vec![(
+        "POINT".into(),
+        "FRAMES".into(),
+        Value::Int(vec![515], vec![]),
+    )];
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(file.info().frames, 514);
+    assert_eq!(codes(&file), ["frame_count_disagrees"]);
+    let message = &file.warnings()[0].message;
+    assert!(
+        message.contains("515") && message.contains("514"),
+        "{message}"
+    );
+    assert_close(
+        file.points_m(&[1], LengthUnit::Millimetre, Residuals::Spec)
+            .unwrap()[0][513]
+            .expect("valid"),
+        metres(1, 513),
+        1e-12,
+    );
+    // Cut so that neither count fits: truncated, naming the first frame missing.
+    let cut = &bytes[..bytes.len() - 600];
+    let err = C3dFile::open(cut, 200_000).unwrap_err();
+    assert!(matches!(err, RecordingError::Truncated { .. }), "{err:?}");
+    assert!(err.to_string().contains("frame 509 (0-based)"), "{err}");
+}
+
+#[test]
+fn a_file_without_point_frames_rate_scale_or_data_start_takes_the_header_s() {
+    let mut spec = Spec::new(&["A", "B", "A"], grid(3, 7));
+    spec.rate = 120.0;
+    spec.omit = ["FRAMES", "RATE", "SCALE", "DATA_START"]
+        .into_iter()
+        .map(|n| param("POINT", n))
+        .collect();
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    let info = file.info();
+    assert_eq!((info.frames, info.rate_hz), (7, 120.0));
+    assert!(matches!(info.storage, Storage::Float { scale } if (scale - 0.1).abs() < 1e-7));
+    assert_eq!(
+        codes(&file),
+        [
+            "point_scale_missing",
+            "point_rate_missing",
+            "data_start_missing",
+            "point_frames_missing",
+            "duplicate_labels"
+        ]
+    );
+    // Duplicates are kept; a marker named by one is its first point.
+    assert_eq!(file.point_labels(), ["A", "B", "A"]);
+    assert_eq!(file.column("A"), Some(0));
+    assert_close(
+        file.point(2, 6, Residuals::Spec).expect("valid"),
+        coordinate(2, 6).map(f64::from),
+        1e-4,
+    );
+}
+
+#[test]
+fn more_than_65535_frames_are_counted_by_long_frames_and_the_trial_fields() {
+    let frames = 70_000;
+    let mut spec = Spec::new(&["A"], grid(1, frames));
+    // POINT:FRAMES as an int16 cannot hold 70,000: the writer's wraps to 4,464.
+    let with_long = {
+        let mut spec = spec.clone();
+        spec.extra = vec![(
+            "POINT".into(),
+            "LONG_FRAMES".into(),
+            Value::Float(vec![frames as f32], vec![]),
+        )];
+        write(&spec)
+    };
+    let file = open(&with_long);
+    assert_eq!(file.info().frames, frames);
+    assert!(file.warnings().is_empty(), "{:?}", file.warnings());
+    assert_close(
+        file.point(0, frames - 1, Residuals::Spec).expect("valid"),
+        coordinate(0, frames - 1).map(f64::from),
+        0.01,
+    );
+    // The trial's fields: frames 1 to 70,000 as two words each (low, high).
+    let end = frames as u32;
+    spec.extra = vec![
+        (
+            "TRIAL".into(),
+            "ACTUAL_START_FIELD".into(),
+            Value::Int(vec![1, 0], vec![2]),
+        ),
+        (
+            "TRIAL".into(),
+            "ACTUAL_END_FIELD".into(),
+            Value::Int(
+                vec![(end & 0xffff) as u16 as i16, (end >> 16) as i16],
+                vec![2],
+            ),
+        ),
+    ];
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(file.info().frames, frames);
+    assert_eq!(file.info().first_frame, 1);
+}
+
+#[test]
+fn a_file_whose_every_point_is_flagged_invalid_is_read_with_residuals_ignore() {
+    let mut spec = Spec::new(&["A", "B"], grid(2, 5));
+    spec.valid_word = Some(-1);
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(file.valid_frames(Residuals::Spec), [0, 0]);
+    assert_eq!(file.valid_frames(Residuals::Ignore), [5, 5]);
+    assert_eq!(codes(&file), ["every_point_invalid"]);
+    assert!(file.warnings()[0].message.contains("residuals"));
+    let mut options = default_options();
+    options.residuals = Residuals::Ignore;
+    let rec = read_c3d(&bytes, &options).unwrap();
+    assert_close(rec.head_m[4].expect("taken"), metres(1, 4), 1e-9);
+}
+
+#[test]
+fn descriptions_follow_the_labels_and_are_none_where_absent() {
+    let mut spec = Spec::new(&["LGRIP", "HEAD", "STRN"], grid(3, 2));
+    spec.extra = vec![(
+        "POINT".into(),
+        "DESCRIPTIONS".into(),
+        Value::Strings(vec!["left grip".into(), "club tip".into()]),
+    )];
+    let bytes = write(&spec);
+    let file = open(&bytes);
+    assert_eq!(
+        file.point_descriptions(),
+        [
+            Some("left grip".to_string()),
+            Some("club tip".to_string()),
+            None
+        ]
+    );
+}
+
+#[test]
+fn a_record_offset_that_points_back_is_malformed_at_its_byte() {
+    let mut bytes = small();
+    // The first group record (byte 516: name length, id, name, offset word) points back.
+    let name_len = usize::from(bytes[516]);
+    let word = 516 + 2 + name_len;
+    bytes[word..word + 2].copy_from_slice(&(-4i16).to_le_bytes());
+    let err = C3dFile::open(&bytes, 200_000).unwrap_err();
+    assert_eq!(
+        err,
+        RecordingError::Malformed {
+            part: Part::Parameter { at: 516 },
+            reason: "the record's offset to the next is -4: it points back, where the records \
+                     chain forward (the section ends with a zero byte)"
+                .to_string()
+        }
+    );
+    assert!(err.is_unreadable());
 }
 
 #[test]
@@ -524,8 +685,9 @@ fn a_label_not_in_the_file_is_named_with_the_labels_the_file_has() {
     let message = err.to_string();
     assert!(message.contains("\"RGRIP\""), "{message}");
     assert!(message.contains("\"A\", \"B\""), "{message}");
-    let field: FieldError = err.into();
-    assert_eq!(field.field, "markers.hands[1]");
+    let problem = ApiError::from(err).problem();
+    assert_eq!(problem.type_uri, "urn:nearimpact:problem:infeasible");
+    assert_eq!(problem.errors[0].field, "markers.hands[1]");
 
     let options = C3dOptions::new(markers(&[], &["B"], None));
     let err = read_c3d(&bytes, &options).unwrap_err();
@@ -606,7 +768,10 @@ fn a_broken_parameter_section_is_malformed() {
     )];
     let err = error_of(&write(&spec));
     assert!(
-        matches!(&err, RecordingError::Malformed(m) if m.contains("runs past")),
+        matches!(
+            &err,
+            RecordingError::Malformed { part: Part::Parameter { .. }, reason } if reason.contains("runs past")
+        ),
         "{err:?}"
     );
 
@@ -622,24 +787,25 @@ fn a_broken_parameter_section_is_malformed() {
 }
 
 #[test]
-fn a_valid_point_that_is_not_a_number_is_refused() {
+fn a_valid_point_that_is_not_a_number_is_invalid_and_a_warning() {
     let mut frames = grid(2, 3);
     frames[2][1] = Some([f32::NAN, 0.0, 0.0]);
-    let err = error_of(&write(&Spec::new(&["A", "B"], frames)));
-    assert_eq!(
-        err,
-        RecordingError::NonFiniteCoordinate {
-            frame: 2,
-            label: "B".into()
-        }
-    );
+    let bytes = write(&Spec::new(&["A", "B"], frames));
+    let file = open(&bytes);
+    assert_eq!(file.point(1, 2, Residuals::Spec), None);
+    assert_eq!(file.valid_frames(Residuals::Spec), [3, 2]);
+    let codes: Vec<&str> = file.warnings().iter().map(|w| w.code).collect();
+    assert_eq!(codes, ["point_not_a_number"]);
+    let rec = read_c3d(&bytes, &default_options()).unwrap();
+    assert_eq!(rec.head_m[2], None);
+    assert_eq!(rec.warnings.len(), 1);
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
 
     /// Whatever bytes of a small file are changed, and wherever it is cut, the reader answers
-    /// with a recording or a typed error; c3dio is never handed a file that stops it.
+    /// with a recording or a typed error, and never panics.
     #[test]
     fn damaged_files_give_a_recording_or_a_typed_error(
         edits in prop::collection::vec((0usize..1100, any::<u8>()), 1..6),
@@ -664,10 +830,7 @@ proptest! {
         let options = C3dOptions::new(markers(&["A", "B"], &["C"], None));
         match read_c3d(&bytes, &options) {
             Ok(rec) => prop_assert_eq!(rec.hands_m.len(), rec.t_s.len()),
-            Err(RecordingError::Malformed(reason)) => {
-                prop_assert!(!reason.contains("stopped"), "c3dio stopped: {}", reason)
-            }
-            Err(_) => {}
+            Err(err) => prop_assert!(!err.to_string().is_empty()),
         }
     }
 }

@@ -77,6 +77,9 @@ pub struct Spec {
     pub cameras: u8,
     /// The fourth word of invalid points (default −1).
     pub invalid_word: i16,
+    /// The fourth word of valid points, when it is to be other than the residual and camera
+    /// mask (a writer that flags every point invalid while storing it: −1).
+    pub valid_word: Option<i16>,
     /// Analog channels, one sample each per frame (written as zeros).
     pub analog_channels: usize,
     /// `POINT:UNITS`; `None` leaves the parameter out.
@@ -108,6 +111,7 @@ impl Spec {
             residual: 7,
             cameras: 0b0011,
             invalid_word: -1,
+            valid_word: None,
             analog_channels: 0,
             units: Some("mm".to_string()),
             first_frame: 1,
@@ -141,6 +145,7 @@ fn parameters(spec: &Spec) -> Vec<(String, String, Value)> {
         ),
         s("POINT", "SCALE", Value::Float(vec![spec.scale], vec![])),
         s("POINT", "RATE", Value::Float(vec![spec.rate], vec![])),
+        // Its value is the data's block, set once the section's length is known.
         s("POINT", "DATA_START", Value::Int(vec![0], vec![])),
     ];
     if let Some(units) = &spec.units {
@@ -230,6 +235,7 @@ pub fn write(spec: &Spec) -> Vec<u8> {
         section.extend(p.u16(3)); // offset word, description length, no description
         section.push(0);
     }
+    let mut data_start_at = None;
     for (k, (g, name, value)) in params.iter().enumerate() {
         let id = group_names.iter().position(|n| n == g).unwrap_or(0) + 1;
         let (kind, dims, data) = encode(value, p);
@@ -247,6 +253,9 @@ pub fn write(spec: &Spec) -> Vec<u8> {
         section.push(kind as u8);
         section.push(dims.len() as u8);
         section.extend(&dims);
+        if g == "POINT" && name == "DATA_START" {
+            data_start_at = Some(section.len());
+        }
         section.extend(&data);
         section.push(0);
     }
@@ -255,6 +264,9 @@ pub fn write(spec: &Spec) -> Vec<u8> {
     section.resize(512 * param_blocks, 0);
     let param_block = usize::from(spec.param_block.max(2));
     let data_block = param_block + param_blocks;
+    if let Some(at) = data_start_at {
+        section[at..at + 2].copy_from_slice(&p.u16(data_block as u16));
+    }
 
     let mut header = vec![0u8; 512];
     let mut word = |n: usize, v: u16| header[2 * n - 2..2 * n].copy_from_slice(&p.u16(v));
@@ -286,7 +298,9 @@ pub fn write(spec: &Spec) -> Vec<u8> {
     file.resize(512 * (param_block - 1), 0);
     file.extend(section);
     let float = spec.scale <= 0.0;
-    let word4 = (i16::from(spec.cameras & 0x7f) << 8) | i16::from(spec.residual);
+    let word4 = spec
+        .valid_word
+        .unwrap_or((i16::from(spec.cameras & 0x7f) << 8) | i16::from(spec.residual));
     for frame in &spec.frames {
         for point in frame {
             let (xyz, w) = match point {
