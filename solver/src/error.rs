@@ -124,6 +124,8 @@ pub enum Parameter {
     HubAcceleration,
     /// A synthetic recording's drop of head speed at contact.
     ContactSpeedFactor,
+    /// A synthetic recording's change of the couples over the 30 ms before impact.
+    CoupleChange,
 }
 
 impl Parameter {
@@ -195,6 +197,7 @@ impl Parameter {
             P::HubVelocity => "hub_velocity_m_s",
             P::HubAcceleration => "hub_acceleration_m_s2",
             P::ContactSpeedFactor => "contact_speed_factor",
+            P::CoupleChange => "couple_change",
         }
     }
 

@@ -237,7 +237,7 @@ pub(super) fn json_field(parameter: Parameter) -> String {
         P::ImpactTime => "impact_t_s",
         P::FilterCutoff => "filter.cutoff_hz",
         P::MaxGap => "max_gap_s",
-        P::MaxLengthRange => "max_length_range_m",
+        P::MaxLengthRange => "club.tolerance_m",
         P::PlaneWindow => "plane_window_s",
         P::EstimatorDegree => "estimator.degree",
         P::EstimatorOneSidedDegree => "estimator.one_sided_degree",

@@ -281,9 +281,12 @@ impl RecordingError {
             } => format!(
                 "{}: the grip-to-head distance runs from {shortest_m:.4} m (frame \
                  {shortest_frame}) to {longest_m:.4} m (frame {longest_frame}), a range of \
-                 {range_m:.4} m, more than the {tolerance_m} m a rigid club allows: a marker \
-                 slipped or is mislabelled",
-                name(Parameter::Club)
+                 {range_m:.4} m, more than the {tolerance_m} m a rigid club allows ({}): a \
+                 marker slipped or is mislabelled, or the markers are not the club's ideal \
+                 points (the club may instead be taken as rigid, its length their median \
+                 distance)",
+                name(Parameter::Club),
+                name(Parameter::MaxLengthRange)
             ),
             RecordingError::LimitExceeded {
                 what,

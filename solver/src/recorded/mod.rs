@@ -72,6 +72,7 @@
 //! * `poly` — the least-squares polynomials shared by the gap filler and the estimator.
 //! * `testing` (feature `testing`) — recordings made from the model's own motion.
 
+pub mod circle;
 pub mod club;
 pub mod detect;
 pub mod error;
@@ -101,7 +102,8 @@ pub use input::{
     DEFAULT_MAX_FRAMES, DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
 };
 pub use pendulum::{
-    hub_motion, HubMotion, PendulumEstimate, PendulumEstimator, DEFAULT_MAX_HUB_ACCELERATION_M_S2,
+    hub_motion, misfit_factor, HubMotion, PendulumEstimate, PendulumEstimator,
+    DEFAULT_ESTIMATOR_WINDOW_S, DEFAULT_MAX_HUB_ACCELERATION_M_S2, MISFIT_AUTOCORRELATION_Z,
 };
 pub use plane::{Axes, PlaneFit};
 pub use smooth::{CutoffSource, FilterReport};
@@ -110,7 +112,7 @@ pub use validate::{
 };
 
 use crate::error::Parameter;
-use crate::pendulum_fit::PendulumFit;
+use crate::pendulum_fit::{CoupleModel, PendulumFit};
 use poly::PolyDesign;
 use smooth::ZeroLag;
 use validate::Hub;
@@ -224,15 +226,132 @@ pub struct ImpactValues {
     pub basis: Basis,
 }
 
-/// The rigid-club check.
+/// The rigid-club check, over the frames used.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClubCheck {
-    /// Mean grip-to-head distance over the recorded frames, m.
+    /// Mean grip-to-head distance over the recorded frames used, m.
     pub measured_length_m: f64,
+    /// Its median, m: the club's length with [`InverseOptions::rigid_club`].
+    pub median_length_m: f64,
     /// Its spread, max − min, m.
     pub length_range_m: f64,
     /// The spread allowed, m.
     pub max_length_range_m: f64,
+    /// The first frame checked (the recording's numbering).
+    pub first_frame: usize,
+    /// The last frame checked: the last frame used.
+    pub last_frame: usize,
+    /// Whether the club was taken as rigid whatever the spread.
+    pub rigid_assumed: bool,
+}
+
+/// Swaps the grip and head points back in every frame where each is nearer the other
+/// marker's point in the frame before (after that frame's own repair) than its own: a
+/// recording system that loses the labels for a frame or a few. Continuity alone cannot say
+/// which labelling is the right one; the head moves faster than the grip, so where the
+/// repaired "head" has travelled less than the "grip", every frame is swapped the other way.
+/// Returns the frames swapped.
+fn unswap_labels(c: &mut validate::Checked) -> Vec<usize> {
+    let mut flip = vec![false; c.t_s.len()];
+    let mut previous: Option<([f64; 3], [f64; 3])> = None;
+    for (i, (g, h)) in c.hands.iter().zip(&c.head).enumerate() {
+        let (Some(g), Some(h)) = (*g, *h) else {
+            continue;
+        };
+        let (g, h) = match previous {
+            Some((pg, ph))
+                if distance(&h, &pg) + distance(&g, &ph)
+                    < distance(&h, &ph) + distance(&g, &pg) =>
+            {
+                flip[i] = true;
+                (h, g)
+            }
+            _ => (g, h),
+        };
+        previous = Some((g, h));
+    }
+    // The path lengths of the repaired tracks.
+    let (mut grip_path, mut head_path) = (0.0, 0.0);
+    let mut last: Option<([f64; 3], [f64; 3])> = None;
+    for (f, (g, h)) in flip.iter().zip(c.hands.iter().zip(&c.head)) {
+        let (Some(g), Some(h)) = (*g, *h) else {
+            last = None;
+            continue;
+        };
+        let (g, h) = if *f { (h, g) } else { (g, h) };
+        if let Some((pg, ph)) = last {
+            grip_path += distance(&g, &pg);
+            head_path += distance(&h, &ph);
+        }
+        last = Some((g, h));
+    }
+    if head_path < grip_path {
+        for (f, (g, h)) in flip.iter_mut().zip(c.hands.iter().zip(&c.head)) {
+            if g.is_some() && h.is_some() {
+                *f = !*f;
+            }
+        }
+    }
+    let mut swapped = Vec::new();
+    for (i, f) in flip.iter().enumerate() {
+        if *f {
+            std::mem::swap(&mut c.hands[i], &mut c.head[i]);
+            swapped.push(i);
+        }
+    }
+    swapped
+}
+
+/// Something the values need to be read with: a misfit, a disagreement, a rate too low.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisWarning {
+    /// A short code: [`MODEL_MISFIT`], [`ESTIMATORS_DISAGREE`], [`RATE_TOO_LOW`].
+    pub code: &'static str,
+    /// What was found, with the numbers, in words.
+    pub message: String,
+}
+
+/// [`AnalysisWarning::code`] where the pendulum fit's residuals run smoothly through its
+/// window (the model does not explain the frames to within their noise) and its standard
+/// errors were widened for it: `model_misfit`.
+pub const MODEL_MISFIT: &str = "model_misfit";
+/// [`AnalysisWarning::code`] where the model-based and model-free values at impact differ by
+/// more than [`DISAGREEMENT_Z`] standard errors of their difference: `estimators_disagree`.
+pub const ESTIMATORS_DISAGREE: &str = "estimators_disagree";
+/// [`AnalysisWarning::code`] where `Kα`'s standard error is over half its value, so that the
+/// recording does not tell the couple from its noise: `rate_too_low` (the message names the
+/// frame rate that would).
+pub const RATE_TOO_LOW: &str = "rate_too_low";
+/// [`AnalysisWarning::code`] where grip and head points were swapped back: `labels_swapped`.
+pub const LABELS_SWAPPED: &str = "labels_swapped";
+/// [`AnalysisWarning::code`] where the detector sees a ball contact other than at the given
+/// impact: `contact_elsewhere`.
+pub const CONTACT_ELSEWHERE: &str = "contact_elsewhere";
+/// [`AnalysisWarning::code`] where a club taken as rigid ([`InverseOptions::rigid_club`])
+/// spreads by more than the tolerance: `club_length_spread`.
+pub const CLUB_LENGTH_SPREAD: &str = "club_length_spread";
+
+/// How many standard errors of their difference the model-based and model-free values at
+/// impact may differ before the answer says so: `2`. The difference's error is taken as
+/// `√(SE₁² + SE₂²)`, larger than the truth's for two estimates from the same frames, so the
+/// warning errs towards silence.
+pub const DISAGREEMENT_Z: f64 = 2.0;
+
+/// The largest `SE(Kα) / |Kα|` given without a [`RATE_TOO_LOW`] warning: `0.5`.
+pub const MAX_RELATIVE_SE: f64 = 0.5;
+
+/// The model-free estimate beside the model-based one, as a check on the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelFreeCheck {
+    /// The model-free estimator: `local_polynomial`.
+    pub estimator: &'static str,
+    /// Its `|F|`, `Mα`, `Kα` at impact, N, N m, N m.
+    pub values: [f64; 3],
+    /// Their standard errors.
+    pub standard_errors: [f64; 3],
+    /// The largest of the three differences from the model-based values, in standard errors
+    /// of the difference (`√(SE₁² + SE₂²)`).
+    pub largest_z: f64,
 }
 
 /// Why the default estimator did not give the values at impact.
@@ -261,6 +380,44 @@ pub struct Provenance {
     /// Where the default (the pendulum fit, with a hub) could not be used and the local
     /// polynomial stood in: why.
     pub fallback: Option<EstimatorFallback>,
+    /// With the pendulum fit: how its couples may vary over the window.
+    pub couples: Option<CoupleModel>,
+    /// With the pendulum fit: the factor its standard errors were multiplied by for a misfit
+    /// the residuals show (1 where they look like noise; [`pendulum::misfit_factor`]).
+    pub misfit_factor: Option<f64>,
+    /// With the default's pendulum fit: the model-free estimate beside it.
+    pub model_free_check: Option<ModelFreeCheck>,
+    /// The hub estimated from the hands: used as the hub where the recording has none (with
+    /// the default estimator), and beside a recorded one as a check.
+    pub hands_hub: Option<HandsHub>,
+}
+
+/// The hub estimated from the hands ([`circle`]): the centre of the grip's circle in the
+/// swing plane over the frames of the pendulum's window before impact (model-based: the
+/// model's arms are a rigid rod about a fixed hub).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandsHub {
+    /// First frame fitted (the recording's numbering).
+    pub first_frame: usize,
+    /// Last frame fitted: the impact frame.
+    pub last_frame: usize,
+    /// The centre, in the recording's coordinates, m.
+    pub centre_m: [f64; 3],
+    /// The circle's radius (the arm's length), m.
+    pub radius_m: f64,
+    /// The centre's two principal standard errors, m, largest first.
+    pub centre_se_m: [f64; 2],
+    /// RMS distance of the grip from the circle, m.
+    pub residual_rms_m: f64,
+    /// Its residuals' correlation from frame to frame (towards 1: the grip's path is not a
+    /// circle about a fixed point).
+    pub residual_autocorrelation: f64,
+    /// The arc the grip turns through over the frames, rad.
+    pub arc_rad: f64,
+    /// Whether it stood in for a hub the recording does not have.
+    pub used: bool,
+    /// With a recorded hub: its distance from the hub marker at impact, m.
+    pub marker_distance_m: Option<f64>,
 }
 
 /// Everything [`analyze`] finds.
@@ -299,6 +456,8 @@ pub struct Analysis {
     /// Which estimator gave the values at impact, which values are model-based and which
     /// model-free, and why the default was not used where it was not.
     pub provenance: Provenance,
+    /// What the values need to be read with ([`AnalysisWarning`]).
+    pub warnings: Vec<AnalysisWarning>,
 }
 
 /// Analyses a recording with the options' estimator at impact
@@ -336,6 +495,7 @@ pub fn analyze_alongside<R: Send>(
 
 /// Step 8's and step 9's part of an [`Analysis`].
 struct AtImpactValues {
+    warnings: Vec<AnalysisWarning>,
     impact: ImpactValues,
     estimate: ClubEstimate,
     identification: Option<Identification>,
@@ -351,6 +511,7 @@ struct AtImpact {
     basis: Basis,
     pendulum: Option<PendulumFit>,
     fallback: Option<EstimatorFallback>,
+    misfit_factor: Option<f64>,
 }
 
 /// Step 8's estimator: the caller's, or the options' choice.
@@ -366,6 +527,7 @@ fn estimate_at_impact(
             basis: e.basis(),
             pendulum: None,
             fallback,
+            misfit_factor: None,
         })
     };
     let fitted = |p: PendulumEstimate| AtImpact {
@@ -374,6 +536,7 @@ fn estimate_at_impact(
         basis: opts.pendulum.basis(),
         pendulum: Some(p.fit),
         fallback: None,
+        misfit_factor: Some(p.misfit_factor),
     };
     if let Some(e) = given {
         return plain(e, None);
@@ -538,14 +701,23 @@ fn fill_gaps(
     Ok((paths, report))
 }
 
-/// Step 3: the rigid-club check, on the frames where both grip and head were recorded
-/// (filled points are not evidence).
-fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, RecordingError> {
+/// Step 3: the rigid-club check, on the frames used (`first..=last` of the recording) where
+/// both grip and head were recorded (filled points are not evidence); with
+/// [`InverseOptions::rigid_club`] a spread is no refusal.
+fn check_rigid(
+    c: &validate::Checked,
+    (first, last): (usize, usize),
+    opts: &InverseOptions,
+) -> Result<ClubCheck, RecordingError> {
+    let max_range_m = opts.max_length_range_m;
     let (mut sum, mut count) = (0.0, 0usize);
     let (mut short, mut long) = ((f64::INFINITY, 0), (f64::NEG_INFINITY, 0));
-    for (i, (g, h)) in c.hands.iter().zip(&c.head).enumerate() {
+    let mut lengths = Vec::new();
+    let pairs = c.hands.iter().zip(&c.head).enumerate();
+    for (i, (g, h)) in pairs.skip(first).take(last + 1 - first) {
         if let (Some(g), Some(h)) = (g, h) {
             let l = distance(g, h);
+            lengths.push(l);
             sum += l;
             count += 1;
             if l < short.0 {
@@ -573,7 +745,9 @@ fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, Rec
         });
     }
     let range = long.0 - short.0;
-    if range > max_range_m {
+    lengths.sort_by(f64::total_cmp);
+    let median_length_m = lengths[lengths.len() / 2];
+    if range > max_range_m && !opts.rigid_club {
         return Err(RecordingError::NotRigid {
             range_m: range,
             tolerance_m: max_range_m,
@@ -585,8 +759,12 @@ fn check_rigid(c: &validate::Checked, max_range_m: f64) -> Result<ClubCheck, Rec
     }
     Ok(ClubCheck {
         measured_length_m: mean,
+        median_length_m,
         length_range_m: range,
         max_length_range_m: max_range_m,
+        first_frame: first,
+        last_frame: last,
+        rigid_assumed: opts.rigid_club,
     })
 }
 
@@ -615,10 +793,21 @@ fn run<R: Send>(
     caller: Option<&dyn ImpactEstimator>,
     alongside: impl FnOnce(&[Frame]) -> R + Send,
 ) -> Result<(Analysis, R), RecordingError> {
-    let c = validate::check(rec, opts)?;
-    let (paths, gap_report) = fill_gaps(&c, opts)?;
+    let mut c = validate::check(rec, opts)?;
+    let mut warnings_before = Vec::new();
+    let swapped = unswap_labels(&mut c);
+    if let Some(&k) = swapped.first() {
+        warnings_before.push(AnalysisWarning {
+            code: LABELS_SWAPPED,
+            message: format!(
+                "the grip and head points were swapped back in {} frame(s), the first frame \
+                 {k}: each was nearer the other marker's point in the frame before",
+                swapped.len()
+            ),
+        });
+    }
+    let (mut paths, gap_report) = fill_gaps(&c, opts)?;
     let first = gap_report.dropped_at_start;
-    let club = check_rigid(&c, opts.max_length_range_m)?;
     let dt = c.dt_s;
     let rate_hz = 1.0 / dt;
     let t = &paths.t_s;
@@ -626,7 +815,7 @@ fn run<R: Send>(
 
     // Step 4: contact, a given impact, and the frames that can be used.
     let speeds = detect::interval_speeds(t, &paths.head);
-    let contact = detect::contact_frame(&speeds, dt);
+    let detected = detect::contact_frame(&speeds, dt);
     let given = match opts.impact_t_s {
         None => None,
         Some(ti) => {
@@ -644,31 +833,89 @@ fn run<R: Send>(
             Some(detect::nearest_frame(t, ti))
         }
     };
-    if let (Some(g), Some(k)) = (given, contact) {
-        if g > k {
-            return Err(RecordingError::InvalidOption {
-                parameter: Parameter::ImpactTime,
-                value: opts.impact_t_s.unwrap_or(f64::NAN),
-                reason: format!(
-                    "is after the ball contact seen at {} s (the head's speed drops there); \
-                     frames after a contact never enter the values at impact",
-                    t[k]
+    // A given impact overrides the detector: a contact seen before it is taken for a false
+    // one (the frames after the given impact are searched again), one seen after it still
+    // ends the frames used; either way the answer says so.
+    let contact = match (given, detected) {
+        (Some(g), Some(k)) if k < g => {
+            let later = detect::contact_frame(&speeds[g..], dt).map(|j| g + j);
+            warnings_before.push(AnalysisWarning {
+                code: CONTACT_ELSEWHERE,
+                message: format!(
+                    "the head's speed drops as at a ball contact at {} s, before the given \
+                     impact at {} s: the given impact is used{}",
+                    t[k],
+                    t[g],
+                    later.map_or(String::new(), |j| format!(
+                        ", and the frames end at the contact seen at {} s after it",
+                        t[j]
+                    ))
                 ),
             });
+            later
         }
-    }
+        (Some(g), Some(k)) => {
+            if k > g {
+                warnings_before.push(AnalysisWarning {
+                    code: CONTACT_ELSEWHERE,
+                    message: format!(
+                        "a ball contact is seen at {} s, after the given impact at {} s: the \
+                         given impact is used, and no frame after the contact",
+                        t[k], t[g]
+                    ),
+                });
+            }
+            Some(k)
+        }
+        (_, k) => k,
+    };
     let end = contact.unwrap_or(m - 1);
     if end + 1 < MIN_FRAMES {
         return Err(RecordingError::TooFewFrames {
             parameter: Parameter::Recording,
             frames: end + 1,
             needed: MIN_FRAMES,
-            reason: format!("frames before the ball contact at {} s", t[end]),
+            reason: format!(
+                "frames up to the ball contact at {} s ({:.1} ms at {rate_hz:.0} Hz; the values \
+                 at impact need {:.1} ms of frames before it)",
+                t[end],
+                end as f64 * dt * 1e3,
+                (MIN_FRAMES - 1) as f64 * dt * 1e3
+            ),
         });
     }
     let centre = given
         .or(contact)
         .unwrap_or_else(|| detect::peak_frame(&speeds[..end]));
+
+    // Step 3, on the frames used: the rigid club.
+    let club = check_rigid(&c, (first, first + end), opts)?;
+    if opts.rigid_club {
+        // Its direction from the markers, its length their median distance.
+        let l = club.median_length_m;
+        for (g, h) in paths.hands.iter().zip(paths.head.iter_mut()) {
+            let d = [h[0] - g[0], h[1] - g[1], h[2] - g[2]];
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if n > 0.0 {
+                *h = [0, 1, 2].map(|i| g[i] + l * d[i] / n);
+            }
+        }
+        if club.length_range_m > club.max_length_range_m {
+            warnings_before.push(AnalysisWarning {
+                code: CLUB_LENGTH_SPREAD,
+                message: format!(
+                    "the grip-to-head distance spreads by {:.1} mm over frames {} to {} (more \
+                     than the {:.1} mm of a rigid club's markers): the club was taken as rigid, \
+                     {:.4} m long (the median)",
+                    club.length_range_m * 1e3,
+                    club.first_frame,
+                    club.last_frame,
+                    club.max_length_range_m * 1e3,
+                    l
+                ),
+            });
+        }
+    }
 
     // Step 5: the filter.
     let (filter, filter_report) = {
@@ -750,6 +997,36 @@ fn run<R: Send>(
         (value, rate)
     };
     let (head_at, head_velocity) = local(&paths.head);
+    // The hub from the hands: the centre of the grip's circle over the pendulum's window
+    // before impact, in provisional axes about the grip at impact; where the recording has
+    // no hub and the default estimator is asked for, it stands in for one.
+    let hub_circle = {
+        let pre = plane::axes(&normal, local(&paths.hands).0, &head_at, &head_velocity)?;
+        let a = impact_index.saturating_sub(frames_in(opts.pendulum.window_s, dt));
+        let points: Vec<[f64; 2]> = paths.hands[a..=impact_index]
+            .iter()
+            .map(|p| pre.project(p))
+            .collect();
+        circle::fit_circle(&points).map(|fit| {
+            let lift = |v: [f64; 2]| [0, 1, 2].map(|i| v[0] * pre.x_axis[i] + v[1] * pre.y_axis[i]);
+            let offset = lift(fit.centre_m);
+            let centre_lab = [0, 1, 2].map(|i| pre.origin_m[i] + offset[i]);
+            let directions = fit.principal_errors().map(|(sd, d)| (sd, lift(d)));
+            (
+                fit,
+                centre_lab,
+                directions,
+                (first + a, first + impact_index),
+            )
+        })
+    };
+    let hub_estimated = paths.hub.is_none()
+        && caller.is_none()
+        && opts.impact_estimator == EstimatorChoice::Auto
+        && hub_circle.is_some();
+    if hub_estimated {
+        paths.hub = hub_circle.map(|(_, lab, _, _)| HubPath::Fixed(lab));
+    }
     let origin = match &paths.hub {
         Some(HubPath::Fixed(p)) => *p,
         Some(HubPath::PerFrame(h)) => local(h).0,
@@ -757,6 +1034,18 @@ fn run<R: Send>(
     };
     // The head's velocity from a Cartesian fit sets provisional axes; the local polynomial of
     // the shaft angle in them, less biased at impact, then sets the final y direction.
+    let hands_hub = hub_circle.map(|(fit, lab, _, (first_frame, last_frame))| HandsHub {
+        first_frame,
+        last_frame,
+        centre_m: lab,
+        radius_m: fit.radius_m,
+        centre_se_m: fit.principal_errors().map(|(sd, _)| sd),
+        residual_rms_m: fit.residual_rms_m,
+        residual_autocorrelation: fit.residual_autocorrelation,
+        arc_rad: fit.arc_rad,
+        used: hub_estimated,
+        marker_distance_m: (!hub_estimated && c.hub.is_some()).then(|| distance(&origin, &lab)),
+    });
     let provisional = plane::axes(&normal, origin, &head_at, &head_velocity)?;
     let in_plane = |axes: &Axes| -> InPlane {
         let project =
@@ -872,8 +1161,129 @@ fn run<R: Send>(
             basis,
             pendulum,
             fallback,
+            misfit_factor,
         } = estimate_at_impact(&input, opts, caller)?;
+        let mut estimate = estimate;
+        if let (true, Basis::ModelBased, Some((_, _, directions, _))) =
+            (hub_estimated, basis, hub_circle.as_ref())
+        {
+            // The hub's error carried into the values at impact: the fit again with the hub
+            // one standard error away along each principal direction of its covariance (the
+            // frames moved the other way, the hub staying the origin), the change added to
+            // the covariance.
+            for &(sd, lab_direction) in directions {
+                let d = axes.project_vector(&lab_direction);
+                let step = [sd * d[0], sd * d[1]];
+                if !(sd > 0.0 && step.iter().all(|x| x.is_finite())) {
+                    continue;
+                }
+                let moved = |path: &[[f64; 2]]| -> Vec<[f64; 2]> {
+                    path.iter()
+                        .map(|p| [p[0] - step[0], p[1] - step[1]])
+                        .collect()
+                };
+                let (grip_moved, head_moved) = (moved(&grip2), moved(&head2));
+                let shifted = EstimatorInput {
+                    grip_m: &grip_moved,
+                    head_m: &head_moved,
+                    ..input
+                };
+                let Ok(other) = opts.pendulum.fit(&shifted) else {
+                    continue;
+                };
+                let mut k = other.estimate.kinematics;
+                k.grip_m = [k.grip_m[0] + step[0], k.grip_m[1] + step[1]];
+                let (a, b) = (
+                    estimate::to_vector(&k),
+                    estimate::to_vector(&estimate.kinematics),
+                );
+                let delta: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+                for (i, row) in estimate.covariance.iter_mut().enumerate() {
+                    for (j, v) in row.iter_mut().enumerate() {
+                        *v += delta[i] * delta[j];
+                    }
+                }
+            }
+        }
+        let estimate = estimate;
         let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
+        let mut warnings = warnings_before.clone();
+        if let Some(f) = misfit_factor.filter(|f| *f > 1.0) {
+            let rho = pendulum.map_or(f64::NAN, |p| p.residual_autocorrelation);
+            warnings.push(AnalysisWarning {
+                code: MODEL_MISFIT,
+                message: format!(
+                    "the pendulum fit's residuals are correlated from frame to frame ({rho:.2}): \
+                     the model does not explain the frames to within their noise, and the \
+                     standard errors at impact were multiplied by {f:.2} for it"
+                ),
+            });
+        }
+        // The model-free estimate beside the default's model-based one.
+        let model_free_check = (caller.is_none()
+            && opts.impact_estimator == EstimatorChoice::Auto
+            && basis == Basis::ModelBased)
+            .then(|| opts.estimator.estimate(&input).ok())
+            .flatten()
+            .map(|free| {
+                let (l, u) = values_at_impact(&free, &opts.model, gravity);
+                let values = [l.force_magnitude_n, l.moment_of_force_n_m, l.k_alpha_n_m];
+                let standard_errors = [u.force_n, u.moment_of_force_n_m, u.k_alpha_n_m];
+                let based = [
+                    (loads.force_magnitude_n, uncertainty.force_n),
+                    (loads.moment_of_force_n_m, uncertainty.moment_of_force_n_m),
+                    (loads.k_alpha_n_m, uncertainty.k_alpha_n_m),
+                ];
+                let largest_z = based
+                    .iter()
+                    .zip(values.iter().zip(&standard_errors))
+                    .map(|((v, e), (w, f))| (v - w).abs() / e.hypot(*f))
+                    .fold(0.0, f64::max);
+                ModelFreeCheck {
+                    estimator: opts.estimator.name(),
+                    values,
+                    standard_errors,
+                    largest_z,
+                }
+            });
+        if let Some(c) = model_free_check.filter(|c| c.largest_z > DISAGREEMENT_Z) {
+            warnings.push(AnalysisWarning {
+                code: ESTIMATORS_DISAGREE,
+                message: format!(
+                    "the model-based values at impact (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N) and \
+                     the model-free ones of the {} (Kα {:.1} ± {:.1} N m, F {:.0} ± {:.0} N) \
+                     differ by up to {:.1} standard errors: the swing departs from the model \
+                     in a way its fit does not show, or the model-free estimate is biased",
+                    loads.k_alpha_n_m,
+                    uncertainty.k_alpha_n_m,
+                    loads.force_magnitude_n,
+                    uncertainty.force_n,
+                    c.estimator,
+                    c.values[2],
+                    c.standard_errors[2],
+                    c.values[0],
+                    c.standard_errors[0],
+                    c.largest_z
+                ),
+            });
+        }
+        let relative = uncertainty.k_alpha_n_m / loads.k_alpha_n_m.abs();
+        if relative.is_nan() || relative > MAX_RELATIVE_SE {
+            // The standard error falls as the square root of the number of frames.
+            let needed = rate_hz * (relative / MAX_RELATIVE_SE).powi(2);
+            warnings.push(AnalysisWarning {
+                code: RATE_TOO_LOW,
+                message: format!(
+                    "Kα at impact, {:.1} ± {:.1} N m, cannot be told from the recording's noise \
+                     and the model's error (its standard error is over half its value): at this \
+                     noise the recording would need about {:.0} Hz instead of {:.0} Hz",
+                    loads.k_alpha_n_m,
+                    uncertainty.k_alpha_n_m,
+                    needed.min(1e6),
+                    rate_hz
+                ),
+            });
+        }
         let k = &estimate.kinematics;
         let impact = ImpactValues {
             frame: first + impact_index,
@@ -906,6 +1316,7 @@ fn run<R: Send>(
             .map(|_| identify::identify(&estimate, &loads, &opts.model));
 
         Ok(AtImpactValues {
+            warnings,
             impact,
             estimate,
             identification,
@@ -916,11 +1327,16 @@ fn run<R: Send>(
                 impact: basis,
                 identified: basis,
                 fallback,
+                couples: pendulum.map(|p| p.couples),
+                hands_hub,
+                misfit_factor,
+                model_free_check,
             },
         })
     };
     let (at_impact, (frames, along)) = rayon::join(at_impact, per_frame);
     let AtImpactValues {
+        warnings,
         impact,
         estimate,
         identification,
@@ -942,6 +1358,7 @@ fn run<R: Send>(
         pendulum,
         hub_motion,
         provenance,
+        warnings,
     };
     if !is_finite(&analysis) {
         return Err(RecordingError::Degenerate {
