@@ -191,6 +191,13 @@ impl ApiError {
         }
     }
 
+    /// A 422 `unreadable-file` about one part of an uploaded file (or a body that is one).
+    pub fn unreadable(field: impl Into<String>, message: impl Into<String>) -> Self {
+        ApiError::UnreadableFile {
+            errors: vec![FieldError::new(field, message)],
+        }
+    }
+
     /// A 422 `infeasible` about one field.
     pub fn infeasible(field: impl Into<String>, message: impl Into<String>) -> Self {
         ApiError::Infeasible {

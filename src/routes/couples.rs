@@ -272,22 +272,26 @@ fn state_record(
 // Most entries of a batch are states: boxing them would allocate once per swing.
 #[allow(clippy::large_enum_variant)]
 pub enum BatchEntry {
-    /// The swing's impact state.
-    State(ImpactState),
-    /// With `?sensitivity=true`: the swing's impact state and its sensitivity.
-    WithSensitivity(StateWithSensitivity),
+    /// The swing's impact state (with `?sensitivity=true`, and its sensitivity). One variant
+    /// for both: an impact state with a `sensitivity` would also be an impact state, and the
+    /// document's `oneOf` must tell the entries apart.
+    State(StateWithSensitivity),
     /// The swing is invalid or infeasible.
     Error(BatchError),
 }
 
-/// A swing's impact state and how strongly each input moves its couples, force and moment.
+/// A swing's impact state and, with `?sensitivity=true`, how strongly each input moves its
+/// couples, force and moment.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct StateWithSensitivity {
     /// The swing's impact state.
     #[serde(flatten)]
     pub state: ImpactState,
-    /// The exact partial derivatives of `Kα`, `Kθ`, `|F|` and `Mα`.
-    pub sensitivity: SensitivityAnswer,
+    /// With `?sensitivity=true`: the exact partial derivatives of `Kα`, `Kθ`, `|F|` and `Mα`;
+    /// absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub sensitivity: Option<SensitivityAnswer>,
 }
 
 /// Why one swing of a batch has no impact state.
@@ -467,13 +471,11 @@ fn batch(
                 .map_err(|e| e.within(&path))
                 .and_then(|swing| {
                     let state = impact_state(model, &swing, &path)?;
-                    let entry = match with_sensitivity {
-                        true => BatchEntry::WithSensitivity(StateWithSensitivity {
-                            state,
-                            sensitivity: sensitivity_of(model, &swing, &path)?,
-                        }),
-                        false => BatchEntry::State(state),
+                    let sensitivity = match with_sensitivity {
+                        true => Some(sensitivity_of(model, &swing, &path)?),
+                        false => None,
                     };
+                    let entry = BatchEntry::State(StateWithSensitivity { state, sensitivity });
                     warnings.extend(swing.warnings(&path));
                     Ok(entry)
                 });
@@ -519,8 +521,7 @@ fn batch_csv(results: &[BatchEntry], sensitivity: bool) -> Result<String, Render
     }
     let rows = results.iter().enumerate().map(|(row, entry)| {
         let mut record = match entry {
-            BatchEntry::State(state) => state_record(row, state, None)?,
-            BatchEntry::WithSensitivity(s) => state_record(row, &s.state, Some(&s.sensitivity))?,
+            BatchEntry::State(s) => state_record(row, &s.state, s.sensitivity.as_ref())?,
             BatchEntry::Error(BatchError { error }) => {
                 let mut record = Map::new();
                 for name in state_fields {

@@ -87,6 +87,7 @@ pub struct InspectRequest {
 
 /// A file to inspect, uploaded as a form.
 #[derive(Debug, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[allow(dead_code)] // a schema only: the parts are read by `InspectBody`
 pub struct InspectUpload {
     /// The file: C3D or CSV (told apart by content, as for `POST /inverse`).
@@ -333,7 +334,7 @@ impl InspectQuery {
     tag = "inverse",
     params(
         ("points" = Option<bool>, Query, description = "Add every point's coordinates (default: false)."),
-        ("labels" = Option<String>, Query, description = "Comma-separated labels: only their points (implies `points=true`).", example = "LGRIP,HEAD"),
+        ("labels" = Option<String>, Query, description = "Comma-separated labels: only their points (implies `points=true`); at least one.", example = "LGRIP,HEAD", pattern = "[^,\\s]"),
     ),
     request_body(
         description = "The file: as a form (`file`, optional `request`), or as the body itself.",

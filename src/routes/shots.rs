@@ -52,31 +52,32 @@ pub struct ShotsQuery {
     /// `δ`, m, > 0, as in `SwingSpec` (default: 0.0784). At most one of `delta_m`,
     /// `delta_in`.
     #[serde(default)]
-    #[schema(exclusive_minimum = 0, example = 0.0784)]
+    #[schema(nullable = false, exclusive_minimum = 0, example = 0.0784)]
     pub delta_m: Option<f64>,
     /// `δ`, in, > 0.
     #[serde(default)]
-    #[schema(exclusive_minimum = 0, example = 3.0)]
+    #[schema(nullable = false, exclusive_minimum = 0, example = 3.0)]
     pub delta_in: Option<f64>,
     /// `ξ`, dimensionless, > 0 (default: 1).
     #[serde(default)]
-    #[schema(exclusive_minimum = 0, example = 1.0)]
+    #[schema(nullable = false, exclusive_minimum = 0, example = 1.0)]
     pub xi: Option<f64>,
     /// `y`, m, ≥ 0. At most one of `y_m`, `y_in`, `y_frac`.
     #[serde(default)]
-    #[schema(minimum = 0, example = 0.1686)]
+    #[schema(nullable = false, minimum = 0, example = 0.1686)]
     pub y_m: Option<f64>,
     /// `y`, in, ≥ 0.
     #[serde(default)]
-    #[schema(minimum = 0, example = 6.64)]
+    #[schema(nullable = false, minimum = 0, example = 6.64)]
     pub y_in: Option<f64>,
     /// `y / y_max`, from 0 to 1 (default: 0.5).
     #[serde(default)]
-    #[schema(minimum = 0, maximum = 1, example = 0.5)]
+    #[schema(nullable = false, minimum = 0, maximum = 1, example = 0.5)]
     pub y_frac: Option<f64>,
     /// The unit of a CSV session's club speeds when neither a units row nor the column's name
     /// states it. An Open Connect message's speed is in mph, as its specification says.
     #[serde(default)]
+    #[schema(nullable = false)]
     pub speed_unit: Option<SpeedUnit>,
 }
 
@@ -149,23 +150,40 @@ impl SpeedUnit {
                         "LaunchMonitorIsReady": true, "IsHeartBeat": false}
 }))]
 #[allow(dead_code, non_snake_case)] // a schema only: messages are read field by field
+#[derive(Serialize)]
 pub struct OpenConnectShot {
-    /// The sender.
-    DeviceID: Option<String>,
-    /// The unit of the message's distances (speeds are mph whatever it says).
-    Units: Option<String>,
-    /// The shot's number in the session: the answer's `shot`.
-    ShotNumber: Option<u64>,
+    /// The sender (text).
+    DeviceID: Option<Value>,
+    /// The unit of the message's distances, text (speeds are mph whatever it says).
+    Units: Option<Value>,
+    /// The shot's number in the session, a whole number: the answer's `shot`.
+    ShotNumber: Option<Value>,
     /// `"1"`.
-    APIversion: Option<String>,
-    /// The ball's flight: not an input of the model (listed in `not_used`).
-    BallData: Option<Map<String, Value>>,
-    /// The club: `Speed`, the club-head speed in mph, is the model's input; the rest is
-    /// listed in `not_used`.
-    ClubData: Option<Map<String, Value>>,
-    /// `IsHeartBeat: true` marks a heartbeat (counted, not answered); `ContainsClubData:
-    /// false` a shot without club data (an `error`, whatever `ClubData` holds).
-    ShotDataOptions: Option<Map<String, Value>>,
+    APIversion: Option<Value>,
+    /// The ball's flight, an object: not an input of the model (listed in `not_used`).
+    BallData: Option<Value>,
+    /// The club, an object: `Speed`, the club-head speed in mph, is the model's input; the
+    /// rest is listed in `not_used`.
+    ClubData: Option<Value>,
+    /// An object: `IsHeartBeat: true` marks a heartbeat (counted, not answered);
+    /// `ContainsClubData: false` a shot without club data (an `error`, whatever `ClubData`
+    /// holds).
+    ShotDataOptions: Option<Value>,
+}
+
+/// The JSON body of `POST /shots`: one Open Connect message, or an array of them.
+///
+/// The fields are typed in their descriptions, not in the schema: a message whose field has the
+/// wrong type, or an entry of the array that is not a message, is answered as an `error` of
+/// its own shot, and the other shots are still answered.
+#[derive(Serialize, ToSchema)]
+#[serde(untagged)]
+#[allow(dead_code)] // a schema only
+pub enum OpenConnectBody {
+    /// One message.
+    One(OpenConnectShot),
+    /// A stream of messages, heartbeats among them.
+    Many(Vec<Value>),
 }
 
 /// The partial derivatives of one output with respect to the swing's inputs, at this swing;
@@ -407,7 +425,7 @@ const CSV_EXAMPLE: &str = "shot,club_speed_m_s,delta_m,xi,...,error_field,error_
     request_body(
         description = "Open Connect v1 shot messages (one or an array), or a session CSV",
         content(
-            (Vec<OpenConnectShot> = "application/json", example = request_example),
+            (OpenConnectBody = "application/json", example = request_example),
             (String = "text/csv", example = json!("Date,Club,Club Speed,Ball Speed\r\n,,[mph],[mph]\r\n2026-05-02 10:01,Driver,101.3,148.0\r\n")),
         )
     ),
@@ -1098,10 +1116,11 @@ fn delimiter(bytes: &[u8]) -> u8 {
 /// A session CSV: its club-speed column, the unit of its speeds, and one shot per row.
 ///
 /// # Errors
-/// [`ApiError::MalformedBody`] for a body that is not CSV text; [`ApiError::InvalidInput`] for
-/// one with no club-speed column (on `(header)`), or whose speeds state no unit (on
-/// `speed_unit`) or an unknown one (on the column); [`ApiError::LimitExceeded`] for more rows
-/// than `max_batch`.
+/// [`ApiError::MalformedBody`] for a body that is not CSV text; [`ApiError::UnreadableFile`]
+/// for one that is not a session (the document types the body as text, so what is wrong
+/// inside it is the file's): no rows, no club-speed column (on `(header)`), speeds that state
+/// no unit (on `speed_unit`) or an unknown one (on the column); [`ApiError::LimitExceeded`] for
+/// more rows than `max_batch`.
 fn read_session(
     bytes: &[u8],
     query_unit: Option<SpeedUnit>,
@@ -1127,7 +1146,7 @@ fn read_session(
     let header = match records.next() {
         Some(record) => record.map_err(csv_error)?,
         None => {
-            return Err(ApiError::invalid(
+            return Err(ApiError::unreadable(
                 "(body)",
                 "empty: a session CSV needs a header row and one row per shot",
             ))
@@ -1139,7 +1158,7 @@ fn read_session(
         .enumerate()
         .find_map(|(i, n)| speed_column(n).map(|u| (i, u)))
     else {
-        return Err(ApiError::invalid(
+        return Err(ApiError::unreadable(
             "(header)",
             format!(
                 "no club-speed column among {}: name it `Club Speed`, `Club Head Speed`, \
@@ -1161,7 +1180,7 @@ fn read_session(
             let cell = record.get(column).unwrap_or_default().trim();
             if !cell.is_empty() {
                 let unit = SpeedUnit::parse(&cell[1..cell.len() - 1]).ok_or_else(|| {
-                    ApiError::invalid(
+                    ApiError::unreadable(
                         field.as_str(),
                         format!(
                             "the units row gives `{cell}`: a club speed is read in [mph], \
@@ -1185,7 +1204,7 @@ fn read_session(
         (None, Some(u), _) => (u, "column name"),
         (None, None, Some(u)) => (u, "speed_unit"),
         (None, None, None) => {
-            return Err(ApiError::invalid(
+            return Err(ApiError::unreadable(
                 "speed_unit",
                 format!(
                     "required: the column `{field}` states no unit (no units row, none in its \

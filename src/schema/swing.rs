@@ -298,7 +298,18 @@ pub(crate) fn one_of(
     }
     given
         .first()
-        .and_then(|(name, value, scale)| value.map(|v| (*name, v, v * scale)))
+        .and_then(|(name, value, scale)| value.map(|v| (*name, v, convert(v, *scale))))
+}
+
+/// `sent` × `scale`, keeping a negative value negative where the product underflows to −0
+/// (`y_in = -5e-324`), so that the bound the value breaks as sent is broken after conversion.
+fn convert(sent: f64, scale: f64) -> f64 {
+    let si = sent * scale;
+    if sent < 0.0 && si == 0.0 {
+        -f64::from_bits(1)
+    } else {
+        si
+    }
 }
 
 /// The swing's fields the solver names in its errors, back to their defaults, for

@@ -38,7 +38,6 @@ from nearimpact_client.models import (
     InverseResponse,
     MeasuredSpec,
     ModelSpec,
-    OpenConnectShot,
     ShotsQuery,
     SimulateRequest,
     SweepRequest,
@@ -248,7 +247,7 @@ def main(base_url):
     # Kα = −43.39 N m × (v / 100 mph)².
     messages = json.loads((SHOTS / "open-connect-session.json").read_text())
     session = shots.sync(
-        client=client, body=[OpenConnectShot.from_dict(m) for m in messages], geometry=ShotsQuery()
+        client=client, body=messages, geometry=ShotsQuery()
     )
     check(
         session.heartbeats == 1 and [s.shot for s in session.shots] == [1, 2, 3],
