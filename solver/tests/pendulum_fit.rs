@@ -349,7 +349,7 @@ fn points_outside_the_window_do_not_matter() {
     assert_impact_values(&fit(&model, &rec), &rec, NOISE_FREE, "garbage outside");
 }
 
-/// The targets with 0.2 mm of noise at 1000 Hz: median `Kα` error over 20
+/// The targets with 0.2 mm of noise at 1000 Hz: median `Kα` error over 20
 /// recordings at most 2 % through impact and 5 % cut at it.
 #[test]
 fn noisy_recordings_meet_the_median_targets() {

@@ -59,7 +59,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 // ---------------------------------------------------------------- accuracy at impact
 //
-// The targets, through `analyze` with its default estimator: the pendulum fit when the
+// The targets, through `analyze` with its default estimator: the pendulum fit when the
 // recording has a hub (the study's recordings carry one per frame, as noisy as the other
 // markers), the local polynomial without one. The targets: F, Mα and Kα within 0.5 %
 // noise-free through impact and 1 % cut at it; δ, ξ, y within 0.5 %; with 0.2 mm of noise at

@@ -25,10 +25,10 @@ use utoipa::ToSchema;
 
 use crate::config::UPLOAD_LIMIT_BYTES;
 use crate::error::{ApiError, Problem};
-use crate::extract::{body_kind, from_json_slice, read_limited, BodyKind};
+use crate::extract::{body_kind, read_limited, BodyKind};
 use crate::negotiate::{negotiate, Offer};
 use crate::routes::inverse::upload::{
-    file_kind, mean_rate, multipart_error, multipart_rejection, FileKind, ResidualsSpec, UnitsSpec,
+    file_kind, mean_rate, multipart_rejection, read_file_form, FileKind, ResidualsSpec, UnitsSpec,
 };
 use crate::routes::run_blocking;
 use crate::schema::present;
@@ -221,40 +221,8 @@ where
 }
 
 /// Reads the `file` and `request` parts; any other part, or one given twice, is refused.
-async fn read_parts(mut multipart: Multipart) -> Result<InspectBody, ApiError> {
-    let mut file: Option<Bytes> = None;
-    let mut request: Option<InspectRequest> = None;
-    while let Some(field) = multipart.next_field().await.map_err(multipart_error)? {
-        let name = field.name().unwrap_or_default().to_string();
-        let twice = match name.as_str() {
-            "file" => file.is_some(),
-            "request" => request.is_some(),
-            other => {
-                return Err(ApiError::invalid(
-                    if other.is_empty() { "(part)" } else { other },
-                    "unknown part: the form has a `file` part and an optional `request` part",
-                ))
-            }
-        };
-        if twice {
-            return Err(ApiError::invalid(
-                name,
-                "given more than once: send one `file` part and at most one `request` part",
-            ));
-        }
-        let bytes = field.bytes().await.map_err(multipart_error)?;
-        if name == "file" {
-            file = Some(bytes);
-        } else {
-            request = Some(from_json_slice::<InspectRequest>(&bytes)?);
-        }
-    }
-    let Some(bytes) = file else {
-        return Err(ApiError::invalid(
-            "file",
-            "required: send the recording (a C3D file or a CSV table) as the `file` part",
-        ));
-    };
+async fn read_parts(multipart: Multipart) -> Result<InspectBody, ApiError> {
+    let (bytes, request) = read_file_form::<InspectRequest>(multipart).await?;
     Ok(InspectBody {
         bytes,
         request: request.unwrap_or_default(),

@@ -178,7 +178,7 @@ pub struct OpenConnectShot {
 /// its own shot, and the other shots are still answered.
 #[derive(Serialize, ToSchema)]
 #[serde(untagged)]
-#[allow(dead_code)] // a schema only
+#[allow(dead_code, clippy::large_enum_variant)] // a schema only: never built
 pub enum OpenConnectBody {
     /// One message.
     One(OpenConnectShot),

@@ -155,7 +155,7 @@ async fn the_example_swing_gives_one_answer_as_json_csv_and_c3d() {
 #[tokio::test]
 async fn the_models_own_motion_gives_the_models_values_and_its_negative_couple() {
     let app = spawn_app().await;
-    // The tolerances: 0.5 % through impact, 1 % cut at impact (noise-free, 1000 Hz,
+    // The tolerances: 0.5 % through impact, 1 % cut at impact (noise-free, 1000 Hz,
     // in a tilted lab with the hub away from the origin).
     for (after_s, tolerance) in [(0.05, 0.005), (0.0, 0.01)] {
         let swing = SyntheticSwing {
@@ -298,7 +298,7 @@ async fn the_pendulum_fit_is_the_default_with_a_hub_and_says_what_is_model_based
             assert!(model_based.contains(&block) != model_free.contains(&block));
         }
         // The fit of the model's own motion (noise-free, 1000 Hz, through impact) is the
-        // model's state (0.5 %, the tolerance through impact).
+        // model's state (0.5 %, the tolerance through impact).
         let fit = &answer["pendulum"];
         for (key, expected) in [
             ("k_alpha_n_m", truth.k_alpha_n_m),

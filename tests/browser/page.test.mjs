@@ -87,7 +87,10 @@ async function couples(swing) {
 
 /** A number as the page writes it with `decimals` decimals: a true minus sign. */
 function written(value, decimals) {
-  return value.toFixed(decimals).replace("-", "\u2212");
+  const text = value.toFixed(decimals);
+  // A value that rounds to zero is written without a sign, as the page writes it.
+  const unsigned = /^-0(\.0*)?$/.test(text) ? text.slice(1) : text;
+  return unsigned.replace("-", "\u2212");
 }
 
 // --- The page -----------------------------------------------------------------------------

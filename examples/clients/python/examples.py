@@ -40,6 +40,7 @@ from nearimpact_client.models import (
     ModelSpec,
     ShotsQuery,
     SimulateRequest,
+    StateWithSensitivity,
     SweepRequest,
     SweepSwingSpec,
     SwingSpec,
@@ -132,7 +133,7 @@ def main(base_url):
     check(isinstance(batch, CouplesBatch) and len(batch.results) == 2, "POST /couples with `swings`: two entries")
     first, second = batch.results
     check(
-        isinstance(first, ImpactState) and close(first.k_alpha_n_m, PAPER_K_ALPHA_N_M, 0.005),
+        isinstance(first, StateWithSensitivity) and close(first.k_alpha_n_m, PAPER_K_ALPHA_N_M, 0.005),
         "POST /couples batch: the first swing is the paper's case",
     )
     check(

@@ -270,34 +270,45 @@ pub(crate) fn multipart_error(err: MultipartError) -> ApiError {
 }
 
 /// Reads the `file` and `request` parts; any other part, or one given twice, is refused.
-async fn read_parts(mut multipart: Multipart) -> Result<Upload, ApiError> {
+async fn read_parts(multipart: Multipart) -> Result<Upload, ApiError> {
+    // The options name their fields relative to the part, as the document's `FileRequest` does.
+    let (bytes, request) = read_file_form::<FileRequest>(multipart).await?;
+    Ok(Upload::File {
+        bytes,
+        request: Box::new(request.unwrap_or_default()),
+    })
+}
+
+/// A recording's form, for `POST /inverse` and `POST /inspect`: its `file` part and, read as
+/// `R`, its optional `request` part; any other part, or one given twice, is refused.
+pub(crate) async fn read_file_form<R: serde::de::DeserializeOwned>(
+    mut multipart: Multipart,
+) -> Result<(Bytes, Option<R>), ApiError> {
     let mut file: Option<Bytes> = None;
-    let mut request: Option<FileRequest> = None;
+    let mut request: Option<R> = None;
     while let Some(field) = multipart.next_field().await.map_err(multipart_error)? {
         let name = field.name().unwrap_or_default().to_string();
-        match name.as_str() {
-            "file" | "request" => {
-                if (name == "file" && file.is_some()) || (name == "request" && request.is_some()) {
-                    return Err(ApiError::invalid(
-                        name,
-                        "given more than once: send one `file` part and at most one `request` part",
-                    ));
-                }
-                let bytes = field.bytes().await.map_err(multipart_error)?;
-                if name == "file" {
-                    file = Some(bytes);
-                } else {
-                    // The options name their fields relative to the part, as the document's
-                    // `FileRequest` does.
-                    request = Some(from_json_slice::<FileRequest>(&bytes)?);
-                }
-            }
+        let twice = match name.as_str() {
+            "file" => file.is_some(),
+            "request" => request.is_some(),
             other => {
                 return Err(ApiError::invalid(
                     if other.is_empty() { "(part)" } else { other },
                     "unknown part: the form has a `file` part and an optional `request` part",
                 ))
             }
+        };
+        if twice {
+            return Err(ApiError::invalid(
+                name,
+                "given more than once: send one `file` part and at most one `request` part",
+            ));
+        }
+        let bytes = field.bytes().await.map_err(multipart_error)?;
+        if name == "file" {
+            file = Some(bytes);
+        } else {
+            request = Some(from_json_slice::<R>(&bytes)?);
         }
     }
     let Some(bytes) = file else {
@@ -306,10 +317,7 @@ async fn read_parts(mut multipart: Multipart) -> Result<Upload, ApiError> {
             "required: send the recording (a C3D file or a CSV table) as the `file` part",
         ));
     };
-    Ok(Upload::File {
-        bytes,
-        request: Box::new(request.unwrap_or_default()),
-    })
+    Ok((bytes, request))
 }
 
 /// What kind of file the bytes are.
