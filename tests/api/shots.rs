@@ -38,7 +38,8 @@ async fn couples_at(app: &TestApp, club_speed_m_s: f64, geometry: &str) -> Value
     ok_json(app.get_couples(&query).await).await
 }
 
-/// Every field of `impact` is that of `GET /couples` for the same speed and geometry.
+/// Every field of `impact` is that of `GET /couples` for the same speed and geometry, to the
+/// last digit.
 async fn assert_impact_is_get_couples(app: &TestApp, shot: &Value, geometry: &str) {
     let v = num(shot, "club_speed_m_s");
     let expected = couples_at(app, v, geometry).await;
@@ -46,12 +47,7 @@ async fn assert_impact_is_get_couples(app: &TestApp, shot: &Value, geometry: &st
     assert!(impact.len() > 30, "{impact:?}");
     for (key, value) in impact {
         match value {
-            Value::Number(n) => assert_relative_eq!(
-                n.as_f64().unwrap(),
-                num(&expected, key),
-                max_relative = 1e-12,
-                epsilon = 1e-12
-            ),
+            Value::Number(n) => assert_eq!(n.as_f64().unwrap(), num(&expected, key), "{key}"),
             other => assert_eq!(other, &expected[key], "{key}"),
         }
     }
