@@ -22,7 +22,7 @@ const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web");
 /// from 80 KiB with "A recorded swing" (its section; a C3D file's labels are the service's,
 /// from `POST /inspect`); and from 100 KiB with "A launch-monitor session" (its section, and
 /// the plot of Kα against club speed drawn on the page, as the service draws no figure of a
-/// session): 108.3 KB, 35.5 KB compressed.
+/// session, and the recorded golfer's geometry taken into it): 109.3 KB, 35.7 KB compressed.
 const BUDGET_BYTES: usize = 108 * 1024;
 
 /// The paths the page refers to: `src` and `href` attributes of the HTML, module imports

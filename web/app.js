@@ -81,12 +81,14 @@ function start() {
   window.addEventListener("unhandledrejection", (event) => failed(event.reason));
   const swing = createSwingSection({ submit });
   const fit = createFitSection({ submit, takeIntoSwing: (cell) => swing.take(cell) });
+  const shots = createShotsSection();
   const recorded = createRecordedSection({
     submit,
     takeIntoSwing: (cell) => swing.take(cell),
     takeIntoFit: (measured) => fit.take(measured),
+    takeIntoShots: (geometry) => shots.take(geometry),
   });
-  sections.push(swing, fit, recorded, createShotsSection());
+  sections.push(swing, fit, recorded, shots);
   window.addEventListener("popstate", () => apply(new URLSearchParams(location.search)));
   apply(new URLSearchParams(location.search));
 }

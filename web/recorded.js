@@ -60,7 +60,7 @@ const BASIS = {
   model_based: "model-based, from the model's equations of motion fitted to the frames as well as the positions",
 };
 
-export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
+export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, takeIntoShots }) {
   const form = document.getElementById("rec-form");
   const status = statusLine(document.getElementById("rec-status"));
   const results = document.getElementById("rec-results");
@@ -349,6 +349,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     input("rec-basis").replaceChildren(...basisOf(r).map((text) => element("li", text)));
 
     input("rec-to-swing").hidden = !(id && id.xi !== undefined && id.y_frac !== undefined);
+    input("rec-to-shots").hidden = input("rec-to-swing").hidden;
     input("rec-take-help").textContent = id
       ? "One swing takes the speed, δ, ξ and the ball's place, with the paper's arms and club rather than the recording's lengths."
       : "Without the sternum the model's swing cannot be read off the recording; the values at impact can still be fitted.";
@@ -455,6 +456,10 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit }) {
     if (!id) return;
     const speed = rounded(id.club_speed_m_s / M_S_PER_MPH, 2);
     takeIntoSwing({ speedUnit: "mph", speed, delta_m: id.delta_m, xi: id.xi, y_frac: id.y_frac });
+  });
+  input("rec-to-shots").addEventListener("click", () => {
+    const id = last?.identified;
+    if (id) takeIntoShots({ delta_m: id.delta_m, xi: id.xi, y_frac: id.y_frac });
   });
   form.addEventListener("submit", async (event) => {
     event.preventDefault();

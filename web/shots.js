@@ -6,7 +6,7 @@
 
 import { scrollsSideways } from "./figures.js";
 import { ask, readInputs, showFieldError, statusLine } from "./form.js";
-import { M_PER_IN, M_S_PER_MPH, fixed } from "./format.js";
+import { M_PER_IN, M_S_PER_MPH, fixed, rounded } from "./format.js";
 
 // The URL parameters of One swing that give the geometry, and the unit each puts in the form.
 const GEOMETRY = [
@@ -121,6 +121,17 @@ export function createShotsSection() {
     run: async () => {},
     // The results are a file's, not the URL's: another section's change leaves them.
     clear: () => {},
+    /** A golfer's geometry (a recorded swing's `identified` δ, ξ and y/y_max) into the form. */
+    take({ delta_m, xi, y_frac }) {
+      el("shots-delta-unit").value = "cm";
+      el("shots-delta").value = rounded(delta_m * 100, 2);
+      el("shots-xi").value = rounded(xi, 3);
+      el("shots-y-unit").value = "frac";
+      el("shots-y").value = rounded(y_frac, 3);
+      status.say("The recorded golfer's δ, ξ and ball position are set: choose a session file and compute.");
+      el("shots-title").scrollIntoView();
+      el("shots-delta").focus();
+    },
   };
 }
 

@@ -555,6 +555,23 @@ check("the recorded values at impact go into Fit a measurement, the swing read o
   assert.ok(Math.abs(taken.k_alpha_n_m - paper.k_alpha_n_m) < 0.1, `Kα = ${taken.k_alpha_n_m}`);
 });
 
+check("the recorded golfer's geometry goes into A launch-monitor session", async () => {
+  const round = (v, d) => String(Math.round(v * 10 ** d) / 10 ** d);
+  const id = recorded.identified;
+  await page.click("#rec-to-shots");
+  await page.waitForFunction(() => document.activeElement?.id === "shots-delta", null, { timeout: 60_000 });
+  assert.deepEqual(
+    [
+      await page.$eval("#shots-delta", (e) => e.value),
+      await page.$eval("#shots-delta-unit", (e) => e.value),
+      await page.$eval("#shots-xi", (e) => e.value),
+      await page.$eval("#shots-y", (e) => e.value),
+      await page.$eval("#shots-y-unit", (e) => e.value),
+    ],
+    [round(id.delta_m * 100, 2), "cm", round(id.xi, 3), round(id.y_frac, 3), "frac"],
+  );
+});
+
 check("a broken file is refused beside the file input, in the service's words", async () => {
   // A C3D file cut inside its parameter section: the service cannot read it (its words beside
   // the file), and no recording is sent.
