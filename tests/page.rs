@@ -22,8 +22,10 @@ const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web");
 /// from 80 KiB with "A recorded swing" (its section; a C3D file's labels are the service's,
 /// from `POST /inspect`); and from 100 KiB with "A launch-monitor session" (its section, and
 /// the plot of Kα against club speed drawn on the page, as the service draws no figure of a
-/// session, and the recorded golfer's geometry taken into it): 109.3 KB, 35.7 KB compressed.
-const BUDGET_BYTES: usize = 108 * 1024;
+/// session, and the recorded golfer's geometry taken into it); and to 112 KiB with a recorded
+/// swing's words following its standard errors (the sign of Kα said only where two standard
+/// errors tell it, the model's agreement counted in them): 111.5 KB, 36.4 KB compressed.
+const BUDGET_BYTES: usize = 112 * 1024;
 
 /// The paths the page refers to: `src` and `href` attributes of the HTML, module imports
 /// (`from "./x.js"`) of the scripts.

@@ -60,6 +60,32 @@ const BASIS = {
   model_based: "model-based, from the model's equations of motion fitted to the frames as well as the positions",
 };
 
+/** Kα in words, only as far as its standard error lets the recording tell its sign. */
+function coupleInWords(kAlpha, se) {
+  if (kAlpha + 2 * se < 0) {
+    return "Negative: the hands hold the club back while it whips through, as the paper's model says they must.";
+  }
+  if (kAlpha - 2 * se > 0) return "Positive: the hands twist the club forwards, adding to its release.";
+  return "Not told from zero: within two standard errors the recording cannot say whether the hands hold the club back or twist it forwards.";
+}
+
+/** How far `model` lies from `recorded`, in the recording's standard errors (null without one). */
+function standardErrors(model, recorded, se) {
+  if (model === undefined || recorded === undefined || !(se > 0)) return null;
+  return Math.abs(model - recorded) / se;
+}
+
+/** Within 2 standard errors, within 4, or beyond. */
+function tier(within) {
+  return within <= 2 ? "close" : within <= 4 ? "near" : "far";
+}
+
+const AGREEMENT = {
+  close: { cell: "within 2 SE", verdict: "every value lies within two of the recording's standard errors" },
+  near: { cell: "2–4 SE", verdict: "a value lies two to four of the recording's standard errors away" },
+  far: { cell: "beyond 4 SE", verdict: "a value lies more than four of the recording's standard errors away: the model does not describe this swing within its errors" },
+};
+
 export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, takeIntoShots }) {
   const form = document.getElementById("rec-form");
   const status = statusLine(document.getElementById("rec-status"));
@@ -326,10 +352,7 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
       `Impact at t = ${fixed(m.t_s, 4)} s, ${DETECTED[m.detected_by] ?? m.detected_by} · ` +
       `${fixed(m.club_speed_m_s / M_S_PER_MPH, 1)} mph (${withError(m.club_speed_m_s, u.club_speed_m_s)} m/s)`;
     const numbers = [
-      ["k-alpha", "Couple at the hands, Kα", m.k_alpha_n_m, u.k_alpha_n_m, "N m",
-        m.k_alpha_n_m < 0
-          ? "Negative: the hands hold the club back while it whips through, as the paper's model says they must."
-          : "Positive: the hands twist the club forwards, adding to its release."],
+      ["k-alpha", "Couple at the hands, Kα", m.k_alpha_n_m, u.k_alpha_n_m, "N m", coupleInWords(m.k_alpha_n_m, u.k_alpha_n_m)],
       ["force", "Force of the hands on the club", m.force_n, u.force_n, "N",
         `As hard a pull as the weight of ${fixed(m.force_n / G_M_S2, 0)} kg.`],
       ["moment", "Moment of that force, Mα", m.moment_of_force_n_m, u.moment_of_force_n_m, "N m",
@@ -394,20 +417,31 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
         const th = element("th", `${term}, ${unit}`);
         th.scope = "row";
         const difference = agreement && error ? `${fixed(100 * agreement[error], 2)} %` : "";
+        const within = model ? standardErrors(model[key], m[key], m.uncertainty[key]) : null;
+        const agrees = element("td", within === null ? "—" : AGREEMENT[tier(within)].cell);
+        if (within !== null) tr.className = `agree-${tier(within)}`;
         tr.append(
           th,
           element("td", fixed(m[key], decimals)),
           element("td", model ? fixed(model[key], decimals) : "—"),
           element("td", difference),
+          agrees,
         );
         return tr;
       }),
     );
+    // The verdict's colour follows the worst of the three values the paper's E compares,
+    // counted in the recording's standard errors: not green where they disagree.
+    const worst = model
+      ? Math.max(...["force_n", "moment_of_force_n_m", "k_alpha_n_m"].map((k) => standardErrors(model[k], m[k], m.uncertainty[k]) ?? 0))
+      : Infinity;
     const verdict = input("rec-agreement");
-    verdict.classList.toggle("no", !model);
+    verdict.classList.toggle("no", tier(worst) === "far");
+    verdict.classList.toggle("near", tier(worst) === "near");
     verdict.textContent = model
       ? `The model comes within E = ${fixed(100 * agreement.error, 2)} % of the recording (the root mean square ` +
-        `of the three differences, the paper's E).${model.realizable ? "" : " Its swing is not one a golfer can make."}`
+        `of the three differences, the paper's E); ${AGREEMENT[tier(worst)].verdict}.` +
+        `${model.realizable ? "" : " Its swing is not one a golfer can make."}`
       : `The model cannot make this swing: ${modelError?.message ?? "it gave no reason"}.`;
   }
 

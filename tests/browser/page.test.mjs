@@ -455,6 +455,8 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   recorded = body;
   await page.setInputFiles("#rec-file", SWING_C3D);
   await page.waitForSelector("#rec-markers:not([hidden])");
+  // The pickers may still show the previous file's labels until POST /inspect answers.
+  await page.waitForFunction(() => document.getElementById("rec-hands")?.value === "LGRIP", null, { timeout: 60_000 });
   // The usual names are chosen for their roles.
   assert.deepEqual(await markers(page), {
     "rec-hands": "LGRIP", "rec-hands-2": "RGRIP", "rec-head": "HEAD", "rec-head-2": "", "rec-hub": "STRN", "rec-hub-2": "",
@@ -490,6 +492,12 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   assert.equal(row[2][1], written(recorded.impact.k_alpha_n_m, 2));
   assert.equal(row[2][2], written(recorded.model.k_alpha_n_m, 2));
   assert.equal(row[2][3], `${written(100 * recorded.agreement.couple_error, 2)} %`);
+  // How far the model lies from the recording, in the recording's standard errors, in words.
+  const apart = Math.abs(recorded.model.k_alpha_n_m - recorded.impact.k_alpha_n_m) / se;
+  assert.equal(row[2][4], apart <= 2 ? "within 2 SE" : apart <= 4 ? "2–4 SE" : "beyond 4 SE");
+  // Kα is negative by far more than two standard errors here: the words say so.
+  assert.ok(recorded.impact.k_alpha_n_m + 2 * se < 0);
+  assert.match(await page.$eval("#rec-numbers", (el) => el.textContent), /Negative: the hands hold the club back/);
   const basis = await page.$eval("#rec-basis", (el) => el.textContent);
   // With the sternum marked, auto fits the model's pendulum (docs/api.md): model-based.
   assert.equal(recorded.provenance.impact, "model_based");
