@@ -52,19 +52,20 @@ pub struct ModelSpec {
     pub squaring_inertia_kg_m2: Option<f64>,
 }
 
-/// The field of the `model` object that gives the solver's `parameter`, if one does.
+/// The field of the `model` object that gives the solver's `parameter`, if one does: the
+/// model's fields are named as the solver names its parameters.
 pub(crate) fn model_field(parameter: Parameter) -> Option<&'static str> {
     use Parameter as P;
-    Some(match parameter {
-        P::ClubLength => "club_length_m",
-        P::ClubMass => "club_mass_kg",
-        P::ClubCmDistance => "club_cm_distance_m",
-        P::ClubInertiaCm => "club_inertia_cm_kg_m2",
-        P::ArmLength => "arm_length_m",
-        P::ArmInertia => "arm_inertia_kg_m2",
-        P::SquaringInertia => "squaring_inertia_kg_m2",
-        _ => return None,
-    })
+    match parameter {
+        P::ClubLength
+        | P::ClubMass
+        | P::ClubCmDistance
+        | P::ClubInertiaCm
+        | P::ArmLength
+        | P::ArmInertia
+        | P::SquaringInertia => Some(parameter.name()),
+        _ => None,
+    }
 }
 
 impl TryFrom<&ModelSpec> for Model {
