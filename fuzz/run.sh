@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # Runs each fuzz target for SECONDS (default 30), seeded from the C3D samples and fixtures (and
 # the shared corpus's smaller files, where ../shared is there) and the example recordings;
-# prints each target's executions. A crash leaves its input in fuzz/artifacts/<target>/ and
-# fails the script: keep it under fuzz/regressions/<target>/ once fixed.
+# prints each target's executions, peak memory and slowest input. A crash, an input slower
+# than FUZZ_TIMEOUT_S (default 10; the campaign uses 1) or memory beyond 2 GB leaves its input
+# in fuzz/artifacts/<target>/ and fails the script: keep it under fuzz/regressions/<target>/
+# once fixed. TARGETS= runs some of them (default: all).
+#
+#   fuzz/run.sh 30                                 # CI
+#   TARGETS=c3d FUZZ_TIMEOUT_S=1 fuzz/run.sh 1800  # the campaign, one target
 set -euo pipefail
 cd "$(dirname "$0")"
 seconds="${1:-30}"
@@ -22,12 +27,13 @@ if [ -d ../../shared/fixtures/c3d ]; then
         < <(find ../../shared/fixtures/c3d -iname '*.c3d' -size -64k)
 fi
 seed csv ../examples/recordings/swing.csv
+python3 seed_requests.py
 
 status=0
-for target in c3d csv; do
+for target in ${TARGETS:-c3d csv json multipart}; do
     log="$(mktemp)"
     if cargo +nightly fuzz run "$target" "corpus/$target" -- \
-        -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
+        -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout="${FUZZ_TIMEOUT_S:-10}" \
         -print_final_stats=1 >"$log" 2>&1; then
         verdict="no findings"
     else
@@ -35,7 +41,9 @@ for target in c3d csv; do
         status=1
     fi
     runs="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')"
-    echo "$target: $runs executions in $seconds s, $verdict"
+    stat() { grep -o "stat::$1: *[0-9.]*" "$log" | grep -o '[0-9.]*$' || echo '?'; }
+    echo "$target: $runs executions in $seconds s, peak RSS $(stat peak_rss_mb) MB," \
+        "slowest input $(stat slowest_unit_time_sec) s, $verdict"
     [ "$status" -eq 0 ] || tail -40 "$log"
     rm -f "$log"
 done
