@@ -12,6 +12,13 @@ fuzz_target!(|bytes: &[u8]| {
         return;
     };
     let info = file.info();
+    // Every frame counted is held by the file: a stored point takes 8 bytes or more.
+    assert!(
+        info.frames
+            .saturating_mul(info.points_per_frame)
+            .saturating_mul(8)
+            <= bytes.len()
+    );
     let labels = file.point_labels();
     let _ = file.point_descriptions();
     for residuals in [Residuals::Spec, Residuals::Ignore] {

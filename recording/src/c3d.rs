@@ -1004,6 +1004,18 @@ impl<'a> C3dFile<'a> {
         }
         if let Some(h) = header_count {
             let sixteen_bits = usize::from(u16::MAX);
+            if h != declared && h > available {
+                // The header counts more frames than the data holds, and the declared count
+                // fits: the declared count, said.
+                warnings.push(Warning::new(
+                    "frame_count_disagrees",
+                    format!(
+                        "the header counts {h} frames, but the file holds {available}: the \
+                         {declared} that {source} counts are read"
+                    ),
+                ));
+                return Ok(declared);
+            }
             if h != declared && h > 0 && h < sixteen_bits && declared <= sixteen_bits {
                 // Both fit (the last block's padding holds a frame of zeros as well as data):
                 // the header's, as ezc3d and c3d read it.

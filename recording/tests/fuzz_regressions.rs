@@ -35,6 +35,14 @@ fn the_c3d_reader_answers_every_input_kept() {
             continue;
         };
         let info = file.info();
+        // Every frame counted is held by the file: a stored point takes 8 bytes or more.
+        assert!(
+            info.frames.saturating_mul(info.points_per_frame).saturating_mul(8) <= bytes.len(),
+            "{name}: {} frames of {} points in {} bytes",
+            info.frames,
+            info.points_per_frame,
+            bytes.len()
+        );
         for residuals in [Residuals::Spec, Residuals::Ignore] {
             assert_eq!(
                 file.valid_frames(residuals).len(),
@@ -55,4 +63,26 @@ fn the_c3d_reader_answers_every_input_kept() {
         };
         let _ = file.recording(&markers, Some(LengthUnit::Millimetre), Residuals::Spec);
     }
+}
+
+#[test]
+fn a_header_counting_more_frames_than_the_data_holds_gives_way_to_point_frames() {
+    let (_, bytes) = inputs("c3d")
+        .into_iter()
+        .find(|(name, _)| name == "header_frames_beyond_the_data.c3d")
+        .expect("the input kept");
+    let file = C3dFile::open(&bytes, 200_000).expect("POINT:FRAMES fits the data");
+    // The header counts frames 140 to 19340; POINT:FRAMES says 1, and the 17,193 bytes
+    // after the data's start hold 4 frames of 138 float points and 380 analog samples.
+    assert_eq!(file.info().frames, 1);
+    let warning = file
+        .warnings()
+        .iter()
+        .find(|w| w.code == "frame_count_disagrees")
+        .expect("the disagreement said");
+    assert_eq!(
+        warning.message,
+        "the header counts 19201 frames, but the file holds 4: the 1 that POINT:FRAMES counts \
+         are read"
+    );
 }

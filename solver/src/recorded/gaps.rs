@@ -83,7 +83,9 @@ pub(crate) fn common_span(
 /// filled (indices into the returned vector, offset by `first` in the recording's
 /// numbering), appending the filled runs to `report`.
 ///
-/// `first` and `last` must hold points (as [`common_span`] ensures).
+/// A gap is filled from the marker's points either side of it, searched over the whole
+/// recording: [`common_span`] leaves every marker a point at or before `first` and at or
+/// after `last`, though not always at `first` and `last` themselves.
 pub(crate) fn fill(
     parameter: Parameter,
     points: &[Option<[f64; 3]>],
@@ -103,8 +105,8 @@ pub(crate) fn fill(
             continue;
         }
         let start = i;
-        while span[i].is_none() {
-            i += 1; // ends: span[last - first] is a point
+        while i < span.len() && span[i].is_none() {
+            i += 1;
         }
         let end = i - 1;
         if end - start + 1 > max_gap_frames {
@@ -116,16 +118,17 @@ pub(crate) fn fill(
                 max_gap_s,
             });
         }
-        let before = (0..start)
+        // The neighbours' frames in the recording's numbering.
+        let before = (0..first + start)
             .rev()
-            .filter(|&j| span[j].is_some())
+            .filter(|&j| points[j].is_some())
             .take(NEIGHBOURS);
-        let after = (end + 1..span.len())
-            .filter(|&j| span[j].is_some())
+        let after = (first + end + 1..points.len())
+            .filter(|&j| points[j].is_some())
             .take(NEIGHBOURS);
         let support: Vec<usize> = before.chain(after).collect();
         let t_mid = 0.5 * (t_s[first + start] + t_s[first + end]);
-        let offsets: Vec<f64> = support.iter().map(|&j| t_s[first + j] - t_mid).collect();
+        let offsets: Vec<f64> = support.iter().map(|&j| t_s[j] - t_mid).collect();
         // Measured on the head at impact speed (1000 Hz, a 10-frame gap): a cubic through 3
         // points a side is off by 0.05 mm noise-free; the quintic through 8 by 2 µm, and with
         // 0.2 mm marker noise its fill is as uncertain as a recorded point (0.3 mm RMS), where
@@ -145,7 +148,7 @@ pub(crate) fn fill(
         for c in 0..3 {
             let y: Vec<f64> = support
                 .iter()
-                .map(|&j| span[j].map_or(0.0, |p| p[c]))
+                .map(|&j| points[j].map_or(0.0, |p| p[c]))
                 .collect();
             fits.push(design.fit(&y).0);
         }
@@ -212,6 +215,50 @@ mod tests {
                 first_frame: 7,
                 last_frame: 10
             }]
+        );
+    }
+
+    #[test]
+    fn a_gap_at_either_end_of_the_span_is_filled_from_the_markers_points_beyond_it() {
+        // The span is another marker's (frames 5 to 14); this one is missing at frames 3 to 6
+        // and 13 to 15, so its points at the span's ends lie outside the span.
+        let t: Vec<f64> = (0..20).map(|i| i as f64 * 0.01).collect();
+        let path = |t: f64| [1.0 + t - 2.0 * t * t, 3.0 * t.powi(3), -0.5];
+        let mut points: Vec<Option<[f64; 3]>> = t.iter().map(|&t| Some(path(t))).collect();
+        for k in (3..7).chain(13..16) {
+            points[k] = None;
+        }
+        let mut r = report();
+        let (out, filled) = fill(
+            Parameter::HandsPosition,
+            &points,
+            (5, 14),
+            &t,
+            (5, 0.05),
+            &mut r,
+        )
+        .unwrap();
+        assert_eq!(out.len(), 10);
+        for (k, p) in out.iter().enumerate() {
+            assert_eq!(filled[k], [5, 6, 13, 14].contains(&(k + 5)), "frame {}", k + 5);
+            for (got, want) in p.iter().zip(path(t[k + 5])) {
+                assert!((got - want).abs() < 1e-12, "frame {}: {got} {want}", k + 5);
+            }
+        }
+        assert_eq!(
+            r.filled,
+            vec![
+                FilledGap {
+                    marker: Parameter::HandsPosition,
+                    first_frame: 5,
+                    last_frame: 6
+                },
+                FilledGap {
+                    marker: Parameter::HandsPosition,
+                    first_frame: 13,
+                    last_frame: 14
+                }
+            ]
         );
     }
 
