@@ -20,7 +20,7 @@ fn bench_inverse(c: &mut Criterion) {
     let options = InverseOptions::default();
     c.bench_function(
         "inverse/analyze 1 s at 1000 Hz, 3-D, hub, auto filter",
-        |b| b.iter(|| analyze(black_box(&rec.recording()), &options).expect("an analysis")),
+        |b| b.iter(|| analyze(black_box(&rec.recording), &options).expect("an analysis")),
     );
 
     let body = recording_json::one_second_at_1000_hz().to_string();

@@ -31,8 +31,11 @@
 //!
 //! ## Layout
 //!
-//! * this file — [`Recording`] (the points of a swing's roles, for the analysis), the length
-//!   units, [`Warning`], [`Part`], the limits and the errors.
+//! * this file — [`Recording`], the project's one type of recorded swing: what the readers
+//!   give, what the service's JSON form builds, and what the solver's analysis
+//!   (`nearimpact_solver::recorded::analyze`) takes as it is, with its [`Point`], [`Hub`],
+//!   [`Dimensions`] and [`Event`]; the length units, [`Warning`], [`Part`], the limits and
+//!   the reading errors ([`RecordingError`]).
 //! * [`c3d`] — C3D files: the header, the parameter section, the points.
 //! * [`csv`] — CSV tables whose columns carry the JSON form's names.
 //!
@@ -65,15 +68,17 @@ pub type Point = [f64; 3];
 ///
 /// Every array of points has one entry per frame, `None` where the point is missing from that
 /// frame. Coordinates are in metres in the recording's own frame (a motion-capture lab's axes,
-/// or the swing plane's when the recording is 2-D).
+/// or the swing plane's when the recording is 2-D, every `z` then `0`). The readers give it,
+/// the service's JSON form builds it, and the solver's analysis takes it as it is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
     /// The time of each frame, s: frame `i` at `i / frame_rate_hz` from the first frame when
     /// the recording declares a rate (C3D's `POINT:RATE`; a CSV without a `t_s` column), or
     /// the times as written (a CSV's `t_s` column).
     pub t_s: Vec<f64>,
-    /// The frame rate, Hz, when the frames are declared evenly spaced; `None` when the times
-    /// were given frame by frame.
+    /// The frame rate, Hz, when the frames are declared evenly spaced (`t_s` then holds
+    /// `i / rate`, and the analysis takes the rate as the clock); `None` when the times were
+    /// given frame by frame.
     pub frame_rate_hz: Option<f64>,
     /// 2-D (points already in the swing plane; every `z` is `0`) or 3-D (points in the lab).
     pub dimensions: Dimensions,
@@ -141,7 +146,7 @@ pub enum UnitsSource {
     PointUnits(LengthUnit),
     /// C3D: the caller's `units`, the file having no usable `POINT:UNITS`.
     Given(LengthUnit),
-    /// CSV: metres, as the column names (`…_m`) say.
+    /// Metres, as the names (`…_m`) say: a CSV table's columns, the JSON form's fields.
     Metres,
 }
 

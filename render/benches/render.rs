@@ -48,7 +48,7 @@ fn figures(c: &mut Criterion) {
     }
     .record()
     .unwrap();
-    let analysis = analyze(&recording.recording(), &InverseOptions::default()).unwrap();
+    let analysis = analyze(&recording.recording, &InverseOptions::default()).unwrap();
     let cases = [
         (
             Figure::Couples,

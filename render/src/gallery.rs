@@ -5,7 +5,7 @@
 //! pictures in the documentation cannot drift from the code.
 
 use nearimpact_solver::recorded::{
-    analyze, HubTrack, InverseOptions, Point, Recording, RecordingError, Timebase,
+    analyze, Dimensions, Hub, InverseOptions, Recording, RecordingError, UnitsSource,
 };
 use nearimpact_solver::{
     fit, impact, simulate, FitSearch, LinePosition, Measured, Model, SimOptions, SolverError,
@@ -45,12 +45,9 @@ impl From<RecordingError> for GalleryError {
 /// `POST /inverse` in the documentation.
 const EXAMPLE_RECORDING: &str = include_str!("../../examples/recordings/swing.json");
 
-/// A marker's points, frame by frame.
-type Track = Vec<Option<Point>>;
-
-/// The example recording's times and its grip, head and hub points, read with serde_json as
-/// plain arrays (the service's own reader lives in the service).
-fn example_recording() -> Result<(Vec<f64>, [Track; 3]), GalleryError> {
+/// The example recording: its times and its grip, head and hub points, read with serde_json
+/// as plain arrays (the service's own reader lives in the service).
+fn example_recording() -> Result<Recording, GalleryError> {
     #[derive(serde::Deserialize)]
     struct Motion {
         t_s: Vec<f64>,
@@ -64,12 +61,20 @@ fn example_recording() -> Result<(Vec<f64>, [Track; 3]), GalleryError> {
     }
     let body: Body = serde_json::from_str(EXAMPLE_RECORDING)
         .map_err(|e| GalleryError::Recording(e.to_string()))?;
-    let points = |p: Vec<[f64; 3]>| p.into_iter().map(|p| Some(Point::Lab(p))).collect();
+    let points = |p: Vec<[f64; 3]>| p.into_iter().map(Some).collect();
     let m = body.motion;
-    Ok((
-        m.t_s,
-        [points(m.hands_m), points(m.head_m), points(m.hub_m)],
-    ))
+    Ok(Recording {
+        t_s: m.t_s,
+        frame_rate_hz: None,
+        dimensions: Dimensions::Three,
+        hands_m: points(m.hands_m),
+        head_m: points(m.head_m),
+        hub_m: Some(Hub::PerFrame(points(m.hub_m))),
+        labels: Vec::new(),
+        events: Vec::new(),
+        units_source: UnitsSource::Metres,
+        warnings: Vec::new(),
+    })
 }
 
 /// One documentation figure: its file name under `docs/figures/` and its PNG bytes.
@@ -130,13 +135,7 @@ pub fn readme_figures() -> Result<Vec<GalleryFigure>, GalleryError> {
         ..FitSearch::default()
     };
     let result = fit(&model, &Measured::MACKENZIE, &search)?;
-    let (t_s, [hands, head, hub]) = example_recording()?;
-    let recording = Recording {
-        time: Timebase::Times(&t_s),
-        hands_m: &hands,
-        head_m: &head,
-        hub_m: Some(HubTrack::PerFrame(&hub)),
-    };
+    let recording = example_recording()?;
     let analysis = analyze(&recording, &InverseOptions::default())?;
 
     let figures = [

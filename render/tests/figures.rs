@@ -1008,7 +1008,7 @@ fn the_values_at_impact_are_dots_with_a_bar_of_one_standard_error_beside_the_mod
         impact_estimator: EstimatorChoice::LocalPolynomial,
         ..InverseOptions::default()
     };
-    let a = &analyze(&rec.recording(), &options).expect("an analysis of it");
+    let a = &analyze(&rec.recording, &options).expect("an analysis of it");
     let i = &a.impact;
     let u = &i.uncertainty;
     let state = &a
@@ -1097,7 +1097,7 @@ fn without_a_hub_a_recording_has_no_model_to_mark() {
         ..nearimpact_solver::recorded::InverseOptions::default()
     };
     let rec = swing.record().expect("the swing records");
-    let a = nearimpact_solver::recorded::analyze(&rec.recording(), &opts).expect("it analyses");
+    let a = nearimpact_solver::recorded::analyze(&rec.recording, &opts).expect("it analyses");
     assert!(a.identification.is_none());
     for figure in Endpoint::Inverse.figures() {
         let svg = recorded_svg(*figure, &a);

@@ -61,12 +61,12 @@ fn one_second_lab_recording(c: &mut Criterion) {
         ),
     ];
     for (name, rec, opts) in cases {
-        assert!(rec.t_s.len() >= 996);
-        let recording = rec.recording();
-        let a = analyze(&recording, &opts).expect("the recording analyses");
+        assert!(rec.recording.t_s.len() >= 996);
+        let recording = &rec.recording;
+        let a = analyze(recording, &opts).expect("the recording analyses");
         assert_eq!(a.impact.t_s, 0.0);
         c.bench_function(name, |b| {
-            b.iter(|| analyze(black_box(&recording), black_box(&opts)))
+            b.iter(|| analyze(black_box(recording), black_box(&opts)))
         });
     }
 }

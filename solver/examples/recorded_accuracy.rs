@@ -65,7 +65,7 @@ impl Method {
     /// The values at impact of [`analyze`] with these options.
     fn analysis(opts: InverseOptions) -> Method {
         Method {
-            read: Box::new(move |rec| Some(reading(&analyze(&rec.recording(), &opts).ok()?))),
+            read: Box::new(move |rec| Some(reading(&analyze(&rec.recording, &opts).ok()?))),
         }
     }
 
@@ -74,7 +74,7 @@ impl Method {
         Method {
             read: Box::new(move |rec| {
                 Some(reading(
-                    &analyze_with(&rec.recording(), &opts, &estimator).ok()?,
+                    &analyze_with(&rec.recording, &opts, &estimator).ok()?,
                 ))
             }),
         }
@@ -90,7 +90,7 @@ impl Method {
                     impact_estimator: EstimatorChoice::LocalPolynomial,
                     ..at_zero()
                 };
-                let a = analyze(&rec.recording(), &opts).ok()?;
+                let a = analyze(&rec.recording, &opts).ok()?;
                 let f = a.frames.iter().find(|f| f.frame == a.impact.frame)?;
                 Some(Reading {
                     values: [f.force_n, f.moment_of_force_n_m, f.k_alpha_n_m],
@@ -364,7 +364,7 @@ fn cutoff(n: u64) {
                     };
                     let f: Vec<f64> = recs
                         .iter()
-                        .filter_map(|r| analyze(&r.recording(), &opts).ok()?.filter.cutoff_hz)
+                        .filter_map(|r| analyze(&r.recording, &opts).ok()?.filter.cutoff_hz)
                         .collect();
                     format!(" ({:.0} Hz)", quantile(&f, 0.5))
                 } else {
@@ -740,7 +740,7 @@ fn answered(recordings: &[SyntheticRecording]) -> Answered {
     let (mut covered, mut unwarned) = (0, 0);
     let mut out = Answered::default();
     for rec in recordings {
-        let Ok(a) = analyze(&rec.recording(), &opts) else {
+        let Ok(a) = analyze(&rec.recording, &opts) else {
             out.failed += 1;
             continue;
         };

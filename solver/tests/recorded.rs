@@ -7,10 +7,11 @@
 
 use nearimpact_solver::recorded::testing::{Capture, Embedding, SyntheticHub, SyntheticSwing};
 use nearimpact_solver::recorded::{
-    analyze, analyze_alongside, analyze_with, Analysis, Basis, ClubEstimate, ClubKinematics,
-    CutoffSource, DetectedBy, EstimatorChoice, EstimatorInput, FilterChoice, HubTrack,
-    ImpactEstimator, InverseOptions, PendulumEstimator, Point, Recording, RecordingError, Timebase,
-    CLUB_LENGTH_SPREAD, CONTACT_ELSEWHERE, LABELS_SWAPPED,
+    analyze, analyze_alongside, analyze_with, refuse_odd_point, Analysis, Basis, ClubEstimate,
+    ClubKinematics, CutoffSource, DetectedBy, Dimensions, EstimatorChoice, EstimatorInput,
+    FilterChoice, Hub, ImpactEstimator, InverseOptions, OddPoint, PendulumEstimator, Point,
+    Recording, RecordingError, UnitsSource, Vector, CLUB_LENGTH_SPREAD, CONTACT_ELSEWHERE,
+    LABELS_SWAPPED,
 };
 use nearimpact_solver::Parameter;
 use nearimpact_solver::{ImpactState, LinePosition, Model, SwingParams};
@@ -36,7 +37,7 @@ fn at_zero(swing: &SyntheticSwing) -> (Analysis, ImpactState) {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    (analyze(&rec.recording(), &opts).unwrap(), rec.truth)
+    (analyze(&rec.recording, &opts).unwrap(), rec.truth)
 }
 
 fn rel(measured: f64, truth: f64) -> f64 {
@@ -84,8 +85,8 @@ fn work_alongside_sees_the_analysis_frames_and_changes_nothing() {
     for hub in [SyntheticHub::PerFrame, SyntheticHub::None] {
         let rec = with_hub(lab(1000.0, 0.01, 2e-4, 3), hub).record().unwrap();
         let opts = InverseOptions::default();
-        let plain = analyze(&rec.recording(), &opts).unwrap();
-        let (beside, seen) = analyze_alongside(&rec.recording(), &opts, <[_]>::to_vec).unwrap();
+        let plain = analyze(&rec.recording, &opts).unwrap();
+        let (beside, seen) = analyze_alongside(&rec.recording, &opts, <[_]>::to_vec).unwrap();
         assert_eq!(beside, plain);
         assert_eq!(seen, plain.frames);
     }
@@ -95,8 +96,8 @@ fn work_alongside_sees_the_analysis_frames_and_changes_nothing() {
         impact_t_s: Some(10.0),
         ..InverseOptions::default()
     };
-    let err = analyze_alongside(&rec.recording(), &opts, |f| f.len()).unwrap_err();
-    assert_eq!(err, analyze(&rec.recording(), &opts).unwrap_err());
+    let err = analyze_alongside(&rec.recording, &opts, |f| f.len()).unwrap_err();
+    assert_eq!(err, analyze(&rec.recording, &opts).unwrap_err());
 }
 
 #[test]
@@ -318,7 +319,7 @@ fn a_plugged_in_estimator_is_used_and_reported() {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let a = analyze_with(&rec.recording(), &opts, &Oracle(rec.truth)).unwrap();
+    let a = analyze_with(&rec.recording, &opts, &Oracle(rec.truth)).unwrap();
     assert_eq!(
         (a.impact.estimator, a.impact.basis),
         ("oracle", Basis::ModelBased)
@@ -346,7 +347,7 @@ fn the_analysis_says_which_values_are_model_based() {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     let p = &a.provenance;
     assert_eq!(
         (p.estimator, p.impact, p.identified),
@@ -358,7 +359,7 @@ fn the_analysis_says_which_values_are_model_based() {
         impact_estimator: EstimatorChoice::LocalPolynomial,
         ..opts
     };
-    let b = analyze(&rec.recording(), &chosen).unwrap();
+    let b = analyze(&rec.recording, &chosen).unwrap();
     assert_eq!(
         (
             b.provenance.estimator,
@@ -377,7 +378,7 @@ fn the_analysis_says_which_values_are_model_based() {
     }
     .record()
     .unwrap();
-    let c = analyze(&no_hub.recording(), &opts).unwrap();
+    let c = analyze(&no_hub.recording, &opts).unwrap();
     // Without a hub, the default swings the pendulum about the hub estimated from the hands.
     assert_eq!(c.provenance.estimator, "pendulum_fit");
     assert!(c.provenance.hands_hub.unwrap().used && c.provenance.fallback.is_none());
@@ -385,7 +386,7 @@ fn the_analysis_says_which_values_are_model_based() {
         impact_estimator: EstimatorChoice::LocalPolynomial,
         ..opts
     };
-    let d = analyze(&no_hub.recording(), &free).unwrap();
+    let d = analyze(&no_hub.recording, &free).unwrap();
     assert_eq!(d.provenance.estimator, "local_polynomial");
     assert!(d.pendulum.is_none() && d.hub_motion.is_none() && d.provenance.fallback.is_none());
     assert!(d.identification.is_none() && !d.provenance.hands_hub.unwrap().used);
@@ -394,7 +395,7 @@ fn the_analysis_says_which_values_are_model_based() {
         impact_estimator: EstimatorChoice::PendulumFit,
         ..opts
     };
-    let err = analyze(&no_hub.recording(), &forced).unwrap_err();
+    let err = analyze(&no_hub.recording, &forced).unwrap_err();
     assert_eq!(err.parameter(), Parameter::HubPosition);
 }
 
@@ -413,7 +414,7 @@ fn the_pendulums_kinematics_give_its_own_loads_and_standard_errors() {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     let (i, p) = (a.impact, a.pendulum.unwrap());
     assert_eq!(a.hub_motion.unwrap().speed_m_s, 0.0);
     for (name, got, want) in [
@@ -512,7 +513,7 @@ fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
         impact_estimator: EstimatorChoice::PendulumFit,
         ..InverseOptions::default()
     };
-    let err = analyze(&rec.recording(), &forced).unwrap_err();
+    let err = analyze(&rec.recording, &forced).unwrap_err();
     assert_eq!(err.parameter(), Parameter::HubPosition);
     // A larger limit accepts it, and the fit about the hub's track is exact.
     let lenient = InverseOptions {
@@ -522,7 +523,7 @@ fn a_hub_accelerating_beyond_one_g_falls_back_to_the_local_polynomial() {
         },
         ..forced
     };
-    let b = analyze(&rec.recording(), &lenient).unwrap();
+    let b = analyze(&rec.recording, &lenient).unwrap();
     for e in errors(&b, &truth) {
         assert!(e < 1e-6, "{e}");
     }
@@ -540,7 +541,7 @@ fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
         ..InverseOptions::default()
     };
     let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
-    let a = analyze(&rec.recording(), &short).unwrap();
+    let a = analyze(&rec.recording, &short).unwrap();
     let fallback = a.provenance.fallback.unwrap();
     assert_eq!(fallback.error.parameter(), Parameter::PendulumWindow);
     assert_eq!(a.impact.estimator, "local_polynomial");
@@ -548,7 +549,7 @@ fn a_pendulum_fit_that_cannot_be_made_falls_back_and_says_why() {
         impact_estimator: EstimatorChoice::PendulumFit,
         ..short
     };
-    let err = analyze(&rec.recording(), &forced).unwrap_err();
+    let err = analyze(&rec.recording, &forced).unwrap_err();
     assert!(matches!(err, RecordingError::Solver(_)), "{err:?}");
     assert_eq!(err.parameter(), Parameter::PendulumWindow);
 }
@@ -563,7 +564,7 @@ fn the_models_own_motion_comes_back_in_the_models_coordinates_and_signs() {
         filter: FilterChoice::None,
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     let t = rec.truth;
     assert!(a.impact.k_alpha_n_m < 0.0, "MacKenzie's negative couple");
     // The y axis is the head's velocity at impact as the estimator reads it, within 1e-4 rad
@@ -647,7 +648,7 @@ fn the_plane_residuals_measure_how_far_the_points_leave_it() {
         ..InverseOptions::default()
     };
     assert!(
-        analyze(&rec.recording(), &opts)
+        analyze(&rec.recording, &opts)
             .unwrap()
             .plane
             .unwrap()
@@ -663,21 +664,20 @@ fn the_plane_residuals_measure_how_far_the_points_leave_it() {
     let mut rec = rec;
     let d = 2e-3;
     for (k, (g, h)) in rec
+        .recording
         .hands_m
         .iter_mut()
-        .zip(rec.head_m.iter_mut())
+        .zip(rec.recording.head_m.iter_mut())
         .enumerate()
     {
         let sign = if k % 2 == 0 { d } else { -d };
-        for p in [g, h] {
-            if let Some(Point::Lab(q)) = p {
-                for i in 0..3 {
-                    q[i] += sign * normal[i];
-                }
+        for q in [g, h].into_iter().flatten() {
+            for i in 0..3 {
+                q[i] += sign * normal[i];
             }
         }
     }
-    let plane = analyze(&rec.recording(), &opts).unwrap().plane.unwrap();
+    let plane = analyze(&rec.recording, &opts).unwrap().plane.unwrap();
     assert!(
         (plane.rms_out_of_plane_m / d - 1.0).abs() < 0.02,
         "{plane:?}"
@@ -698,18 +698,18 @@ fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
     let head_gap = 88..94; // 6 frames, t = −12 … −7 ms
     let grip_gap = 110..113;
     for k in head_gap.clone() {
-        rec.head_m[k] = None;
+        rec.recording.head_m[k] = None;
     }
     for k in grip_gap.clone() {
-        rec.hands_m[k] = None;
+        rec.recording.hands_m[k] = None;
     }
     let opts = InverseOptions {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
     let (a, b) = (
-        analyze(&clean.recording(), &opts).unwrap(),
-        analyze(&rec.recording(), &opts).unwrap(),
+        analyze(&clean.recording, &opts).unwrap(),
+        analyze(&rec.recording, &opts).unwrap(),
     );
     assert_eq!(b.gaps.filled.len(), 2);
     assert_eq!(
@@ -741,9 +741,9 @@ fn short_gaps_are_filled_from_the_neighbours_never_with_zeros() {
 fn a_gap_longer_than_the_limit_names_the_marker_and_the_frames() {
     let mut rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
     for k in 30..42 {
-        rec.head_m[k] = None;
+        rec.recording.head_m[k] = None;
     }
-    let err = analyze(&rec.recording(), &InverseOptions::default()).unwrap_err();
+    let err = analyze(&rec.recording, &InverseOptions::default()).unwrap_err();
     assert_eq!(
         err,
         RecordingError::GapTooLong {
@@ -761,23 +761,23 @@ fn a_gap_longer_than_the_limit_names_the_marker_and_the_frames() {
 fn frames_before_every_marker_is_seen_are_dropped_and_reported() {
     let mut rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
     for k in 0..7 {
-        rec.hands_m[k] = None;
+        rec.recording.hands_m[k] = None;
     }
-    let n = rec.t_s.len();
-    rec.head_m[n - 1] = None;
+    let n = rec.recording.t_s.len();
+    rec.recording.head_m[n - 1] = None;
     let opts = InverseOptions {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     assert_eq!((a.gaps.dropped_at_start, a.gaps.dropped_at_end), (7, 1));
     assert_eq!(a.frames.len(), n - 8);
     assert_eq!(a.frames[0].frame, 7);
     assert_eq!(a.impact.frame, rec.impact_index);
 
     let mut gone = rec.clone();
-    gone.head_m.iter_mut().for_each(|p| *p = None);
-    let err = analyze(&gone.recording(), &opts).unwrap_err();
+    gone.recording.head_m.iter_mut().for_each(|p| *p = None);
+    let err = analyze(&gone.recording, &opts).unwrap_err();
     assert!(matches!(
         err,
         RecordingError::MarkerMissing {
@@ -798,17 +798,17 @@ fn a_sharp_speed_drop_after_impact_is_a_contact_and_the_frames_after_it_never_co
         }
         .record()
         .unwrap();
-        let a = analyze(&contact.recording(), &InverseOptions::default()).unwrap();
+        let a = analyze(&contact.recording, &InverseOptions::default()).unwrap();
         assert_eq!(a.impact.detected_by, DetectedBy::Contact);
         assert_eq!(a.impact.t_s, 0.0, "{rate} Hz");
         assert_eq!(
             a.frames_after_contact,
-            contact.t_s.len() - 1 - contact.impact_index
+            contact.recording.t_s.len() - 1 - contact.impact_index
         );
         // The same values as the recording cut at impact: nothing after contact entered.
         let cut = lab(rate, 0.0, 0.0, 0).record().unwrap();
         let b = analyze(
-            &cut.recording(),
+            &cut.recording,
             &InverseOptions {
                 impact_t_s: Some(0.0),
                 ..InverseOptions::default()
@@ -830,7 +830,7 @@ fn a_contact_is_found_through_marker_noise() {
         }
         .record()
         .unwrap();
-        let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+        let a = analyze(&rec.recording, &InverseOptions::default()).unwrap();
         assert_eq!(
             (a.impact.detected_by, a.impact.t_s),
             (DetectedBy::Contact, 0.0)
@@ -849,7 +849,7 @@ fn without_a_drop_the_impact_is_the_frame_of_peak_head_speed() {
         }
         .record()
         .unwrap();
-        let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+        let a = analyze(&rec.recording, &InverseOptions::default()).unwrap();
         assert_eq!(a.impact.detected_by, DetectedBy::PeakSpeed);
         assert_eq!(a.impact.t_s, 0.0, "{rate} Hz");
         assert_eq!(a.frames_after_contact, 0);
@@ -870,7 +870,7 @@ fn a_given_impact_overrides_the_detector_and_a_contact_elsewhere_is_a_warning() 
         impact_t_s: Some(0.01),
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     assert_eq!(
         (a.impact.detected_by, a.impact.t_s),
         (DetectedBy::Given, 0.01)
@@ -886,7 +886,7 @@ fn a_given_impact_overrides_the_detector_and_a_contact_elsewhere_is_a_warning() 
         impact_t_s: Some(-0.002),
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &before).unwrap();
+    let a = analyze(&rec.recording, &before).unwrap();
     assert_eq!(
         (a.impact.detected_by, a.impact.t_s),
         (DetectedBy::Given, -0.002)
@@ -903,7 +903,7 @@ fn a_given_impact_overrides_the_detector_and_a_contact_elsewhere_is_a_warning() 
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &at).unwrap();
+    let a = analyze(&rec.recording, &at).unwrap();
     assert!(a.warnings.iter().all(|w| w.code != CONTACT_ELSEWHERE));
 }
 
@@ -922,7 +922,7 @@ fn spoilable(
 }
 
 fn shift(p: &mut Option<Point>, by: [f64; 3]) {
-    if let Some(Point::Lab(q)) = p {
+    if let Some(q) = p {
         for (c, d) in q.iter_mut().zip(by) {
             *c += d;
         }
@@ -937,21 +937,21 @@ fn spikes_a_dropout_and_swapped_labels_are_no_contact() {
             let i0 = rec.impact_index;
             // A head point 1.5 cm off, 20 ms before impact and 10 ms after it.
             let k = (0.02 * rate) as usize;
-            shift(&mut rec.head_m[i0 - k], [0.015, 0.0, 0.0]);
-            shift(&mut rec.head_m[i0 + k / 2], [0.0, -0.015, 0.01]);
+            shift(&mut rec.recording.head_m[i0 - k], [0.015, 0.0, 0.0]);
+            shift(&mut rec.recording.head_m[i0 + k / 2], [0.0, -0.015, 0.01]);
             // A dropout of 4 ms of the head 30 ms before impact.
             let gap = (0.004 * rate) as usize;
-            for p in &mut rec.head_m[i0 - 3 * k / 2..i0 - 3 * k / 2 + gap] {
+            for p in &mut rec.recording.head_m[i0 - 3 * k / 2..i0 - 3 * k / 2 + gap] {
                 *p = None;
             }
             // Two frames with grip and head swapped 5 ms after impact.
             let s = i0 + k / 4;
             for j in [s, s + 1] {
-                let (g, h) = (rec.hands_m[j], rec.head_m[j]);
-                rec.hands_m[j] = h;
-                rec.head_m[j] = g;
+                let (g, h) = (rec.recording.hands_m[j], rec.recording.head_m[j]);
+                rec.recording.hands_m[j] = h;
+                rec.recording.head_m[j] = g;
             }
-            let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+            let a = analyze(&rec.recording, &InverseOptions::default()).unwrap();
             assert_eq!(
                 a.impact.detected_by,
                 DetectedBy::PeakSpeed,
@@ -972,28 +972,28 @@ fn spikes_a_dropout_and_swapped_labels_are_no_contact() {
 #[test]
 fn swapped_labels_are_swapped_back_and_change_nothing() {
     let (mut rec, _) = spoilable(1000.0, 4);
-    let clean = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    let clean = analyze(&rec.recording, &InverseOptions::default()).unwrap();
     for j in [
         rec.impact_index - 3,
         rec.impact_index + 7,
         rec.impact_index + 8,
     ] {
-        let (g, h) = (rec.hands_m[j], rec.head_m[j]);
-        rec.hands_m[j] = h;
-        rec.head_m[j] = g;
+        let (g, h) = (rec.recording.hands_m[j], rec.recording.head_m[j]);
+        rec.recording.hands_m[j] = h;
+        rec.recording.head_m[j] = g;
     }
-    let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    let a = analyze(&rec.recording, &InverseOptions::default()).unwrap();
     assert_eq!(a.impact.k_alpha_n_m, clean.impact.k_alpha_n_m);
     assert_eq!(a.impact.uncertainty, clean.impact.uncertainty);
     // All but the first frame swapped: the first frame is the swapped one.
     let (mut rec, _) = spoilable(1000.0, 4);
-    let n = rec.hands_m.len();
+    let n = rec.recording.hands_m.len();
     for j in 1..n {
-        let (g, h) = (rec.hands_m[j], rec.head_m[j]);
-        rec.hands_m[j] = h;
-        rec.head_m[j] = g;
+        let (g, h) = (rec.recording.hands_m[j], rec.recording.head_m[j]);
+        rec.recording.hands_m[j] = h;
+        rec.recording.head_m[j] = g;
     }
-    let b = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    let b = analyze(&rec.recording, &InverseOptions::default()).unwrap();
     assert_eq!(b.impact.k_alpha_n_m, clean.impact.k_alpha_n_m);
 }
 
@@ -1004,12 +1004,13 @@ fn a_club_whose_markers_spread_is_refused_or_taken_as_rigid_with_a_warning() {
     let rec = lab(1000.0, 0.0, 0.0, 0).record().unwrap();
     let mut spread = rec.clone();
     for (i, (g, h)) in spread
+        .recording
         .hands_m
         .iter()
-        .zip(spread.head_m.iter_mut())
+        .zip(spread.recording.head_m.iter_mut())
         .enumerate()
     {
-        if let (Some(Point::Lab(g)), Some(Point::Lab(h))) = (g, h) {
+        if let (Some(g), Some(h)) = (g, h) {
             let d: Vec<f64> = (0..3).map(|k| h[k] - g[k]).collect();
             let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
             let slide = 0.015 * (i as f64 * 0.7).sin();
@@ -1022,15 +1023,15 @@ fn a_club_whose_markers_spread_is_refused_or_taken_as_rigid_with_a_warning() {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let err = analyze(&spread.recording(), &opts).unwrap_err();
+    let err = analyze(&spread.recording, &opts).unwrap_err();
     assert!(matches!(err, RecordingError::NotRigid { .. }), "{err}");
     assert!(err.to_string().contains("taken as rigid"), "{err}");
     let rigid = InverseOptions {
         rigid_club: true,
         ..opts
     };
-    let a = analyze(&spread.recording(), &rigid).unwrap();
-    let exact = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&spread.recording, &rigid).unwrap();
+    let exact = analyze(&rec.recording, &opts).unwrap();
     assert!(a.club.rigid_assumed && a.club.length_range_m > 0.025);
     assert!(
         (a.club.median_length_m - 1.092).abs() < 2e-3,
@@ -1060,20 +1061,21 @@ fn a_club_whose_markers_spread_is_refused_or_taken_as_rigid_with_a_warning() {
 #[test]
 fn the_club_length_is_measured_and_a_slipping_marker_fails_the_rigid_club_check() {
     let rec = lab(1000.0, 0.05, 0.0, 0).record().unwrap();
-    let a = analyze(&rec.recording(), &InverseOptions::default()).unwrap();
+    let a = analyze(&rec.recording, &InverseOptions::default()).unwrap();
     assert!((a.club.measured_length_m - 1.092).abs() < 1e-9);
     assert!(a.club.length_range_m < 1e-9);
 
     // The head marker slides 3 cm out along the shaft over the recording.
     let mut slipped = rec.clone();
-    let n = slipped.t_s.len();
+    let n = slipped.recording.t_s.len();
     for (k, (g, h)) in slipped
+        .recording
         .hands_m
         .iter()
-        .zip(slipped.head_m.iter_mut())
+        .zip(slipped.recording.head_m.iter_mut())
         .enumerate()
     {
-        let (Some(Point::Lab(g)), Some(Point::Lab(h))) = (g, h) else {
+        let (Some(g), Some(h)) = (g, h) else {
             unreachable!()
         };
         let s = 0.03 * k as f64 / (n - 1) as f64 / 1.092;
@@ -1081,7 +1083,7 @@ fn the_club_length_is_measured_and_a_slipping_marker_fails_the_rigid_club_check(
             h[i] += s * (h[i] - g[i]);
         }
     }
-    let err = analyze(&slipped.recording(), &InverseOptions::default()).unwrap_err();
+    let err = analyze(&slipped.recording, &InverseOptions::default()).unwrap_err();
     let RecordingError::NotRigid {
         range_m,
         shortest_frame,
@@ -1105,12 +1107,12 @@ fn gravity_adds_minus_the_club_weight_to_the_force_and_nothing_by_default() {
         ..InverseOptions::default()
     };
     let with = InverseOptions {
-        gravity_m_s2: Some(Point::Lab(g_lab)),
+        gravity_m_s2: Some(Vector::lab(g_lab)),
         ..without
     };
     let (a, b) = (
-        analyze(&rec.recording(), &without).unwrap(),
-        analyze(&rec.recording(), &with).unwrap(),
+        analyze(&rec.recording, &without).unwrap(),
+        analyze(&rec.recording, &with).unwrap(),
     );
     // In-plane gravity in the model's axes.
     let dot = |u: [f64; 3]| u[0] * g_lab[0] + u[1] * g_lab[1] + u[2] * g_lab[2];
@@ -1131,7 +1133,7 @@ fn gravity_adds_minus_the_club_weight_to_the_force_and_nothing_by_default() {
 #[test]
 fn the_automatic_cutoff_measures_the_marker_noise() {
     let noisy = lab(1000.0, 0.05, 2e-4, 3).record().unwrap();
-    let a = analyze(&noisy.recording(), &InverseOptions::default()).unwrap();
+    let a = analyze(&noisy.recording, &InverseOptions::default()).unwrap();
     assert_eq!(a.filter.chosen_by, CutoffSource::ResidualAnalysis);
     assert!(
         (a.filter.noise_rms_m / 2e-4 - 1.0).abs() < 0.15,
@@ -1141,7 +1143,7 @@ fn the_automatic_cutoff_measures_the_marker_noise() {
     let f = a.filter.cutoff_hz.unwrap();
     assert!(f > 5.0 && f < 250.0);
     let clean = lab(1000.0, 0.05, 0.0, 3).record().unwrap();
-    let b = analyze(&clean.recording(), &InverseOptions::default()).unwrap();
+    let b = analyze(&clean.recording, &InverseOptions::default()).unwrap();
     assert_eq!(b.filter.chosen_by, CutoffSource::HighestCutoff);
     assert!((b.filter.cutoff_hz.unwrap() - 250.0).abs() < 1e-9);
 }
@@ -1159,7 +1161,7 @@ fn the_frames_follow_the_theory_and_keep_the_torque_balance() {
         filter: FilterChoice::None,
         ..InverseOptions::default()
     };
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     let n = a.frames.len();
     for (f, s) in a.frames.iter().zip(&rec.samples).skip(1).take(n - 2) {
         assert!(rel(f.force_n, s.force_n) < 0.01, "t = {}", f.t_s);
@@ -1186,8 +1188,8 @@ fn a_frame_rate_a_fixed_hub_and_times_give_the_same_answer() {
         impact_t_s: Some(0.0),
         ..InverseOptions::default()
     };
-    let a = analyze(&per_frame.recording(), &opts).unwrap();
-    let b = analyze(&fixed.recording(), &opts).unwrap();
+    let a = analyze(&per_frame.recording, &opts).unwrap();
+    let b = analyze(&fixed.recording, &opts).unwrap();
     let (ia, ib) = (
         a.identification.unwrap().identified,
         b.identification.unwrap().identified,
@@ -1195,8 +1197,9 @@ fn a_frame_rate_a_fixed_hub_and_times_give_the_same_answer() {
     assert!((ia.delta_m - ib.delta_m).abs() < 1e-9);
     assert!((a.impact.k_alpha_n_m - b.impact.k_alpha_n_m).abs() < 1e-9);
     // Frames at i / rate: the same recording on a clock that starts at its first frame.
-    let mut rec = fixed.recording();
-    rec.time = Timebase::FrameRateHz(1000.0);
+    let mut rec = fixed.recording.clone();
+    rec.frame_rate_hz = Some(1000.0);
+    rec.t_s = (0..rec.t_s.len()).map(|i| i as f64 / 1000.0).collect();
     let c = analyze(
         &rec,
         &InverseOptions {
@@ -1222,10 +1225,7 @@ fn without_a_hub_the_hub_is_estimated_from_the_hands_and_the_swing_identified() 
     // The grip circles the model's hub: the centre found is the hub, the radius the arm.
     let h = a.provenance.hands_hub.unwrap();
     assert!(h.used && h.marker_distance_m.is_none());
-    let hub_lab = match Embedding::tilted_lab().place([0.0, 0.0]) {
-        Point::Lab(p) => p,
-        Point::Plane(_) => unreachable!("the tilted lab is 3-D"),
-    };
+    let hub_lab = Embedding::tilted_lab().place([0.0, 0.0]);
     let off = (0..3)
         .map(|i| (h.centre_m[i] - hub_lab[i]).powi(2))
         .sum::<f64>()
@@ -1257,27 +1257,43 @@ fn with_a_hub_marker_the_hub_from_the_hands_is_reported_beside_it() {
 /// A small valid planar recording: a club turning about a fixed grip at 1000 Hz.
 fn spinning(frames: usize) -> (Vec<f64>, Vec<Option<Point>>, Vec<Option<Point>>) {
     let t: Vec<f64> = (0..frames).map(|i| i as f64 * 0.001).collect();
-    let hands = vec![Some(Point::Plane([0.0, 0.0])); frames];
+    let hands = vec![Some([0.0, 0.0, 0.0]); frames];
     let head = t
         .iter()
-        .map(|&t| Some(Point::Plane([(30.0 * t).cos(), (30.0 * t).sin()])))
+        .map(|&t| Some([(30.0 * t).cos(), (30.0 * t).sin(), 0.0]))
         .collect();
     (t, hands, head)
 }
 
+/// A recording of these times and points, without a hub.
+fn parts(
+    t: &[f64],
+    dimensions: Dimensions,
+    hands: &[Option<Point>],
+    head: &[Option<Point>],
+) -> Recording {
+    Recording {
+        t_s: t.to_vec(),
+        frame_rate_hz: None,
+        dimensions,
+        hands_m: hands.to_vec(),
+        head_m: head.to_vec(),
+        hub_m: None,
+        labels: Vec::new(),
+        events: Vec::new(),
+        units_source: UnitsSource::Metres,
+        warnings: Vec::new(),
+    }
+}
+
+/// The analysis of a planar recording of these times and points.
 fn analyze_parts(
     t: &[f64],
     hands: &[Option<Point>],
     head: &[Option<Point>],
     opts: &InverseOptions,
 ) -> Result<Analysis, RecordingError> {
-    let rec = Recording {
-        time: Timebase::Times(t),
-        hands_m: hands,
-        head_m: head,
-        hub_m: None,
-    };
-    analyze(&rec, opts)
+    analyze(&parts(t, Dimensions::Two, hands, head), opts)
 }
 
 #[test]
@@ -1322,21 +1338,71 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         }
     );
 
+    // A planar recording's point off its plane has a third coordinate.
+    let mixed_at_7 = RecordingError::MixedDimensions {
+        parameter: Parameter::HeadPosition,
+        frame: 7,
+        found: 3,
+        expected: 2,
+    };
     let mut mixed = head.clone();
-    mixed[7] = Some(Point::Lab([1.0, 0.0, 0.0]));
+    mixed[7] = Some([1.0, 0.0, 0.5]);
     let err = analyze_parts(&t, &hands, &mixed, &opts).unwrap_err();
-    assert_eq!(
-        err,
-        RecordingError::MixedDimensions {
+    assert_eq!(err, mixed_at_7);
+    // A point of 3 coordinates where a form gives each point its own count: refused in the
+    // checks' order, after what comes before it and before what comes after.
+    let odd = OddPoint {
+        parameter: Parameter::HeadPosition,
+        frame: 7,
+        dimensions: 3,
+    };
+    let planar = parts(&t, Dimensions::Two, &hands, &head);
+    assert_eq!(refuse_odd_point(&planar, &opts, odd), mixed_at_7);
+    let mut earlier = planar.clone();
+    earlier.head_m[5] = Some([f64::NAN, 0.0, 0.0]);
+    assert!(matches!(
+        refuse_odd_point(&earlier, &opts, odd),
+        RecordingError::InvalidValue {
             parameter: Parameter::HeadPosition,
-            frame: 7,
+            frame: 5,
+            ..
+        }
+    ));
+    let mut later = planar.clone();
+    later.head_m[9] = Some([f64::NAN, 0.0, 0.0]);
+    assert_eq!(refuse_odd_point(&later, &opts, odd), mixed_at_7);
+    let mut uneven = planar.clone();
+    uneven.t_s[20..].iter_mut().for_each(|v| *v += 0.001);
+    assert!(matches!(
+        refuse_odd_point(&uneven, &opts, odd),
+        RecordingError::UnevenSampling { frame: 20, .. }
+    ));
+    let late_impact = InverseOptions {
+        impact_t_s: Some(1.0),
+        ..opts
+    };
+    assert_eq!(refuse_odd_point(&planar, &late_impact, odd), mixed_at_7);
+    let fixed_hub = Recording {
+        hub_m: Some(Hub::Fixed([0.0, 0.0, 0.0])),
+        ..planar.clone()
+    };
+    let odd_hub = OddPoint {
+        parameter: Parameter::HubPosition,
+        frame: 0,
+        dimensions: 3,
+    };
+    assert_eq!(
+        refuse_odd_point(&fixed_hub, &opts, odd_hub),
+        RecordingError::MixedDimensions {
+            parameter: Parameter::HubPosition,
+            frame: 0,
             found: 3,
             expected: 2
         }
     );
 
     let mut nan = head.clone();
-    nan[12] = Some(Point::Plane([f64::NAN, 0.0]));
+    nan[12] = Some([f64::NAN, 0.0, 0.0]);
     let err = analyze_parts(&t, &hands, &nan, &opts).unwrap_err();
     assert!(matches!(
         err,
@@ -1389,7 +1455,7 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
         ),
         (
             InverseOptions {
-                gravity_m_s2: Some(Point::Lab([0.0, 0.0, -9.81])),
+                gravity_m_s2: Some(Vector::lab([0.0, 0.0, -9.81])),
                 ..opts
             },
             Parameter::Gravity,
@@ -1431,22 +1497,17 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
     }
 
     let rate = Recording {
-        time: Timebase::FrameRateHz(0.0),
-        hands_m: &hands,
-        head_m: &head,
-        hub_m: None,
+        frame_rate_hz: Some(0.0),
+        ..parts(&t, Dimensions::Two, &hands, &head)
     };
     assert_eq!(
         analyze(&rate, &opts).unwrap_err().parameter(),
         Parameter::FrameRate
     );
 
-    let hub = [Some(Point::Plane([0.0, 0.0])); 3];
     let short_hub = Recording {
-        time: Timebase::Times(&t),
-        hands_m: &hands,
-        head_m: &head,
-        hub_m: Some(HubTrack::PerFrame(&hub)),
+        hub_m: Some(Hub::PerFrame(vec![Some([0.0, 0.0, 0.0]); 3])),
+        ..parts(&t, Dimensions::Two, &hands, &head)
     };
     assert_eq!(
         analyze(&short_hub, &opts).unwrap_err().parameter(),
@@ -1455,9 +1516,10 @@ fn every_bad_recording_is_a_typed_error_naming_the_problem() {
 
     // A club at rest: no plane to fit, no direction of motion.
     let still_t: Vec<f64> = (0..40).map(|i| i as f64 * 0.001).collect();
-    let still_hands = vec![Some(Point::Lab([0.0, 0.0, 1.0])); 40];
-    let still_head = vec![Some(Point::Lab([1.0, 0.0, 0.2])); 40];
-    let err = analyze_parts(&still_t, &still_hands, &still_head, &opts).unwrap_err();
+    let still_hands = vec![Some([0.0, 0.0, 1.0]); 40];
+    let still_head = vec![Some([1.0, 0.0, 0.2]); 40];
+    let still = parts(&still_t, Dimensions::Three, &still_hands, &still_head);
+    let err = analyze(&still, &opts).unwrap_err();
     assert!(matches!(err, RecordingError::Degenerate { .. }), "{err:?}");
 
     // The grip and the head on one marker.
@@ -1488,7 +1550,8 @@ enum Change {
         count: usize,
         value: Option<f64>,
     },
-    /// One point in the swing plane among the lab's.
+    /// One point in the swing plane among the lab's (as a form with a count per point can
+    /// give it: refused through [`refuse_odd_point`]).
     MixedDimensions(usize),
     /// Only the first frames.
     Truncated(usize),
@@ -1537,16 +1600,21 @@ fn any_recording_gives_finite_numbers_or_a_typed_error() {
     let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
     let mut runner = TestRunner::new_with_rng(config, rng);
     let outcome = runner.run(&change_strategy(), |change| {
-        let (mut t, mut hands, mut head) =
-            (made.t_s.clone(), made.hands_m.clone(), made.head_m.clone());
+        let mut rec = Recording {
+            hub_m: None,
+            ..made.recording.clone()
+        };
+        let mut odd = None;
         let mut opts = InverseOptions {
             impact_t_s: Some(0.0),
             ..InverseOptions::default()
         };
-        let mut rate = None;
         match change {
             Change::Nothing => {}
-            Change::FrameRate(hz) => rate = Some(hz),
+            Change::FrameRate(hz) => {
+                rec.frame_rate_hz = Some(hz);
+                rec.t_s = (0..rec.t_s.len()).map(|i| i as f64 / hz).collect();
+            }
             Change::Cutoff(hz) => opts.filter = FilterChoice::CutoffHz(hz),
             Change::Impact(t_s) => opts.impact_t_s = Some(t_s),
             Change::Points {
@@ -1555,30 +1623,36 @@ fn any_recording_gives_finite_numbers_or_a_typed_error() {
                 count,
                 value,
             } => {
-                let marker = if on_head { &mut head } else { &mut hands };
+                let marker = if on_head {
+                    &mut rec.head_m
+                } else {
+                    &mut rec.hands_m
+                };
                 for p in marker.iter_mut().skip(first).take(count) {
-                    *p = value.map(|v| Point::Lab([v, v, v]));
+                    *p = value.map(|v| [v, v, v]);
                 }
             }
             Change::MixedDimensions(frame) => {
-                if let Some(p) = hands.get_mut(frame) {
-                    *p = Some(Point::Plane([0.5, 0.5]));
+                if let Some(p) = rec.hands_m.get_mut(frame) {
+                    *p = Some([0.5, 0.5, 0.0]);
+                    odd = Some(OddPoint {
+                        parameter: Parameter::HandsPosition,
+                        frame,
+                        dimensions: 2,
+                    });
                 }
             }
             Change::Truncated(frames) => {
-                t.truncate(frames);
-                hands.truncate(frames);
-                head.truncate(frames);
+                rec.t_s.truncate(frames);
+                rec.hands_m.truncate(frames);
+                rec.head_m.truncate(frames);
             }
         }
-        let time = rate.map_or(Timebase::Times(&t), Timebase::FrameRateHz);
-        let rec = Recording {
-            time,
-            hands_m: &hands,
-            head_m: &head,
-            hub_m: None,
+        let analysis = match odd {
+            Some(odd) => Err(refuse_odd_point(&rec, &opts, odd)),
+            None => analyze(&rec, &opts),
         };
-        match analyze(&rec, &opts) {
+        match analysis {
             Ok(a) => {
                 analysed.set(analysed.get() + 1);
                 prop_assert!(
@@ -1630,9 +1704,11 @@ proptest! {
         ],
     ) {
         let mut rec = lab(1000.0, after, 2e-4, 9).record().unwrap();
-        let hub = rec.hub_per_frame_m.as_mut().unwrap();
+        let Some(Hub::PerFrame(hub)) = rec.recording.hub_m.as_mut() else {
+            unreachable!("the study's recordings have a hub per frame")
+        };
         for (p, w) in hub.iter_mut().zip(&wander) {
-            if let Some(Point::Lab(q)) = p {
+            if let Some(q) = p {
                 for k in 0..3 {
                     q[k] += scale_m * w[k];
                 }
@@ -1644,7 +1720,7 @@ proptest! {
             pendulum: PendulumEstimator { window_s, max_hub_acceleration_m_s2: limit, ..PendulumEstimator::default() },
             ..InverseOptions::default()
         };
-        match analyze(&rec.recording(), &opts) {
+        match analyze(&rec.recording, &opts) {
             Ok(a) => {
                 let (i, u) = (a.impact, a.impact.uncertainty);
                 for x in [i.force_n, i.moment_of_force_n_m, i.k_alpha_n_m, u.force_n, u.k_alpha_n_m] {
@@ -1671,7 +1747,7 @@ proptest! {
             ..lab(1000.0, 0.02, 0.0, 0)
         };
         let rec = swing.record().unwrap();
-        let a = analyze(&rec.recording(), &InverseOptions { impact_t_s: Some(0.0), ..InverseOptions::default() });
+        let a = analyze(&rec.recording, &InverseOptions { impact_t_s: Some(0.0), ..InverseOptions::default() });
         let (a, t) = (a.unwrap(), rec.truth);
         // Kα passes through 0 on the line: its error is measured on the torques' scale.
         let scale = 0.5 * (t.k_alpha_n_m.abs() + t.moment_of_force_n_m.abs());

@@ -22,7 +22,7 @@ fn coverage(swing: impl Fn(u64) -> SyntheticSwing) -> (f64, f64, usize) {
     let mut rate_warnings = 0;
     for seed in 0..RECORDINGS {
         let rec = swing(seed).record().unwrap();
-        let a = analyze(&rec.recording(), &opts).unwrap();
+        let a = analyze(&rec.recording, &opts).unwrap();
         let truth = rec.truth.k_alpha_n_m;
         z.push((a.impact.k_alpha_n_m - truth).abs() / a.impact.uncertainty.k_alpha_n_m);
         rate_warnings += a.warnings.iter().filter(|w| w.code == RATE_TOO_LOW).count();
@@ -107,7 +107,7 @@ fn a_couple_the_noise_hides_is_said_to_need_a_faster_recording() {
     }
     .record()
     .unwrap();
-    let a = analyze(&rec.recording(), &opts).unwrap();
+    let a = analyze(&rec.recording, &opts).unwrap();
     let u = a.impact.uncertainty.k_alpha_n_m;
     assert!(u > 0.5 * a.impact.k_alpha_n_m.abs(), "SE {u}");
     let w = a
@@ -133,7 +133,7 @@ fn too_few_frames_before_a_contact_says_how_many_it_has_needs_and_at_what_rate()
     }
     .record()
     .unwrap();
-    let err = analyze(&rec.recording(), &InverseOptions::default()).unwrap_err();
+    let err = analyze(&rec.recording, &InverseOptions::default()).unwrap_err();
     match &err {
         nearimpact_solver::recorded::RecordingError::TooFewFrames { frames, needed, .. } => {
             assert_eq!(

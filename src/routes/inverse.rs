@@ -22,7 +22,9 @@ use axum::extract::{RawQuery, State};
 use axum::http::HeaderMap;
 use axum::response::Response;
 use nearimpact_render::{csv, render, Endpoint, FigureData};
-use nearimpact_solver::recorded::{analyze_alongside, RecordingError};
+use nearimpact_solver::recorded::{
+    analyze_alongside, refuse_odd_point, Hub, Recording, RecordingError,
+};
 use nearimpact_solver::Parameter;
 use utoipa::ToSchema;
 
@@ -35,7 +37,7 @@ use crate::AppState;
 use crate::schema::model::{model_bounds, model_field};
 use crate::schema::solver_error_with;
 use request::{
-    inverse_options, ImpactEstimatorSpec, InverseRequest, OwnedRecording, MAX_COORDINATE_M,
+    inverse_options, ImpactEstimatorSpec, InverseRequest, MotionRecording, MAX_COORDINATE_M,
     MAX_TIME_S,
 };
 use response::{frames_json, FrameRecord, InverseResponse, InverseResults, Source, SourceFormat};
@@ -126,19 +128,22 @@ pub(crate) async fn inverse(
     let max_frames = state.config.max_frames;
     // On rayon's pool: the analysis splits itself across it (`analyze_alongside`).
     run_on_rayon(move || {
-        let (recording, spec, options, source) = match upload {
+        let (recording, odd_point, spec, options, source) = match upload {
             Upload::Json(request) => {
                 let spec = request.options();
                 let options = inverse_options(&spec, max_frames)?;
-                let recording = OwnedRecording::from_motion(request.motion)?;
+                let MotionRecording {
+                    recording,
+                    odd_point,
+                } = MotionRecording::from_motion(request.motion)?;
                 let source = json_source(&recording);
-                (recording, spec, options, source)
+                (recording, odd_point, spec, options, source)
             }
             Upload::File { bytes, request } => {
                 let spec = request.options();
                 let options = inverse_options(&spec, max_frames)?;
                 let (recording, source) = read_file(&bytes, &request, max_frames)?;
-                (recording, spec, options, source)
+                (recording, None, spec, options, source)
             }
         };
         let requested = spec.impact_estimator.unwrap_or_default();
@@ -156,7 +161,9 @@ pub(crate) async fn inverse(
                 ),
             ));
         }
-        let recording = recording.recording();
+        if let Some(odd) = odd_point {
+            return Err(locate(&refuse_odd_point(&recording, &options, odd), form));
+        }
         // For JSON, the frames are written while the values at impact are estimated.
         let json = choice.is_json();
         let (analysis, frames) =
@@ -176,22 +183,22 @@ pub(crate) async fn inverse(
 }
 
 /// How the JSON form's recording was given.
-fn json_source(rec: &OwnedRecording) -> Source {
-    let dimensions = rec
-        .hands_m
-        .iter()
-        .chain(&rec.head_m)
-        .flatten()
-        .map(|p| p.dimensions())
-        .next()
-        .unwrap_or(3);
+fn json_source(rec: &Recording) -> Source {
+    let hub = match &rec.hub_m {
+        Some(Hub::PerFrame(h)) => h.len(),
+        _ => 0,
+    };
     Source {
         format: SourceFormat::Json,
-        frames: rec.frames(),
-        dimensions,
-        frame_rate_hz: rec
-            .frame_rate_hz
-            .unwrap_or_else(|| rec.t_s.as_deref().map_or(0.0, mean_rate)),
+        // The longest array.
+        frames: rec
+            .t_s
+            .len()
+            .max(rec.hands_m.len())
+            .max(rec.head_m.len())
+            .max(hub),
+        dimensions: rec.dimensions.count(),
+        frame_rate_hz: rec.frame_rate_hz.unwrap_or_else(|| mean_rate(&rec.t_s)),
         units: "m".to_string(),
         events: Vec::new(),
         warnings: Vec::new(),

@@ -4,29 +4,32 @@
 #![allow(dead_code)] // each user takes its own part
 
 use nearimpact_solver::recorded::testing::{SyntheticRecording, SyntheticSwing};
-use nearimpact_solver::recorded::Point;
+use nearimpact_solver::recorded::{Dimensions, Hub, Point};
 use serde_json::{json, Value};
 
-fn point(p: &Option<Point>) -> Value {
+/// A point as the JSON form writes it: as many coordinates as the recording's points.
+fn point(p: &Option<Point>, dimensions: Dimensions) -> Value {
     match p {
         None => Value::Null,
-        Some(Point::Plane(c)) => json!(c),
-        Some(Point::Lab(c)) => json!(c),
+        Some(c) => json!(c[..dimensions.count()]),
     }
 }
 
 /// A recording as the JSON form's `motion`: `t_s`, `hands_m`, `head_m` and the hub it has.
 pub fn motion_json(rec: &SyntheticRecording) -> Value {
+    let rec = &rec.recording;
+    let track = |points: &[Option<Point>]| -> Value {
+        points.iter().map(|p| point(p, rec.dimensions)).collect()
+    };
     let mut motion = json!({
         "t_s": rec.t_s,
-        "hands_m": rec.hands_m.iter().map(point).collect::<Vec<_>>(),
-        "head_m": rec.head_m.iter().map(point).collect::<Vec<_>>(),
+        "hands_m": track(&rec.hands_m),
+        "head_m": track(&rec.head_m),
     });
-    if let Some(hub) = &rec.hub_per_frame_m {
-        motion["hub_m"] = hub.iter().map(point).collect();
-    }
-    if let Some(hub) = &rec.hub_fixed_m {
-        motion["hub_m"] = point(&Some(*hub));
+    match &rec.hub_m {
+        None => {}
+        Some(Hub::PerFrame(hub)) => motion["hub_m"] = track(hub),
+        Some(Hub::Fixed(hub)) => motion["hub_m"] = point(&Some(*hub), rec.dimensions),
     }
     motion
 }
@@ -53,17 +56,20 @@ pub fn one_second_recording() -> SyntheticRecording {
     }
     .record()
     .expect("the paper's swing records");
-    for t in &mut rec.t_s {
+    let recording = &mut rec.recording;
+    for t in &mut recording.t_s {
         *t = rounded(*t, 9);
     }
-    let tracks = [&mut rec.hands_m, &mut rec.head_m]
+    let hub = match &mut recording.hub_m {
+        Some(Hub::PerFrame(hub)) => Some(hub),
+        _ => None,
+    };
+    let tracks = [&mut recording.hands_m, &mut recording.head_m]
         .into_iter()
-        .chain(rec.hub_per_frame_m.as_mut());
+        .chain(hub);
     for track in tracks {
-        for p in track.iter_mut().flatten() {
-            if let Point::Lab(c) = p {
-                *c = c.map(|v| rounded(v, 7));
-            }
+        for c in track.iter_mut().flatten() {
+            *c = c.map(|v| rounded(v, 7));
         }
     }
     rec

@@ -69,7 +69,7 @@ pub fn paper_analysis() -> Analysis {
 /// The analysis of a recording of the model's motion with the default options.
 pub fn analyze_swing(swing: &SyntheticSwing) -> Analysis {
     let rec = swing.record().expect("a recording of the model's motion");
-    analyze(&rec.recording(), &InverseOptions::default()).expect("an analysis of it")
+    analyze(&rec.recording, &InverseOptions::default()).expect("an analysis of it")
 }
 
 /// The field names of an `ImpactState` record: api.md's table in its order, with the

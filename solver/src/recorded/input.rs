@@ -1,71 +1,41 @@
-//! What a caller hands to [`super::analyze`]: the recording and the options.
+//! What a caller hands to [`super::analyze`] besides the recording (the readers' own
+//! [`Recording`](nearimpact_recording::Recording)): the options.
+
+use nearimpact_recording::Dimensions;
 
 use crate::model::Model;
 
 use super::estimate::LocalPolynomial;
 use super::pendulum::PendulumEstimator;
 
-/// One marker position: in the swing plane already (2 coordinates) or in the lab (3).
+/// A vector in the recording's coordinates (gravity): as many components as the recording's
+/// points, `[x, y]` in the swing plane or `[x, y, z]` in the lab.
 ///
-/// A recording is either all-planar or all-lab; mixing the two is an error
-/// ([`super::RecordingError::MixedDimensions`]).
+/// Its count must be the recording's ([`super::RecordingError::MixedDimensions`] otherwise).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Point {
-    /// `[x, y]` in a plane, m: the swing plane, up to a rotation and a reflection.
-    Plane([f64; 2]),
-    /// `[x, y, z]` in the lab, m.
-    Lab([f64; 3]),
+pub struct Vector {
+    /// The components; `z` is `0` for a planar vector.
+    pub xyz: [f64; 3],
+    /// Whether it has 2 components or 3.
+    pub dimensions: Dimensions,
 }
 
-impl Point {
-    /// 2 or 3.
-    pub fn dimensions(&self) -> usize {
-        match self {
-            Point::Plane(_) => 2,
-            Point::Lab(_) => 3,
+impl Vector {
+    /// A vector in the swing plane.
+    pub fn plane([x, y]: [f64; 2]) -> Vector {
+        Vector {
+            xyz: [x, y, 0.0],
+            dimensions: Dimensions::Two,
         }
     }
 
-    /// The coordinates as a lab point, `z = 0` for a planar one.
-    pub(crate) fn lab(&self) -> [f64; 3] {
-        match *self {
-            Point::Plane([x, y]) => [x, y, 0.0],
-            Point::Lab(p) => p,
+    /// A vector in the lab.
+    pub fn lab(xyz: [f64; 3]) -> Vector {
+        Vector {
+            xyz,
+            dimensions: Dimensions::Three,
         }
     }
-}
-
-/// When the frames were taken.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Timebase<'a> {
-    /// The time of every frame, s: strictly increasing and evenly spaced within
-    /// [`super::SAMPLING_TOLERANCE`].
-    Times(&'a [f64]),
-    /// Frames at `i / rate`, Hz.
-    FrameRateHz(f64),
-}
-
-/// The hub (mid-sternum), when the recording has one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum HubTrack<'a> {
-    /// One point for the whole recording.
-    Fixed(Point),
-    /// A point per frame (`None` where it is missing), as many as the other markers.
-    PerFrame(&'a [Option<Point>]),
-}
-
-/// A recorded swing: per frame, the grip and the head (and optionally the hub), `None` where
-/// a marker is missing from a frame. Missing points are filled or refused, never read as 0.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Recording<'a> {
-    /// When the frames were taken.
-    pub time: Timebase<'a>,
-    /// The grip point, between the hands, m.
-    pub hands_m: &'a [Option<Point>],
-    /// The middle of the club face, m.
-    pub head_m: &'a [Option<Point>],
-    /// The hub, mid-sternum, m (default: none).
-    pub hub_m: Option<HubTrack<'a>>,
 }
 
 /// The low-pass filter applied to the marker paths for the per-frame inverse dynamics.
@@ -127,9 +97,9 @@ pub struct InverseOptions {
     pub filter: FilterChoice,
     /// The time of impact, s, on the recording's clock; `None` detects it (default: `None`).
     pub impact_t_s: Option<f64>,
-    /// Gravity in the recording's coordinates, m/s², as many coordinates as the points; `None`
+    /// Gravity in the recording's coordinates, m/s², as many components as the points; `None`
     /// leaves it out, as the paper's model does (default: `None`).
-    pub gravity_m_s2: Option<Point>,
+    pub gravity_m_s2: Option<Vector>,
     /// Most frames a recording may have (default: [`DEFAULT_MAX_FRAMES`]).
     pub max_frames: usize,
     /// Longest gap in a marker's path that is filled, s; a longer one is an error (default:
@@ -156,8 +126,8 @@ pub struct InverseOptions {
     pub pendulum: PendulumEstimator,
 }
 
-/// Default [`InverseOptions::max_frames`]: `200_000`.
-pub const DEFAULT_MAX_FRAMES: usize = 200_000;
+/// Default [`InverseOptions::max_frames`]: `200_000`, the readers' own default cap.
+pub const DEFAULT_MAX_FRAMES: usize = nearimpact_recording::DEFAULT_MAX_FRAMES;
 /// Default [`InverseOptions::max_gap_s`]: `0.010` s. The fill ([`super::gaps`]) of a 10 ms gap
 /// in the head's path at impact speed (45 m/s) is off by 2 µm at 1000 Hz and 14 µm at
 /// 500 Hz on the model's motion: below the noise of motion capture.

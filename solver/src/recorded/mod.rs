@@ -1,9 +1,10 @@
 //! Recorded motion: rigid-body inverse dynamics of a tracked club, and the model held
 //! against it (model.md §8; the physics of `POST /inverse`).
 //!
-//! A [`Recording`] is the grip and head marker paths (and optionally the hub's) over time,
-//! 2-D in the swing plane or 3-D in the lab, with missing points marked `None`. [`analyze`]
-//! turns it into the forces and torques on the club frame by frame and at impact:
+//! A [`Recording`] (the readers' type, `nearimpact-recording`'s, re-exported here) is the
+//! grip and head marker paths (and optionally the hub's) over time, 2-D in the swing plane
+//! or 3-D in the lab, with missing points marked `None`. [`analyze`] turns it into the forces
+//! and torques on the club frame by frame and at impact:
 //!
 //! 1. **Checks** ([`RecordingError`]): equal lengths, one dimension, finite values, a clock
 //!    strictly increasing and even to [`SAMPLING_TOLERANCE`], the frame limit.
@@ -40,18 +41,28 @@
 //! of each estimator is measured in `docs/recorded-accuracy.md`.
 //!
 //! ```
-//! use nearimpact_solver::recorded::{analyze, InverseOptions, Point, Recording, Timebase};
+//! use nearimpact_solver::recorded::{analyze, Dimensions, InverseOptions, Recording, UnitsSource};
 //! // A club spinning at 40 rad/s about a grip fixed at the origin, filmed in its plane at
 //! // 1000 Hz for 40 ms: the force at the grip is centripetal and there is no couple.
-//! let (t, head): (Vec<f64>, Vec<Option<Point>>) = (0..41)
+//! let (t_s, head_m) = (0..41)
 //!     .map(|i| {
 //!         let t = 0.001 * i as f64;
 //!         let a = 40.0 * t;
-//!         (t, Some(Point::Plane([1.092 * a.cos(), 1.092 * a.sin()])))
+//!         (t, Some([1.092 * a.cos(), 1.092 * a.sin(), 0.0]))
 //!     })
 //!     .unzip();
-//! let hands = vec![Some(Point::Plane([0.0, 0.0])); 41];
-//! let rec = Recording { time: Timebase::Times(&t), hands_m: &hands, head_m: &head, hub_m: None };
+//! let rec = Recording {
+//!     t_s,
+//!     frame_rate_hz: None,
+//!     dimensions: Dimensions::Two,
+//!     hands_m: vec![Some([0.0, 0.0, 0.0]); 41],
+//!     head_m,
+//!     hub_m: None,
+//!     labels: Vec::new(),
+//!     events: Vec::new(),
+//!     units_source: UnitsSource::Metres,
+//!     warnings: Vec::new(),
+//! };
 //! let opts = InverseOptions { impact_t_s: Some(0.02), ..InverseOptions::default() };
 //! let out = analyze(&rec, &opts)?;
 //! let m2_r = 0.382 * 0.661; // M2 ⟨R2⟩ of the default club
@@ -63,9 +74,13 @@
 //!
 //! ## Layout
 //!
-//! * [`input`] — [`Recording`], [`Point`], [`Timebase`], [`HubTrack`], [`InverseOptions`].
+//! * [`Recording`], [`Point`], [`Hub`], [`Dimensions`] — the readers' (`nearimpact-recording`,
+//!   which reads C3D files and CSV tables into it), taken as they are: the checks borrow the
+//!   recording's arrays rather than converting them.
+//! * [`input`] — [`InverseOptions`], [`Vector`] (gravity).
 //! * [`error`] — [`RecordingError`], each variant naming the field and the frames.
-//! * `validate` — the checks of step 1.
+//! * `validate` — the checks of step 1, and [`refuse_odd_point`] for a reader whose form can
+//!   mix 2- and 3-coordinate points.
 //! * [`gaps`], [`detect`], [`smooth`], [`plane`], [`club`], [`estimate`] (the trait and the
 //!   local polynomial), [`pendulum`] (the pendulum fit as an estimator, the hub's motion),
 //!   [`identify`] — steps 2–9.
@@ -98,9 +113,11 @@ pub use estimate::{
 pub use gaps::{FilledGap, GapReport};
 pub use identify::{Agreement, Identification, Identified, ModelComparison};
 pub use input::{
-    EstimatorChoice, FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase,
-    DEFAULT_MAX_FRAMES, DEFAULT_MAX_GAP_S, DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
+    EstimatorChoice, FilterChoice, InverseOptions, Vector, DEFAULT_MAX_FRAMES, DEFAULT_MAX_GAP_S,
+    DEFAULT_MAX_LENGTH_RANGE_M, DEFAULT_PLANE_WINDOW_S,
 };
+/// The recording the analysis takes: the readers' own type (`nearimpact-recording`).
+pub use nearimpact_recording::{Dimensions, Hub, Point, Recording, UnitsSource};
 pub use pendulum::{
     hub_motion, misfit_factor, HubMotion, PendulumEstimate, PendulumEstimator,
     DEFAULT_ESTIMATOR_WINDOW_S, DEFAULT_MAX_HUB_ACCELERATION_M_S2, MISFIT_AUTOCORRELATION_Z,
@@ -108,14 +125,14 @@ pub use pendulum::{
 pub use plane::{Axes, PlaneFit};
 pub use smooth::{CutoffSource, FilterReport};
 pub use validate::{
-    MAX_COORDINATE_M, MAX_FRAME_INTERVAL_S, MIN_FRAMES, MIN_FRAME_INTERVAL_S, SAMPLING_TOLERANCE,
+    refuse_odd_point, OddPoint, MAX_COORDINATE_M, MAX_FRAME_INTERVAL_S, MIN_FRAMES,
+    MIN_FRAME_INTERVAL_S, SAMPLING_TOLERANCE,
 };
 
 use crate::error::Parameter;
 use crate::pendulum_fit::{CoupleModel, PendulumFit};
 use poly::PolyDesign;
 use smooth::ZeroLag;
-use validate::Hub;
 
 /// Degree of the lab-frame fit that places the origin and the provisional axes: `4`.
 const LAB_FIT_DEGREE: usize = 4;
@@ -254,7 +271,7 @@ pub struct ClubCheck {
 fn unswap_labels(c: &mut validate::Checked) -> Vec<usize> {
     let mut flip = vec![false; c.t_s.len()];
     let mut previous: Option<([f64; 3], [f64; 3])> = None;
-    for (i, (g, h)) in c.hands.iter().zip(&c.head).enumerate() {
+    for (i, (g, h)) in c.hands.iter().zip(c.head.iter()).enumerate() {
         let (Some(g), Some(h)) = (*g, *h) else {
             continue;
         };
@@ -273,7 +290,7 @@ fn unswap_labels(c: &mut validate::Checked) -> Vec<usize> {
     // The path lengths of the repaired tracks.
     let (mut grip_path, mut head_path) = (0.0, 0.0);
     let mut last: Option<([f64; 3], [f64; 3])> = None;
-    for (f, (g, h)) in flip.iter().zip(c.hands.iter().zip(&c.head)) {
+    for (f, (g, h)) in flip.iter().zip(c.hands.iter().zip(c.head.iter())) {
         let (Some(g), Some(h)) = (*g, *h) else {
             last = None;
             continue;
@@ -286,7 +303,7 @@ fn unswap_labels(c: &mut validate::Checked) -> Vec<usize> {
         last = Some((g, h));
     }
     if head_path < grip_path {
-        for (f, (g, h)) in flip.iter_mut().zip(c.hands.iter().zip(&c.head)) {
+        for (f, (g, h)) in flip.iter_mut().zip(c.hands.iter().zip(c.head.iter())) {
             if g.is_some() && h.is_some() {
                 *f = !*f;
             }
@@ -295,7 +312,7 @@ fn unswap_labels(c: &mut validate::Checked) -> Vec<usize> {
     let mut swapped = Vec::new();
     for (i, f) in flip.iter().enumerate() {
         if *f {
-            std::mem::swap(&mut c.hands[i], &mut c.head[i]);
+            std::mem::swap(&mut c.hands.to_mut()[i], &mut c.head.to_mut()[i]);
             swapped.push(i);
         }
     }
@@ -471,7 +488,7 @@ pub struct Analysis {
 /// outside the frames every marker spans, a degenerate motion (no plane, a head that does
 /// not move at impact, or a result that is not finite); with
 /// [`EstimatorChoice::PendulumFit`], those of [`PendulumEstimator::fit`].
-pub fn analyze(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Analysis, RecordingError> {
+pub fn analyze(rec: &Recording, opts: &InverseOptions) -> Result<Analysis, RecordingError> {
     run(rec, opts, None, |_: &[Frame]| ()).map(|(a, ())| a)
 }
 
@@ -486,7 +503,7 @@ pub fn analyze(rec: &Recording<'_>, opts: &InverseOptions) -> Result<Analysis, R
 /// # Errors
 /// Those of [`analyze`].
 pub fn analyze_alongside<R: Send>(
-    rec: &Recording<'_>,
+    rec: &Recording,
     opts: &InverseOptions,
     alongside: impl FnOnce(&[Frame]) -> R + Send,
 ) -> Result<(Analysis, R), RecordingError> {
@@ -664,7 +681,7 @@ fn fill_gaps(
         Parameter::HandsPosition,
         &c.hands,
         span,
-        &c.t_s,
+        c.t_s,
         limits,
         &mut report,
     )?;
@@ -672,7 +689,7 @@ fn fill_gaps(
         Parameter::HeadPosition,
         &c.head,
         span,
-        &c.t_s,
+        c.t_s,
         limits,
         &mut report,
     )?;
@@ -681,7 +698,7 @@ fn fill_gaps(
         Some(Hub::Fixed(p)) => Some(HubPath::Fixed(*p)),
         Some(Hub::PerFrame(h)) => {
             let (hub, hub_filled) =
-                gaps::fill(Parameter::HubPosition, h, span, &c.t_s, limits, &mut report)?;
+                gaps::fill(Parameter::HubPosition, h, span, c.t_s, limits, &mut report)?;
             for (f, g) in filled.iter_mut().zip(hub_filled) {
                 *f |= g;
             }
@@ -713,7 +730,7 @@ fn check_rigid(
     let (mut sum, mut count) = (0.0, 0usize);
     let (mut short, mut long) = ((f64::INFINITY, 0), (f64::NEG_INFINITY, 0));
     let mut lengths = Vec::new();
-    let pairs = c.hands.iter().zip(&c.head).enumerate();
+    let pairs = c.hands.iter().zip(c.head.iter()).enumerate();
     for (i, (g, h)) in pairs.skip(first).take(last + 1 - first) {
         if let (Some(g), Some(h)) = (g, h) {
             let l = distance(g, h);
@@ -779,7 +796,7 @@ fn filter_path(path: &[[f64; 3]], filter: Option<&ZeroLag>) -> Vec<[f64; 3]> {
 /// # Errors
 /// Those of [`analyze`], and the estimator's own.
 pub fn analyze_with(
-    rec: &Recording<'_>,
+    rec: &Recording,
     opts: &InverseOptions,
     estimator: &dyn ImpactEstimator,
 ) -> Result<Analysis, RecordingError> {
@@ -788,7 +805,7 @@ pub fn analyze_with(
 
 /// The analysis, with `caller`'s estimator if given, and `alongside`'s answer on its frames.
 fn run<R: Send>(
-    rec: &Recording<'_>,
+    rec: &Recording,
     opts: &InverseOptions,
     caller: Option<&dyn ImpactEstimator>,
     alongside: impl FnOnce(&[Frame]) -> R + Send,

@@ -9,8 +9,8 @@
 //! ```
 //! use nearimpact_solver::recorded::testing::SyntheticSwing;
 //! let rec = SyntheticSwing { noise_m: 2e-4, ..SyntheticSwing::default() }.record()?;
-//! assert_eq!(rec.t_s.len(), 101); // −50 ms to +50 ms at 1000 Hz
-//! assert_eq!(rec.t_s[rec.impact_index], 0.0);
+//! assert_eq!(rec.recording.t_s.len(), 101); // −50 ms to +50 ms at 1000 Hz
+//! assert_eq!(rec.recording.t_s[rec.impact_index], 0.0);
 //! # Ok::<(), nearimpact_solver::SolverError>(())
 //! ```
 
@@ -26,7 +26,9 @@ use crate::model::Model;
 use crate::pendulum_fit::InPlaneMotion;
 use crate::simulate::{simulate, Sample, SimOptions, DEFAULT_MAX_SAMPLES};
 
-use super::input::{HubTrack, Point, Recording, Timebase};
+use nearimpact_recording::{Dimensions, Hub, Point, Recording, UnitsSource};
+
+use super::input::Vector;
 
 /// Where the model's plane is put.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,23 +81,18 @@ impl Embedding {
 
     /// The model-plane coordinates of a point placed by [`Self::place`] (of a lab point, its
     /// projection onto the plane: what is out of it is dropped).
-    pub fn model_point(&self, p: Point) -> [f64; 2] {
-        match (*self, p) {
-            (Embedding::Lab { rotation: r, hub_m }, p) => {
-                let q = p.lab();
+    pub fn model_point(&self, q: Point) -> [f64; 2] {
+        match *self {
+            Embedding::Lab { rotation: r, hub_m } => {
                 let d = [q[0] - hub_m[0], q[1] - hub_m[1], q[2] - hub_m[2]];
                 // The rotation's inverse is its transpose.
                 [0, 1].map(|j| r[0][j] * d[0] + r[1][j] * d[1] + r[2][j] * d[2])
             }
-            (
-                Embedding::Plane {
-                    angle_rad,
-                    mirrored,
-                    hub_m,
-                },
-                p,
-            ) => {
-                let q = p.lab();
+            Embedding::Plane {
+                angle_rad,
+                mirrored,
+                hub_m,
+            } => {
                 let (s, c) = angle_rad.sin_cos();
                 let (dx, dy) = (q[0] - hub_m[0], q[1] - hub_m[1]);
                 let (x, y) = (c * dx + s * dy, -s * dx + c * dy);
@@ -104,11 +101,19 @@ impl Embedding {
         }
     }
 
-    /// The lab (or plane) coordinates of a model point.
+    /// Whether the embedding's points have 2 coordinates or 3.
+    pub fn dimensions(&self) -> Dimensions {
+        match self {
+            Embedding::Lab { .. } => Dimensions::Three,
+            Embedding::Plane { .. } => Dimensions::Two,
+        }
+    }
+
+    /// The lab (or plane, `z = 0`) coordinates of a model point.
     pub fn place(&self, p: [f64; 2]) -> Point {
         match *self {
             Embedding::Lab { rotation: r, hub_m } => {
-                Point::Lab([0, 1, 2].map(|i| hub_m[i] + r[i][0] * p[0] + r[i][1] * p[1]))
+                [0, 1, 2].map(|i| hub_m[i] + r[i][0] * p[0] + r[i][1] * p[1])
             }
             Embedding::Plane {
                 angle_rad,
@@ -117,16 +122,20 @@ impl Embedding {
             } => {
                 let y = if mirrored { -p[1] } else { p[1] };
                 let (s, c) = angle_rad.sin_cos();
-                Point::Plane([hub_m[0] + c * p[0] - s * y, hub_m[1] + s * p[0] + c * y])
+                [
+                    hub_m[0] + c * p[0] - s * y,
+                    hub_m[1] + s * p[0] + c * y,
+                    0.0,
+                ]
             }
         }
     }
 
     /// Gravity `g` (model-plane components) in the embedding's coordinates.
-    pub fn place_vector(&self, v: [f64; 2]) -> Point {
+    pub fn place_vector(&self, v: [f64; 2]) -> Vector {
         match *self {
             Embedding::Lab { rotation: r, .. } => {
-                Point::Lab([0, 1, 2].map(|i| r[i][0] * v[0] + r[i][1] * v[1]))
+                Vector::lab([0, 1, 2].map(|i| r[i][0] * v[0] + r[i][1] * v[1]))
             }
             Embedding::Plane {
                 angle_rad,
@@ -135,7 +144,7 @@ impl Embedding {
             } => {
                 let y = if mirrored { -v[1] } else { v[1] };
                 let (s, c) = angle_rad.sin_cos();
-                Point::Plane([c * v[0] - s * y, s * v[0] + c * y])
+                Vector::plane([c * v[0] - s * y, s * v[0] + c * y])
             }
         }
     }
@@ -233,16 +242,10 @@ impl Default for SyntheticSwing {
 /// A recording of the model's motion, with the truth it was made from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SyntheticRecording {
-    /// Frame times, s (impact at 0).
-    pub t_s: Vec<f64>,
-    /// Grip per frame.
-    pub hands_m: Vec<Option<Point>>,
-    /// Head per frame.
-    pub head_m: Vec<Option<Point>>,
-    /// Hub per frame ([`SyntheticHub::PerFrame`]).
-    pub hub_per_frame_m: Option<Vec<Option<Point>>>,
-    /// Fixed hub ([`SyntheticHub::Fixed`]).
-    pub hub_fixed_m: Option<Point>,
+    /// The recording, as [`super::analyze`] takes it: frame times, s (impact at 0, given
+    /// frame by frame), the grip and the head per frame, and the hub ([`SyntheticHub`]), in
+    /// metres.
+    pub recording: Recording,
     /// The model's impact state: the truth at `t = 0`.
     pub truth: ImpactState,
     /// The frame at `t = 0`.
@@ -288,24 +291,10 @@ impl SyntheticRecording {
                 .collect()
         };
         InPlaneRecording {
-            t_s: self.t_s.clone(),
-            grip_m: back(&self.hands_m),
-            head_m: back(&self.head_m),
+            t_s: self.recording.t_s.clone(),
+            grip_m: back(&self.recording.hands_m),
+            head_m: back(&self.recording.head_m),
             impact_index: self.impact_index,
-        }
-    }
-
-    /// The recording as [`super::analyze`] takes it.
-    pub fn recording(&self) -> Recording<'_> {
-        Recording {
-            time: Timebase::Times(&self.t_s),
-            hands_m: &self.hands_m,
-            head_m: &self.head_m,
-            hub_m: match (&self.hub_per_frame_m, self.hub_fixed_m) {
-                (Some(h), _) => Some(HubTrack::PerFrame(h)),
-                (None, Some(p)) => Some(HubTrack::Fixed(p)),
-                (None, None) => None,
-            },
         }
     }
 }
@@ -331,7 +320,7 @@ impl SyntheticSwing {
     /// ```
     /// use nearimpact_solver::recorded::testing::{Capture, SyntheticSwing};
     /// let capture = Capture { rate_hz: 500.0, after_s: 0.0, noise_m: 0.0, seed: 0 };
-    /// assert_eq!(SyntheticSwing::study(capture).record()?.t_s.len(), 51);
+    /// assert_eq!(SyntheticSwing::study(capture).record()?.recording.t_s.len(), 51);
     /// # Ok::<(), nearimpact_solver::SolverError>(())
     /// ```
     pub fn study(capture: Capture) -> SyntheticSwing {
@@ -463,6 +452,7 @@ impl SyntheticSwing {
         }
         let impact_index = samples.iter().position(|s| s.t_s == 0.0).unwrap_or(0);
         let mut rng = StdRng::seed_from_u64(self.seed);
+        let dimensions = self.embedding.dimensions();
         let mut jitter = |p: [f64; 2], t: f64, noise: &Normal<f64>| -> Point {
             let ([vx, vy], [ax, ay]) = (self.hub_velocity_m_s, self.hub_acceleration_m_s2);
             let drift = |v: f64, a: f64| v * t + 0.5 * a * t * t;
@@ -472,9 +462,11 @@ impl SyntheticSwing {
             if noise.std_dev() == 0.0 {
                 return placed;
             }
-            match placed {
-                Point::Lab(q) => Point::Lab(q.map(|v| v + noise.sample(&mut rng))),
-                Point::Plane(q) => Point::Plane(q.map(|v| v + noise.sample(&mut rng))),
+            let [x, y, z] = placed;
+            let mut noisy = |v: f64| v + noise.sample(&mut rng);
+            match dimensions {
+                Dimensions::Three => [x, y, z].map(noisy),
+                Dimensions::Two => [noisy(x), noisy(y), 0.0],
             }
         };
         let mut hands_m = Vec::with_capacity(samples.len());
@@ -491,13 +483,24 @@ impl SyntheticSwing {
                 hub.push(Some(jitter([0.0, 0.0], s.t_s, &noise)));
             }
         }
+        let hub_m = match self.hub {
+            SyntheticHub::None => None,
+            SyntheticHub::Fixed => Some(Hub::Fixed(self.embedding.place([0.0, 0.0]))),
+            SyntheticHub::PerFrame => Some(Hub::PerFrame(hub)),
+        };
         Ok(SyntheticRecording {
-            t_s: samples.iter().map(|s| s.t_s).collect(),
-            hands_m,
-            head_m,
-            hub_per_frame_m: (self.hub == SyntheticHub::PerFrame).then_some(hub),
-            hub_fixed_m: (self.hub == SyntheticHub::Fixed)
-                .then(|| self.embedding.place([0.0, 0.0])),
+            recording: Recording {
+                t_s: samples.iter().map(|s| s.t_s).collect(),
+                frame_rate_hz: None,
+                dimensions,
+                hands_m,
+                head_m,
+                hub_m,
+                labels: Vec::new(),
+                events: Vec::new(),
+                units_source: UnitsSource::Metres,
+                warnings: Vec::new(),
+            },
             truth: self.lab_truth(sim.impact),
             impact_index,
             samples,

@@ -1,17 +1,20 @@
 //! What `POST /inverse` is sent: the recording (JSON's `motion`, or a file) and the options,
-//! and their conversion to the solver's [`Recording`] and [`InverseOptions`].
+//! and their conversion to the [`Recording`] the readers give and the solver takes, and the
+//! solver's [`InverseOptions`].
 //!
-//! Points are read straight into the solver's [`Point`] (no vector per point), and a
-//! recording's arrays stop being read past the frame limit, so that what a body of 32 MiB can
-//! cost in memory stays a small multiple of its size whatever it holds.
+//! Points are read straight into the recording's arrays of [`Point`]s (no vector per point,
+//! no copy afterwards), and a recording's arrays stop being read past the frame limit, so that
+//! what a body of 32 MiB can cost in memory stays a small multiple of its size whatever it
+//! holds.
 
 use std::cell::Cell;
 use std::fmt;
 
 use nearimpact_solver::recorded::{
-    EstimatorChoice, FilterChoice, HubTrack, InverseOptions, Point, Recording, Timebase,
-    DEFAULT_MAX_LENGTH_RANGE_M,
+    Dimensions, EstimatorChoice, FilterChoice, Hub, InverseOptions, OddPoint, Point, Recording,
+    UnitsSource, Vector, DEFAULT_MAX_LENGTH_RANGE_M,
 };
+use nearimpact_solver::Parameter;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use utoipa::openapi::{RefOr, Schema};
@@ -41,23 +44,41 @@ pub(crate) fn with_frame_limit<T>(max_frames: usize, parse: impl FnOnce() -> T) 
     (value, exceeded)
 }
 
-/// Reads a sequence into a vector, refusing it past the frame limit.
-fn limited_seq<'de, A, T>(mut seq: A) -> Result<Vec<T>, A::Error>
+/// Reads a sequence's entries into `each`, refusing the sequence past the frame limit.
+fn limited_each<'de, A, T>(mut seq: A, mut each: impl FnMut(T)) -> Result<(), A::Error>
 where
     A: SeqAccess<'de>,
     T: Deserialize<'de>,
 {
     let (limit, _) = FRAME_LIMIT.with(Cell::get);
-    let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
+    let mut read = 0;
     while let Some(item) = seq.next_element()? {
-        if out.len() == limit {
+        if read == limit {
             FRAME_LIMIT.with(|l| l.set((limit, true)));
             return Err(de::Error::custom(format_args!(
                 "more than {limit} frames, the limit (max_frames)"
             )));
         }
-        out.push(item);
+        each(item);
+        read += 1;
     }
+    Ok(())
+}
+
+/// The room to make for a sequence: its size if known, at most 4096 entries before they are
+/// read.
+fn capacity<'de, A: SeqAccess<'de>>(seq: &A) -> usize {
+    seq.size_hint().unwrap_or(0).min(4096)
+}
+
+/// Reads a sequence into a vector, refusing it past the frame limit.
+fn limited_seq<'de, A, T>(seq: A) -> Result<Vec<T>, A::Error>
+where
+    A: SeqAccess<'de>,
+    T: Deserialize<'de>,
+{
+    let mut out = Vec::with_capacity(capacity(&seq));
+    limited_each(seq, |item| out.push(item))?;
     Ok(out)
 }
 
@@ -83,13 +104,18 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Frames<T> {
 
 /// One marker position: `[x, y]` in the swing plane or `[x, y, z]` in the lab, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct PointSpec(pub Point);
+pub(crate) struct PointSpec {
+    /// The coordinates, `z = 0` for a planar point.
+    pub xyz: Point,
+    /// How many were given: 2 or 3.
+    pub count: usize,
+}
 
 /// Reads the 2 or 3 coordinates of a point from a sequence whose first `first` are given.
 fn point_from_seq<'de, A: SeqAccess<'de>>(
     mut seq: A,
     first: Option<f64>,
-) -> Result<Point, A::Error> {
+) -> Result<PointSpec, A::Error> {
     let mut c = [0.0; 3];
     let mut n = 0;
     if let Some(x) = first {
@@ -104,8 +130,7 @@ fn point_from_seq<'de, A: SeqAccess<'de>>(
         n += 1;
     }
     match n {
-        2 => Ok(Point::Plane([c[0], c[1]])),
-        3 => Ok(Point::Lab(c)),
+        2 | 3 => Ok(PointSpec { xyz: c, count: n }),
         _ => Err(de::Error::invalid_length(n, &POINT_EXPECTED)),
     }
 }
@@ -122,7 +147,7 @@ impl<'de> Deserialize<'de> for PointSpec {
                 f.write_str(POINT_EXPECTED)
             }
             fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<PointSpec, A::Error> {
-                point_from_seq(seq, None).map(PointSpec)
+                point_from_seq(seq, None)
             }
         }
         deserializer.deserialize_seq(PointVisitor)
@@ -163,14 +188,74 @@ impl PartialSchema for PointSpec {
     }
 }
 
+/// How many coordinates a marker's points have: the first point's count, and the first frame
+/// whose point has the other count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Counts {
+    /// The first point's frame and count.
+    first: Option<(usize, usize)>,
+    /// The first frame of a point of another count.
+    other: Option<usize>,
+}
+
+impl Counts {
+    /// Takes note of frame `frame`'s point of `count` coordinates.
+    fn see(&mut self, frame: usize, count: usize) {
+        match self.first {
+            None => self.first = Some((frame, count)),
+            Some((_, first)) if first != count && self.other.is_none() => self.other = Some(frame),
+            Some(_) => {}
+        }
+    }
+
+    /// The first point whose count is not `count`: its frame and its count.
+    fn odd(&self, count: usize) -> Option<(usize, usize)> {
+        let (frame, first) = self.first?;
+        if first != count {
+            return Some((frame, first));
+        }
+        // Counts are 2 or 3: the other is 5 − the first.
+        self.other.map(|frame| (frame, 5 - count))
+    }
+}
+
 /// A marker's path: one point per frame, `null` where the marker is missing.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
-#[serde(transparent)]
-pub(crate) struct Track(pub Frames<Option<PointSpec>>);
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct Track {
+    /// The points, `z = 0` for planar ones.
+    pub(crate) points: Vec<Option<Point>>,
+    /// Their numbers of coordinates.
+    pub(crate) counts: Counts,
+}
 
 impl Track {
-    fn points(&self) -> Vec<Option<Point>> {
-        self.0 .0.iter().map(|p| p.map(|p| p.0)).collect()
+    /// Adds the next frame's point.
+    fn push(&mut self, p: Option<PointSpec>) {
+        if let Some(p) = p {
+            self.counts.see(self.points.len(), p.count);
+        }
+        self.points.push(p.map(|p| p.xyz));
+    }
+}
+
+impl<'de> Deserialize<'de> for Track {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TrackVisitor;
+        impl<'de> Visitor<'de> for TrackVisitor {
+            type Value = Track;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an array with one entry per frame")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Track, A::Error> {
+                let mut track = Track {
+                    points: Vec::with_capacity(capacity(&seq)),
+                    counts: Counts::default(),
+                };
+                limited_each(seq, |p| track.push(p))?;
+                Ok(track)
+            }
+        }
+        deserializer.deserialize_seq(TrackVisitor)
     }
 }
 
@@ -229,9 +314,9 @@ impl PartialSchema for HeadTrack {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum HubSpec {
     /// `[x, y(, z)]`.
-    Fixed(Point),
+    Fixed(PointSpec),
     /// `[[x, y(, z)] or null, ...]`.
-    PerFrame(Vec<Option<Point>>),
+    PerFrame(Track),
 }
 
 impl<'de> Deserialize<'de> for HubSpec {
@@ -265,7 +350,7 @@ impl<'de> Deserialize<'de> for HubSpec {
                         Ok(Entry::Point(None))
                     }
                     fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Entry, A::Error> {
-                        point_from_seq(seq, None).map(|p| Entry::Point(Some(PointSpec(p))))
+                        point_from_seq(seq, None).map(|p| Entry::Point(Some(p)))
                     }
                 }
                 deserializer.deserialize_any(EntryVisitor)
@@ -283,16 +368,16 @@ impl<'de> Deserialize<'de> for HubSpec {
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<HubSpec, A::Error> {
                 match seq.next_element::<Entry>()? {
                     // A recording of no frames has a hub of no points.
-                    None => Ok(HubSpec::PerFrame(Vec::new())),
+                    None => Ok(HubSpec::PerFrame(Track::default())),
                     Some(Entry::Coordinate(x)) => point_from_seq(seq, Some(x)).map(HubSpec::Fixed),
                     Some(Entry::Point(first)) => {
-                        let rest: Vec<Option<PointSpec>> = limited_seq(seq)?;
-                        Ok(HubSpec::PerFrame(
-                            std::iter::once(first)
-                                .chain(rest)
-                                .map(|p| p.map(|p| p.0))
-                                .collect(),
-                        ))
+                        let mut track = Track {
+                            points: Vec::with_capacity(capacity(&seq) + 1),
+                            counts: Counts::default(),
+                        };
+                        track.push(first);
+                        limited_each(seq, |p| track.push(p))?;
+                        Ok(HubSpec::PerFrame(track))
                     }
                 }
             }
@@ -436,11 +521,25 @@ pub struct ClubSpec {
 
 /// A vector of the recording's frame, m/s²: 2 or 3 components.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct VectorSpec(pub Point);
+pub(crate) struct VectorSpec(pub Vector);
 
 impl<'de> Deserialize<'de> for VectorSpec {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        PointSpec::deserialize(deserializer).map(|p| VectorSpec(p.0))
+        PointSpec::deserialize(deserializer).map(|p| {
+            VectorSpec(Vector {
+                xyz: p.xyz,
+                dimensions: dimensions(p.count),
+            })
+        })
+    }
+}
+
+/// The dimensions of points of `count` coordinates (2 or 3).
+fn dimensions(count: usize) -> Dimensions {
+    if count == 2 {
+        Dimensions::Two
+    } else {
+        Dimensions::Three
     }
 }
 
@@ -579,25 +678,26 @@ pub(crate) fn inverse_options(
     })
 }
 
-/// A recording in the solver's terms, owning its arrays.
+/// The JSON form's recording: the [`Recording`] the readers give, and the first point (in the
+/// order the analysis checks them) whose number of coordinates is not the recording's, which
+/// a recording cannot hold: the analysis refuses it where its checks reach it
+/// ([`nearimpact_solver::recorded::refuse_odd_point`]).
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct OwnedRecording {
-    pub(crate) t_s: Option<Vec<f64>>,
-    pub(crate) frame_rate_hz: Option<f64>,
-    pub(crate) hands_m: Vec<Option<Point>>,
-    pub(crate) head_m: Vec<Option<Point>>,
-    pub(crate) hub_m: Option<HubSpec>,
+pub(crate) struct MotionRecording {
+    pub(crate) recording: Recording,
+    pub(crate) odd_point: Option<OddPoint>,
 }
 
-impl OwnedRecording {
-    /// The JSON form's recording.
+impl MotionRecording {
+    /// The JSON form's recording: in metres; its dimensions its first grip or head point's
+    /// (3 without one); a declared rate kept as a rate, the frames at `i / rate`.
     ///
     /// # Errors
     /// [`ApiError::InvalidInput`] naming `motion.t_s` and `motion.frame_rate_hz` when both or
     /// neither is given.
-    pub(crate) fn from_motion(motion: MotionSpec) -> Result<OwnedRecording, ApiError> {
+    pub(crate) fn from_motion(motion: MotionSpec) -> Result<MotionRecording, ApiError> {
         let clock = "give the frames' times as `t_s` or their rate as `frame_rate_hz`";
-        match (&motion.t_s, motion.frame_rate_hz) {
+        let t_s = match (motion.t_s, motion.frame_rate_hz) {
             (Some(_), Some(_)) => {
                 return Err(ApiError::InvalidInput {
                     errors: ["motion.t_s", "motion.frame_rate_hz"]
@@ -614,46 +714,57 @@ impl OwnedRecording {
                     format!("required: {clock}"),
                 ))
             }
-            _ => {}
-        }
-        Ok(OwnedRecording {
-            hands_m: motion.hands_m.points(),
-            head_m: motion.head_m.points(),
-            t_s: motion.t_s.map(|t| t.0),
-            frame_rate_hz: motion.frame_rate_hz,
-            hub_m: motion.hub_m,
-        })
-    }
-
-    /// The solver's view of it.
-    pub(crate) fn recording(&self) -> Recording<'_> {
-        Recording {
-            time: match (&self.t_s, self.frame_rate_hz) {
-                (Some(t), _) => Timebase::Times(t),
-                (None, Some(rate)) => Timebase::FrameRateHz(rate),
-                // `from_motion` and the file readers always give one clock.
-                (None, None) => Timebase::Times(&[]),
-            },
-            hands_m: &self.hands_m,
-            head_m: &self.head_m,
-            hub_m: self.hub_m.as_ref().map(|h| match h {
-                HubSpec::Fixed(p) => HubTrack::Fixed(*p),
-                HubSpec::PerFrame(points) => HubTrack::PerFrame(points),
-            }),
-        }
-    }
-
-    /// How many frames it has (the longest array).
-    pub(crate) fn frames(&self) -> usize {
-        let hub = match &self.hub_m {
-            Some(HubSpec::PerFrame(h)) => h.len(),
-            _ => 0,
+            (Some(t), None) => t.0,
+            // Counted by the grip's points, as the analysis counts the frames of a rate.
+            (None, Some(rate)) => (0..motion.hands_m.points.len())
+                .map(|i| i as f64 / rate)
+                .collect(),
         };
-        self.t_s
-            .as_ref()
-            .map_or(0, Vec::len)
-            .max(self.hands_m.len())
-            .max(self.head_m.len())
-            .max(hub)
+        let (hands, head) = (motion.hands_m, motion.head_m);
+        let count = hands
+            .counts
+            .first
+            .or(head.counts.first)
+            .map_or(3, |(_, count)| count);
+        let odd = |parameter: Parameter, counts: &Counts| {
+            counts.odd(count).map(|(frame, dimensions)| OddPoint {
+                parameter,
+                frame,
+                dimensions,
+            })
+        };
+        let mut odd_point = odd(Parameter::HandsPosition, &hands.counts)
+            .or_else(|| odd(Parameter::HeadPosition, &head.counts));
+        let hub_m = motion.hub_m.map(|hub| match hub {
+            HubSpec::Fixed(p) => {
+                if p.count != count {
+                    odd_point = odd_point.or(Some(OddPoint {
+                        parameter: Parameter::HubPosition,
+                        frame: 0,
+                        dimensions: p.count,
+                    }));
+                }
+                Hub::Fixed(p.xyz)
+            }
+            HubSpec::PerFrame(track) => {
+                odd_point = odd_point.or_else(|| odd(Parameter::HubPosition, &track.counts));
+                Hub::PerFrame(track.points)
+            }
+        });
+        Ok(MotionRecording {
+            recording: Recording {
+                t_s,
+                frame_rate_hz: motion.frame_rate_hz,
+                dimensions: dimensions(count),
+                hands_m: hands.points,
+                head_m: head.points,
+                hub_m,
+                labels: Vec::new(),
+                events: Vec::new(),
+                units_source: UnitsSource::Metres,
+                warnings: Vec::new(),
+            },
+            odd_point,
+        })
     }
 }

@@ -1204,10 +1204,10 @@ mod tests {
             }
             .record()
             .unwrap();
-            let analysis = analyze(&rec.recording(), &Default::default()).unwrap();
+            let analysis = analyze(&rec.recording, &Default::default()).unwrap();
             let source = Source {
                 format: SourceFormat::Json,
-                frames: rec.t_s.len(),
+                frames: rec.recording.t_s.len(),
                 dimensions: 3,
                 frame_rate_hz: 1000.0,
                 units: "m".into(),

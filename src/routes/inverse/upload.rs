@@ -18,11 +18,9 @@ use axum::extract::{FromRef, FromRequest, Request};
 use serde::Deserialize;
 use utoipa::ToSchema;
 
-use nearimpact_solver::recorded::Point;
-
 use super::request::{
-    with_frame_limit, ClubSpec, FilterSpec, HubSpec, ImpactEstimatorSpec, InverseRequest,
-    OptionsSpec, OwnedRecording, VectorSpec,
+    with_frame_limit, ClubSpec, FilterSpec, ImpactEstimatorSpec, InverseRequest, OptionsSpec,
+    VectorSpec,
 };
 use super::response::{Event, Source, SourceFormat};
 use crate::config::UPLOAD_LIMIT_BYTES;
@@ -30,7 +28,7 @@ use crate::error::{ApiError, FieldError};
 use crate::extract::{body_kind, from_json_slice, read_limited, BodyKind};
 use nearimpact_recording::c3d::{C3dFile, Markers};
 use nearimpact_recording::csv::{read_csv, CsvOptions};
-use nearimpact_recording::{self as recording, Dimensions, LengthUnit, RecordingError, Residuals};
+use nearimpact_recording::{LengthUnit, Recording, RecordingError, Residuals};
 use nearimpact_recording::{UnitsSource, MAX_LISTED_LABELS};
 
 use crate::routes::inspect::FileWarning;
@@ -352,7 +350,7 @@ pub(crate) fn file_kind(bytes: &[u8]) -> Result<FileKind, RecordingError> {
     ))
 }
 
-/// The file's recording in the solver's terms, and how it was read.
+/// The file's recording, as the solver takes it, and how it was read.
 ///
 /// # Errors
 /// [`ApiError::UnreadableFile`] for a file broken beyond what peer readers tolerate;
@@ -363,7 +361,7 @@ pub(crate) fn read_file(
     bytes: &[u8],
     request: &FileRequest,
     max_frames: usize,
-) -> Result<(OwnedRecording, Source), ApiError> {
+) -> Result<(Recording, Source), ApiError> {
     let kind = file_kind(bytes)?;
     let misplaced = |field: &str, why: &str| ApiError::infeasible(field, why.to_string());
     let rec = match kind {
@@ -454,7 +452,7 @@ pub(crate) fn read_file(
             .collect(),
         warnings: rec.warnings.iter().map(FileWarning::from).collect(),
     };
-    Ok((owned(rec), source))
+    Ok((rec, source))
 }
 
 /// A C3D file's labels for a message, each with its description where the file gives one:
@@ -512,29 +510,6 @@ pub(crate) fn mean_rate(t_s: &[f64]) -> f64 {
     match (t_s.first(), t_s.last()) {
         (Some(a), Some(b)) if t_s.len() > 1 && b > a => (t_s.len() - 1) as f64 / (b - a),
         _ => 0.0,
-    }
-}
-
-/// A file's recording as the solver takes it.
-fn owned(rec: recording::Recording) -> OwnedRecording {
-    let dims = rec.dimensions;
-    let point = move |p: recording::Point| match dims {
-        Dimensions::Two => Point::Plane([p[0], p[1]]),
-        Dimensions::Three => Point::Lab(p),
-    };
-    let track = move |t: Vec<Option<recording::Point>>| -> Vec<Option<Point>> {
-        t.into_iter().map(|p| p.map(point)).collect()
-    };
-    OwnedRecording {
-        // A declared rate is kept as a rate, so that the frames are exactly `i / rate`.
-        t_s: rec.frame_rate_hz.is_none().then_some(rec.t_s),
-        frame_rate_hz: rec.frame_rate_hz,
-        hands_m: track(rec.hands_m),
-        head_m: track(rec.head_m),
-        hub_m: rec.hub_m.map(|h| match h {
-            recording::Hub::Fixed(p) => HubSpec::Fixed(point(p)),
-            recording::Hub::PerFrame(points) => HubSpec::PerFrame(track(points)),
-        }),
     }
 }
 
