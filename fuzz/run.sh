@@ -32,7 +32,10 @@ python3 seed_requests.py
 status=0
 for target in ${TARGETS:-c3d csv json multipart}; do
     log="$(mktemp)"
-    if cargo +nightly fuzz run "$target" "corpus/$target" -- \
+    # The request targets need the service built in; the readers' do not.
+    features=()
+    case "$target" in json | multipart) features=(--features service) ;; esac
+    if cargo +nightly fuzz run "${features[@]}" "$target" "corpus/$target" -- \
         -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout="${FUZZ_TIMEOUT_S:-10}" \
         -print_final_stats=1 >"$log" 2>&1; then
         verdict="no findings"

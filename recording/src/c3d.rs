@@ -535,7 +535,7 @@ impl<'a> C3dFile<'a> {
         let param_data_block = file.count("POINT", "DATA_START").map(|b| b as usize);
         let after_params = |block: usize| block > param_block;
         let data_block = match param_data_block {
-            Some(block) if block == header_data_block => block,
+            Some(block) if block == header_data_block && after_params(block) => block,
             Some(block) if after_params(block) && !after_params(header_data_block) => block,
             Some(block) => {
                 if !after_params(header_data_block) {

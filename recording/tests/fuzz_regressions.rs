@@ -37,7 +37,10 @@ fn the_c3d_reader_answers_every_input_kept() {
         let info = file.info();
         // Every frame counted is held by the file: a stored point takes 8 bytes or more.
         assert!(
-            info.frames.saturating_mul(info.points_per_frame).saturating_mul(8) <= bytes.len(),
+            info.frames
+                .saturating_mul(info.points_per_frame)
+                .saturating_mul(8)
+                <= bytes.len(),
             "{name}: {} frames of {} points in {} bytes",
             info.frames,
             info.points_per_frame,
@@ -84,5 +87,21 @@ fn a_header_counting_more_frames_than_the_data_holds_gives_way_to_point_frames()
         warning.message,
         "the header counts 19201 frames, but the file holds 4: the 1 that POINT:FRAMES counts \
          are read"
+    );
+}
+
+#[test]
+fn a_data_start_at_block_zero_in_the_header_and_the_parameters_is_refused_naming_both() {
+    let (_, bytes) = inputs("c3d")
+        .into_iter()
+        .find(|(name, _)| name == "data_start_block_zero.c3d")
+        .expect("the input kept");
+    let Err(err) = C3dFile::open(&bytes, 200_000) else {
+        panic!("a data start before the parameters cannot be read");
+    };
+    assert_eq!(
+        err.to_string(),
+        "malformed C3D file, the header: it puts the data at block 0 and POINT:DATA_START at \
+         block 0, neither after the parameter section (block 2)"
     );
 }
