@@ -12,6 +12,7 @@
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DVector, Dyn, OMatrix, Owned};
 
+use super::model::{Params, U9, UNKNOWNS};
 use super::*;
 use crate::recorded::testing::{Embedding, SyntheticHub, SyntheticSwing};
 

@@ -1,0 +1,226 @@
+//! The uncertainty: the recording's noise read off the residuals, how the unknowns respond
+//! to it (the sandwich covariance), and each value's standard error by the delta method.
+
+use super::defined;
+use super::model::{ImpactValues, Params, Square, U9, UNKNOWNS};
+use super::PendulumUncertainty;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector, Dyn, OMatrix};
+
+/// Values given an uncertainty: those of [`PendulumUncertainty`] and [`super::PENDULUM_KINEMATICS_ORDER`].
+pub(super) const UNCERTAIN: usize = 11 + 9;
+
+/// The recording's noise, read off the residuals.
+pub(super) struct Noise {
+    pub(super) rms_m: f64,
+    pub(super) grip_rms_m: f64,
+    pub(super) head_rms_m: f64,
+    /// Variance per coordinate of the grip's and of the head's errors, m².
+    pub(super) grip_var_m2: f64,
+    pub(super) head_var_m2: f64,
+}
+
+/// Unknowns fitted: the pendulum's and the two lengths.
+pub(super) const FITTED: usize = UNKNOWNS + 2;
+
+impl Noise {
+    /// From the residuals of `n` frames (the prior's, after them, is not noise).
+    pub(super) fn from_residuals(r: &DVector<f64>, n: usize) -> Noise {
+        let (mut grip, mut head) = (0.0, 0.0);
+        for i in 0..n {
+            grip += r[4 * i].powi(2) + r[4 * i + 1].powi(2);
+            head += r[4 * i + 2].powi(2) + r[4 * i + 3].powi(2);
+        }
+        // The degrees of freedom of each marker: its 2n coordinates less half the unknowns.
+        let dof = (2 * n) as f64 - FITTED as f64 / 2.0;
+        Noise {
+            rms_m: ((grip + head) / (4 * n) as f64).sqrt(),
+            grip_rms_m: (grip / (2 * n) as f64).sqrt(),
+            head_rms_m: (head / (2 * n) as f64).sqrt(),
+            grip_var_m2: grip / dof,
+            head_var_m2: head / dof,
+        }
+    }
+
+    /// The standard deviation of both markers' errors together, m.
+    pub(super) fn pooled_m(&self) -> f64 {
+        (0.5 * (self.grip_var_m2 + self.head_var_m2)).sqrt()
+    }
+}
+
+/// `Σ rᵢ rᵢ₊₁ / Σ rᵢ²` over the frames of each of the four coordinates (0 without residuals).
+pub(super) fn autocorrelation(r: &DVector<f64>, n: usize) -> f64 {
+    let (mut lagged, mut total) = (0.0, 0.0);
+    for i in 0..n {
+        for c in 0..4 {
+            let x = r[4 * i + c];
+            total += x * x;
+            if i + 1 < n {
+                lagged += x * r[4 * (i + 1) + c];
+            }
+        }
+    }
+    if total > 0.0 {
+        lagged / total
+    } else {
+        0.0
+    }
+}
+
+/// Smallest singular value of the column-scaled Jacobian kept, relative to the largest:
+/// `1e-7`, about the square root of the rounding error of the normal equations.
+pub(super) const SINGULAR_VALUE_FLOOR: f64 = 1e-7;
+
+/// How the unknowns respond to the recording's errors: the column-scaled Jacobian's
+/// singular value decomposition `J D = U S Vᵀ` and each residual's variance.
+///
+/// The least-squares unknowns move by `δp = −D V S⁻¹ Uᵀ e` for marker errors `e`, so a value
+/// with gradient `g` moves by `−hᵀ e` with `h = U S⁻¹ Vᵀ D g`, and its variance is
+/// `Σ wᵢ hᵢ²` — the sandwich `gᵀ (JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹ g`, computed so that it cannot come out
+/// negative, and equal to `σ² gᵀ (JᵀJ)⁻¹ g` when every `wᵢ = σ²`. A direction the recording
+/// (nearly) does not determine keeps a huge variance rather than none: its singular value is
+/// floored at [`SINGULAR_VALUE_FLOOR`] of the largest, never dropped, so that a value
+/// depending on it gets a huge standard error.
+pub(super) struct Sensitivity {
+    pub(super) scale: Params,
+    pub(super) u: DMatrix<f64>,
+    /// `S⁻¹ Vᵀ`.
+    pub(super) s_inv_vt: Square,
+    pub(super) variance_m2: DVector<f64>,
+}
+
+impl Sensitivity {
+    pub(super) fn new(jac: &OMatrix<f64, Dyn, U9>, noise: &Noise) -> Option<Sensitivity> {
+        let mut scaled = DMatrix::from_fn(jac.nrows(), UNKNOWNS, |i, j| jac[(i, j)]);
+        let mut scale = Params::zeros();
+        for j in 0..UNKNOWNS {
+            let norm = scaled.column(j).norm();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None; // an unknown the residuals do not depend on at all
+            }
+            scale[j] = 1.0 / norm;
+            scaled.column_mut(j).scale_mut(scale[j]);
+        }
+        let svd = scaled.svd(true, true);
+        let (u, vt) = (svd.u?, svd.v_t?);
+        let largest = svd.singular_values.max();
+        let floor = SINGULAR_VALUE_FLOOR * largest;
+        let s_inv_vt = Square::from_fn(|i, j| vt[(i, j)] / svd.singular_values[i].max(floor));
+        // The priors' rows, last, weigh like measurements as noisy as the markers.
+        let frames = jac.nrows() / 4;
+        let variance_m2 = DVector::from_fn(jac.nrows(), |i, _| match i % 4 {
+            _ if i >= 4 * frames => noise.pooled_m().powi(2),
+            0 | 1 => noise.grip_var_m2,
+            _ => noise.head_var_m2,
+        });
+        Some(Sensitivity {
+            scale,
+            u,
+            s_inv_vt,
+            variance_m2,
+        })
+    }
+
+    /// One standard error of a value whose gradient with respect to the unknowns is `g`.
+    pub(super) fn standard_error(&self, g: &Params) -> f64 {
+        let h = self.influence(g);
+        self.covariance(&h, &h).sqrt()
+    }
+
+    /// `h = U S⁻¹ Vᵀ D g`: how much each residual moves the value of gradient `g`.
+    pub(super) fn influence(&self, g: &Params) -> DVector<f64> {
+        let t = self.s_inv_vt * g.component_mul(&self.scale);
+        &self.u * DVector::from_column_slice(t.as_slice())
+    }
+
+    /// The covariance `Σ wᵢ hᵢ kᵢ` of two values with influences `h` and `k`.
+    pub(super) fn covariance(&self, h: &DVector<f64>, k: &DVector<f64>) -> f64 {
+        // On the slices: nalgebra's element iterators cost several times as much here.
+        h.as_slice()
+            .iter()
+            .zip(k.as_slice())
+            .zip(self.variance_m2.as_slice())
+            .map(|((hi, ki), w)| w * hi * ki)
+            .sum()
+    }
+}
+
+impl ImpactValues {
+    /// The values that get a standard error, in [`PendulumUncertainty`]'s order, then those
+    /// of [`super::PendulumFit::kinematics_covariance`] in [`super::PENDULUM_KINEMATICS_ORDER`].
+    pub(super) fn uncertain(&self, p: &Params) -> [f64; UNCERTAIN] {
+        let [g, v, a] = self.grip;
+        [
+            self.force_n,
+            self.moment_of_force_n_m,
+            p[5],
+            self.k_theta_n_m,
+            self.arm_inertia_kg_m2,
+            self.club_torque_n_m,
+            self.club_torque_n_m - self.moment_of_force_n_m,
+            self.theta_ddot_rad_s2,
+            self.phi_ddot_rad_s2,
+            self.club_speed_m_s,
+            self.radius_of_curvature_m,
+            g[0],
+            v[0],
+            a[0],
+            g[1],
+            v[1],
+            a[1],
+            p[1],
+            p[3],
+            self.phi_ddot_rad_s2,
+        ]
+    }
+}
+
+/// One standard error of each value, by the delta method: `sqrt(gᵀ Σ g)` with `g` the
+/// value's gradient, by central differences at steps `1e-6` of each unknown's scale.
+pub(super) fn uncertainty(
+    model: &Model,
+    p: &Params,
+    sensitivity: &Sensitivity,
+    scale: &Params,
+) -> (PendulumUncertainty, [[f64; 9]; 9]) {
+    let mut grad = [[0.0; UNKNOWNS]; UNCERTAIN];
+    for j in 0..UNKNOWNS {
+        let h = 1e-6 * scale[j];
+        let (mut up, mut down) = (*p, *p);
+        up[j] += h;
+        down[j] -= h;
+        let values = |q: &Params| ImpactValues::at(model, q).uncertain(q);
+        let (hi, lo) = (values(&up), values(&down));
+        for (g, (a, b)) in grad.iter_mut().zip(hi.iter().zip(&lo)) {
+            g[j] = (a - b) / (2.0 * h);
+        }
+    }
+    let se: [f64; 11] = std::array::from_fn(|i| sensitivity.standard_error(&Params::from(grad[i])));
+    let influence: Vec<DVector<f64>> = grad[11..]
+        .iter()
+        .map(|g| sensitivity.influence(&Params::from(*g)))
+        .collect();
+    // Symmetric: each pair once.
+    let mut kinematics = [[0.0; 9]; 9];
+    for a in 0..9 {
+        for b in a..9 {
+            let c = sensitivity.covariance(&influence[a], &influence[b]);
+            kinematics[a][b] = c;
+            kinematics[b][a] = c;
+        }
+    }
+    let uncertainty = PendulumUncertainty {
+        force_n: se[0],
+        moment_of_force_n_m: se[1],
+        k_alpha_n_m: se[2],
+        k_theta_n_m: defined(se[3]),
+        arm_inertia_kg_m2: defined(se[4]),
+        club_torque_n_m: se[5],
+        club_couple_n_m: se[6],
+        theta_ddot_rad_s2: se[7],
+        phi_ddot_rad_s2: se[8],
+        club_speed_m_s: se[9],
+        radius_of_curvature_m: se[10],
+    };
+    (uncertainty, kinematics)
+}
