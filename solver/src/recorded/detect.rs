@@ -86,8 +86,11 @@ fn running_median(speeds: &[f64]) -> Vec<f64> {
     (0..speeds.len())
         .map(|i| {
             let (a, b) = (i.saturating_sub(half), (i + half + 1).min(speeds.len()));
-            let mut w: Vec<f64> = speeds[a..b].to_vec();
-            w.sort_by(f64::total_cmp);
+            // On the stack: an allocation per interval cost more than the sorting.
+            let mut w = [0.0; MEDIAN_INTERVALS];
+            let w = &mut w[..b - a];
+            w.copy_from_slice(&speeds[a..b]);
+            w.sort_unstable_by(f64::total_cmp);
             w[w.len() / 2]
         })
         .collect()
@@ -107,8 +110,9 @@ fn second_difference_spread(speeds: &[f64]) -> f64 {
     if d.is_empty() {
         return 0.0;
     }
-    d.sort_by(f64::total_cmp);
-    d[d.len() / 2] / 0.6745
+    // The middle value alone: the same number as sorting them all, in linear time.
+    let middle = d.len() / 2;
+    *d.select_nth_unstable_by(middle, f64::total_cmp).1 / 0.6745
 }
 
 /// The impact frame of a contact, if the head's speed shows one.

@@ -114,6 +114,7 @@ pub use validate::{
 use crate::error::Parameter;
 use crate::pendulum_fit::{CoupleModel, PendulumFit};
 use poly::PolyDesign;
+use rayon::prelude::*;
 use smooth::ZeroLag;
 use validate::Hub;
 
@@ -1155,6 +1156,60 @@ fn run<R: Send>(
         let hub_motion = input
             .hub_m
             .and_then(|_| pendulum::hub_motion(&input, opts.pendulum.window_s));
+        // The fits at once, each on its own core where one is free: the estimate, the fits
+        // about the hub from the hands moved by its errors, and the model-free check. Each is
+        // what it would be on its own; the fits moved and the check are dropped where the
+        // estimate turns out not model-based.
+        let check_wanted = caller.is_none()
+            && opts.impact_estimator == EstimatorChoice::Auto
+            && input.hub_m.is_some();
+        let hub_shifts: Vec<[f64; 2]> = match (hub_estimated, hub_circle.as_ref()) {
+            (true, Some((_, _, directions, _))) => directions
+                .iter()
+                .filter_map(|&(sd, lab_direction)| {
+                    let d = axes.project_vector(&lab_direction);
+                    let step = [sd * d[0], sd * d[1]];
+                    (sd > 0.0 && step.iter().all(|x| x.is_finite())).then_some(step)
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        let shifted_fit = |step: &[f64; 2]| {
+            let moved = |path: &[[f64; 2]]| -> Vec<[f64; 2]> {
+                path.iter()
+                    .map(|p| [p[0] - step[0], p[1] - step[1]])
+                    .collect()
+            };
+            let (grip_moved, head_moved) = (moved(&grip2), moved(&head2));
+            let shifted = EstimatorInput {
+                grip_m: &grip_moved,
+                head_m: &head_moved,
+                ..input
+            };
+            opts.pendulum.fit(&shifted).ok().map(|other| {
+                let mut k = other.estimate.kinematics;
+                k.grip_m = [k.grip_m[0] + step[0], k.grip_m[1] + step[1]];
+                k
+            })
+        };
+        let ((at, shifted), free) = rayon::join(
+            || {
+                rayon::join(
+                    || estimate_at_impact(&input, opts, caller),
+                    || {
+                        hub_shifts
+                            .par_iter()
+                            .map(shifted_fit)
+                            .collect::<Vec<Option<ClubKinematics>>>()
+                    },
+                )
+            },
+            || {
+                check_wanted
+                    .then(|| opts.estimator.estimate(&input).ok())
+                    .flatten()
+            },
+        );
         let AtImpact {
             estimate,
             estimator,
@@ -1162,39 +1217,16 @@ fn run<R: Send>(
             pendulum,
             fallback,
             misfit_factor,
-        } = estimate_at_impact(&input, opts, caller)?;
+        } = at?;
         let mut estimate = estimate;
-        if let (true, Basis::ModelBased, Some((_, _, directions, _))) =
-            (hub_estimated, basis, hub_circle.as_ref())
-        {
+        if hub_estimated && basis == Basis::ModelBased {
             // The hub's error carried into the values at impact: the fit again with the hub
             // one standard error away along each principal direction of its covariance (the
             // frames moved the other way, the hub staying the origin), the change added to
             // the covariance.
-            for &(sd, lab_direction) in directions {
-                let d = axes.project_vector(&lab_direction);
-                let step = [sd * d[0], sd * d[1]];
-                if !(sd > 0.0 && step.iter().all(|x| x.is_finite())) {
-                    continue;
-                }
-                let moved = |path: &[[f64; 2]]| -> Vec<[f64; 2]> {
-                    path.iter()
-                        .map(|p| [p[0] - step[0], p[1] - step[1]])
-                        .collect()
-                };
-                let (grip_moved, head_moved) = (moved(&grip2), moved(&head2));
-                let shifted = EstimatorInput {
-                    grip_m: &grip_moved,
-                    head_m: &head_moved,
-                    ..input
-                };
-                let Ok(other) = opts.pendulum.fit(&shifted) else {
-                    continue;
-                };
-                let mut k = other.estimate.kinematics;
-                k.grip_m = [k.grip_m[0] + step[0], k.grip_m[1] + step[1]];
+            for k in shifted.iter().flatten() {
                 let (a, b) = (
-                    estimate::to_vector(&k),
+                    estimate::to_vector(k),
                     estimate::to_vector(&estimate.kinematics),
                 );
                 let delta: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
@@ -1220,11 +1252,8 @@ fn run<R: Send>(
             });
         }
         // The model-free estimate beside the default's model-based one.
-        let model_free_check = (caller.is_none()
-            && opts.impact_estimator == EstimatorChoice::Auto
-            && basis == Basis::ModelBased)
-            .then(|| opts.estimator.estimate(&input).ok())
-            .flatten()
+        let model_free_check = free
+            .filter(|_| caller.is_none() && basis == Basis::ModelBased)
             .map(|free| {
                 let (l, u) = values_at_impact(&free, &opts.model, gravity);
                 let values = [l.force_magnitude_n, l.moment_of_force_n_m, l.k_alpha_n_m];
