@@ -3,8 +3,10 @@
 //! errors as often as that claims — not less (errors too small), and the errors not so large
 //! that the typical miss is a small fraction of them.
 
-use nearimpact_solver::recorded::testing::{Capture, SyntheticHub, SyntheticSwing};
-use nearimpact_solver::recorded::{analyze, InverseOptions, RATE_TOO_LOW};
+use nearimpact_solver::recorded::testing::{
+    Capture, SyntheticHub, SyntheticRecording, SyntheticSwing,
+};
+use nearimpact_solver::recorded::{analyze, DetectedBy, InverseOptions, Point, RATE_TOO_LOW};
 
 /// Recordings per case: `30`, enough to tell 95 % coverage from 70 % and few enough for the
 /// debug test suite.
@@ -148,4 +150,89 @@ fn too_few_frames_before_a_contact_says_how_many_it_has_needs_and_at_what_rate()
         text.contains("6.0 ms at 1000 Hz") && text.contains("7.0 ms"),
         "{text}"
     );
+}
+
+/// Every `factor`-th frame of `rec` (made `factor` times faster than wanted), from the frame
+/// `offset` fast frames before the impact: the true impact (`t = 0`) falls `offset / factor`
+/// of a frame after a recorded one.
+fn subsampled(rec: &SyntheticRecording, factor: usize, offset: usize) -> SyntheticRecording {
+    let phase = (rec.impact_index + factor - offset) % factor;
+    let keep = |i: &usize| i % factor == phase;
+    let pick = |v: &[Option<Point>]| -> Vec<Option<Point>> {
+        (0..v.len()).filter(keep).map(|i| v[i]).collect()
+    };
+    SyntheticRecording {
+        t_s: (0..rec.t_s.len())
+            .filter(keep)
+            .map(|i| rec.t_s[i])
+            .collect(),
+        hands_m: pick(&rec.hands_m),
+        head_m: pick(&rec.head_m),
+        hub_per_frame_m: rec.hub_per_frame_m.as_deref().map(pick),
+        impact_index: (rec.impact_index - offset) / factor,
+        ..rec.clone()
+    }
+}
+
+#[test]
+fn a_detected_impact_between_frames_is_in_the_standard_errors() {
+    // 107.5 Hz, cut at a ball contact the detector finds: the ball touches from a tenth to
+    // four tenths of a frame after a recorded frame, the impact frame. F and Mα change by
+    // several standard errors within a frame; the answer's errors own up to it. (Where the
+    // ball touches in the second half of the interval, the speed falls most over the next
+    // one, and the detector takes the frame after the touch, whose position the swing before
+    // it does not explain: F, Mα and Kα then miss by about 6 standard errors at 0.05 mm of
+    // noise, a bias of the detector's that no standard error owns up to.)
+    let opts = InverseOptions::default();
+    let (mut covered, mut answers) = ([0; 3], 0);
+    for seed in 0..RECORDINGS {
+        let fast = SyntheticSwing {
+            contact_speed_factor: Some(0.7),
+            ..SyntheticSwing::study(Capture {
+                rate_hz: 1075.0,
+                after_s: 0.05,
+                noise_m: 5e-5,
+                seed,
+            })
+        }
+        .record()
+        .unwrap();
+        let offset = 1 + (seed as usize % 4);
+        let rec = subsampled(&fast, 10, offset);
+        let a = analyze(&rec.recording(), &opts).unwrap();
+        assert_eq!(a.impact.detected_by, DetectedBy::Contact, "seed {seed}");
+        let dt = rec.t_s[1] - rec.t_s[0];
+        assert!(
+            a.impact.t_s.abs() <= 0.5 * dt * (1.0 + 1e-9),
+            "seed {seed}: the impact frame at {} s",
+            a.impact.t_s
+        );
+        let se_t = a
+            .provenance
+            .impact_time_se_s
+            .expect("the impact's time counted");
+        assert!((se_t / (dt / 12f64.sqrt()) - 1.0).abs() < 1e-6, "{se_t} s");
+        let (i, u, t) = (a.impact, a.impact.uncertainty, rec.truth);
+        let pairs = [
+            (i.force_n, t.force_n, u.force_n),
+            (
+                i.moment_of_force_n_m,
+                t.moment_of_force_n_m,
+                u.moment_of_force_n_m,
+            ),
+            (i.k_alpha_n_m, t.k_alpha_n_m, u.k_alpha_n_m),
+        ];
+        for (c, (value, truth, se)) in covered.iter_mut().zip(pairs) {
+            *c += usize::from((value - truth).abs() <= 2.0 * se);
+        }
+        answers += 1;
+    }
+    for (name, c) in ["F", "Mα", "Kα"].iter().zip(covered) {
+        let share = c as f64 / answers as f64;
+        assert!(
+            (0.8..1.0).contains(&share) || (share == 1.0 && *name == "Kα"),
+            "{name}: the truth within 2 SE in {:.0} % of the recordings",
+            100.0 * share
+        );
+    }
 }

@@ -130,6 +130,14 @@ impl Frames {
         })
     }
 
+    /// The shortest interval between consecutive frames, s.
+    pub(super) fn min_interval_s(&self) -> f64 {
+        self.tau_s
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+    }
+
     pub(super) fn len(&self) -> usize {
         self.tau_s.len()
     }

@@ -111,7 +111,7 @@ use crate::error::{Result, SolverError};
 use crate::model::Model;
 use frames::{initial_guess, measured_model, Frames, Start};
 use minimiser::minimize;
-use model::{ImpactValues, Problem};
+use model::{kinematics_rate, ImpactValues, Problem};
 use uncertainty::{autocorrelation, uncertainty, Noise, Sensitivity};
 
 /// Default [`PendulumOptions::window_s`]: `0.03` s on each side of impact that the recording
@@ -363,6 +363,11 @@ pub struct PendulumFit {
     /// The covariance of the grip's and the shaft's kinematics at impact, in the order of
     /// [`PENDULUM_KINEMATICS_ORDER`], for a caller that derives further values from them.
     pub kinematics_covariance: [[f64; 9]; 9],
+    /// The rate of change in time of the same kinematics at the impact frame along the fitted
+    /// motion, in [`PENDULUM_KINEMATICS_ORDER`] (`[Ġx, G̈x, G⃛x, …, φ̇, φ̈, φ⃛]`), per s: how the
+    /// values at impact move with the impact's time, for a caller whose impact time is
+    /// uncertain.
+    pub kinematics_rate: [f64; 9],
     /// Root-mean-square distance between the fitted and recorded marker positions, both
     /// markers, per coordinate, m.
     pub residual_rms_m: f64,
@@ -509,6 +514,7 @@ pub fn fit_pendulum(
         radius_of_curvature_m: values.radius_of_curvature_m,
         uncertainty,
         kinematics_covariance,
+        kinematics_rate: kinematics_rate(&model, &p, frames.min_interval_s()),
         residual_rms_m: noise.rms_m,
         grip_residual_rms_m: noise.grip_rms_m,
         head_residual_rms_m: noise.head_rms_m,
@@ -573,6 +579,7 @@ fn all_finite(f: &PendulumFit) -> bool {
         .iter()
         .chain(vectors.iter().flatten())
         .chain(f.kinematics_covariance.iter().flatten())
+        .chain(&f.kinematics_rate)
         .all(|x| x.is_finite())
         && !f.radius_of_curvature_m.is_nan()
 }

@@ -376,6 +376,34 @@ impl Problem<'_> {
 /// Rows after the markers' residuals: the priors on `β` and on the two rates.
 pub(super) const PRIOR_ROWS: usize = 3;
 
+/// The time derivative at the impact frame of the kinematics of
+/// [`super::PENDULUM_KINEMATICS_ORDER`] along the fitted motion: central differences of the
+/// closed-form values over `±h`, `h` a tenth of `interval_s` (the shortest frame interval of
+/// the window), the state carried there by one Runge–Kutta step under the drive of the
+/// unknowns `p` (its couples moved along their lines).
+pub(super) fn kinematics_rate(model: &Model, p: &Params, interval_s: f64) -> [f64; 9] {
+    let h = 0.1 * interval_s;
+    let d = Drive::of(model, p);
+    let y0 = Vector4::new(p[0], p[1], p[2], p[3]);
+    let at = |tau: f64| {
+        let y = rk4_step(
+            &|t, y: &Vector4<f64>| rate(model, &d.at(t), y),
+            0.0,
+            y0,
+            tau,
+        );
+        let mut q = *p;
+        for i in 0..4 {
+            q[i] = y[i];
+        }
+        q[4] = p[4] + p[7] * tau;
+        q[5] = p[5] + p[8] * tau;
+        ImpactValues::at(model, &q).uncertain(&q)
+    };
+    let (hi, lo) = (at(h), at(-h));
+    std::array::from_fn(|i| (hi[11 + i] - lo[11 + i]) / (2.0 * h))
+}
+
 /// The values at impact that follow from the unknowns in closed form (§2–4, §8).
 pub(super) struct ImpactValues {
     /// `Kθ`, N m; NaN where the fitted `1/A ≤ 0`.

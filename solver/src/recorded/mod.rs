@@ -391,6 +391,23 @@ pub struct Provenance {
     /// The hub estimated from the hands: used as the hub where the recording has none (with
     /// the default estimator), and beside a recorded one as a check.
     pub hands_hub: Option<HandsHub>,
+    /// Where the impact frame was detected (not given): one standard error of the impact's
+    /// time about that frame, s, which the standard errors at impact include (the values'
+    /// rates of change in time times it; [`impact_time_se_s`]).
+    pub impact_time_se_s: Option<f64>,
+}
+
+/// The error of a detected impact's time about its frame, s, for frames `dt_s` apart: the
+/// frame is the nearest the impact, to the recording's resolution — at a contact the speed
+/// falls most over the interval after the frame nearest the ball's touch (of the interval
+/// the touch falls in, the part before it keeps the speed and the part after loses it), at
+/// the peak speed the frame nearest the peak — so the impact lies within half a frame of it,
+/// uniformly for all the recording knows: `dt/√12`; `None` for a given impact.
+pub fn impact_time_se_s(detected_by: DetectedBy, dt_s: f64) -> Option<f64> {
+    match detected_by {
+        DetectedBy::Given => None,
+        DetectedBy::Contact | DetectedBy::PeakSpeed => Some(dt_s / 12f64.sqrt()),
+    }
 }
 
 /// The hub estimated from the hands ([`circle`]): the centre of the grip's circle in the
@@ -1237,6 +1254,67 @@ fn run<R: Send>(
                 }
             }
         }
+        // The check compares values at the same frame, which the impact's time moves alike.
+        let (_, frame_uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
+        // A detected impact's time: the kinematics' rates of change times its error, added to
+        // their covariance. The pendulum fit gives the rates along its motion (the hub's
+        // track, a quadratic, adds no jerk); another estimator's are its estimates at the
+        // neighbouring frames differenced.
+        let timing = impact_time_se_s(detected_by, dt).and_then(|se_t| {
+            let k = &estimate.kinematics;
+            let rates = match pendulum.as_ref() {
+                Some(fit) => Some([
+                    k.grip_velocity_m_s[0],
+                    k.grip_acceleration_m_s2[0],
+                    fit.kinematics_rate[2],
+                    k.grip_velocity_m_s[1],
+                    k.grip_acceleration_m_s2[1],
+                    fit.kinematics_rate[5],
+                    k.phi_dot_rad_s,
+                    k.phi_ddot_rad_s2,
+                    fit.kinematics_rate[8],
+                ]),
+                None => {
+                    let e: &dyn ImpactEstimator = caller.unwrap_or(&opts.estimator);
+                    let at = |j: usize| {
+                        e.estimate(&EstimatorInput {
+                            impact_index: j,
+                            ..input
+                        })
+                        .ok()
+                        .map(|x| estimate::to_vector(&x.kinematics))
+                    };
+                    let here = estimate::to_vector(k);
+                    let i = impact_index;
+                    let (before, after) = (
+                        i.checked_sub(1).and_then(at),
+                        (i < end).then(|| at(i + 1)).flatten(),
+                    );
+                    match (before, after) {
+                        (Some(b), Some(a)) => Some(std::array::from_fn(|m| {
+                            (a[m] - b[m]) / (t[i + 1] - t[i - 1])
+                        })),
+                        (Some(b), None) => Some(std::array::from_fn(|m| {
+                            (here[m] - b[m]) / (t[i] - t[i - 1])
+                        })),
+                        (None, Some(a)) => Some(std::array::from_fn(|m| {
+                            (a[m] - here[m]) / (t[i + 1] - t[i])
+                        })),
+                        (None, None) => None,
+                    }
+                }
+            };
+            rates
+                .filter(|r: &[f64; 9]| r.iter().all(|x| x.is_finite()))
+                .map(|r| (se_t, r))
+        });
+        if let Some((se_t, r)) = timing {
+            for (i, row) in estimate.covariance.iter_mut().enumerate() {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v += se_t * se_t * r[i] * r[j];
+                }
+            }
+        }
         let estimate = estimate;
         let (loads, uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
         let mut warnings = warnings_before.clone();
@@ -1259,9 +1337,12 @@ fn run<R: Send>(
                 let values = [l.force_magnitude_n, l.moment_of_force_n_m, l.k_alpha_n_m];
                 let standard_errors = [u.force_n, u.moment_of_force_n_m, u.k_alpha_n_m];
                 let based = [
-                    (loads.force_magnitude_n, uncertainty.force_n),
-                    (loads.moment_of_force_n_m, uncertainty.moment_of_force_n_m),
-                    (loads.k_alpha_n_m, uncertainty.k_alpha_n_m),
+                    (loads.force_magnitude_n, frame_uncertainty.force_n),
+                    (
+                        loads.moment_of_force_n_m,
+                        frame_uncertainty.moment_of_force_n_m,
+                    ),
+                    (loads.k_alpha_n_m, frame_uncertainty.k_alpha_n_m),
                 ];
                 let largest_z = based
                     .iter()
@@ -1360,6 +1441,7 @@ fn run<R: Send>(
                 hands_hub,
                 misfit_factor,
                 model_free_check,
+                impact_time_se_s: timing.map(|(se_t, _)| se_t),
             },
         })
     };
