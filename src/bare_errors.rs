@@ -1,11 +1,5 @@
-//! Problem details for the answers the handlers did not write.
-//!
-//! axum's method router answers a wrong method with a bare 405 and its `Allow`, Swagger UI's
-//! router a missing asset with a bare 404, tower-http's timeout with an empty 503; no stock
-//! layer turns such answers into the service's RFC 9457 documents, so [`as_problems`] does,
-//! from the status and what it kept of the request. [`panicked`] is the handler
-//! `CatchPanicLayer` calls: it logs the panic (within the request's span, so with its id) and
-//! answers 500 without its details.
+//! Problem details for the answers no handler wrote (axum's 405, Swagger UI's 404,
+//! tower-http's empty 503), and [`panicked`], `CatchPanicLayer`'s handler: logged, a bare 500.
 
 use std::any::Any;
 use std::time::Duration;
@@ -34,9 +28,8 @@ impl Limits {
     }
 }
 
-/// The middleware: an error answered with no body or a plain-text one gets the problem
-/// document of its status; a problem document, or an answer of its own such as `/readyz`'s
-/// 503, is left as it is.
+/// The middleware: an error with no body or a plain-text one gets the problem document of its
+/// status; any other body (a problem, `/readyz`'s 503) is left.
 pub(crate) async fn as_problems(
     State(limits): State<Limits>,
     req: Request,
@@ -81,8 +74,7 @@ pub(crate) async fn as_problems(
     err.into_response()
 }
 
-/// The answer to a request whose handling panicked. There should be none: this logs the
-/// panic, which is a bug, and answers 500 without sending its details to the client.
+/// The answer to a request whose handling panicked (a bug): logged, 500 without details.
 pub(crate) fn panicked(panic: Box<dyn Any + Send + 'static>) -> Response {
     let message = panic
         .downcast_ref::<String>()

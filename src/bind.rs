@@ -1,10 +1,6 @@
-//! `--bind`: where the service listens, as a host (an IP address or a name) and a port.
-//!
-//! A name is resolved when the server starts, by the system's resolver (`/etc/hosts` first,
-//! as `getaddrinfo` orders it), and the service listens on the first address it gives that
-//! can be bound: one listener serves one address. `localhost` is `127.0.0.1` on most systems
-//! and `::1` on some; a client that tries both (curl, browsers) finds the service either way.
-//! To serve IPv4 and IPv6 at once, bind `[::]:PORT` (on Linux that takes both).
+//! `--bind`: a host (an IP address or a name) and a port. A name is resolved at start by the
+//! system's resolver, and the service listens on the first of its addresses that can be bound
+//! (`[::]:PORT` serves IPv4 and IPv6 on Linux).
 
 use std::fmt;
 use std::io;
@@ -43,9 +39,8 @@ impl BindAddr {
         self.port
     }
 
-    /// The socket addresses the host stands for, in the resolver's order; an IP address
-    /// stands for itself. Blocking (the system's resolver): for the health check, which runs
-    /// no runtime.
+    /// The socket addresses the host stands for, in the resolver's order; blocking, for the
+    /// health check, which runs no runtime.
     ///
     /// # Errors
     /// The resolver's, for a name it cannot resolve.
@@ -61,20 +56,17 @@ impl BindAddr {
     /// A listener on the first address the host stands for that can be bound.
     ///
     /// # Errors
-    /// [`ListenError`]: a name that does not resolve, or the error of the last address tried.
-    /// An address in use ends the search at once: binding another address of the same name
-    /// would split the service's clients between two programs.
+    /// [`ListenError`]: a name that does not resolve, or the error of the last address tried;
+    /// an address in use ends the search (another address would split the clients).
     pub async fn listen(&self) -> Result<TcpListener, ListenError> {
-        let resolved: Vec<SocketAddr> = match self.host.parse::<IpAddr>() {
-            Ok(ip) => vec![SocketAddr::new(ip, self.port)],
-            Err(_) => tokio::net::lookup_host((self.host.as_str(), self.port))
-                .await
-                .map_err(|source| ListenError::Unresolved {
-                    bind: self.clone(),
-                    source,
-                })?
-                .collect(),
-        };
+        let this = self.clone();
+        let resolved = tokio::task::spawn_blocking(move || this.resolve_now())
+            .await
+            .unwrap_or_else(|err| Err(io::Error::other(err)))
+            .map_err(|source| ListenError::Unresolved {
+                bind: self.clone(),
+                source,
+            })?;
         let mut last = None;
         for addr in resolved {
             match TcpListener::bind(addr).await {

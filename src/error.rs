@@ -1,8 +1,5 @@
-//! The one error type of the service, rendered as RFC 9457 problem details.
-//!
-//! Every failure a client can see — a body that is not JSON, a field out of range, a request
-//! over a limit, an unknown route — becomes an [`ApiError`], and every [`ApiError`] becomes the
-//! same `application/problem+json` document, so that clients parse one shape.
+//! The one error type of the service, rendered as RFC 9457 problem details: every failure a
+//! client can see is an [`ApiError`], and every one the same `application/problem+json` shape.
 
 use std::time::Duration;
 
@@ -74,111 +71,70 @@ pub struct Problem {
 /// Everything that can go wrong with a request; its `Display` is the problem's `detail`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ApiError {
-    /// 400: the body is not well-formed JSON.
+    /// 400: the body is not well-formed JSON; `detail` says where (line and column).
     #[error("the body is not well-formed JSON: {detail}")]
-    MalformedJson {
-        /// Where and how the JSON broke (line and column).
-        detail: String,
-    },
-    /// 400: a `multipart/form-data` body that is not a well-formed form (no boundary, a
-    /// part cut short), or a body that could not be read to its end.
+    MalformedJson { detail: String },
+    /// 400: a multipart form that is not well-formed, or a body not read to its end.
     #[error("{detail}")]
-    MalformedBody {
-        /// What is wrong with it.
-        detail: String,
-    },
+    MalformedBody { detail: String },
     /// 415: the body is not declared as a media type the route reads.
     #[error("{}", match .found {
         Some(found) => format!("the body is declared as `{found}`; send it as {expected}"),
         None => format!("the request has no Content-Type; send the body as {expected}"),
     })]
+    /// `found`: the `Content-Type` declared; `expected`: what the route reads, in words.
     UnsupportedMediaType {
-        /// The `Content-Type` the request declared, if any.
         found: Option<String>,
-        /// What the route reads, in words: [`JSON_BODY`] (every route but one),
-        /// `application/json` or `multipart/form-data` (`POST /inverse`).
         expected: &'static str,
     },
     /// 413: the body is larger than the limit.
     #[error("the body is larger than the limit of {limit_bytes} bytes")]
-    PayloadTooLarge {
-        /// The limit, bytes.
-        limit_bytes: usize,
-    },
-    /// 422: input that breaks a rule of the OpenAPI document (a wrong type, an unknown or
-    /// missing field, two fields of one unit group, a value out of its bounds).
+    PayloadTooLarge { limit_bytes: usize },
+    /// 422: input that breaks a rule of the OpenAPI document.
     #[error("{}", inputs_that_are(.errors, "invalid"))]
-    InvalidInput {
-        /// Each offending input.
-        errors: Vec<FieldError>,
-    },
+    InvalidInput { errors: Vec<FieldError> },
     /// 422: input that keeps every rule of the document, but whose values together describe
-    /// nothing the model can compute (`y` past the end of the line, `sin α ≈ 0`, a result
-    /// that overflows): what JSON Schema cannot state.
+    /// nothing the model can compute (what JSON Schema cannot state).
     #[error("{}", inputs_that_are(.errors, "physically infeasible"))]
-    Infeasible {
-        /// Each offending input.
-        errors: Vec<FieldError>,
-    },
-    /// 422: an uploaded file broken beyond what peer readers tolerate (truncated, not C3D, a
-    /// malformed header or parameter section, a table that is not a recording's): each error
-    /// names the part of the file.
+    Infeasible { errors: Vec<FieldError> },
+    /// 422: an uploaded file broken beyond what peer readers tolerate; each error names the
+    /// part of the file.
     #[error("the file cannot be read: {}", .errors.iter().map(|e| e.message.as_str()).collect::<Vec<_>>().join("; "))]
-    UnreadableFile {
-        /// The field (`file`) and what is wrong with it, naming the part of the file.
-        errors: Vec<FieldError>,
-    },
-    /// 422: the request asks for more work than a configured limit allows.
+    UnreadableFile { errors: Vec<FieldError> },
+    /// 422: more work than a limit allows: the input that sets it, the limit's name and value
+    /// (`max_batch = 10000`), and what was asked for, in words.
     #[error("the request asks for more work than the limit {limit} allows")]
     LimitExceeded {
-        /// The input that sets the amount of work.
         field: String,
-        /// The limit's name (its command-line option) and value, e.g. `max_batch = 10000`.
         limit: String,
-        /// What was asked for, in words.
         requested: String,
     },
-    /// 406: the `Accept` header admits none of the media types the route can answer in.
+    /// 406: the `Accept` header as sent admits none of the route's media types.
     #[error("this route answers in {}; the Accept header `{accept}` admits none of them", .available.join(", "))]
     NotAcceptable {
-        /// The `Accept` header as sent.
         accept: String,
-        /// The media types the route can answer in, its default first.
         available: Vec<&'static str>,
     },
     /// 404: no such route.
     #[error("there is no route {path}; GET /docs lists them")]
-    NotFound {
-        /// The path asked for.
-        path: String,
-    },
-    /// 405: the route exists but not with this method.
+    NotFound { path: String },
+    /// 405: the route exists but not with this method; `allowed` as in the `Allow` header.
     #[error("{path} does not take {method}{}", .allowed.as_ref().map(|a| format!("; it takes {a}")).unwrap_or_default())]
     MethodNotAllowed {
-        /// The method used.
         method: String,
-        /// The path asked for.
         path: String,
-        /// The methods the route has, as in the `Allow` header.
         allowed: Option<String>,
     },
-    /// 503: every place for heavy work is taken; the client should retry after
-    /// `retry_after_s` (sent as `Retry-After`).
+    /// 503: every place for heavy work is taken (`Retry-After: retry_after_s`).
     #[error(
         "the service is computing as much as it can at once and has no place left to queue \
          this request; retry in {retry_after_s} s"
     )]
-    Overloaded {
-        /// Seconds to wait before retrying.
-        retry_after_s: u64,
-    },
+    Overloaded { retry_after_s: u64 },
     /// 503: the request took longer than the configured timeout.
     #[error("the request took longer than {} s; ask for less work", .after.as_secs_f64())]
-    Timeout {
-        /// The timeout.
-        after: Duration,
-    },
-    /// 500: a bug. Its cause is logged where it happened and never sent to the client.
+    Timeout { after: Duration },
+    /// 500: a bug, logged where it happened and never sent to the client.
     #[error("the service failed to answer; the cause has been logged")]
     Internal,
 }
@@ -205,12 +161,9 @@ impl ApiError {
         }
     }
 
-    /// This error and `other` as one answer, so that a request's errors come back together.
-    ///
-    /// The field errors of both (422s) are listed, first `self`'s, under the problem type of
-    /// the more basic: `invalid-input` (a rule of the document broken), then `infeasible`,
-    /// then `limit-exceeded` (two limits exceeded: the first). An error of another status —
-    /// a body that is not JSON, an `Accept` that admits nothing — stands alone, `self` first.
+    /// This error and `other` as one answer: the field errors of both 422s, `self`'s first,
+    /// under the more basic type (`invalid-input`, then `infeasible`, then `limit-exceeded`:
+    /// of two limits, the first); an error of another status stands alone, `self` first.
     ///
     /// # Example
     /// ```
@@ -246,9 +199,8 @@ impl ApiError {
         }
     }
 
-    /// The same error without its field errors at or under any of `fields` (`swing` covers
-    /// `swing.xi` and `swings` does not), or `None` if none is left: what a request's values
-    /// say once the errors of its shape at `fields` are already reported.
+    /// The same error without its field errors at or under any of `fields`, or `None` if none
+    /// is left.
     pub(crate) fn outside(self, fields: &[String]) -> Option<ApiError> {
         let covered = |field: &str| covered(fields, field);
         let keep = |errors: Vec<FieldError>| -> Vec<FieldError> {
@@ -267,8 +219,7 @@ impl ApiError {
         (!left.problem().errors.is_empty()).then_some(left)
     }
 
-    /// This error and those of `other` at fields this one does not already name: the errors
-    /// of a request's values added to those of its shape.
+    /// This error and those of `other` at fields this one does not already name.
     #[must_use]
     pub(crate) fn and_beyond(self, other: ApiError) -> ApiError {
         let reported: Vec<String> = self.problem().errors.into_iter().map(|e| e.field).collect();
@@ -278,8 +229,7 @@ impl ApiError {
         }
     }
 
-    /// The same error with every field path placed under `prefix` (`swing`, `swings[3]`,
-    /// `model`): the conversions of nested objects name fields relative to themselves.
+    /// The same error with every field path placed under `prefix` (`swing`, `swings[3]`).
     #[must_use]
     pub fn within(self, prefix: &str) -> Self {
         match self {
@@ -304,46 +254,52 @@ impl ApiError {
 
     /// The HTTP status of this error.
     pub fn status(&self) -> StatusCode {
+        self.kind().0
+    }
+
+    /// The status, the problem type's last segment, and its title.
+    fn kind(&self) -> (StatusCode, &'static str, &'static str) {
+        use ApiError as E;
+        use StatusCode as S;
         match self {
-            ApiError::MalformedJson { .. } | ApiError::MalformedBody { .. } => {
-                StatusCode::BAD_REQUEST
+            E::MalformedJson { .. } => (S::BAD_REQUEST, "malformed-json", "Malformed JSON"),
+            E::MalformedBody { .. } => (S::BAD_REQUEST, "malformed-body", "Malformed body"),
+            E::UnsupportedMediaType { .. } => (
+                S::UNSUPPORTED_MEDIA_TYPE,
+                "unsupported-media-type",
+                "Unsupported media type",
+            ),
+            E::PayloadTooLarge { .. } => (
+                S::PAYLOAD_TOO_LARGE,
+                "payload-too-large",
+                "Payload too large",
+            ),
+            E::InvalidInput { .. } => (S::UNPROCESSABLE_ENTITY, "invalid-input", "Invalid input"),
+            E::Infeasible { .. } => (S::UNPROCESSABLE_ENTITY, "infeasible", "Infeasible input"),
+            E::UnreadableFile { .. } => (
+                S::UNPROCESSABLE_ENTITY,
+                "unreadable-file",
+                "Unreadable file",
+            ),
+            E::LimitExceeded { .. } => {
+                (S::UNPROCESSABLE_ENTITY, "limit-exceeded", "Limit exceeded")
             }
-            ApiError::UnsupportedMediaType { .. } => StatusCode::UNSUPPORTED_MEDIA_TYPE,
-            ApiError::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
-            ApiError::InvalidInput { .. }
-            | ApiError::Infeasible { .. }
-            | ApiError::UnreadableFile { .. }
-            | ApiError::LimitExceeded { .. } => StatusCode::UNPROCESSABLE_ENTITY,
-            ApiError::NotAcceptable { .. } => StatusCode::NOT_ACCEPTABLE,
-            ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
-            ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
-            ApiError::Overloaded { .. } | ApiError::Timeout { .. } => {
-                StatusCode::SERVICE_UNAVAILABLE
-            }
-            ApiError::Internal => StatusCode::INTERNAL_SERVER_ERROR,
+            E::NotAcceptable { .. } => (S::NOT_ACCEPTABLE, "not-acceptable", "Not acceptable"),
+            E::NotFound { .. } => (S::NOT_FOUND, "not-found", "Not found"),
+            E::MethodNotAllowed { .. } => (
+                S::METHOD_NOT_ALLOWED,
+                "method-not-allowed",
+                "Method not allowed",
+            ),
+            E::Overloaded { .. } => (S::SERVICE_UNAVAILABLE, "overloaded", "Overloaded"),
+            E::Timeout { .. } => (S::SERVICE_UNAVAILABLE, "timeout", "Timeout"),
+            E::Internal => (S::INTERNAL_SERVER_ERROR, "internal", "Internal error"),
         }
     }
 
     /// The problem details document of this error.
     pub fn problem(&self) -> Problem {
-        let (slug, title) = match self {
-            ApiError::MalformedJson { .. } => ("malformed-json", "Malformed JSON"),
-            ApiError::MalformedBody { .. } => ("malformed-body", "Malformed body"),
-            ApiError::UnsupportedMediaType { .. } => {
-                ("unsupported-media-type", "Unsupported media type")
-            }
-            ApiError::PayloadTooLarge { .. } => ("payload-too-large", "Payload too large"),
-            ApiError::InvalidInput { .. } => ("invalid-input", "Invalid input"),
-            ApiError::Infeasible { .. } => ("infeasible", "Infeasible input"),
-            ApiError::UnreadableFile { .. } => ("unreadable-file", "Unreadable file"),
-            ApiError::LimitExceeded { .. } => ("limit-exceeded", "Limit exceeded"),
-            ApiError::NotAcceptable { .. } => ("not-acceptable", "Not acceptable"),
-            ApiError::NotFound { .. } => ("not-found", "Not found"),
-            ApiError::MethodNotAllowed { .. } => ("method-not-allowed", "Method not allowed"),
-            ApiError::Overloaded { .. } => ("overloaded", "Overloaded"),
-            ApiError::Timeout { .. } => ("timeout", "Timeout"),
-            ApiError::Internal => ("internal", "Internal error"),
-        };
+        let (status, slug, title) = self.kind();
         let errors = match self {
             ApiError::InvalidInput { errors }
             | ApiError::Infeasible { errors }
@@ -365,7 +321,7 @@ impl ApiError {
         Problem {
             type_uri: format!("urn:nearimpact:problem:{slug}"),
             title: title.to_string(),
-            status: self.status().as_u16(),
+            status: status.as_u16(),
             detail: self.to_string(),
             errors,
         }
@@ -403,8 +359,7 @@ impl IntoResponse for ApiError {
     }
 }
 
-/// The kinds of 422 about fields, the more basic first: [`ApiError::and`] answers with the
-/// first of two.
+/// The kinds of 422 about fields, the more basic first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum FieldRank {
     Invalid,
@@ -446,8 +401,7 @@ pub fn both<A, B>(a: Result<A, ApiError>, b: Result<B, ApiError>) -> Result<(A, 
 }
 
 /// A number as a message shows it: the shortest digits that read back as the same `f64`,
-/// written out between 0.00001 and 10¹⁶ and in scientific notation beyond (`1e200`, not 201
-/// digits; `5e-324`).
+/// in scientific notation outside 0.00001 to 10¹⁶.
 ///
 /// # Example
 /// ```
@@ -467,9 +421,8 @@ pub fn readable(value: f64) -> String {
     }
 }
 
-/// `text` with every number written out in more than 17 digits (as Rust's `{}` writes 1e200)
-/// rewritten by [`readable`]: the solver's messages name the values they were given, and a
-/// value of absurd size would otherwise fill a line.
+/// `text` with every number of more than 17 digits (as Rust's `{}` writes 1e200) rewritten by
+/// [`readable`].
 pub(crate) fn readable_numbers(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut rest = text;

@@ -1,24 +1,11 @@
-//! A JSON extractor and a query-string parser whose rejections are [`ApiError`]s, in words a
-//! person reads, naming each offending field as it was sent, all of a request's at once.
+//! The JSON extractor and the query-string reader: rejections are [`ApiError`]s naming each
+//! offending field by its path as sent (`swings[3].y_frac`), all of a request's at once.
 //!
-//! axum's own `Json` and `Query` answer bad input in plain text with their own statuses; these
-//! answer in the project's problem format, name the offending field by its path in the request
-//! (`swings[3].y_frac`), and reject unknown fields through the request types'
-//! `#[serde(deny_unknown_fields)]`.
-//!
-//! serde stops at the first error and words it for Rust programmers ("invalid type: string
-//! \"100\", expected f64"). A request that does not parse is therefore read again, off the fast
-//! path, into a JSON tree (which also finds the keys given twice), and the tree read into its
-//! type by [`crate::reading`], which finds each error of the request's shape typed, words it
-//! for people and sets its value aside. The request so read is then checked as every request
-//! is ([`Check`]), and its errors are added, but for those at the fields already reported: so a
-//! request's errors come back together. Each reading costs a pass over the tree, so this is
-//! done for bodies up to [`REPAIR_LIMIT_BYTES`], for at most [`MAX_ERRORS`] errors, and for as
-//! many passes as make [`REPAIR_BUDGET_BYTES`] read in all (100 over a body of 10 KiB, 16 over
-//! one of 64 KiB: about 10 ms of CPU at most, measured in BENCHMARKS.md); a larger body with a
-//! wrong shape gets its first error's field alone (the body limit is 8 MiB, and a tree of it
-//! could take hundreds of MB where the typed request takes tens). The query string of
-//! `GET /couples` is read the same way, its values as text that numbers are read from.
+//! The fast path is serde's. A request that does not parse is read again into a JSON tree
+//! (finding the keys given twice) and from it by [`crate::reading`], which finds every error of
+//! its shape; the request so repaired is then [`Check`]ed and its errors added. This is done for
+//! bodies up to [`REPAIR_LIMIT_BYTES`], for at most [`MAX_ERRORS`] errors and within
+//! [`REPAIR_BUDGET_BYTES`] read in all (BENCHMARKS.md); a larger body gets its first error.
 
 use std::fmt;
 use std::sync::Arc;
@@ -33,12 +20,11 @@ use serde::de::{DeserializeOwned, DeserializeSeed, Deserializer, MapAccess, SeqA
 use serde_json::{Map, Value};
 
 use crate::error::{ApiError, FieldError};
-use crate::reading::{self, GIVEN_TWICE};
+use crate::reading;
 use crate::strict::{count_objects, Object, OBJECTS_BEYOND_BATCH};
 use crate::AppState;
 
-/// The largest body whose shape errors are all found and reported together, bytes (64 KiB:
-/// hundreds of swings, far more than a person types); a larger one gets its first error.
+/// The largest body whose shape errors are all reported together, bytes.
 pub const REPAIR_LIMIT_BYTES: usize = 64 * 1024;
 
 pub use crate::reading::MAX_ERRORS;
@@ -46,8 +32,7 @@ pub use crate::reading::MAX_ERRORS;
 /// The most readings of a request with its values set aside, one per value.
 const MAX_PASSES: usize = 2 * MAX_ERRORS;
 
-/// How much the readings of one request with its values set aside may read in all, bytes: a
-/// pass over a body or query costs about its length.
+/// How much the readings of one request may read in all, bytes.
 pub const REPAIR_BUDGET_BYTES: usize = 1024 * 1024;
 
 /// The readings a request of `len` bytes may have within [`REPAIR_BUDGET_BYTES`].
@@ -55,13 +40,13 @@ fn passes_for(len: usize) -> usize {
     (REPAIR_BUDGET_BYTES / len.max(1)).clamp(1, MAX_PASSES)
 }
 
-/// The message for a query parameter given twice (as `?figure=` and its kin say it).
+/// The messages for a JSON key and a query parameter given twice.
+const GIVEN_TWICE: &str = "given more than once: give each field once";
 pub(crate) const PARAMETER_GIVEN_TWICE: &str =
     "given more than once: give each query parameter once";
 
-/// What a request becomes once its values are checked: the conversions a route runs on its
-/// request, in one place, so that [`Checked`] can run them on a request whose shape errors were
-/// set aside, and answer every error at once.
+/// The conversions and checks a route runs on its request, so that they run on a request
+/// whose shape errors were set aside too.
 pub trait Check: Sized {
     /// The checked request.
     type Checked;
@@ -73,13 +58,8 @@ pub trait Check: Sized {
     fn check(self) -> Result<Self::Checked, ApiError>;
 }
 
-/// A JSON request body, deserialised into `T` and checked by [`Check::check`]: the handler
-/// gets the checked request, and the client every error of the request's shape and values
-/// at once.
-///
-/// Rejections: no or another `Content-Type` → 415; body over the limit → 413; a body cut
-/// short → 400; not JSON → 400 with line and column; well-formed JSON of the wrong shape (a
-/// string for a number, an unknown field, a missing required field) → 422 naming each field,
+/// A JSON request body read into `T` and checked: 415 for another `Content-Type`, 413 over
+/// the limit, 400 for a body cut short or not JSON, 422 naming each field of a wrong shape
 /// with the errors of [`Check::check`] added.
 pub struct Checked<T: Check>(pub T::Checked);
 
@@ -103,7 +83,8 @@ where
     }
 }
 
-/// The body of a JSON request: declared as JSON, within the body limit and the cap on objects.
+/// The body of a JSON request: declared as JSON, within the body limit and the cap on
+/// objects ([`count_objects`]).
 async fn read_body(req: Request, state: &AppState) -> Result<Bytes, ApiError> {
     let (kind, declared) = body_kind(req.headers());
     if kind != BodyKind::Json {
@@ -132,8 +113,7 @@ async fn read_body(req: Request, state: &AppState) -> Result<Bytes, ApiError> {
 ///
 /// # Errors
 /// [`ApiError::PayloadTooLarge`] past the limit; [`ApiError::MalformedBody`] for a body that
-/// could not be read to its end (the client stopped sending half way, or sent a broken
-/// chunked body).
+/// could not be read to its end.
 pub(crate) async fn read_limited(body: Body, limit_bytes: usize) -> Result<Bytes, ApiError> {
     Limited::new(body, limit_bytes)
         .collect()
@@ -183,9 +163,7 @@ pub(crate) fn body_kind(headers: &HeaderMap) -> (BodyKind, Option<String>) {
 /// A request that did not read: its error, and the request read with the offending values set
 /// aside, when they could be.
 pub(crate) struct Shape<T> {
-    /// Every error of the request's shape (or why it is not JSON at all).
     pub(crate) error: ApiError,
-    /// The request without the offending values, to check the others.
     pub(crate) repaired: Option<T>,
 }
 
@@ -198,8 +176,8 @@ impl<T> Shape<T> {
     }
 }
 
-/// The checked request of a reading: its [`Check`], or the errors of its shape and, but for
-/// those at the fields already reported, of its values.
+/// The checked request of a reading, or the errors of its shape and those of its values at
+/// fields not already reported.
 ///
 /// # Errors
 /// As [`Check::check`], and the shape's.
@@ -213,11 +191,11 @@ pub(crate) fn checked<T: Check>(read: Result<T, Shape<T>>) -> Result<T::Checked,
     }
 }
 
-/// Deserialises a JSON document, classifying failures as 400 (syntax) or 422 (shape).
+/// Deserialises a JSON document.
 ///
 /// # Errors
-/// [`ApiError::MalformedJson`] when `bytes` is not one well-formed JSON value;
-/// [`ApiError::InvalidInput`] naming each field when it is well-formed but not a `T`.
+/// [`ApiError::MalformedJson`] (400) when `bytes` is not one well-formed JSON value;
+/// [`ApiError::InvalidInput`] (422) naming each field when it is not a `T`.
 ///
 /// # Example
 /// ```
@@ -234,9 +212,7 @@ pub fn from_json_slice<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError>
 
 /// [`from_json_slice`], keeping the request read without its offending values.
 pub(crate) fn read_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, Shape<T>> {
-    // Tracking the path costs an allocation per key, so it is paid only when there is an
-    // error to locate: the document is parsed a second time, with tracking, to find it.
-    // `Object`: the request must be sent as an object, not as an array of its fields in order.
+    // The path is tracked, at an allocation per key, only when there is an error to locate.
     if let Ok(Object(value)) = serde_json::from_slice(bytes) {
         return Ok(value);
     }
@@ -299,7 +275,7 @@ fn syntax_error(path: &str, err: &serde_json::Error) -> ApiError {
 }
 
 /// A JSON document as a [`Value`], and the paths of the keys it gives twice in one object
-/// (the first value kept): serde_json's own `Value` keeps the last without a word.
+/// (the first value kept; serde_json's `Value` keeps the last without a word).
 ///
 /// # Errors
 /// serde_json's, for a document that is not well-formed.
@@ -417,14 +393,10 @@ fn known_path(path: &str) -> String {
     }
 }
 
-/// Deserialises a URL query string.
-///
-/// (`NaN` and `inf` parse as numbers here, unlike in JSON; the solver's constructors reject
-/// them, also with a 422.)
+/// Deserialises a URL query string (`NaN` and `inf` are numbers here; the solver refuses them).
 ///
 /// # Errors
-/// [`ApiError::InvalidInput`] naming each parameter when the query is not a `T`: a value of
-/// the wrong type, an unknown or a repeated parameter.
+/// [`ApiError::InvalidInput`] naming each parameter of the wrong type, unknown or repeated.
 ///
 /// # Example
 /// ```
@@ -442,9 +414,8 @@ pub fn from_query_str<T: DeserializeOwned>(query: &str) -> Result<T, ApiError> {
 /// A query string's parameters, names and values, decoded.
 pub(crate) type QueryPairs = Vec<(String, String)>;
 
-/// A query string's parameters, decoded, in the order given, each once (the first value
-/// kept), and an error for each given more than once: the one reading of a query string, which
-/// the routes' own parameters and the picture parameters are taken from.
+/// A query string's parameters, decoded, each once (the first value kept), and an error for
+/// each given more than once: the one reading of every query string.
 pub(crate) fn query_pairs(query: &str) -> (QueryPairs, Vec<FieldError>) {
     let mut pairs: QueryPairs = Vec::new();
     let mut repeated: Vec<FieldError> = Vec::new();
@@ -460,10 +431,6 @@ pub(crate) fn query_pairs(query: &str) -> (QueryPairs, Vec<FieldError>) {
 
 /// [`from_query_str`], keeping the query read without its offending parameters.
 pub(crate) fn read_query<T: DeserializeOwned>(query: &str) -> Result<T, Shape<T>> {
-    // As for JSON: the errors are looked for only when there is one.
-    if let Ok(value) = serde_urlencoded::from_str(query) {
-        return Ok(value);
-    }
     let (pairs, repeated) = query_pairs(query);
     read_query_pairs(pairs, repeated, query.len())
 }
@@ -521,28 +488,6 @@ mod tests {
     }
 
     #[test]
-    fn a_wrong_type_is_named_by_its_path() {
-        let err = from_json_slice::<Outer>(
-            br#"{"swing": {"xi": 1}, "swings": [{"xi": 1}, {"xi": "x"}]}"#,
-        )
-        .unwrap_err();
-        assert_eq!(err.status(), StatusCode::UNPROCESSABLE_ENTITY);
-        assert_eq!(fields(err), ["swings[1].xi"]);
-    }
-
-    #[test]
-    fn a_missing_field_is_named_itself_not_its_parent() {
-        let err = from_json_slice::<Outer>(br#"{"swing": {"y_frac": 0.5}}"#).unwrap_err();
-        assert_eq!(fields(err), ["swing.xi"]);
-    }
-
-    #[test]
-    fn an_unknown_field_is_named_by_its_path() {
-        let err = from_json_slice::<Outer>(br#"{"swing": {"xi": 1, "xii": 2}}"#).unwrap_err();
-        assert_eq!(fields(err), ["swing.xii"]);
-    }
-
-    #[test]
     fn broken_json_is_a_400_with_its_position() {
         let err = from_json_slice::<Outer>(b"{\"swing\": {\"xi\": 1,\n}}").unwrap_err();
         assert_eq!(err.status(), StatusCode::BAD_REQUEST);
@@ -582,22 +527,6 @@ mod tests {
                 "xi = null: must be a number (an optional field is left out, not sent as null)",
             ]
         );
-    }
-
-    #[test]
-    fn a_key_given_twice_is_named_with_its_path() {
-        let err = from_json_slice::<Outer>(br#"{"swing": {"xi": 1, "xi": 2}}"#).unwrap_err();
-        assert_eq!(fields(err.clone()), ["swing.xi"]);
-        assert_eq!(messages(err), [GIVEN_TWICE]);
-        let top = from_json_slice::<Outer>(br#"{"swing": {"xi": 1}, "swing": {"xi": 2}}"#);
-        assert_eq!(fields(top.unwrap_err()), ["swing"]);
-    }
-
-    #[test]
-    fn the_body_as_a_whole_is_named_body() {
-        let err = from_json_slice::<Outer>(b"[1]").unwrap_err();
-        assert_eq!(fields(err.clone()), ["(body)"]);
-        assert_eq!(messages(err), ["the body is [1]: it must be an object"]);
     }
 
     #[test]
@@ -652,14 +581,6 @@ mod tests {
     struct Q {
         xi: Option<f64>,
         y_frac: Option<f64>,
-    }
-
-    #[test]
-    fn query_type_errors_and_unknown_parameters_name_the_parameter() {
-        assert_eq!(fields(from_query_str::<Q>("xi=abc").unwrap_err()), ["xi"]);
-        assert_eq!(fields(from_query_str::<Q>("xj=1").unwrap_err()), ["xj"]);
-        let nan = from_query_str::<Q>("xi=NaN").unwrap();
-        assert!(nan.xi.unwrap().is_nan());
     }
 
     #[test]

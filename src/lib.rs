@@ -2,27 +2,9 @@
 //!
 //! An HTTP service for the forces and torques on a golf club near impact, from R. D. Grober's
 //! double-pendulum model ("Forces and Torques Near to Impact in the Golf Swing", 2020), backed
-//! by the `nearimpact-solver` crate. It is stateless: every answer depends on the request alone.
-//!
-//! * `GET /couples`, `POST /couples` — the impact state of one swing or of a batch: the couples
-//!   at the hub and at the hands, the force at the hands and its moment, the torques.
-//! * `POST /couples/sweep` — the impact state along the target line for several `ξ`: the
-//!   curves of the paper's Figs. 4–9.
-//! * `POST /simulate` — the motion near impact under constant couples, with the forces
-//!   recovered from the motion by inverse dynamics.
-//! * `POST /fit` — the impact state that best matches a measured force, moment and couple.
-//! * `POST /inverse` — the forces and torques of a recorded swing (JSON, C3D or CSV) by
-//!   inverse dynamics, and the model held against it at impact.
-//! * `GET /model` — the default model and its derived constants.
-//! * `GET /` — a page for coaches and players (`web/`, compiled in; not in the OpenAPI
-//!   document).
-//! * `GET /healthz` (alive), `GET /readyz` (taking requests; 503 once shutdown has begun, and
-//!   how busy the admission gate is), `GET /metrics` (Prometheus), `GET /version` (the
-//!   package's version and the git commit of the build).
-//! * `GET /openapi.json` (the document) and `GET /docs` (Swagger UI).
-//!
-//! Bad input is a 422 naming each offending field as it was sent, in words, all at once
-//! ([`extract`]); an input far outside golf is answered with a warning ([`schema::golf`]).
+//! by the `nearimpact-solver` crate; stateless. The routes are in [`routes`] (one file per
+//! endpoint) and the OpenAPI document; the types several share in [`schema`]. Bad input is a
+//! 422 naming each offending field as sent, in words, all at once ([`extract`]).
 //!
 //! ```no_run
 //! # async fn serve() -> std::io::Result<()> {
@@ -32,24 +14,8 @@
 //! # }
 //! ```
 //!
-//! ## Layout
-//!
-//! * [`config`] — the configuration and the binary's command line; [`bind`] — `--bind`'s
-//!   host and port, and listening on it.
-//! * [`routes`] — one file per endpoint: its request and response types and its handler.
-//! * [`schema`] — the types several routes share: `model`, `swing`, `ImpactState`, and the
-//!   ranges of real golf behind the answers' `warnings`.
-//! * [`error`] — the one error type, rendered as RFC 9457 problem details.
-//! * [`extract`] — JSON and query extractors whose rejections are that error type, in words,
-//!   every error of a request at once; [`strict`] — objects read from objects only, and the
-//!   cap on a body's objects.
-//! * `negotiate` — the `Accept` header and `?figure=`: JSON, CSV tables, SVG and PNG figures.
-//! * `serve` — the connection loop: the limits on clients, and the drain on shutdown.
-//! * this file — the router, the OpenAPI document, the middleware stack ([`with_service_layers`])
-//!   and [`run`]. The stack is tower-http's layers and, for what is the service's own, one small
-//!   middleware each: `request_log` (which client ids are kept, the span and the log line),
-//!   [`metrics`], `bare_errors` (problem details for answers no handler wrote) and
-//!   [`overload`] (the admission gate's scope).
+//! This file holds the router, the OpenAPI document, the middleware stack
+//! ([`with_service_layers`]) and [`run`]; the connection loop is `serve`.
 
 mod bare_errors;
 pub mod bind;
@@ -90,19 +56,17 @@ use utoipa_swagger_ui::SwaggerUi;
 pub use config::{Cli, Config, LogFormat};
 pub use error::ApiError;
 
-/// What every handler can see: the configuration and the rendered OpenAPI document.
+/// What every handler can see: the configuration, `GET /openapi.json`'s body, and the running
+/// state.
 #[derive(Debug)]
 pub struct AppState {
     /// The configuration the service was built with.
     pub config: Config,
-    /// `GET /openapi.json`'s body.
     openapi_json: Bytes,
-    /// The metrics, the admission gate and the shutdown state.
     pub(crate) ops: Arc<Ops>,
 }
 
-/// The service's running state, shared by the middleware, `/metrics`, `/readyz` and the
-/// connection loop.
+/// The metrics, the admission gate and the shutdown state.
 #[derive(Debug)]
 pub(crate) struct Ops {
     pub(crate) metrics: Arc<metrics::Metrics>,
@@ -178,8 +142,7 @@ fn documented() -> (Router<Arc<AppState>>, utoipa::openapi::OpenApi) {
     (router, doc)
 }
 
-/// Adds to every operation the 503 that the middleware may answer for any request (the
-/// request timeout; the admission gate for heavy work), unless the route documents its own.
+/// Adds to every operation the 503 the middleware may answer (timeout, admission gate).
 fn document_service_errors(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::header::HeaderBuilder;
     use utoipa::openapi::schema::{Object, Type};
@@ -223,24 +186,12 @@ fn document_service_errors(doc: &mut utoipa::openapi::OpenApi) {
 }
 
 /// The service's OpenAPI 3.1 document.
-///
-/// # Example
-/// ```
-/// let doc = nearimpact::openapi();
-/// assert!(doc.paths.paths.contains_key("/couples"));
-/// ```
 pub fn openapi() -> utoipa::openapi::OpenApi {
     documented().1
 }
 
 /// The OpenAPI document as served by `GET /openapi.json` and committed as
 /// `openapi/openapi.json`: pretty-printed, with a trailing newline.
-///
-/// # Example
-/// ```
-/// let json = nearimpact::openapi_json();
-/// assert!(json.starts_with("{\n") && json.ends_with("}\n"));
-/// ```
 pub fn openapi_json() -> String {
     render_openapi(&openapi())
 }
@@ -253,12 +204,6 @@ fn render_openapi(doc: &utoipa::openapi::OpenApi) -> String {
 }
 
 /// The whole service: every route, `/docs`, the fallbacks and the middleware stack.
-///
-/// # Example
-/// ```
-/// let app = nearimpact::app(&nearimpact::Config::default());
-/// # let _ = app;
-/// ```
 pub fn app(config: &Config) -> Router {
     service(config, &Ops::new(config))
 }
@@ -274,35 +219,21 @@ fn service(config: &Config, ops: &Arc<Ops>) -> Router {
         openapi_json: Bytes::from(render_openapi(&doc)),
         ops: Arc::clone(ops),
     });
-    // The document is served by our own route, so the UI is only pointed at it; the
-    // validator would send the document to an outside service.
+    // No validator: it would send the document to an outside service.
     let docs = SwaggerUi::new(DOCS_PATH)
         .config(utoipa_swagger_ui::Config::new(["/openapi.json"]).validator_url("none"));
     let router = router.merge(docs).fallback(not_found).with_state(state);
     layered(router, config, ops)
 }
 
-/// Wraps `router` in what every response of the service goes through: the request id, a
-/// span and a log line per request, the metrics, problem details for errors produced outside
-/// the handlers, a catch for panics, the request timeout, the admission gate's scope, gzip
-/// and CORS. [`app`] uses it; it is public so that a comparison server can be measured on
-/// exactly the same stack.
-///
-/// # Example
-/// ```
-/// use axum::{routing::get, Router};
-/// let config = nearimpact::Config::default();
-/// let bare = Router::new().route("/ping", get(|| async { "pong" }));
-/// let app = nearimpact::with_service_layers(bare, &config);
-/// # let _ = app;
-/// ```
+/// `router` in the middleware stack of [`app`], for a comparison server measured on the same.
 pub fn with_service_layers(router: Router, config: &Config) -> Router {
     layered(router, config, &Ops::new(config))
 }
 
-/// The middleware stack around `router`, outermost first. It wraps the router as a whole,
-/// so that it sees the 405s with their `Allow` and the fallback's 404s as sent; the route
-/// template for the metrics is left on each response from inside the router.
+/// The middleware stack, outermost first, around the router as a whole (so that it sees the
+/// 405s and 404s as sent): request id, span and log line, metrics, problem details for bare
+/// errors, panics, timeout, the admission gate's scope, gzip, CORS.
 fn layered(router: Router, config: &Config, ops: &Ops) -> Router {
     let cors = (!config.cors_origins.is_empty()).then(|| cors(&config.cors_origins));
     let stack = ServiceBuilder::new()
@@ -338,7 +269,7 @@ fn layered(router: Router, config: &Config, ops: &Ops) -> Router {
     Router::new().fallback_service(stack.service(router))
 }
 
-/// CORS for browser dashboards: the configured origins (`*` for any) may `GET` and `POST`.
+/// CORS: the configured origins (`*` for any) may `GET` and `POST`.
 fn cors(origins: &[String]) -> CorsLayer {
     let layer = CorsLayer::new()
         .allow_methods([Method::GET, Method::POST])
@@ -362,24 +293,12 @@ async fn not_found(uri: Uri) -> ApiError {
     }
 }
 
-/// Serves [`app`] on `listener` until `shutdown` says to stop, then drains in two steps so
-/// that a load balancer can follow:
-///
-/// 1. at `shutdown`'s first item, `/readyz` turns 503 while, for `config.drain_delay`, the
-///    listener keeps accepting and every request is served as usual; HTTP/1 answers carry
-///    `Connection: close` and HTTP/2 connections are sent GOAWAY; a second item ends the
-///    delay at once;
-/// 2. then the listener closes, idle connections are closed, the requests in flight have
-///    `config.shutdown_grace` to finish, and `run` returns.
-///
-/// A `shutdown` stream that ends sends no more signals: before its first item the service
-/// serves on (`futures_util::stream::pending()` serves for ever); during the delay, the delay
-/// runs out. Each client has `config.header_read_timeout` to send a request's head, and at
-/// most `config.max_connections` connections are open at once.
+/// Serves [`app`] on `listener`; at `shutdown`'s first item drains, then closes (see `serve`:
+/// `/readyz` 503 for `config.drain_delay`, then `config.shutdown_grace` for the requests in
+/// flight). A stream that ends sends no more signals.
 ///
 /// # Errors
-/// None today: a failed `accept` is logged and retried, since it is either one client's
-/// problem or a shortage of file descriptors that passes.
+/// None today: a failed `accept` is logged and retried.
 ///
 /// # Example
 /// ```no_run
@@ -405,23 +324,10 @@ where
     serve::serve(listener, app, ops, &config, shutdown).await
 }
 
-/// Serves `router`, as it is, on the service's connection loop (the one [`run`] uses: its
-/// header-read timeout, connection cap, write timeout and drain on shutdown), with `config`'s
-/// limits. For comparison servers, which must be measured on the same set-up as the service.
+/// Serves `router`, as it is, on [`run`]'s connection loop, for comparison servers.
 ///
 /// # Errors
-/// As [`run`]: none today.
-///
-/// # Example
-/// ```no_run
-/// # async fn serve() -> std::io::Result<()> {
-/// use axum::{routing::get, Router};
-/// let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await?;
-/// let bare = Router::new().route("/ping", get(|| async { "pong" }));
-/// let never = futures_util::stream::pending::<()>();
-/// nearimpact::serve_router(listener, bare, nearimpact::Config::default(), never).await
-/// # }
-/// ```
+/// As [`run`].
 pub async fn serve_router<S>(
     listener: tokio::net::TcpListener,
     router: Router,

@@ -1,11 +1,5 @@
-//! The log set-up: `tracing` lines, text or JSON, on standard error.
-//!
-//! `tracing_subscriber::fmt()` over `tracing_appender::non_blocking`: a request's task only
-//! hands its line to a channel, and a thread of its own writes them, each batch the channel
-//! holds with one system call (the buffer is flushed once per batch). The channel is not lossy:
-//! past its 128,000 lines a task that logs waits for the writer rather than drop a line.
-//! Lines are plain text, without colours even at a terminal: `tracing-subscriber` is built
-//! without its `ansi` feature, whose styling code costs every line (see `Cargo.toml`).
+//! The log set-up: `tracing` lines, text or JSON, on standard error, written by a thread of
+//! their own (`tracing_appender::non_blocking`, not lossy), without colours (`Cargo.toml`).
 
 use std::io::BufWriter;
 
@@ -14,9 +8,7 @@ use tracing_subscriber::EnvFilter;
 
 use crate::LogFormat;
 
-/// Keeps the writer thread; dropping it writes the lines still queued, waiting at most about
-/// a second for a standard error that takes nothing. Hold it until the process is about to
-/// exit.
+/// Keeps the writer thread; dropping it writes the lines still queued. Hold it to the end.
 pub type LogGuard = WorkerGuard;
 
 /// Installs the global subscriber: lines in `format` to standard error, filtered by

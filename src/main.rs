@@ -10,23 +10,9 @@ use clap::Parser;
 use nearimpact::bind::BindAddr;
 use nearimpact::Cli;
 
-/// Where glibc's allocator serves a request from a heap rather than mapping it afresh, and
-/// how much free memory a heap's top keeps rather than returning it: 32 MiB and 64 MiB, the
-/// values glibc's own dynamic rule reaches (its ceiling), from the start.
-///
-/// That rule raises the thresholds from 128 KiB only when a mapped block is freed. A
-/// `POST /inverse` of one second at 1000 Hz never maps one (its answer is 1 MB in pieces of
-/// 100 kB), so each request gave its memory back to the system and faulted it in again with
-/// the next: 114 page faults per request (`perf stat -e page-faults`), none with these
-/// settings. In rounds alternating with the build before them (`bench/inverse.sh`, wrk -c1)
-/// the median went from 1.59–1.80 ms to 1.52–1.64 ms (8 rounds of 5 s). A lower mapping
-/// threshold (1 MiB) cost the 10,000-swing batch (an 8.7 MB answer, mapped and faulted in
-/// anew each time) 11 % of its throughput; this one none. The sweep's largest answers
-/// (81 MB) are still mapped and returned when freed. Memory: six of the largest fits at once
-/// (4,000,000 cells with their grid; the default gate's two running and four waiting), twice,
-/// peaked at 585 MB and left 411 MB resident, as with glibc's defaults (579 MB and 412 MB),
-/// which reach these thresholds there themselves; a lower heap-top threshold (16 MiB) left
-/// 54 MB but cost the batch 20 %.
+/// glibc's mapping (32 MiB) and heap-top trim (64 MiB) thresholds at the ceiling its own
+/// dynamic rule reaches, from the start: otherwise each `POST /inverse` gave its 1 MB of answer
+/// back to the system and faulted it in again (BENCHMARKS.md, "glibc's allocator thresholds").
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn tune_allocator() -> bool {
     const MMAP_THRESHOLD_BYTES: libc::c_int = 32 << 20;
@@ -143,8 +129,8 @@ fn shutdown_signals() -> std::io::Result<impl futures_util::Stream<Item = ()> + 
     }))
 }
 
-/// `GET /healthz` against a server on `bind`'s port, over a bare HTTP/1.1 connection: the
-/// container image has no HTTP client, and this is all a health check needs.
+/// `GET /healthz` against a server on `bind`'s port over bare HTTP/1.1 (the container image
+/// has no HTTP client).
 fn healthcheck(bind: &BindAddr) -> ExitCode {
     let first = bind.resolve_now().map(|addrs| addrs.into_iter().next());
     let bind = match first {
@@ -213,11 +199,8 @@ mod tests {
             .expect("minflt")
     }
 
-    /// What a `POST /inverse` does to the heap: 1 MB in pieces of 100 kB, each under the
-    /// default mapping threshold, written and freed. Freed, it stays for the next request
-    /// instead of being given back and faulted in again: with glibc's defaults these 20
-    /// requests took 4,241 page faults. (The only test of this binary: another running at the
-    /// same time would add its own faults.)
+    /// A `POST /inverse`'s heap use (1 MB in pieces of 100 kB, written and freed) serves the
+    /// next without page faults (4,241 in 20 with glibc's defaults). The binary's only test.
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     #[test]
     fn memory_freed_by_one_request_serves_the_next_without_page_faults() {

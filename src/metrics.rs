@@ -1,25 +1,8 @@
-//! What the service has done, in the Prometheus text format (`GET /metrics`).
-//!
-//! The registry and the exposition are prometheus-client's. What is the service's own is the
-//! middleware that counts each request: tower-http has no metrics layer, and the `route` label
-//! must be the template of the route the path matched, which only the router knows. So
-//! [`track`], outside every other layer, gives the request a slot that [`tag_route`] fills
-//! from inside the router (`Router::route_layer`), and reads it with the final status, so that
-//! a timeout's 503 and a panic's 500 count under their route too.
-//!
-//! * `nearimpact_http_requests_total{method, route, status}` — requests answered. `route` is
-//!   the template of the route whose path the request's matches (`/couples`,
-//!   `/docs/{*rest}`), whether or not the route takes its method, `unmatched` for a path no
-//!   route matches, so that clients cannot make up labels; methods other than the standard
-//!   ones count as `other`.
-//! * `nearimpact_http_request_duration_seconds{route}` — a histogram of the time to answer
-//!   (until the response's head is ready; a large body then streams).
-//! * `nearimpact_http_requests_in_flight` — requests being answered now.
-//! * `nearimpact_requests_shed_total` — heavy requests answered with a 503 because the
-//!   admission gate was full.
-//! * `nearimpact_heavy_running`, `nearimpact_heavy_waiting` — heavy computations computing and
-//!   waiting for a turn now; `nearimpact_heavy_places{kind}` — the gate's size.
-//! * `nearimpact_fit_cells_evaluated_total` — grid cells evaluated by `POST /fit`.
+//! What the service has done, in the Prometheus text format (`GET /metrics`), by
+//! prometheus-client. tower-http has no metrics layer, and the `route` label must be the
+//! template the path matched (`unmatched` for none, so that clients cannot make up labels),
+//! which only the router knows: [`track`], outside every other layer, gives the request a slot
+//! that [`tag_route`] fills from inside the router, and reads it with the final status.
 
 use std::sync::{Arc, OnceLock};
 use std::time::Instant;
@@ -40,13 +23,11 @@ use crate::overload::Admission;
 /// The `Content-Type` of `GET /metrics`: the Prometheus text format, version 0.0.4.
 pub use prometheus_client::encoding::prometheus_text::CONTENT_TYPE;
 
-/// Upper bounds of the latency histogram's buckets, s: from a cached `GET` (well under a
-/// millisecond) to a fit near the request timeout.
+/// Upper bounds of the latency histogram's buckets, s.
 const LATENCY_BUCKETS_S: [f64; 15] = [
     0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0,
 ];
 
-/// The label of requests whose path no route template matches.
 const UNMATCHED: &str = "unmatched";
 
 #[derive(Debug, Clone, Hash, PartialEq, Eq, EncodeLabelSet)]
@@ -169,8 +150,7 @@ impl Metrics {
             .inc_by(u64::try_from(cells).unwrap_or(u64::MAX));
     }
 
-    /// Every series in the Prometheus text exposition format (version 0.0.4), with the gate's
-    /// state read now.
+    /// Every series in the Prometheus text format, with the gate's state read now.
     pub fn render(&self) -> String {
         let now = |n: usize| i64::try_from(n).unwrap_or(i64::MAX);
         self.heavy_running.set(now(self.gate.running()));
@@ -185,8 +165,7 @@ impl Metrics {
 /// Where [`tag_route`] leaves the template of the route a request matched.
 type RouteSlot = Arc<OnceLock<MatchedPath>>;
 
-/// Leaves the request's route template in its slot, for [`track`]. Runs inside the router, on
-/// matched routes only (including their 405s).
+/// Leaves the request's route template in its slot, for [`track`] (matched routes only).
 pub(crate) async fn tag_route(
     route: MatchedPath,
     slot: Option<Extension<RouteSlot>>,
@@ -200,7 +179,7 @@ pub(crate) async fn tag_route(
 }
 
 /// Counts the request: in flight while it is answered, then by method, route and status,
-/// with its time to answer.
+/// and its time to answer (until the response's head).
 pub(crate) async fn track(
     State(metrics): State<Arc<Metrics>>,
     mut req: Request,
@@ -244,8 +223,7 @@ impl Drop for InFlight<'_> {
     }
 }
 
-/// The method as a label: one of the standard methods, or `other`, so that a client sending
-/// made-up methods cannot grow the registry.
+/// The method as a label: a standard method, or `other`.
 fn method_label(method: &Method) -> &'static str {
     const KNOWN: [&str; 9] = [
         "GET", "POST", "HEAD", "PUT", "DELETE", "PATCH", "OPTIONS", "TRACE", "CONNECT",

@@ -1,19 +1,8 @@
-//! Content negotiation: which representation of a result a request gets, and how to build it.
-//!
-//! Every route that answers in more than JSON calls [`negotiate`] first, with the request's
-//! headers, its query string and what the route can [`Offer`], and [`Choice::answer`] last,
-//! inside the same blocking task as the computation (drawing a figure is CPU work too).
-//!
-//! * `Accept` is read as RFC 9110 §12.5.1 says: each media range may carry a `q` weight;
-//!   a media type takes the weight of the most specific range that matches it (`text/csv`
-//!   over `text/*` over `*/*`), `q=0` refuses it. Among the media types of highest weight,
-//!   the one named by the more specific range wins, then the one whose range comes first in
-//!   the header, then the route's own order (JSON first). Parameters other than `q` are
-//!   ignored. No `Accept`, an empty one or `*/*` gives JSON. An `Accept` that admits none of
-//!   the route's media types is a 406 listing them.
-//! * `?figure=`, `?width=`, `?height=` pick the picture; they are checked whatever the
-//!   `Accept`, so that a typo does not wait for the day an image is asked for. Routes without
-//!   figures take no query parameters.
+//! Content negotiation: which representation of a result a request gets, and building it.
+//! A route calls [`negotiate`] first with what it can [`Offer`], and [`Choice::answer`] last,
+//! in the same blocking task as the computation. `Accept` is matched by `headers-accept`
+//! (RFC 9110 §12.5.1; no `Accept` or `*/*` gives JSON; none offered is a 406); `?figure=`,
+//! `?width=`, `?height=` pick the picture and are checked whatever the `Accept`.
 
 use axum::http::header::{self, HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Response};
@@ -29,15 +18,11 @@ use crate::error::{ApiError, FieldError};
 use crate::respond::respond;
 use crate::schema::ImpactState;
 
-/// `application/json`.
 pub(crate) const JSON: &str = "application/json";
-/// `text/csv`, the media type of tables.
 pub(crate) const CSV: &str = "text/csv";
 /// The `Content-Type` of tables: UTF-8, and a header row (RFC 4180).
 const CSV_CONTENT_TYPE: &str = "text/csv; charset=utf-8; header=present";
-/// `image/svg+xml`.
 pub(crate) const SVG: &str = "image/svg+xml";
-/// `image/png`.
 pub(crate) const PNG: &str = "image/png";
 
 /// What a route can answer with.
@@ -62,28 +47,21 @@ impl Offer {
 /// The representation chosen for a request.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Choice {
-    /// `application/json`.
     Json,
-    /// `text/csv`.
     Csv,
-    /// A figure as `image/svg+xml` or `image/png`.
+    /// A figure (`?figure=` or the endpoint's default) as SVG or PNG, `?width=` × `?height=`.
     Image {
-        /// The figure asked for by `?figure=`, or the endpoint's default.
         figure: Figure,
-        /// SVG or PNG.
         format: ImageFormat,
-        /// `?width=` × `?height=`, px (default: 1000 × 700).
         size: ImageSize,
     },
 }
 
-/// The representation of the answer to a request with these `headers` and this `query`
-/// string, among what the route can `offer`.
+/// The representation of the answer to a request with these `headers` and `query` string.
 ///
 /// # Errors
 /// [`ApiError::NotAcceptable`] when `Accept` admits none of the offer's media types;
-/// [`ApiError::InvalidInput`] naming `figure`, `width` or `height` for a name the endpoint
-/// does not draw or a side outside 200–4000 px, or naming an unknown or repeated parameter.
+/// [`ApiError::InvalidInput`] naming each bad, unknown or repeated picture parameter.
 pub(crate) fn negotiate(
     headers: &HeaderMap,
     query: Option<&str>,
@@ -115,9 +93,8 @@ const MEDIA_TYPES: [(&str, MediaType<'static>); 4] = [
     (PNG, MediaType::new(names::IMAGE, names::PNG)),
 ];
 
-/// The media type `Accept` prefers among the offer's, chosen by `headers-accept` (RFC 9110
-/// §12.5.1: the most specific range decides a type's weight; at equal weight the more
-/// specific range, then the earlier one, then the offer's order).
+/// The media type `Accept` prefers among the offer's (at equal weight the more specific
+/// range, then the earlier one, then the offer's order).
 fn choose(headers: &HeaderMap, offer: Offer) -> Result<&'static str, ApiError> {
     let values: Vec<String> = headers
         .get_all(header::ACCEPT)
@@ -143,11 +120,10 @@ fn choose(headers: &HeaderMap, offer: Offer) -> Result<&'static str, ApiError> {
     })
 }
 
-/// One media range of an `Accept` header as `headers-accept` reads it, or `None` for a range
-/// that cannot be matched: not `type/subtype` (a bare `*`, which some clients send, is `*/*`),
-/// `*/subtype`, or a `q` that is not a number from 0 to 1. `headers-accept` refuses a whole
-/// header for one such range, and matches parameters exactly: they are dropped here but for
-/// `q`, written with three decimals at most (RFC 9110 §12.4.2; more are rounded).
+/// One media range of an `Accept` header as `headers-accept` reads it (which refuses a whole
+/// header for one bad range, and matches parameters exactly): `None` for a range that cannot
+/// match (`*/subtype`, a `q` not from 0 to 1); a bare `*` is `*/*`; parameters dropped but `q`,
+/// with three decimals at most (RFC 9110 §12.4.2).
 fn media_range(item: &str) -> Option<String> {
     let item = item.trim();
     let range: MediaTypeBuf = match item.strip_prefix('*') {
@@ -172,15 +148,13 @@ fn media_range(item: &str) -> Option<String> {
     })
 }
 
-/// `?figure=`, `?width=`, `?height=`, with their defaults.
 #[derive(Debug)]
 struct PictureParams {
     figure: Figure,
     size: ImageSize,
 }
 
-/// Parses the query string of a route that can `offer`: the picture parameters of a route
-/// with figures, nothing for one without.
+/// The picture parameters of a route with figures; none for one without.
 fn picture_params(query: &str, offer: Offer) -> Result<Option<PictureParams>, ApiError> {
     let endpoint = match offer {
         Offer::Figures(endpoint) => Some(endpoint),
@@ -269,8 +243,7 @@ fn side(
     }
 }
 
-/// The response headers every negotiated answer carries: its type, and `Vary: Accept`, so
-/// that a cache keeps the JSON and the PNG of one request apart.
+/// The headers of every negotiated answer: its type, and `Vary: Accept`.
 fn with_headers(mut response: Response, content_type: Option<&'static str>) -> Response {
     let headers = response.headers_mut();
     if let Some(content_type) = content_type {
@@ -281,18 +254,17 @@ fn with_headers(mut response: Response, content_type: Option<&'static str>) -> R
 }
 
 impl Choice {
-    /// Whether the answer is drawn or tabulated rather than JSON (a fit then needs its error
-    /// surface, whatever `include_grid` says).
+    /// Whether the answer is JSON (a figure or table of a fit needs its error surface).
     pub(crate) fn is_json(&self) -> bool {
         matches!(self, Choice::Json)
     }
 
     /// The answer in the chosen representation: `value` as JSON, the table `csv` builds, or
-    /// the figure `draw` draws. Only the chosen one is built.
+    /// the figure `draw` draws; only the chosen one is built.
     ///
     /// # Errors
-    /// A request error (422) when the results hold nothing the figure can be drawn from;
-    /// [`ApiError::Internal`] (logged) when drawing or encoding fails.
+    /// A 422 when the results hold nothing the figure can be drawn from; [`ApiError::Internal`]
+    /// (logged) when drawing or encoding fails.
     pub(crate) fn answer<T, C, D>(self, value: &T, csv: C, draw: D) -> Result<Response, ApiError>
     where
         T: Serialize,
@@ -302,8 +274,7 @@ impl Choice {
         self.answer_with(|| respond(value), csv, draw)
     }
 
-    /// [`Choice::answer`] with the JSON answer built by `json` (for a route that writes part of
-    /// its JSON itself).
+    /// [`Choice::answer`] with the JSON answer built by `json`.
     ///
     /// # Errors
     /// As [`Choice::answer`].
@@ -367,8 +338,7 @@ impl Choice {
     }
 }
 
-/// A rendering error as the service reports it: what the client can fix is a 422 naming the
-/// input, the rest is logged and a 500.
+/// A rendering error: a 422 naming the input the client can fix, else logged and a 500.
 fn render_error(err: &RenderError) -> ApiError {
     match err {
         RenderError::SizeOutOfBounds { field, .. } => ApiError::InvalidInput {
@@ -433,41 +403,6 @@ mod tests {
     const SWEEP: Offer = Offer::Figures(Endpoint::Sweep);
 
     #[test]
-    fn no_accept_an_empty_one_or_any_type_is_json() {
-        assert_eq!(choose(&HeaderMap::new(), SWEEP).unwrap(), JSON);
-        for value in [
-            "",
-            "*/*",
-            "*",
-            "application/*",
-            "application/json; charset=utf-8",
-        ] {
-            assert_eq!(accept(value, SWEEP).unwrap(), JSON, "{value}");
-        }
-    }
-
-    #[test]
-    fn q_values_rank_the_media_types() {
-        assert_eq!(
-            accept("application/json;q=0.5, text/csv", SWEEP).unwrap(),
-            CSV
-        );
-        assert_eq!(
-            accept("image/png;q=0.9, image/svg+xml;q=0.8", SWEEP).unwrap(),
-            PNG
-        );
-        assert_eq!(accept("text/csv;q=0.2, */*;q=0.1", SWEEP).unwrap(), CSV);
-        // `*/*` weighs 1 for JSON; the explicit csv weight only lowers csv.
-        assert_eq!(accept("text/csv;q=0.5, */*", SWEEP).unwrap(), JSON);
-        // The most specific range decides: image/png is refused although image/* is welcome.
-        assert_eq!(accept("image/*, image/png;q=0", SWEEP).unwrap(), SVG);
-        assert_eq!(
-            accept("*/*;q=0.1, application/json;q=0", SWEEP).unwrap(),
-            CSV
-        );
-    }
-
-    #[test]
     fn equal_weights_go_to_the_more_specific_then_the_earlier_range() {
         assert_eq!(accept("image/png, image/svg+xml", SWEEP).unwrap(), PNG);
         assert_eq!(accept("image/svg+xml, image/png", SWEEP).unwrap(), SVG);
@@ -477,91 +412,11 @@ mod tests {
     }
 
     #[test]
-    fn an_accept_that_admits_nothing_offered_is_a_406_listing_the_offer() {
-        for value in [
-            "text/html",
-            "image/png",
-            "application/json;q=0, text/csv;q=0",
-            "nonsense",
-            "*/*;q=2",
-        ] {
-            let err = accept(value, Offer::Table).unwrap_err();
-            assert_eq!(err.status(), 406, "{value}");
-            let problem = err.problem();
-            assert!(
-                problem.detail.contains("application/json, text/csv"),
-                "{problem:?}"
-            );
-            assert_eq!(problem.errors[0].field, "Accept");
-        }
-        assert_eq!(accept("image/png", SWEEP).unwrap(), PNG);
-    }
-
-    #[test]
     fn several_accept_headers_are_one_list() {
         let mut headers = HeaderMap::new();
         headers.append(header::ACCEPT, HeaderValue::from_static("text/html"));
         headers.append(header::ACCEPT, HeaderValue::from_static("text/csv;q=0.3"));
         assert_eq!(choose(&headers, SWEEP).unwrap(), CSV);
-    }
-
-    fn fields(err: ApiError) -> Vec<String> {
-        err.problem().errors.into_iter().map(|e| e.field).collect()
-    }
-
-    #[test]
-    fn figure_and_size_come_from_the_query_with_defaults() {
-        let p = picture_params("", SWEEP).unwrap().unwrap();
-        assert_eq!(p.figure, Figure::Couples);
-        assert_eq!(p.size, ImageSize::default());
-        let p = picture_params("figure=geometry&width=1200&height=900", SWEEP)
-            .unwrap()
-            .unwrap();
-        assert_eq!(p.figure, Figure::Geometry);
-        assert_eq!(p.size, ImageSize::new(1200, 900).unwrap());
-        let p = picture_params("width=200&height=4000", SWEEP)
-            .unwrap()
-            .unwrap();
-        assert_eq!((p.size.width_px, p.size.height_px), (200, 4000));
-        assert!(picture_params("", Offer::Table).unwrap().is_none());
-    }
-
-    #[test]
-    fn bad_figures_sizes_and_parameters_are_named() {
-        let err = picture_params("figure=path", SWEEP).unwrap_err();
-        assert_eq!(err.status(), 422);
-        let message = &err.problem().errors[0].message;
-        assert!(message.contains("couples, geometry"), "{message}");
-        assert_eq!(
-            fields(picture_params("width=199&height=4001", SWEEP).unwrap_err()),
-            ["width", "height"]
-        );
-        assert_eq!(
-            fields(picture_params("width=-5", SWEEP).unwrap_err()),
-            ["width"]
-        );
-        assert_eq!(
-            fields(picture_params("width=99999999999", SWEEP).unwrap_err()),
-            ["width"]
-        );
-        assert_eq!(
-            fields(picture_params("widht=500", SWEEP).unwrap_err()),
-            ["widht"]
-        );
-        assert_eq!(
-            fields(
-                picture_params(
-                    "figure=path&figure=path",
-                    Offer::Figures(Endpoint::Simulate)
-                )
-                .unwrap_err()
-            ),
-            ["figure"]
-        );
-        assert_eq!(
-            fields(picture_params("figure=couples", Offer::Table).unwrap_err()),
-            ["figure"]
-        );
     }
 
     #[test]

@@ -1,20 +1,9 @@
-//! Admission of CPU-heavy work: a bounded gate sized to the machine.
-//!
-//! Every heavy computation (a batch `POST /couples`, a sweep, a simulation, a fit, on the
-//! blocking pool; a recorded swing's analysis, on rayon's) first takes a place at the
-//! [`Admission`] gate: at most `running` of them
-//! compute at once and at most `queue` more wait for a turn. A request that finds every place
-//! taken is answered at once with a 503 and `Retry-After`, instead of waiting without bound
-//! behind work the machine cannot finish in time. A place is held until the computation ends
-//! (even if its request has timed out) and then until its answer has been written, so that
-//! neither the cores nor the memory for answers are promised twice. Light requests (`/healthz`, `/readyz`,
-//! `/metrics`, `GET /couples`, a single-swing `POST /couples`) never go through the gate, so
-//! they stay fast while heavy work is shed.
-//!
-//! The gate reaches the handlers through a task-local set by [`scope`], a middleware of the
-//! service's own, so that the functions that start heavy work (`routes::run_blocking`,
-//! `routes::run_on_rayon`) find it without every handler passing it along; no stock layer holds a place past the
-//! handler, until the response's body has been written, as this one must.
+//! Admission of CPU-heavy work (a batch, sweep, simulation, fit, recorded swing): at most
+//! `running` compute at once and `queue` more wait; a request finding every place taken gets a
+//! 503 with `Retry-After` at once. A place is held until the computation ends and its answer
+//! has been written, so that neither cores nor answer memory are promised twice. The gate
+//! reaches `routes::run_blocking` and `routes::run_on_rayon` through a task-local set by
+//! [`scope`]; no stock layer holds a place until the response's body has been written.
 
 use std::cell::RefCell;
 use std::pin::Pin;
@@ -34,24 +23,12 @@ use crate::error::ApiError;
 pub const RETRY_AFTER_S: u64 = 1;
 
 /// How many heavy computations may run at once by default: one per core the process may use.
-///
-/// # Example
-/// ```
-/// assert!(nearimpact::overload::default_heavy_running() >= 1);
-/// ```
 pub fn default_heavy_running() -> usize {
     std::thread::available_parallelism().map_or(1, usize::from)
 }
 
 /// How many heavy computations may wait for a turn by default: two per running place, enough
-/// to keep the cores busy between one computation and the next without letting a backlog
-/// grow that the request timeout would cut off anyway.
-///
-/// # Example
-/// ```
-/// use nearimpact::overload::{default_heavy_queue, default_heavy_running};
-/// assert_eq!(default_heavy_queue(), 2 * default_heavy_running());
-/// ```
+/// to keep the cores busy without a backlog the request timeout would cut off anyway.
 pub fn default_heavy_queue() -> usize {
     2 * default_heavy_running()
 }
@@ -72,9 +49,8 @@ pub fn default_heavy_queue() -> usize {
 /// ```
 #[derive(Debug)]
 pub struct Admission {
-    /// One permit per place, running or waiting: a request without one is shed.
+    /// One permit per place, running or waiting; one per place to compute.
     places: Arc<Semaphore>,
-    /// One permit per place to compute.
     running: Arc<Semaphore>,
     running_places: usize,
     queue_places: usize,
@@ -82,7 +58,6 @@ pub struct Admission {
 }
 
 /// A place at the gate, held while the computation runs; dropping it lets the next one in.
-/// A waiting request cancelled by its timeout or by the client going away drops its place.
 #[derive(Debug)]
 pub struct Permit {
     _running: OwnedSemaphorePermit,
@@ -151,15 +126,13 @@ impl Admission {
         self.shed.get()
     }
 
-    /// The counter of heavy requests shed, for the metrics' registry.
     pub(crate) fn shed_counter(&self) -> &Counter {
         &self.shed
     }
 }
 
-/// What a request's handling can reach: the gate, and the places its computations have
-/// finished with, kept until the response has been sent. One task reads it at a time, so the
-/// places need no lock.
+/// The gate, and the places a request's computations finished with, kept until its response
+/// has been sent (one task reads it at a time: no lock).
 #[derive(Debug)]
 struct Scope {
     gate: Arc<Admission>,
@@ -170,8 +143,8 @@ tokio::task_local! {
     static SCOPE: Scope;
 }
 
-/// The middleware: runs the rest of the request's handling with the gate in reach, and gives
-/// its response a body that keeps the places its computations held until it has been sent.
+/// The middleware: the request's handling with the gate in reach, and a response body that
+/// keeps the places its computations held until it has been sent.
 pub(crate) async fn scope(
     State(gate): State<Arc<Admission>>,
     req: Request,
@@ -191,8 +164,7 @@ pub(crate) async fn scope(
     release_after_body(response, held)
 }
 
-/// A place at the gate of the request being handled; `None` outside the service's
-/// middleware (a handler called on its own), where there is no gate to go through.
+/// A place at the gate of the request being handled; `None` outside the middleware.
 ///
 /// # Errors
 /// [`ApiError::Overloaded`] when the gate is full.
@@ -203,23 +175,20 @@ pub(crate) async fn admit() -> Result<Option<Permit>, ApiError> {
     gate.admit().await.map(Some)
 }
 
-/// Keeps `permit` until the response of the request being handled has been sent: the
-/// response of a heavy computation can be large (a fit's error surface is tens of MB), and
-/// letting the next computation start while it waits for a slow client would let such
-/// responses pile up in memory. Outside the middleware the place is given back at once.
+/// Keeps `permit` until the response of the request being handled has been sent (a fit's
+/// error surface is tens of MB: they would pile up behind slow clients); outside the
+/// middleware the place is given back at once.
 pub(crate) fn hold_until_sent(permit: Permit) {
     let _ = SCOPE.try_with(|scope| {
         scope.held.borrow_mut().push(permit);
     });
 }
 
-/// The most of an answer handed to the connection at a time, bytes: the connection asks for
-/// more only once it has written most of what it has, so a held place is given back when
-/// all but the last piece of the answer has been written.
+/// The most of an answer handed to the connection at a time, bytes: a held place is given
+/// back once all but the last piece has been written.
 const PIECE_BYTES: usize = 64 * 1024;
 
-/// `response` with `held` kept until its body has been written or dropped (the connection
-/// closed).
+/// `response` with `held` kept until its body has been written or dropped.
 fn release_after_body(response: Response, held: Vec<Permit>) -> Response {
     if held.is_empty() {
         return response;
@@ -234,11 +203,9 @@ fn release_after_body(response: Response, held: Vec<Permit>) -> Response {
 }
 
 /// A response body that keeps the places of the computations that made it, handing its data
-/// on in pieces: given a whole answer at once, the connection would queue it and drop the
-/// body long before the client had read it.
+/// on in pieces (a whole answer would be queued, and the body dropped, at once).
 struct HoldingBody {
     inner: Body,
-    /// What is left of the last data frame.
     rest: Bytes,
     _held: Vec<Permit>,
 }

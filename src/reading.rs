@@ -1,27 +1,9 @@
-//! A request read again, off the fast path, for every error of its shape, each in words a
-//! person reads — without reading serde's messages.
-//!
-//! The request's JSON tree (which the extractor has read, finding the keys given twice) is
-//! read into its type through [`Node`], a deserializer of the tree whose errors are typed
-//! ([`Fault`]): serde's derived code calls `missing_field`, `unknown_field` with the type's
-//! own field list, `duplicate_field`; the type asks for a number, a list or a struct by the
-//! method it calls, and [`Node`] answers a value of another kind with the kind asked for, the
-//! value sent and its path; a list's items are probed for what they must be. A visitor of the
-//! project's own (`a list of numbers`, `a whole number, 0 or more`) says what it expects in
-//! its own words. Each error is worded from those parts alone ([`words`]), its value set aside
-//! — an unknown key removed, a value of the wrong kind replaced by a stand-in of the kind asked
-//! for, a missing field probed with `null` — and the tree read again, until it reads.
-//!
-//! Weighed against it: `eserde` collects every error at once, but as serde's own messages
-//! (`invalid type: string "100", expected f64`), so the wording would still read serde's
-//! English and the Rust type names; `deserr` gives typed errors, but needs its own derive on
-//! every request type beside serde's (the fast path stays serde's), a second set of field
-//! attributes to keep in step, and its own error type per route. This deserializer keeps every
-//! message of `tests/api/messages.rs` as it was with no change to the request types; it is
-//! about 800 lines, most of them the deserializer's methods, where the text-matching reader it
-//! replaced took some 700 in `extract.rs` (the mapping of serde's messages and of the Rust
-//! type names to words) and `deserr` would add its derive and attributes to every request
-//! type besides.
+//! Every error of a request's shape, typed and worded without serde's messages: the JSON
+//! tree is read into its type through [`Node`], a deserializer whose errors are [`Fault`]s
+//! (a missing or unknown field, a value of another kind than asked for, with its path); each is
+//! worded ([`words`]), its value set aside, and the tree read again until it reads. `eserde`
+//! collects serde's own messages, `deserr` needs a second derive and error type on every
+//! request type; this keeps the messages with no change to the request types.
 
 use std::fmt;
 
@@ -35,9 +17,6 @@ use crate::error::{covered, ApiError, FieldError};
 
 /// The most errors reported for one request's shape.
 pub const MAX_ERRORS: usize = 50;
-
-/// The message for a key given twice in a JSON object.
-pub(crate) const GIVEN_TWICE: &str = "given more than once: give each field once";
 
 /// What a value had to be, as the type asked for it.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,8 +55,6 @@ pub(crate) enum Fault {
         key: String,
         fields: &'static [&'static str],
     },
-    /// A field given twice.
-    Repeated(&'static str),
     /// A name that is not one of the choices.
     UnknownVariant {
         sent: String,
@@ -161,10 +138,6 @@ impl de::Error for ShapeError {
 
     fn missing_field(field: &'static str) -> Self {
         ShapeError::new(Fault::Missing(field))
-    }
-
-    fn duplicate_field(field: &'static str) -> Self {
-        ShapeError::new(Fault::Repeated(field))
     }
 }
 
@@ -585,19 +558,15 @@ impl<'de> VariantAccess<'de> for UnitOnly {
     }
 
     fn newtype_variant_seed<T: DeserializeSeed<'de>>(self, _: T) -> Result<T::Value, ShapeError> {
-        Err(ShapeError::new(Fault::Said("a name without data".into())))
+        Err(de::Error::custom("a name without data"))
     }
 
     fn tuple_variant<V: Visitor<'de>>(self, _: usize, _: V) -> Result<V::Value, ShapeError> {
-        Err(ShapeError::new(Fault::Said("a name without data".into())))
+        Err(de::Error::custom("a name without data"))
     }
 
-    fn struct_variant<V: Visitor<'de>>(
-        self,
-        _: &'static [&'static str],
-        _: V,
-    ) -> Result<V::Value, ShapeError> {
-        Err(ShapeError::new(Fault::Said("a name without data".into())))
+    fn struct_variant<V: Visitor<'de>>(self, _: &[&str], _: V) -> Result<V::Value, ShapeError> {
+        Err(de::Error::custom("a name without data"))
     }
 }
 
@@ -673,7 +642,6 @@ pub(crate) fn words(err: &ShapeError) -> String {
             )
         }
         Fault::Missing(name) => format!("required: give `{name}`"),
-        Fault::Repeated(_) => GIVEN_TWICE.to_string(),
         Fault::UnknownVariant { sent, variants } => {
             format!(
                 "unknown variant `{sent}`, expected one of {}",

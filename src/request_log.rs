@@ -1,11 +1,5 @@
-//! The request id, the request's span and its one log line, for tower-http's
-//! `SetRequestIdLayer` and `TraceLayer`.
-//!
-//! `SetRequestIdLayer` keeps whatever `x-request-id` a client sends; the service keeps only a
-//! sensible one, so [`drop_unusable_request_id`] removes the others first and the layer makes
-//! a new UUID for them. The span carries the id, the method and the path, so every line logged
-//! on a request's behalf carries them; [`log_answer`] writes the request's line when its
-//! answer's head is ready.
+//! The request id (a client's kept only if sensible), the request's span and its log line,
+//! for tower-http's `SetRequestIdLayer` and `TraceLayer`.
 
 use std::time::Duration;
 
@@ -33,10 +27,8 @@ pub(crate) fn drop_unusable_request_id(mut req: Request) -> Request {
     req
 }
 
-/// The request's span: its id, method and path, written as they are (`Display`) rather than
-/// quoted and escaped (`Debug`), which costs more than the rest of the line: none of them can
-/// hold a character to escape (the id is visible ASCII, a path is URI characters, a method a
-/// token).
+/// The request's span: its id, method and path, as `Display` (none can hold a character to
+/// escape, and `Debug`'s escaping costs more than the rest of the line).
 pub(crate) fn span_for(req: &Request) -> Span {
     let id = req
         .extensions()

@@ -1,8 +1,4 @@
-//! The one place where a handler's typed response value becomes HTTP.
-//!
-//! Handlers build the value (`ImpactState`, the batch results, a simulation, a fit) and return
-//! it through [`respond`]; the choice of representation lives here and nowhere else, so that
-//! answering in other media types than JSON is a change to this module.
+//! Where a handler's typed response value becomes JSON over HTTP.
 
 use std::convert::Infallible;
 
@@ -13,21 +9,18 @@ use serde::Serialize;
 
 use crate::error::ApiError;
 
-/// The response for `value`: its JSON serialisation as `application/json`. Unlike
-/// `axum::Json`'s, a failure is logged (it is a bug: the response types hold numbers, strings
-/// and booleans only) and answered with the service's problem document.
+/// `value` as `application/json`; unlike `axum::Json`, a failure (a bug) is logged and
+/// answered with the service's problem document.
 pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
     respond_json(serde_json::to_vec(value))
 }
 
-/// The response for JSON a handler serialised itself (or the problem document of the failure,
-/// logged, as [`respond`]'s).
+/// As [`respond`], for JSON a handler serialised itself.
 pub(crate) fn respond_json(json: Result<Vec<u8>, serde_json::Error>) -> Response {
     respond_json_pieces(json.map(|body| vec![body]))
 }
 
-/// [`respond_json`] for JSON written in pieces, sent one after the other as they are (with
-/// their `Content-Length`), not joined first.
+/// [`respond_json`] for JSON written in pieces, sent as they are (not joined first).
 pub(crate) fn respond_json_pieces(json: Result<Vec<Vec<u8>>, serde_json::Error>) -> Response {
     match json {
         Ok(mut pieces) if pieces.len() <= 1 => json_response(pieces.pop().unwrap_or_default()),

@@ -1,40 +1,21 @@
-//! The connection loop: accepting, the limits on clients, and the drain on shutdown.
+//! The connection loop: axum's `serve` cannot bound the time a client takes to send a request's
+//! head, so the service serves each connection with hyper's builder: `header_read_timeout` for
+//! each head, a write timeout (`request_timeout` without progress: a client that stops reading
+//! its answer frees its memory and admission place), and at most `max_connections` at once.
 //!
-//! axum's own `serve` cannot bound the time a client takes to send a request's head, so the
-//! service accepts connections itself and serves each with hyper's connection builder:
-//!
-//! * a client has `header_read_timeout` to send each request's head (a client that opens a
-//!   connection and trickles its head a byte at a time is cut off); the body and the answer
-//!   are bounded by the request timeout inside the app;
-//! * a client that stops reading its answer for `request_timeout` is disconnected, which
-//!   frees the answer's memory and the admission place it holds;
-//! * at most `max_connections` are open at once; more wait in the kernel's listen backlog.
-//!
-//! Shutdown comes in two steps, so that a load balancer can follow it. A balancer takes a
-//! replica out of its rotation some time after the replica is told to stop (Kubernetes
-//! removes a terminating pod's endpoint asynchronously, seconds after its SIGTERM); a
-//! listener closed at once would meanwhile refuse the connections still sent to it.
-//!
-//! 1. **Draining**, from the first signal for `drain_delay`: `/readyz` answers 503, the
-//!    listener keeps accepting, and every request is served as usual. HTTP/1 answers carry
-//!    `Connection: close`, so that a connection pooled by a balancer or a client is closed
-//!    after its next answer instead of being reused into a server about to close; an HTTP/2
-//!    connection is sent GOAWAY (at once if it has carried a request, else at its first one),
-//!    after which its client opens a new one. Idle connections are left open: closing them
-//!    now would race with a request being sent on them. A second signal ends the delay.
-//! 2. **Closing**: the listener is closed (new connections are refused), idle connections are
-//!    closed, and requests in flight have `shutdown_grace` to finish; connections still open
-//!    then are dropped.
+//! Shutdown comes in two steps, for a load balancer that takes a replica out of rotation some
+//! seconds after it is told to stop. 1. **Draining**, from the first signal for `drain_delay`
+//! (a second signal ends it): `/readyz` answers 503, requests are served as usual, HTTP/1
+//! answers carry `Connection: close` and HTTP/2 connections are sent GOAWAY (at their first
+//! request); idle connections are left open. 2. **Closing**: the listener and idle connections
+//! are closed; requests in flight have `shutdown_grace` to finish.
 
+use std::convert::Infallible;
 use std::future::Future;
-use std::io;
 use std::pin::{pin, Pin};
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
-use std::task::{Context, Poll};
 use std::time::Duration;
-
-use std::convert::Infallible;
 
 use axum::body::Body;
 use axum::extract::Request;
@@ -45,10 +26,8 @@ use hyper::body::Incoming;
 use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
 use hyper_util::server::conn::auto;
 use hyper_util::service::TowerToHyperService;
-use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{watch, Notify, OwnedSemaphorePermit, Semaphore};
-use tokio::time::Sleep;
 use tower::{Service, ServiceBuilder};
 use tower_http::set_header::SetResponseHeaderLayer;
 
@@ -67,10 +46,8 @@ enum Phase {
     Closing,
 }
 
-/// Serves `app` on `listener`; at the first item of `shutdown` begins to drain, and at the
-/// end of `config.drain_delay` or at a second item closes the listener and lets the requests
-/// in flight finish (see the module's documentation). A stream that ends sends no more
-/// signals: before its first item the service serves on; during the delay, the delay runs out.
+/// Serves `app` on `listener`, draining at the first item of `shutdown` and closing at the end
+/// of `config.drain_delay` or at a second item. A stream that ends sends no more signals.
 pub(crate) async fn serve<S, T>(
     listener: TcpListener,
     app: S,
@@ -245,7 +222,9 @@ where
         let phase = self.phase.subscribe();
         let write_timeout = self.write_timeout;
         tokio::spawn(async move {
-            let io = TokioIo::new(WriteTimeout::new(stream, write_timeout));
+            let mut stream = tokio_io_timeout::TimeoutStream::new(stream);
+            stream.set_write_timeout(Some(write_timeout));
+            let io = TokioIo::new(Box::pin(stream));
             let connection = pin!(builder.serve_connection_with_upgrades(io, service));
             let ended = follow_phase(connection, phase, &http2_request, |c| c.graceful_shutdown());
             if let Some(Err(err)) = ended.await {
@@ -296,87 +275,4 @@ fn is_connection_error(err: &std::io::Error) -> bool {
         err.kind(),
         ErrorKind::ConnectionRefused | ErrorKind::ConnectionAborted | ErrorKind::ConnectionReset
     )
-}
-
-/// A connection whose writes fail once the peer has accepted no byte for `timeout`: hyper has
-/// no write timeout, and a client that stops reading would otherwise keep its answer in
-/// memory for as long as it keeps the connection open.
-struct WriteTimeout<IO> {
-    io: IO,
-    timeout: Duration,
-    /// Armed when a write first finds the socket full; disarmed by any progress.
-    stalled: Option<Pin<Box<Sleep>>>,
-}
-
-impl<IO> WriteTimeout<IO> {
-    fn new(io: IO, timeout: Duration) -> Self {
-        WriteTimeout {
-            io,
-            timeout,
-            stalled: None,
-        }
-    }
-
-    /// `poll` is the result of a write or flush: progress disarms the timer, a stall arms it
-    /// or, once it has run out, fails.
-    fn watch<T>(&mut self, cx: &mut Context<'_>, poll: Poll<io::Result<T>>) -> Poll<io::Result<T>> {
-        if poll.is_ready() {
-            self.stalled = None;
-            return poll;
-        }
-        let timeout = self.timeout;
-        let stalled = self
-            .stalled
-            .get_or_insert_with(|| Box::pin(tokio::time::sleep(timeout)));
-        match stalled.as_mut().poll(cx) {
-            Poll::Ready(()) => Poll::Ready(Err(io::Error::new(
-                io::ErrorKind::TimedOut,
-                "the client stopped reading its answer",
-            ))),
-            Poll::Pending => Poll::Pending,
-        }
-    }
-}
-
-impl<IO: AsyncRead + Unpin> AsyncRead for WriteTimeout<IO> {
-    fn poll_read(
-        mut self: Pin<&mut Self>,
-        cx: &mut Context<'_>,
-        buf: &mut ReadBuf<'_>,
-    ) -> Poll<io::Result<()>> {
-        Pin::new(&mut self.io).poll_read(cx, buf)
-    }
-}
-
-impl<IO: AsyncWrite + Unpin> AsyncWrite for WriteTimeout<IO> {
-    fn poll_write(
-        mut self: Pin<&mut Self>,
-        cx: &mut Context<'_>,
-        buf: &[u8],
-    ) -> Poll<io::Result<usize>> {
-        let poll = Pin::new(&mut self.io).poll_write(cx, buf);
-        self.watch(cx, poll)
-    }
-
-    fn poll_write_vectored(
-        mut self: Pin<&mut Self>,
-        cx: &mut Context<'_>,
-        bufs: &[io::IoSlice<'_>],
-    ) -> Poll<io::Result<usize>> {
-        let poll = Pin::new(&mut self.io).poll_write_vectored(cx, bufs);
-        self.watch(cx, poll)
-    }
-
-    fn is_write_vectored(&self) -> bool {
-        self.io.is_write_vectored()
-    }
-
-    fn poll_flush(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
-        let poll = Pin::new(&mut self.io).poll_flush(cx);
-        self.watch(cx, poll)
-    }
-
-    fn poll_shutdown(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
-        Pin::new(&mut self.io).poll_shutdown(cx)
-    }
 }

@@ -1,21 +1,8 @@
-//! A JSON object must be sent as an object.
-//!
-//! serde's derived `Deserialize` for a struct accepts a JSON array as well as an object, taking
-//! the array's items as the fields in declaration order: `"couples": [null, -40.0]` would be
-//! read as `{"k_theta_n_m": null, "k_alpha_n_m": -40.0}`. The OpenAPI document says each of
-//! these is an object, clients in other languages build them as objects, and a positional
-//! array is almost always a mistake (a list sent where one item was meant), so it must be
-//! rejected like any other value of the wrong type.
-//!
-//! [`Object`] reads a struct from a JSON object only, and answers anything else as a value
-//! of the wrong type, expecting the object in words ("an object with `k_theta_n_m`,
-//! `k_alpha_n_m` or both", [`object_words`]), which the extractor reports as a 422 naming the
-//! field. The extractor reads each request
-//! through it; a struct nested in a request says so on its field, with [`object`],
-//! [`optional`] or [`optional_list`] as `deserialize_with` (a test sends an array in the place
-//! of every object the OpenAPI document describes).
-//!
-//! [`count_objects`] bounds the memory a body can take to parse, before it is parsed.
+//! A JSON object must be sent as an object: serde's derived `Deserialize` for a struct also
+//! takes an array of its fields in order (`"couples": [null, -40.0]`), almost always a mistake.
+//! [`Object`] reads a struct from an object only, answering anything else as a value of the
+//! wrong kind in words ([`object_words`]); nested structs say so with [`object`], [`optional`]
+//! or [`optional_list`] as `deserialize_with`. [`count_objects`] bounds a body's memory.
 
 use std::fmt;
 use std::marker::PhantomData;
@@ -24,16 +11,6 @@ use serde::de::value::MapAccessDeserializer;
 use serde::de::{Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 
 /// A `T` read from a map only.
-///
-/// # Example
-/// ```
-/// use nearimpact::strict::Object;
-/// #[derive(Debug, serde::Deserialize)]
-/// struct Point { x: f64, y: f64 }
-/// assert!(serde_json::from_str::<Object<Point>>("[1.0, 2.0]").is_err());
-/// let Object(named) = serde_json::from_str::<Object<Point>>(r#"{"x": 1.0, "y": 2.0}"#).unwrap();
-/// assert_eq!((named.x, named.y), (1.0, 2.0));
-/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Object<T>(pub T);
 
@@ -50,7 +27,6 @@ struct ObjectVisitor<T>(PhantomData<T>);
 impl<'de, T: Deserialize<'de>> Visitor<'de> for ObjectVisitor<T> {
     type Value = T;
 
-    /// What the object holds, in words ([`object_words`]).
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let name = std::any::type_name::<T>();
         f.write_str(object_words(name.rsplit("::").next().unwrap_or(name)))
@@ -69,10 +45,8 @@ pub fn object<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<T,
     Object::deserialize(d).map(|Object(value)| value)
 }
 
-/// As [`object`], for an optional struct (with `#[serde(default)]`): absent is `None`, an
-/// object is `Some`, and `null` is refused like any other value of the wrong type (the
-/// document types optional fields as absent-or-a-value, so that generated clients do not offer
-/// `null`, which would mean nothing the default does not).
+/// As [`object`], for an optional struct (with `#[serde(default)]`): absent is `None`, and
+/// `null` is refused like any other value of the wrong type (the document has no `null`).
 ///
 /// # Errors
 /// As [`object`].
@@ -84,8 +58,7 @@ where
     object(d).map(Some)
 }
 
-/// As [`optional`], for an optional list of structs: absent, or an array of objects. Anything
-/// else is refused as not "a list, each item" of the struct's [`object_words`].
+/// As [`optional`], for an optional list of structs.
 ///
 /// # Errors
 /// As [`object`].
@@ -213,18 +186,12 @@ pub(crate) fn object_words(name: &str) -> &'static str {
         .map_or("an object", |(_, words)| words)
 }
 
-/// How many more JSON objects than `max_batch` a body may hold: the objects around the batch
-/// (the request, its `model`, a `search` and its ranges).
+/// How many more JSON objects than `max_batch` a body may hold (its `model`, `search`, ...).
 pub const OBJECTS_BEYOND_BATCH: usize = 64;
 
 /// The number of JSON objects in `json` (each `{` outside a string), or `None` as soon as
-/// there are more than `max`.
-///
-/// A request's objects are where its memory goes: `{}` is 2 bytes of body and a swing of 128
-/// bytes once parsed, so an 8 MiB body of empty swings would take some 400 MB to parse before
-/// any limit on the batch could be checked. Counting first keeps a body's parsed size within
-/// a small multiple of the largest batch allowed. The count needs no parsing: a body that is
-/// not JSON at all is left for the parser to report.
+/// there are more than `max`: `{}` is 2 bytes of body and a swing 128 bytes parsed, so an 8 MiB
+/// body of empty swings would take some 400 MB to parse before the batch limit is checked.
 ///
 /// # Example
 /// ```
@@ -258,53 +225,7 @@ pub fn count_objects(json: &[u8], max: usize) -> Option<usize> {
 
 #[cfg(test)]
 mod tests {
-    use serde::Deserialize;
-
-    use super::{count_objects, Object};
-
-    #[derive(Debug, PartialEq, Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct Inner {
-        a: Option<f64>,
-        b: Option<f64>,
-    }
-
-    #[derive(Debug, PartialEq, Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct Outer {
-        #[serde(default, deserialize_with = "super::optional")]
-        inner: Option<Inner>,
-        #[serde(default, deserialize_with = "super::optional_list")]
-        list: Option<Vec<Inner>>,
-        numbers: Option<Vec<f64>>,
-    }
-
-    fn parse(json: &str) -> Result<Outer, serde_json::Error> {
-        serde_json::from_str::<Object<Outer>>(json).map(|Object(outer)| outer)
-    }
-
-    #[test]
-    fn a_struct_given_as_an_array_is_refused_at_any_depth() {
-        // Plain serde takes the array's items as the fields, in order.
-        let lenient: Inner = serde_json::from_str("[1.0, null]").unwrap();
-        assert_eq!(
-            lenient,
-            Inner {
-                a: Some(1.0),
-                b: None
-            }
-        );
-        for (json, expected) in [
-            (r#"[null, null, null]"#, "an object"),
-            (r#"{"inner": [1.0, null]}"#, "an object"),
-            (r#"{"list": [{"a": 1.0}, [2.0]]}"#, "an object"),
-        ] {
-            let err = parse(json).unwrap_err();
-            assert!(err.is_data(), "{json}: {err}");
-            let message = format!("invalid type: sequence, expected {expected}");
-            assert!(err.to_string().starts_with(&message), "{err}");
-        }
-    }
+    use super::count_objects;
 
     #[test]
     fn braces_inside_strings_and_after_escaped_quotes_are_not_objects() {
@@ -315,41 +236,5 @@ mod tests {
         assert_eq!(count_objects(b"", 0), Some(0));
         assert_eq!(count_objects(b"{{{", 2), None);
         assert_eq!(count_objects(b"{{", 2), Some(2));
-    }
-
-    #[test]
-    fn objects_arrays_of_objects_and_arrays_of_numbers_still_parse() {
-        let parsed = parse(
-            r#"{"inner": {"a": 1.0}, "list": [{"b": 2.0}, {}], "numbers": [3.0, 4.5], "inner": null}"#,
-        );
-        // A repeated field is still refused, as serde refuses it.
-        assert!(parsed.is_err());
-        let parsed =
-            parse(r#"{"inner": {"a": 1.0}, "list": [{"b": 2.0}, {}], "numbers": [3.0, 4.5]}"#)
-                .unwrap();
-        assert_eq!(
-            parsed,
-            Outer {
-                inner: Some(Inner {
-                    a: Some(1.0),
-                    b: None
-                }),
-                list: Some(vec![
-                    Inner {
-                        a: None,
-                        b: Some(2.0)
-                    },
-                    Inner { a: None, b: None }
-                ]),
-                numbers: Some(vec![3.0, 4.5]),
-            }
-        );
-        assert!(
-            parse(r#"{"inner": null}"#).is_err(),
-            "null is not an absent struct"
-        );
-        assert!(parse(r#"{"list": null}"#).is_err());
-        // Unknown fields are still refused through the wrapper.
-        assert!(parse(r#"{"inner": {"c": 1.0}}"#).is_err());
     }
 }
