@@ -12,8 +12,14 @@ use crate::error::ApiError;
 /// `value` as `application/json`; unlike `axum::Json`, a failure (a bug) is logged and
 /// answered with the service's problem document.
 pub(crate) fn respond<T: Serialize>(value: &T) -> Response {
-    respond_json(serde_json::to_vec(value))
+    let mut body = Vec::with_capacity(RESPONSE_BYTES);
+    respond_json(serde_json::to_writer(&mut body, value).map(|()| body))
 }
+
+/// The room a JSON answer is written into at first: a simulation's 37 KB at once. A buffer
+/// grown from serde_json's 128 bytes is copied at each doubling (callgrind: the copies were
+/// 8 % of a `POST /simulate`'s instructions, BENCHMARKS.md).
+const RESPONSE_BYTES: usize = 64 * 1024;
 
 /// As [`respond`], for JSON a handler serialised itself.
 pub(crate) fn respond_json(json: Result<Vec<u8>, serde_json::Error>) -> Response {
