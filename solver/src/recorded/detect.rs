@@ -43,6 +43,12 @@ const MEDIAN_INTERVALS: usize = 5;
 
 /// How the impact frame was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema))]
 pub enum DetectedBy {
     /// Ball contact: the last frame before the head's speed drops.
     Contact,

@@ -21,6 +21,12 @@ use crate::model::Model;
 
 /// Whether values rest on the recording alone or also on the model's equations of motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+#[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema))]
 pub enum Basis {
     /// From the recorded positions and rigid-body mechanics alone.
     ModelFree,

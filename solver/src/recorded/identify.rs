@@ -46,6 +46,14 @@ pub struct Identified {
 /// Fractional differences between the model and the recording at impact, `(model −
 /// recorded) / recorded`, and the paper's `E` (§6) with the recording as the measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "utoipa",
+    derive(utoipa::ToSchema),
+    schema(
+        description = "How the model's values at impact differ from the recording's: `(model − recorded) /\nrecorded`, and the paper's `E` (model.md §6) with the recording as the measurement."
+    )
+)]
 pub struct Agreement {
     /// Of `|F|`.
     pub force_error: f64,

@@ -177,46 +177,9 @@ impl From<&recorded::Frame> for FrameRecord {
     }
 }
 
-/// How the impact frame was found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum DetectedBy {
-    /// The last frame before the head's speed drops sharply: ball contact.
-    Contact,
-    /// The frame of peak head speed: the recording shows no contact.
-    PeakSpeed,
-    /// The request's `impact_t_s`, at the nearest frame.
-    Given,
-}
-
-impl From<recorded::DetectedBy> for DetectedBy {
-    fn from(d: recorded::DetectedBy) -> Self {
-        match d {
-            recorded::DetectedBy::Contact => DetectedBy::Contact,
-            recorded::DetectedBy::PeakSpeed => DetectedBy::PeakSpeed,
-            recorded::DetectedBy::Given => DetectedBy::Given,
-        }
-    }
-}
-
-/// Whether values rest on the recording alone or also on the model's equations of motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Basis {
-    /// From the recorded positions and rigid-body mechanics alone.
-    ModelFree,
-    /// Also from the model's equations of motion (a constant-couple fit to the frames).
-    ModelBased,
-}
-
-impl From<recorded::Basis> for Basis {
-    fn from(b: recorded::Basis) -> Self {
-        match b {
-            recorded::Basis::ModelFree => Basis::ModelFree,
-            recorded::Basis::ModelBased => Basis::ModelBased,
-        }
-    }
-}
+/// How the impact frame was found, and whether values rest on the recording alone or also on
+/// the model: the solver's own, serialized as they are.
+pub use recorded::{Agreement, Basis, DetectedBy};
 
 /// The values at impact: MacKenzie's numbers, from the impact estimator (not from the
 /// filtered per-frame differences, which are at their worst at the end of a recording cut at
@@ -273,7 +236,7 @@ impl From<&recorded::ImpactValues> for ImpactValues {
         let u = &i.uncertainty;
         ImpactValues {
             t_s: i.t_s,
-            detected_by: i.detected_by.into(),
+            detected_by: i.detected_by,
             club_speed_m_s: i.club_speed_m_s,
             radius_of_curvature_m: i.radius_of_curvature_m,
             force_n: i.force_n,
@@ -288,7 +251,7 @@ impl From<&recorded::ImpactValues> for ImpactValues {
                 club_speed_m_s: u.club_speed_m_s,
             },
             estimator: i.estimator.to_string(),
-            basis: i.basis.into(),
+            basis: i.basis,
         }
     }
 }
@@ -894,34 +857,6 @@ impl From<&recorded::Identified> for Identified {
     }
 }
 
-/// How the model's values at impact differ from the recording's: `(model − recorded) /
-/// recorded`, and the paper's `E` (model.md §6) with the recording as the measurement.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
-pub struct Agreement {
-    /// Of `|F|`.
-    pub force_error: f64,
-    /// Of `Mα`.
-    pub moment_of_force_error: f64,
-    /// Of `m = Mα / |F|` (the term `E` uses).
-    pub moment_ratio_error: f64,
-    /// Of `Kα`.
-    pub couple_error: f64,
-    /// `E = sqrt((force_error² + moment_ratio_error² + couple_error²) / 3)`.
-    pub error: f64,
-}
-
-impl From<&recorded::Agreement> for Agreement {
-    fn from(a: &recorded::Agreement) -> Self {
-        Agreement {
-            force_error: a.force_error,
-            moment_of_force_error: a.moment_of_force_error,
-            moment_ratio_error: a.moment_ratio_error,
-            couple_error: a.couple_error,
-            error: a.error,
-        }
-    }
-}
-
 /// The form the recording came in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
@@ -1024,8 +959,8 @@ fn provenance(
     Provenance {
         requested,
         estimator: p.estimator.to_string(),
-        impact: p.impact.into(),
-        identified: p.identified.into(),
+        impact: p.impact,
+        identified: p.identified,
         model_free: on(recorded::Basis::ModelFree),
         model_based: on(recorded::Basis::ModelBased),
         couples: p.couples.map(|c| c.as_str().to_string()),
@@ -1073,7 +1008,7 @@ impl InverseResults {
                     Ok(c) => (
                         identified,
                         Some(ImpactState::from(&c.state)),
-                        Some(Agreement::from(&c.agreement)),
+                        Some(c.agreement),
                         None,
                     ),
                     Err(e) => (
