@@ -344,6 +344,8 @@ pub struct CheckUncertainty {
 /// The hub estimated from the hands: the centre of the circle the grip runs along in the
 /// swing plane over the frames before impact (model-based: the model's arms are a rigid rod
 /// about a fixed hub).
+// A copy of the solver's: the answer leaves out its residuals' autocorrelation, a test of
+// the solver's own.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
 pub struct HandsHub {
     /// The first frame fitted (the recording's numbering, from 0).
@@ -731,6 +733,8 @@ pub struct Club {
 }
 
 /// How the filter's cutoff was arrived at.
+// A copy of the solver's: the answer names its `Unfiltered` `none`, as the request's `filter`
+// is named.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CutoffSource {
