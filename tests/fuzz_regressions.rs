@@ -34,7 +34,10 @@ fn inputs(target: &str) -> Vec<(String, Vec<u8>)> {
 #[tokio::test]
 async fn every_upload_kept_from_the_fuzzer_is_answered_below_500() {
     let kept = inputs("multipart");
-    assert!(!kept.is_empty(), "fuzz/regressions/multipart holds the inputs");
+    assert!(
+        !kept.is_empty(),
+        "fuzz/regressions/multipart holds the inputs"
+    );
     let app = spawn_app().await;
     for (name, bytes) in kept {
         let Some((&pick, body)) = bytes.split_first() else {

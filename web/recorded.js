@@ -136,8 +136,11 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
       if (impact !== null) params.set(PARAM.impact, String(impact));
       if (input("rec-units").value) params.set(PARAM.units, input("rec-units").value);
       if (rate !== null) params.set(PARAM.rate, String(rate));
-      for (const { role, param } of ROLES) {
+      for (const { role, param, required } of ROLES) {
         for (const label of chosen(role)) params.append(param, label);
+        // An optional role left empty among a file's markers is said so, so that the link does
+        // not bring back its usual marker.
+        if (!required && chosen(role).length === 0 && !input("rec-markers").hidden) params.append(param, "");
       }
       return params;
     },
@@ -295,13 +298,19 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
       : "The file does not say its unit (it has no POINT:UNITS): choose it here.";
   }
 
-  /** Selects the URL's markers where the file has them, else the usual names. */
+  /**
+   * Selects the URL's markers where the file has them, else the usual names; a role the URL
+   * names empty (`rec_hub=`: a recording analysed without its sternum) stays empty.
+   */
   function chooseMarkers(labels) {
     for (const { role, usual } of ROLES) {
-      const asked = (wanted[role] ?? []).filter((l) => labels.includes(l));
+      const named = wanted[role] ?? [];
+      const asked = named.filter((l) => labels.includes(l));
       const picks = asked.length
         ? asked
-        : usual.map((pattern) => labels.find((l) => pattern.test(l))).filter(Boolean);
+        : named.includes("")
+          ? []
+          : usual.map((pattern) => labels.find((l) => pattern.test(l))).filter(Boolean);
       selects(role).forEach((select, i) => {
         select.value = picks[i] ?? "";
       });
@@ -375,10 +384,10 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
     input("rec-to-shots").hidden = input("rec-to-swing").hidden;
     input("rec-take-help").textContent = id
       ? "One swing takes the speed, δ, ξ and the ball's place, with the paper's arms and club rather than the recording's lengths."
-      : "Without the sternum the model's swing cannot be read off the recording; the values at impact can still be fitted.";
+      : "The model's swing could not be read off this recording (no hub: neither a sternum marker nor an arc of the hands to estimate one from); the values at impact are still given.";
 
     input("rec-identified-block").hidden = !id;
-    if (id) showModel(r);
+    if (id) showModel(r, r.provenance?.hub === "hands" ? "hub (estimated from the hands)" : "sternum");
     input("rec-quality").textContent = quality(r, source);
   }
 
@@ -390,6 +399,8 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
     if (p?.fallback) lines.push(`The ${p.fallback.estimator.replace("_", " ")} could not be used: ${p.fallback.reason}.`);
     const words = (names) => names.filter((n) => n in BLOCKS && n !== "identified").map((n) => BLOCKS[n]).join(", ");
     if (id) lines.push(`The swing read off the recording (δ, ξ, the ball's place, lengths, speed) is ${basis(p?.identified ?? "model_free")}.`);
+    const hub = hubInWords(p);
+    if (hub) lines.push(hub);
     lines.push(`Model-free: ${p ? words(p.model_free) : "the frames, the swing plane, the club's length"}.`);
     if (model || p?.model_based?.length) {
       lines.push(`Model-based: ${p ? words(p.model_based) : "the model's values and their agreement with the recording"}.`);
@@ -397,14 +408,34 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
     return lines;
   }
 
-  function showModel({ impact: m, identified: id, model, agreement, model_error: modelError }) {
+  /**
+   * Where the hub came from: estimated from the hands (no sternum marker), or the marker's
+   * distance from the hub the hands circle, a check of the model's fixed hub on this swing.
+   */
+  function hubInWords(p) {
+    const h = p?.hands_hub;
+    if (!h) return null;
+    const frames = `frames ${h.first_frame}–${h.last_frame}`;
+    const se = Math.hypot(...h.centre_se_m);
+    if (p.hub === "hands") {
+      return `No sternum marker: the hub was estimated from the hands, the centre of the arc they trace in ${frames} ` +
+        `(to ±${length(se)}), and its uncertainty is carried into the values at impact.`;
+    }
+    if (h.marker_distance_m !== undefined && h.marker_distance_m !== null) {
+      return `The sternum marker is ${length(h.marker_distance_m)} from the hub the hands circle in ${frames} ` +
+        `(the model takes the hub as fixed; that hub is known to ±${length(se)}).`;
+    }
+    return null;
+  }
+
+  function showModel({ impact: m, identified: id, model, agreement, model_error: modelError }, hub) {
     const place = id.y_frac === undefined ? "" : `${fixed(id.y_frac, 3)} of the way along a line ${fixed(id.y_max_m / M_PER_IN, 2)} in long`;
     input("rec-identified").textContent =
       `δ = ${fixed(id.delta_m * 100, 2)} cm (${fixed(id.delta_m / M_PER_IN, 2)} in) · ` +
       `ξ = ${id.xi === undefined ? "none (a straight path)" : fixed(id.xi, 3)} · ` +
       `ball at y = ${fixed(id.y_m / M_PER_IN, 2)} in${place ? `, ${place}` : ""} · ` +
       `arms ${fixed(id.arm_length_m * 100, 1)} cm, club ${fixed(id.club_length_m * 100, 1)} cm, ` +
-      `sternum to the ball's line ${fixed(id.hub_to_line_m * 100, 1)} cm`;
+      `${hub} to the ball's line ${fixed(id.hub_to_line_m * 100, 1)} cm`;
     const rows = [
       ["Force", "force_n", "N", 1, "force_error"],
       ["Moment Mα", "moment_of_force_n_m", "N m", 2, "moment_of_force_error"],

@@ -6,7 +6,9 @@
 use nearimpact_solver::recorded::testing::{
     Capture, SyntheticHub, SyntheticRecording, SyntheticSwing,
 };
-use nearimpact_solver::recorded::{analyze, DetectedBy, InverseOptions, Point, RATE_TOO_LOW};
+use nearimpact_solver::recorded::{
+    analyze, DetectedBy, Hub, InverseOptions, Point, Recording, RATE_TOO_LOW,
+};
 
 /// Recordings per case: `30`, enough to tell 95 % coverage from 70 % and few enough for the
 /// debug test suite.
@@ -161,14 +163,19 @@ fn subsampled(rec: &SyntheticRecording, factor: usize, offset: usize) -> Synthet
     let pick = |v: &[Option<Point>]| -> Vec<Option<Point>> {
         (0..v.len()).filter(keep).map(|i| v[i]).collect()
     };
+    let r = &rec.recording;
+    let recording = Recording {
+        t_s: (0..r.t_s.len()).filter(keep).map(|i| r.t_s[i]).collect(),
+        hands_m: pick(&r.hands_m),
+        head_m: pick(&r.head_m),
+        hub_m: r.hub_m.as_ref().map(|hub| match hub {
+            Hub::PerFrame(points) => Hub::PerFrame(pick(points)),
+            Hub::Fixed(p) => Hub::Fixed(*p),
+        }),
+        ..r.clone()
+    };
     SyntheticRecording {
-        t_s: (0..rec.t_s.len())
-            .filter(keep)
-            .map(|i| rec.t_s[i])
-            .collect(),
-        hands_m: pick(&rec.hands_m),
-        head_m: pick(&rec.head_m),
-        hub_per_frame_m: rec.hub_per_frame_m.as_deref().map(pick),
+        recording,
         impact_index: (rec.impact_index - offset) / factor,
         ..rec.clone()
     }
@@ -199,9 +206,9 @@ fn a_detected_impact_between_frames_is_in_the_standard_errors() {
         .unwrap();
         let offset = 1 + (seed as usize % 4);
         let rec = subsampled(&fast, 10, offset);
-        let a = analyze(&rec.recording(), &opts).unwrap();
+        let a = analyze(&rec.recording, &opts).unwrap();
         assert_eq!(a.impact.detected_by, DetectedBy::Contact, "seed {seed}");
-        let dt = rec.t_s[1] - rec.t_s[0];
+        let dt = rec.recording.t_s[1] - rec.recording.t_s[0];
         assert!(
             a.impact.t_s.abs() <= 0.5 * dt * (1.0 + 1e-9),
             "seed {seed}: the impact frame at {} s",

@@ -86,6 +86,11 @@ async function couples(swing) {
 }
 
 /** A number as the page writes it with `decimals` decimals: a true minus sign. */
+/** A small length as the page writes it: in mm, or in µm below 0.1 mm. */
+function lengthInWords(m) {
+  return m < 1e-4 ? `${written(m * 1e6, 2)} µm` : `${written(m * 1000, 1)} mm`;
+}
+
 function written(value, decimals) {
   const text = value.toFixed(decimals);
   // A value that rounds to zero is written without a sign, as the page writes it.
@@ -506,6 +511,10 @@ check("a C3D file chosen, its markers picked by keyboard and analysed: Kα as th
   assert.match(basis, /pendulum fitted/);
   assert.ok(recorded.provenance.model_based.includes("pendulum"), JSON.stringify(recorded.provenance));
   assert.match(basis, /Model-based: the fitted pendulum, the model's values/);
+  // The sternum marker held to the hub the hands circle, in the answer's own millimetres.
+  const h = recorded.provenance.hands_hub;
+  assert.equal(recorded.provenance.hub, "marker");
+  assert.ok(basis.includes(`The sternum marker is ${lengthInWords(h.marker_distance_m)} from the hub the hands circle in frames ${h.first_frame}–${h.last_frame}`), basis);
   // The URL holds the options, not the file.
   const search = new URL(page.url()).searchParams;
   assert.equal(search.get("rec_filter"), "auto");
@@ -533,6 +542,30 @@ check("the values at impact by a polynomial in time, chosen by keyboard: model-f
   await page.keyboard.press("Enter");
   await waitForRecorded(page, recorded.impact.k_alpha_n_m);
   assert.equal(new URL(page.url()).searchParams.get("rec_estimator"), null);
+});
+
+check("without the sternum, the hub estimated from the hands is said so, and the swing still read off the recording", async () => {
+  const { hub, ...roles } = SWING_REQUEST.markers;
+  const { status, body } = await inverse(readFileSync(SWING_C3D), "swing.c3d", { ...SWING_REQUEST, markers: roles });
+  assert.equal(status, 200, JSON.stringify(body));
+  assert.equal(body.provenance.hub, "hands");
+  assert.ok(hub.length > 0 && body.identified, JSON.stringify(body.provenance));
+  await page.selectOption("#rec-hub", "");
+  await page.selectOption("#rec-hub-2", "");
+  await page.click("#recorded button[type=submit]");
+  await waitForRecorded(page, body.impact.k_alpha_n_m).catch(async (e) => {
+    const said = await page.$eval("#rec-status", (el) => el.textContent);
+    const shown = await page.$eval("#rec-value-k-alpha", (el) => el.dataset.value).catch(() => "none");
+    throw new Error(`${e.message}; the page says “${said}”, Kα shown ${shown}, the API's ${body.impact.k_alpha_n_m}`);
+  });
+  const h = body.provenance.hands_hub;
+  const basis = await page.$eval("#rec-basis", (el) => el.textContent);
+  assert.ok(basis.includes(`No sternum marker: the hub was estimated from the hands, the centre of the arc they trace in frames ${h.first_frame}–${h.last_frame}`), basis);
+  assert.match(await page.$eval("#rec-identified", (el) => el.textContent), /hub \(estimated from the hands\) to the ball's line/);
+  // The sternum chosen again, for the checks that follow.
+  await page.selectOption("#rec-hub", "STRN");
+  await page.click("#recorded button[type=submit]");
+  await waitForRecorded(page, recorded.impact.k_alpha_n_m);
 });
 
 check("the recorded values at impact go into Fit a measurement, the swing read off it into One swing", async () => {

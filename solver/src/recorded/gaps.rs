@@ -240,7 +240,12 @@ mod tests {
         .unwrap();
         assert_eq!(out.len(), 10);
         for (k, p) in out.iter().enumerate() {
-            assert_eq!(filled[k], [5, 6, 13, 14].contains(&(k + 5)), "frame {}", k + 5);
+            assert_eq!(
+                filled[k],
+                [5, 6, 13, 14].contains(&(k + 5)),
+                "frame {}",
+                k + 5
+            );
             for (got, want) in p.iter().zip(path(t[k + 5])) {
                 assert!((got - want).abs() < 1e-12, "frame {}: {got} {want}", k + 5);
             }

@@ -287,6 +287,12 @@ pub struct Provenance {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
     pub misfit_factor: Option<f64>,
+    /// Where the impact was detected (not given): one standard error of its time about the
+    /// frame taken, s — the impact lies within half a frame of it, `dt/√12` — which the
+    /// standard errors at impact include (the values' rates of change in time times it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub impact_time_se_s: Option<f64>,
     /// With `auto` and the pendulum fit: the model-free estimate beside it, as a check.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
@@ -969,6 +975,7 @@ fn provenance(
         model_based: on(recorded::Basis::ModelBased),
         couples: p.couples.map(|c| c.as_str().to_string()),
         misfit_factor: p.misfit_factor,
+        impact_time_se_s: p.impact_time_se_s,
         model_free_check: p.model_free_check.map(|c| ModelFreeCheck {
             estimator: c.estimator.to_string(),
             force_n: c.values[0],
