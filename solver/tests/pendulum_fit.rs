@@ -457,6 +457,7 @@ fn local_quartic(model: &Model, rec: &Recording) -> f64 {
         head_m: &rec.head_m,
         hub_m: None,
         impact_index: rec.impact_index,
+        impact_offset_s: 0.0,
         model,
     };
     let estimate = quartic.estimate(&input).expect("21 frames for a quartic");

@@ -831,9 +831,19 @@ fn a_contact_is_found_through_marker_noise() {
         .record()
         .unwrap();
         let a = analyze(&rec.recording, &InverseOptions::default()).unwrap();
-        assert_eq!(
-            (a.impact.detected_by, a.impact.t_s),
-            (DetectedBy::Contact, 0.0)
+        // The touch, at 0 s on a frame, falls at the end of the interval before it or at the
+        // start of the one after; either way it is placed within its standard error.
+        assert_eq!(a.impact.detected_by, DetectedBy::Contact);
+        assert!(
+            [rec.impact_index - 1, rec.impact_index].contains(&a.impact.frame),
+            "seed {seed}: frame {}",
+            a.impact.frame
+        );
+        let se_t = a.provenance.impact_time_se_s.unwrap();
+        assert!(
+            a.impact.t_s.abs() <= 3.0 * se_t,
+            "seed {seed}: the touch at {} s ± {se_t} s",
+            a.impact.t_s
         );
     }
 }

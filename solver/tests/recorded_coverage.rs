@@ -31,9 +31,15 @@ fn coverage(swing: impl Fn(u64) -> SyntheticSwing) -> (f64, f64, usize) {
         z.push((a.impact.k_alpha_n_m - truth).abs() / a.impact.uncertainty.k_alpha_n_m);
         rate_warnings += a.warnings.iter().filter(|w| w.code == RATE_TOO_LOW).count();
     }
+    let (covered, median_z) = spread(z);
+    (covered, median_z, rate_warnings)
+}
+
+/// Of misses in standard errors, `|error| / SE`: the share within two, and the median.
+fn spread(mut z: Vec<f64>) -> (f64, f64) {
     let covered = z.iter().filter(|z| **z <= 2.0).count() as f64 / z.len() as f64;
     z.sort_by(f64::total_cmp);
-    (covered, z[z.len() / 2], rate_warnings)
+    (covered, z[z.len() / 2])
 }
 
 fn cut_at_impact(rate_hz: f64, noise_m: f64, seed: u64) -> SyntheticSwing {
@@ -184,14 +190,12 @@ fn subsampled(rec: &SyntheticRecording, factor: usize, offset: usize) -> Synthet
 #[test]
 fn a_detected_impact_between_frames_is_in_the_standard_errors() {
     // 107.5 Hz, cut at a ball contact the detector finds: the ball touches from a tenth to
-    // four tenths of a frame after a recorded frame, the impact frame. F and Mα change by
-    // several standard errors within a frame; the answer's errors own up to it. (Where the
-    // ball touches in the second half of the interval, the speed falls most over the next
-    // one, and the detector takes the frame after the touch, whose position the swing before
-    // it does not explain: F, Mα and Kα then miss by about 6 standard errors at 0.05 mm of
-    // noise, a bias of the detector's that no standard error owns up to.)
+    // nine tenths of a frame after a recorded frame, which is the impact frame (the last the
+    // ball has not touched, in either half of the interval), and the values at impact are
+    // carried from it to the touch read off the speed. F and Mα change by several standard
+    // errors within a frame; the answer's errors own up to what is left of it.
     let opts = InverseOptions::default();
-    let (mut covered, mut answers) = ([0; 3], 0);
+    let mut z: [Vec<f64>; 3] = Default::default();
     for seed in 0..RECORDINGS {
         let fast = SyntheticSwing {
             contact_speed_factor: Some(0.7),
@@ -204,21 +208,26 @@ fn a_detected_impact_between_frames_is_in_the_standard_errors() {
         }
         .record()
         .unwrap();
-        let offset = 1 + (seed as usize % 4);
+        let offset = 1 + (seed as usize % 9);
         let rec = subsampled(&fast, 10, offset);
         let a = analyze(&rec.recording, &opts).unwrap();
         assert_eq!(a.impact.detected_by, DetectedBy::Contact, "seed {seed}");
         let dt = rec.recording.t_s[1] - rec.recording.t_s[0];
+        let frame_t = rec.recording.t_s[a.impact.frame];
         assert!(
-            a.impact.t_s.abs() <= 0.5 * dt * (1.0 + 1e-9),
-            "seed {seed}: the impact frame at {} s",
-            a.impact.t_s
+            frame_t < 0.0 && frame_t > -dt,
+            "seed {seed}: the impact frame at {frame_t} s, not the last before the touch"
         );
         let se_t = a
             .provenance
             .impact_time_se_s
             .expect("the impact's time counted");
-        assert!((se_t / (dt / 12f64.sqrt()) - 1.0).abs() < 1e-6, "{se_t} s");
+        assert!(se_t <= dt / 12f64.sqrt() * (1.0 + 1e-9), "{se_t} s");
+        assert!(
+            a.impact.t_s.abs() <= 3.0 * se_t,
+            "seed {seed}: the touch placed at {} s, ± {se_t} s",
+            a.impact.t_s
+        );
         let (i, u, t) = (a.impact, a.impact.uncertainty, rec.truth);
         let pairs = [
             (i.force_n, t.force_n, u.force_n),
@@ -229,17 +238,12 @@ fn a_detected_impact_between_frames_is_in_the_standard_errors() {
             ),
             (i.k_alpha_n_m, t.k_alpha_n_m, u.k_alpha_n_m),
         ];
-        for (c, (value, truth, se)) in covered.iter_mut().zip(pairs) {
-            *c += usize::from((value - truth).abs() <= 2.0 * se);
+        for (z, (value, truth, se)) in z.iter_mut().zip(pairs) {
+            z.push((value - truth).abs() / se);
         }
-        answers += 1;
     }
-    for (name, c) in ["F", "Mα", "Kα"].iter().zip(covered) {
-        let share = c as f64 / answers as f64;
-        assert!(
-            (0.8..1.0).contains(&share) || (share == 1.0 && *name == "Kα"),
-            "{name}: the truth within 2 SE in {:.0} % of the recordings",
-            100.0 * share
-        );
+    for (name, z) in ["F", "Mα", "Kα"].into_iter().zip(z) {
+        let (covered, median_z) = spread(z);
+        assert_honest(name, (covered, median_z, 0));
     }
 }

@@ -90,6 +90,17 @@ impl Frames {
                 );
             }
         }
+        let offset = finite(Parameter::ImpactTime, opts.impact_offset_s)?;
+        let next = t.get(impact_index + 1).map_or(f64::INFINITY, |t1| t1 - t0);
+        if !(0.0..next).contains(&offset) {
+            return invalid(
+                Parameter::ImpactTime,
+                offset,
+                format!(
+                    "the impact's offset from its frame must be at least 0 and less than the                      {next} s to the next frame"
+                ),
+            );
+        }
         let count = last - first + 1;
         if count > MAX_PENDULUM_FRAMES {
             return Err(SolverError::LimitExceeded {
@@ -122,8 +133,11 @@ impl Frames {
             }
         }
         Ok(Frames {
-            t_impact_s: t0,
-            tau_s: t[first..=last].iter().map(|ti| ti - t0).collect(),
+            t_impact_s: t0 + offset,
+            tau_s: t[first..=last]
+                .iter()
+                .map(|ti| ti - (t0 + offset))
+                .collect(),
             grip: motion.grip_m[first..=last].to_vec(),
             head: motion.head_m[first..=last].to_vec(),
             impact: impact_index - first,

@@ -201,6 +201,11 @@ pub struct PendulumOptions {
     /// The couples over the window (default: [`CoupleModel::Constant`], the paper's model;
     /// the recorded-motion estimator takes [`CoupleModel::Linear`]).
     pub couples: CoupleModel,
+    /// Where the impact lies after the impact frame, s, at least 0 and less than the interval
+    /// to the next frame (default: `0`, at the frame): the values at impact are the fitted
+    /// motion's there, and their errors too (a ball contact between two frames; the window
+    /// is still counted from the frame).
+    pub impact_offset_s: f64,
 }
 
 impl Default for PendulumOptions {
@@ -208,6 +213,7 @@ impl Default for PendulumOptions {
         PendulumOptions {
             window_s: DEFAULT_PENDULUM_WINDOW_S,
             couples: CoupleModel::Constant,
+            impact_offset_s: 0.0,
         }
     }
 }

@@ -129,6 +129,17 @@ impl<'a> Problem<'a> {
             }
             x
         };
+        // The state is the impact's, at τ = 0, which lies after the impact frame where the
+        // impact is between frames: carried back to the frame first.
+        if tau[i0] != 0.0 {
+            let steps = self
+                .substeps
+                .get(i0)
+                .or(i0.checked_sub(1).and_then(|j| self.substeps.get(j)))
+                .copied()
+                .unwrap_or(1);
+            out[i0] = advance(x0, 0.0, tau[i0], steps);
+        }
         for i in i0..tau.len() - 1 {
             out[i + 1] = advance(out[i], tau[i], tau[i + 1], self.substeps[i]);
         }

@@ -19,9 +19,12 @@
 //! a dropout filled badly, a frame whose labels were swapped — each of which shows as two
 //! consecutive intervals of wild speed that a mean would turn into a step.
 //!
-//! Within that step the contact interval is the one whose speed fell most from the interval
-//! before it (a single sharp fall stands out of the noise better than any threshold); the
-//! impact frame is the frame that starts it, the last one the ball has not touched.
+//! Within that step the sharpest fall of the speed from one interval to the next marks the
+//! touch (a single sharp fall stands out of the noise better than any threshold), and of the
+//! two intervals either side of it, the one touched is the one whose speed lies between the
+//! speeds before and after the touch: the ball touched during it, and its mean speed tells
+//! where (`Contact::fraction`). The impact frame is the frame that starts it, the last one
+//! the ball has not touched, and the values at impact are carried from it to the touch.
 //! Everything after it is left out of the analysis.
 //!
 //! **Peak speed.** Without a contact (a recording through impact of a swing with no ball, or
@@ -121,8 +124,21 @@ fn second_difference_spread(speeds: &[f64]) -> f64 {
     *d.select_nth_unstable_by(middle, f64::total_cmp).1 / 0.6745
 }
 
-/// The impact frame of a contact, if the head's speed shows one.
-pub(crate) fn contact_frame(raw: &[f64], dt_s: f64) -> Option<usize> {
+/// A ball contact seen in the head's speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Contact {
+    /// The impact frame: the last one the ball has not touched.
+    pub(crate) frame: usize,
+    /// Where in the interval after it the ball touched, as a fraction of the interval, in
+    /// `[0, 1]`.
+    pub(crate) fraction: f64,
+    /// One standard error of `fraction` from the speeds' noise (infinite where the speeds
+    /// around the touch cannot tell it).
+    pub(crate) fraction_se: f64,
+}
+
+/// The contact, if the head's speed shows one.
+pub(crate) fn contact_frame(raw: &[f64], dt_s: f64) -> Option<Contact> {
     let speeds = &running_median(raw);
     let noise = second_difference_spread(raw);
     let w = window_intervals(dt_s);
@@ -152,7 +168,78 @@ pub(crate) fn contact_frame(raw: &[f64], dt_s: f64) -> Option<usize> {
     let sharpest = (k + 1 - w..k + w)
         .max_by(|&a, &b| (speeds[a - 1] - speeds[a]).total_cmp(&(speeds[b - 1] - speeds[b])))
         .unwrap_or(k);
-    Some(sharpest)
+    Some(touched_interval(raw, sharpest, noise))
+}
+
+/// The interval the ball touched in, and where in it, from the sharpest fall of the speed,
+/// from interval `s − 1` to `s`, on the speeds as measured (`raw`: the running median would
+/// bend the swing's own trend next to the step).
+///
+/// In frame units about the start of interval `i`, the speed before the touch runs on the
+/// line through the two intervals before `i` (their means sit at their middles, `−½` and
+/// `−1½`), `v₋(τ) = p + q τ`, and after it on the line through the two after `i`, `v₊(τ) =
+/// u + z τ`. A touch at `f` of interval `i` makes its mean `∫₀^f v₋ + ∫_f^1 v₊`, a quadratic
+/// in `f`, solved for it. The sharpest fall is into the interval touched when the touch is in
+/// its first half, and out of it (into the next) in the second half: so interval `s − 1` is
+/// the one touched where it lies further below the speed before it (`p − v`, at its start)
+/// than interval `s` lies above the speed after it (`v − (u + z)`, at its end). Its first
+/// frame is then the last the ball has not touched.
+fn touched_interval(raw: &[f64], s: usize, noise: f64) -> Contact {
+    let last = raw.len() - 1;
+    // The lines before and after interval `i` (a constant where one interval is left).
+    let before = |i: usize| -> Option<(f64, f64)> {
+        match i {
+            0 => None,
+            1 => Some((raw[0], 0.0)),
+            _ => {
+                let q = raw[i - 1] - raw[i - 2];
+                Some((raw[i - 1] + 0.5 * q, q))
+            }
+        }
+    };
+    let after = |i: usize| -> Option<(f64, f64)> {
+        if i >= last {
+            None
+        } else if i + 1 == last {
+            Some((raw[last], 0.0))
+        } else {
+            let z = raw[i + 2] - raw[i + 1];
+            Some((raw[i + 1] - 1.5 * z, z))
+        }
+    };
+    let interval = match (before(s - 1), after(s)) {
+        (Some((p, _)), Some((u, z))) if p - raw[s - 1] > raw[s] - (u + z) => s - 1,
+        _ => s,
+    };
+    let (fraction, fraction_se) = match (before(interval), after(interval)) {
+        (Some((p, q)), Some((u, z))) if p > u => {
+            // (q − z)/2 f² + (p − u) f + (u + z/2 − v) = 0, its root near the straight line's.
+            let (qa, qb, qc) = (0.5 * (q - z), p - u, u + 0.5 * z - raw[interval]);
+            let linear = -qc / qb;
+            let disc = qb * qb - 4.0 * qa * qc;
+            let f = if qa.abs() > 1e-12 * qb.abs() && disc >= 0.0 {
+                2.0 * -qc / (qb + disc.sqrt())
+            } else {
+                linear
+            };
+            let f = if f.is_finite() {
+                f.clamp(0.0, 1.0)
+            } else {
+                0.5
+            };
+            // One interval's speed errs by √2 σ/Δt, `noise`/√10 (see
+            // `second_difference_spread`); each line's end by √2.5 of that.
+            let sd = noise / 10f64.sqrt();
+            let spread = sd / qb * (1.0 + 2.5 * (f * f + (1.0 - f).powi(2))).sqrt();
+            (f, spread)
+        }
+        _ => (0.5, f64::INFINITY),
+    };
+    Contact {
+        frame: interval,
+        fraction,
+        fraction_se,
+    }
 }
 
 /// The frame (of those given) where the speed peaks.
@@ -190,8 +277,27 @@ mod tests {
     fn a_lasting_drop_is_a_contact_at_the_frame_before_it() {
         // 40 m/s for 30 intervals, then 28 m/s: the slow interval is 30, starting at frame 30.
         let speeds: Vec<f64> = (0..60).map(|k| if k < 30 { 40.0 } else { 28.0 }).collect();
-        assert_eq!(contact_frame(&speeds, 0.001), Some(30));
-        assert_eq!(contact_frame(&speeds, 0.0002), Some(30));
+        let frame = |s: &[f64], dt: f64| contact_frame(s, dt).map(|c| c.frame);
+        assert_eq!(frame(&speeds, 0.001), Some(30));
+        assert_eq!(frame(&speeds, 0.0002), Some(30));
+    }
+
+    #[test]
+    fn the_touch_is_placed_in_the_interval_it_falls_in_either_half() {
+        // 40 m/s, then 28 m/s; the ball touches at a fraction f of interval 30, whose mean
+        // speed is f 40 + (1 − f) 28: frame 30 is the last untouched whichever half f is in.
+        for f in [0.05, 0.3, 0.5, 0.7, 0.95] {
+            let speeds: Vec<f64> = (0..60)
+                .map(|k| match k {
+                    ..30 => 40.0,
+                    30 => f * 40.0 + (1.0 - f) * 28.0,
+                    _ => 28.0,
+                })
+                .collect();
+            let c = contact_frame(&speeds, 0.001).unwrap();
+            assert_eq!(c.frame, 30, "f = {f}");
+            assert!((c.fraction - f).abs() < 1e-12, "f = {f}: {c:?}");
+        }
     }
 
     #[test]
@@ -233,7 +339,7 @@ mod tests {
         for s in &mut speeds[300..] {
             *s *= 0.7;
         }
-        assert_eq!(contact_frame(&speeds, 0.0005), Some(300));
+        assert_eq!(contact_frame(&speeds, 0.0005).map(|c| c.frame), Some(300));
     }
 
     #[test]

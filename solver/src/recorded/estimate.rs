@@ -61,6 +61,10 @@ pub struct EstimatorInput<'a> {
     pub hub_m: Option<&'a [[f64; 2]]>,
     /// The impact frame, an index into the slices.
     pub impact_index: usize,
+    /// Where the impact lies after the impact frame, s, at least 0 and less than the interval
+    /// to the next frame (`0` at the frame): an estimator gives its values and their errors
+    /// at `t_s[impact_index] + impact_offset_s` (a ball contact between two frames).
+    pub impact_offset_s: f64,
     /// The club's (and the arm's) inertial parameters; the lengths come from the recording.
     pub model: &'a Model,
 }
@@ -95,14 +99,14 @@ pub struct ClubEstimate {
     pub residual_rms_m: f64,
 }
 
-/// An estimator of the club's kinematics at the impact frame. `Sync`: the analysis may run it
+/// An estimator of the club's kinematics at impact. `Sync`: the analysis may run it
 /// on another thread ([`super::analyze_alongside`]).
 pub trait ImpactEstimator: Sync {
     /// A short name for the report, e.g. `local_polynomial`.
     fn name(&self) -> &'static str;
     /// Whether it uses the model's equations of motion.
     fn basis(&self) -> Basis;
-    /// The kinematics at `input.impact_index`.
+    /// The kinematics at impact: at `input.impact_index`, `input.impact_offset_s` after it.
     ///
     /// # Errors
     /// Whatever makes the estimate impossible, as a [`RecordingError`] naming the input.
@@ -372,7 +376,7 @@ impl LocalPolynomial {
                 ),
             });
         }
-        let t0 = input.t_s[i0];
+        let t0 = input.t_s[i0] + input.impact_offset_s;
         let offsets: Vec<f64> = input.t_s[first..=last].iter().map(|t| t - t0).collect();
         let design =
             PolyDesign::new(&offsets, degree).ok_or_else(|| RecordingError::Degenerate {

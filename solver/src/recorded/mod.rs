@@ -408,24 +408,43 @@ pub struct Provenance {
     /// The hub estimated from the hands: used as the hub where the recording has none (with
     /// the default estimator), and beside a recorded one as a check.
     pub hands_hub: Option<HandsHub>,
-    /// Where the impact frame was detected (not given): one standard error of the impact's
-    /// time about that frame, s, which the standard errors at impact include (the values'
-    /// rates of change in time times it; [`impact_time_se_s`]).
+    /// Where the impact was detected (not given): one standard error of the impact's time,
+    /// s, which the standard errors at impact include (the values' rates of change in time
+    /// times it; [`impact_timing`]).
     pub impact_time_se_s: Option<f64>,
 }
 
-/// The error of a detected impact's time about its frame, s, for frames `dt_s` apart: the
-/// frame is the nearest the impact, to the recording's resolution — at a contact the speed
-/// falls most over the interval after the frame nearest the ball's touch (of the interval
-/// the touch falls in, the part before it keeps the speed and the part after loses it), at
-/// the peak speed the frame nearest the peak — so the impact lies within half a frame of it,
-/// uniformly for all the recording knows: `dt/√12`; `None` for a given impact.
-pub fn impact_time_se_s(detected_by: DetectedBy, dt_s: f64) -> Option<f64> {
-    match detected_by {
-        DetectedBy::Given => None,
-        DetectedBy::Contact | DetectedBy::PeakSpeed => Some(dt_s / 12f64.sqrt()),
+/// The time of the values at impact, and its standard error, where the impact was
+/// detected (`None` for a given one, whose values are at its frame): from the impact frame,
+/// s, and one standard error about that, s, for frames `dt_s` apart.
+///
+/// * At the peak speed the frame is the nearest the peak, which lies within half a frame of
+///   it, uniformly for all the recording knows: `0`, `dt/√12`.
+/// * At a contact the frame is the last the ball has not touched, and the touch is read off
+///   the speed over the interval after it ([`detect::Contact`]): `f dt`, with the error of
+///   `f` from the speeds' noise and [`CONTACT_DURATION_S`] of contact, uniformly within it,
+///   taken with it. Where the noise alone leaves `f` no better known than anywhere in the
+///   interval, the middle of the interval and `dt/√12`.
+fn impact_timing(
+    detected_by: DetectedBy,
+    contact: Option<detect::Contact>,
+    dt_s: f64,
+) -> Option<(f64, f64)> {
+    let uniform = dt_s / 12f64.sqrt();
+    match (detected_by, contact) {
+        (DetectedBy::Given, _) => None,
+        (DetectedBy::Contact, Some(c)) if c.fraction_se * dt_s < uniform => Some((
+            c.fraction * dt_s,
+            (c.fraction_se * dt_s).hypot(CONTACT_DURATION_S / 12f64.sqrt()),
+        )),
+        (DetectedBy::Contact, Some(_)) => Some((0.5 * dt_s, uniform)),
+        (DetectedBy::Contact, None) | (DetectedBy::PeakSpeed, _) => Some((0.0, uniform)),
     }
 }
+
+/// How long the ball's contact with the head lasts, s: `0.0005` (it takes about a third of
+/// the head's speed in half a millisecond): the touch read off the speeds is somewhere in it.
+pub const CONTACT_DURATION_S: f64 = 0.0005;
 
 /// The hub estimated from the hands ([`circle`]): the centre of the grip's circle in the
 /// swing plane over the frames of the pendulum's window before impact (model-based: the
@@ -654,6 +673,7 @@ impl InPlane {
             head_m: &self.head,
             hub_m: self.hub.as_deref(),
             impact_index,
+            impact_offset_s: 0.0,
             model,
         }
     }
@@ -872,31 +892,34 @@ fn run<R: Send>(
     // one (the frames after the given impact are searched again), one seen after it still
     // ends the frames used; either way the answer says so.
     let contact = match (given, detected) {
-        (Some(g), Some(k)) if k < g => {
-            let later = detect::contact_frame(&speeds[g..], dt).map(|j| g + j);
+        (Some(g), Some(k)) if k.frame < g => {
+            let later = detect::contact_frame(&speeds[g..], dt).map(|c| detect::Contact {
+                frame: g + c.frame,
+                ..c
+            });
             warnings_before.push(AnalysisWarning {
                 code: CONTACT_ELSEWHERE,
                 message: format!(
                     "the head's speed drops as at a ball contact at {} s, before the given \
                      impact at {} s: the given impact is used{}",
-                    t[k],
+                    t[k.frame],
                     t[g],
                     later.map_or(String::new(), |j| format!(
                         ", and the frames end at the contact seen at {} s after it",
-                        t[j]
+                        t[j.frame]
                     ))
                 ),
             });
             later
         }
         (Some(g), Some(k)) => {
-            if k > g {
+            if k.frame > g {
                 warnings_before.push(AnalysisWarning {
                     code: CONTACT_ELSEWHERE,
                     message: format!(
                         "a ball contact is seen at {} s, after the given impact at {} s: the \
                          given impact is used, and no frame after the contact",
-                        t[k], t[g]
+                        t[k.frame], t[g]
                     ),
                 });
             }
@@ -904,7 +927,7 @@ fn run<R: Send>(
         }
         (_, k) => k,
     };
-    let end = contact.unwrap_or(m - 1);
+    let end = contact.map_or(m - 1, |c| c.frame);
     if end + 1 < MIN_FRAMES {
         return Err(RecordingError::TooFewFrames {
             parameter: Parameter::Recording,
@@ -920,7 +943,7 @@ fn run<R: Send>(
         });
     }
     let centre = given
-        .or(contact)
+        .or(contact.map(|c| c.frame))
         .unwrap_or_else(|| detect::peak_frame(&speeds[..end]));
 
     // Step 3, on the frames used: the rigid club.
@@ -979,7 +1002,7 @@ fn run<R: Send>(
     // The impact frame.
     let (impact_index, detected_by) = match (given, contact) {
         (Some(g), _) => (g, DetectedBy::Given),
-        (None, Some(k)) => (k, DetectedBy::Contact),
+        (None, Some(k)) => (k.frame, DetectedBy::Contact),
         (None, None) => {
             let mut speed = vec![0.0; end + 1];
             for k in 0..3 {
@@ -1177,6 +1200,10 @@ fn run<R: Send>(
         let along = alongside(&frames);
         (frames, along)
     };
+    // Where the impact lies after its frame, and its time's error: the estimators give their
+    // values there.
+    let impact_time = impact_timing(detected_by, contact, dt);
+    let impact_offset_s = impact_time.map_or(0.0, |(offset_s, _)| offset_s);
     let at_impact = || -> Result<AtImpactValues, RecordingError> {
         let input = EstimatorInput {
             t_s: &t[..=end],
@@ -1185,6 +1212,7 @@ fn run<R: Send>(
             head_m: &head2,
             hub_m: hub2.as_deref(),
             impact_index,
+            impact_offset_s,
             model: &opts.model,
         };
         let hub_motion = input
@@ -1277,7 +1305,7 @@ fn run<R: Send>(
         // their covariance. The pendulum fit gives the rates along its motion (the hub's
         // track, a quadratic, adds no jerk); another estimator's are its estimates at the
         // neighbouring frames differenced.
-        let timing = impact_time_se_s(detected_by, dt).and_then(|se_t| {
+        let timing = impact_time.and_then(|(offset_s, se_t)| {
             let k = &estimate.kinematics;
             let rates = match pendulum.as_ref() {
                 Some(fit) => Some([
@@ -1323,9 +1351,9 @@ fn run<R: Send>(
             };
             rates
                 .filter(|r: &[f64; 9]| r.iter().all(|x| x.is_finite()))
-                .map(|r| (se_t, r))
+                .map(|r| (offset_s, se_t, r))
         });
-        if let Some((se_t, r)) = timing {
+        if let Some((_, se_t, r)) = timing {
             for (i, row) in estimate.covariance.iter_mut().enumerate() {
                 for (j, v) in row.iter_mut().enumerate() {
                     *v += se_t * se_t * r[i] * r[j];
@@ -1414,7 +1442,7 @@ fn run<R: Send>(
         let k = &estimate.kinematics;
         let impact = ImpactValues {
             frame: first + impact_index,
-            t_s: t[impact_index],
+            t_s: t[impact_index] + impact_offset_s,
             detected_by,
             club_speed_m_s: loads.head_speed_m_s,
             radius_of_curvature_m: loads.radius_of_curvature_m,
@@ -1458,7 +1486,7 @@ fn run<R: Send>(
                 hands_hub,
                 misfit_factor,
                 model_free_check,
-                impact_time_se_s: timing.map(|(se_t, _)| se_t),
+                impact_time_se_s: timing.map(|(_, se_t, _)| se_t),
             },
         })
     };

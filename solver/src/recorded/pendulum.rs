@@ -363,12 +363,13 @@ impl PendulumEstimator {
             &PendulumOptions {
                 window_s: self.window_s,
                 couples: self.couples,
+                impact_offset_s: input.impact_offset_s,
             },
         )?;
         let factor = misfit_factor(&fit);
         let fit = inflated(fit, factor);
         Ok(PendulumEstimate {
-            estimate: estimate_of(&fit, &hub, input.impact_index),
+            estimate: estimate_of(&fit, &hub, input),
             fit,
             hub,
             misfit_factor: factor,
@@ -377,21 +378,28 @@ impl PendulumEstimator {
 }
 
 /// The fit's kinematics at impact and their covariance (already in [`COVARIANCE_ORDER`]),
-/// back in the analysis's axes: the hub's velocity and acceleration added to the grip's,
+/// back in the analysis's axes: the hub's displacement, velocity and acceleration at impact
+/// (on its track, `impact_offset_s` after the frame it was measured at) added to the grip's,
 /// and their covariance to the grip's.
-fn estimate_of(fit: &PendulumFit, hub: &HubMotion, impact_index: usize) -> ClubEstimate {
-    let (v, a) = (hub.velocity_m_s, hub.acceleration_m_s2);
+fn estimate_of(fit: &PendulumFit, hub: &HubMotion, input: &EstimatorInput<'_>) -> ClubEstimate {
+    let tau = input.impact_offset_s;
+    let a = hub.acceleration_m_s2;
+    let v = [0, 1].map(|k| hub.velocity_m_s[k] + a[k] * tau);
+    let moved = [0, 1].map(|k| (hub.velocity_m_s[k] + 0.5 * a[k] * tau) * tau);
     let mut covariance = fit.kinematics_covariance;
-    // (Ġx, G̈x) and (Ġy, G̈y): the second and third, and the fifth and sixth of the order.
+    // (Ġx, G̈x) and (Ġy, G̈y): the second and third, and the fifth and sixth of the order;
+    // the velocity at impact is `v + a τ`.
+    let (var_v, var_a, cov_va) = (
+        hub.velocity_se_m_s.powi(2),
+        hub.acceleration_se_m_s2.powi(2),
+        hub.velocity_acceleration_covariance,
+    );
     let hub_block = [
         [
-            hub.velocity_se_m_s.powi(2),
-            hub.velocity_acceleration_covariance,
+            var_v + 2.0 * tau * cov_va + tau * tau * var_a,
+            cov_va + tau * var_a,
         ],
-        [
-            hub.velocity_acceleration_covariance,
-            hub.acceleration_se_m_s2.powi(2),
-        ],
+        [cov_va + tau * var_a, var_a],
     ];
     for start in [1, 4] {
         for (i, row) in hub_block.iter().enumerate() {
@@ -402,7 +410,7 @@ fn estimate_of(fit: &PendulumFit, hub: &HubMotion, impact_index: usize) -> ClubE
     }
     ClubEstimate {
         kinematics: ClubKinematics {
-            grip_m: fit.grip_m,
+            grip_m: [fit.grip_m[0] + moved[0], fit.grip_m[1] + moved[1]],
             grip_velocity_m_s: [
                 fit.grip_velocity_m_s[0] + v[0],
                 fit.grip_velocity_m_s[1] + v[1],
@@ -417,8 +425,8 @@ fn estimate_of(fit: &PendulumFit, hub: &HubMotion, impact_index: usize) -> ClubE
             club_length_m: fit.club_length_m,
         },
         covariance,
-        first_frame: impact_index - fit.frames_before,
-        last_frame: impact_index + fit.frames_after,
+        first_frame: input.impact_index - fit.frames_before,
+        last_frame: input.impact_index + fit.frames_after,
         residual_rms_m: fit.residual_rms_m,
     }
 }
@@ -456,6 +464,7 @@ mod tests {
             head_m: points,
             hub_m: Some(hub),
             impact_index: t_s.len() - 1,
+            impact_offset_s: 0.0,
             model,
         }
     }
