@@ -30,7 +30,7 @@ const ROLES = [
 ];
 
 const DETECTED = {
-  contact: "the last frame before the head slows at contact with the ball",
+  contact: "the ball's touch, read off the head slowing after the last frame before it",
   peak_speed: "the frame of the head's peak speed (the recording shows no contact)",
   given: "the frame nearest the time given",
 };

@@ -114,12 +114,12 @@ pub struct MeasuredSpec {
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false, example = 116.5, exclusive_minimum = 0)]
     pub club_speed_mph: Option<f64>,
-    /// From `POST /inverse`: the impact frame's time on the recording's clock, s (not used by
-    /// the fit).
+    /// From `POST /inverse`: the impact's time on the recording's clock, s (not used by the
+    /// fit).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false)]
     pub t_s: Option<f64>,
-    /// From `POST /inverse`: how the impact frame was found (not used by the fit).
+    /// From `POST /inverse`: how the impact was found (not used by the fit).
     #[serde(default, deserialize_with = "present")]
     #[schema(nullable = false)]
     pub detected_by: Option<DetectedBy>,

@@ -44,7 +44,7 @@ pub const CONTACT_NOISE_Z: f64 = 6.0;
 /// Intervals of the running median the speeds pass through before the contact test: `5`.
 const MEDIAN_INTERVALS: usize = 5;
 
-/// How the impact frame was found.
+/// How the impact was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(
     feature = "serde",
@@ -53,7 +53,8 @@ const MEDIAN_INTERVALS: usize = 5;
 )]
 #[cfg_attr(feature = "utoipa", derive(utoipa::ToSchema))]
 pub enum DetectedBy {
-    /// Ball contact: the last frame before the head's speed drops.
+    /// Ball contact: the touch, read off the head's speed over the interval after the last
+    /// frame before it drops.
     Contact,
     /// The frame of peak head speed (no contact in the recording).
     PeakSpeed,

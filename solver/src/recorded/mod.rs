@@ -202,7 +202,8 @@ pub struct Frame {
 pub struct ImpactValues {
     /// The impact frame's number in the recording.
     pub frame: usize,
-    /// Its time, s.
+    /// The impact's time, s: the impact frame's, or at a detected contact the touch's, up to
+    /// one interval after it.
     pub t_s: f64,
     /// How it was found.
     pub detected_by: DetectedBy,

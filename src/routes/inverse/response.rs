@@ -31,7 +31,7 @@ pub struct InverseResponse {
 /// Everything `POST /inverse` answers but the frames.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct InverseResults {
-    /// The values at the impact frame, MacKenzie's numbers with their standard errors. The
+    /// The values at impact, MacKenzie's numbers with their standard errors. The
     /// block can be posted to `POST /fit` as its `measured` as it is.
     pub impact: ImpactValues,
     /// Which estimator gave the values at impact, and which blocks are model-free and which
@@ -177,7 +177,7 @@ impl From<&recorded::Frame> for FrameRecord {
     }
 }
 
-/// How the impact frame was found, and whether values rest on the recording alone or also on
+/// How the impact was found, and whether values rest on the recording alone or also on
 /// the model: the solver's own, serialized as they are.
 pub use recorded::{Agreement, Basis, DetectedBy};
 
@@ -187,9 +187,11 @@ pub use recorded::{Agreement, Basis, DetectedBy};
 /// `force_n`, `moment_of_force_n_m`, `k_alpha_n_m` and `club_speed_m_s`.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct ImpactValues {
-    /// The impact frame's time, s, on the recording's clock.
+    /// The impact's time, s, on the recording's clock: the impact frame's, or at a detected
+    /// ball contact the touch's, read off the head's speed, up to one interval after the last
+    /// frame before it.
     pub t_s: f64,
-    /// How the impact frame was found.
+    /// How the impact was found.
     pub detected_by: DetectedBy,
     /// The head's speed, m/s.
     pub club_speed_m_s: f64,
@@ -287,9 +289,10 @@ pub struct Provenance {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
     pub misfit_factor: Option<f64>,
-    /// Where the impact was detected (not given): one standard error of its time about the
-    /// frame taken, s — the impact lies within half a frame of it, `dt/√12` — which the
-    /// standard errors at impact include (the values' rates of change in time times it).
+    /// Where the impact was detected (not given): one standard error of its time, s — at the
+    /// peak speed `dt/√12` about the frame taken, at a ball contact the touch's, from the
+    /// speeds' noise and half a millisecond of contact — which the standard errors at impact
+    /// include (the values' rates of change in time times it).
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(nullable = false)]
     pub impact_time_se_s: Option<f64>,
@@ -406,7 +409,7 @@ pub struct Fallback {
 /// (velocities, accelerations, the speed and the path radius are relative to the hub).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
 pub struct PendulumReport {
-    /// The impact frame's time, s.
+    /// The impact's time, s (`impact.t_s`).
     pub t_s: f64,
     /// `R1`, the mean hub-to-grip distance over the window, m.
     pub arm_length_m: f64,
