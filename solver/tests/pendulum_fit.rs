@@ -349,6 +349,55 @@ fn points_outside_the_window_do_not_matter() {
     assert_impact_values(&fit(&model, &rec), &rec, NOISE_FREE, "garbage outside");
 }
 
+/// The grip's and the shaft's kinematics at impact, in `PENDULUM_KINEMATICS_ORDER`.
+fn kinematics(f: &PendulumFit) -> [f64; 9] {
+    [
+        f.grip_m[0],
+        f.grip_velocity_m_s[0],
+        f.grip_acceleration_m_s2[0],
+        f.grip_m[1],
+        f.grip_velocity_m_s[1],
+        f.grip_acceleration_m_s2[1],
+        f.phi_rad,
+        f.phi_dot_rad_s,
+        f.phi_ddot_rad_s2,
+    ]
+}
+
+#[test]
+fn the_translation_response_is_what_a_refit_of_the_translated_points_gives() {
+    // Every point moved by s₀ + ṡ τ + ½ s̈ τ² along x and along y (a hub track's error of
+    // 0.3–0.5 mm, 1–2 cm/s and 0.5–1 m/s²), fitted again: the change in the kinematics at
+    // impact is the response times the translation, to first order.
+    let model = Model::paper();
+    let rec = record(noisy(capture(1000.0, true), 3));
+    let before = fit(&model, &rec);
+    let shift = [5e-4, 0.02, 1.0, -3e-4, 0.01, -0.5];
+    let t0 = rec.t_s[rec.impact_index];
+    let mut moved = rec.clone();
+    for ((t, g), h) in rec.t_s.iter().zip(&mut moved.grip_m).zip(&mut moved.head_m) {
+        let tau = t - t0;
+        for axis in 0..2 {
+            let [s0, v, a] = [0, 1, 2].map(|k| shift[3 * axis + k]);
+            let s = s0 + v * tau + 0.5 * a * tau * tau;
+            g[axis] += s;
+            h[axis] += s;
+        }
+    }
+    let after = fit(&model, &moved);
+    let (k0, k1) = (kinematics(&before), kinematics(&after));
+    for (i, row) in before.translation_response.iter().enumerate() {
+        let predicted: f64 = row.iter().zip(&shift).map(|(r, s)| r * s).sum();
+        let change = k1[i] - k0[i];
+        let scale = before.kinematics_covariance[i][i].sqrt();
+        assert!(
+            (change - predicted).abs() <= 0.02 * change.abs() + 1e-3 * scale,
+            "{}: refitted change {change:e}, response {predicted:e}",
+            nearimpact_solver::PENDULUM_KINEMATICS_ORDER[i]
+        );
+    }
+}
+
 /// The targets with 0.2 mm of noise at 1000 Hz: median `Kα` error over 20
 /// recordings at most 2 % through impact and 5 % cut at it.
 #[test]

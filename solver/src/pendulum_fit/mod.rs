@@ -112,7 +112,7 @@ use crate::model::Model;
 use frames::{initial_guess, measured_model, Frames, Start};
 use minimiser::minimize;
 use model::{kinematics_rate, ImpactValues, Problem};
-use uncertainty::{autocorrelation, uncertainty, Noise, Sensitivity};
+use uncertainty::{autocorrelation, uncertainty, ArmLength, Noise, Sensitivity};
 
 /// Default [`PendulumOptions::window_s`]: `0.03` s on each side of impact that the recording
 /// has (30 frames at 1000 Hz cut at impact), chosen by the accuracy study
@@ -369,6 +369,12 @@ pub struct PendulumFit {
     /// The covariance of the grip's and the shaft's kinematics at impact, in the order of
     /// [`PENDULUM_KINEMATICS_ORDER`], for a caller that derives further values from them.
     pub kinematics_covariance: [[f64; 9]; 9],
+    /// How the same kinematics at impact, in [`PENDULUM_KINEMATICS_ORDER`], move per unit
+    /// translation of every recorded point of the window, grip and head alike, by
+    /// `s₀ + ṡ τ + ½ s̈ τ²` (`τ` from impact) along x (columns `s₀`, `ṡ`, `s̈`) and then
+    /// along y (to first order): for a caller whose frame of reference, a moving hub's
+    /// track say, carries errors of its own, so that they can be carried into the values.
+    pub translation_response: [[f64; 6]; 9],
     /// The rate of change in time of the same kinematics at the impact frame along the fitted
     /// motion, in [`PENDULUM_KINEMATICS_ORDER`] (`[Ġx, G̈x, G⃛x, …, φ̇, φ̈, φ⃛]`), per s: how the
     /// values at impact move with the impact's time, for a caller whose impact time is
@@ -487,7 +493,10 @@ pub fn fit_pendulum(
     let convergence = fitted.convergence;
     let evaluations = fitted.evaluations;
     let values = ImpactValues::at(&model, &p);
-    let (uncertainty, kinematics_covariance) = uncertainty(&model, &p, &sensitivity, &start.scale);
+    let arm = ArmLength::of(&model, &fitted.problem)
+        .ok_or_else(|| not_converged("the fitted motion is not finite"))?;
+    let (uncertainty, kinematics_covariance, translation_response) =
+        uncertainty(&model, &p, &sensitivity, &start.scale, &frames.tau_s, &arm);
     let fit = PendulumFit {
         t_s: frames.t_impact_s,
         arm_length_m: model.params().arm_length_m,
@@ -520,6 +529,7 @@ pub fn fit_pendulum(
         radius_of_curvature_m: values.radius_of_curvature_m,
         uncertainty,
         kinematics_covariance,
+        translation_response,
         kinematics_rate: kinematics_rate(&model, &p, frames.min_interval_s()),
         residual_rms_m: noise.rms_m,
         grip_residual_rms_m: noise.grip_rms_m,
@@ -585,6 +595,7 @@ fn all_finite(f: &PendulumFit) -> bool {
         .iter()
         .chain(vectors.iter().flatten())
         .chain(f.kinematics_covariance.iter().flatten())
+        .chain(f.translation_response.iter().flatten())
         .chain(&f.kinematics_rate)
         .all(|x| x.is_finite())
         && !f.radius_of_curvature_m.is_nan()

@@ -2,9 +2,9 @@
 //! to it (the sandwich covariance), and each value's standard error by the delta method.
 
 use super::defined;
-use super::model::{ImpactValues, Params, Square, U9, UNKNOWNS};
+use super::model::{ImpactValues, Params, Problem, Square, U9, UNKNOWNS};
 use super::PendulumUncertainty;
-use crate::model::Model;
+use crate::model::{Model, ModelParams};
 use nalgebra::{DMatrix, DVector, Dyn, OMatrix};
 
 /// Values given an uncertainty: those of [`PendulumUncertainty`] and [`super::PENDULUM_KINEMATICS_ORDER`].
@@ -175,14 +175,84 @@ impl ImpactValues {
     }
 }
 
+/// The arm's length `R1 = mean |G|`, measured off the window's grip points rather than
+/// fitted: how it moves the residuals at the fitted unknowns (per m), how it moves the
+/// kinematics at impact at those unknowns (per m, in [`super::PENDULUM_KINEMATICS_ORDER`]),
+/// and how a translation of every point moves it (per unit of each of the six columns of
+/// [`uncertainty`]'s translation: `mean ĝᵢ b(τᵢ)`, `ĝᵢ` the grip's direction from the hub).
+/// The club's length, `mean |H − G|`, does not move with a translation.
+pub(super) struct ArmLength {
+    pub(super) residual_rate: DVector<f64>,
+    pub(super) value_rate: [f64; 9],
+    pub(super) translation: [f64; 6],
+}
+
+impl ArmLength {
+    /// By central differences at a step of `1e-6` of the length; `None` where the model does
+    /// not take the lengths either side.
+    pub(super) fn of(model: &Model, problem: &Problem<'_>) -> Option<ArmLength> {
+        let r1 = model.params().arm_length_m;
+        let h = 1e-6 * r1;
+        let at = |length: f64| -> Option<(DVector<f64>, [f64; UNCERTAIN])> {
+            let moved = Model::new(ModelParams {
+                arm_length_m: length,
+                ..*model.params()
+            })
+            .ok()?;
+            let mut other = Problem {
+                model: &moved,
+                frames: problem.frames,
+                substeps: problem.substeps.clone(),
+                p: problem.p,
+                prior_m: problem.prior_m,
+                rate_prior_m: problem.rate_prior_m,
+                rate_scale: problem.rate_scale,
+                states: Vec::with_capacity(problem.frames.len()),
+            };
+            other.integrate_states();
+            let values = ImpactValues::at(&moved, &problem.p).uncertain(&problem.p);
+            Some((other.residuals(), values))
+        };
+        let ((r_up, v_up), (r_down, v_down)) = (at(r1 + h)?, at(r1 - h)?);
+        let residual_rate = (r_up - r_down) / (2.0 * h);
+        let value_rate = std::array::from_fn(|a| (v_up[11 + a] - v_down[11 + a]) / (2.0 * h));
+        let frames = problem.frames;
+        let mut translation = [0.0; 6];
+        for (g, &tau) in frames.grip.iter().zip(&frames.tau_s) {
+            let distance = g[0].hypot(g[1]);
+            for axis in 0..2 {
+                let direction = g[axis] / distance;
+                for (k, b) in [1.0, tau, 0.5 * tau * tau].iter().enumerate() {
+                    translation[3 * axis + k] += direction * b / frames.len() as f64;
+                }
+            }
+        }
+        Some(ArmLength {
+            residual_rate,
+            value_rate,
+            translation,
+        })
+    }
+}
+
 /// One standard error of each value, by the delta method: `sqrt(gᵀ Σ g)` with `g` the
 /// value's gradient, by central differences at steps `1e-6` of each unknown's scale.
+///
+/// Also the kinematics' response to a translation of every recorded point (grip and head
+/// alike) by `s(τ) = s₀ + ṡ τ + ½ s̈ τ²` along x or y, `τ` the frames' times from impact
+/// (`tau_s`), the columns `s₀`, `ṡ`, `s̈` along x, then along y: the least-squares unknowns
+/// move by `D V S⁻¹ Uᵀ e` for a change `e` of the recorded positions (the residuals are
+/// model less recording), so a value of influence `h` by `hᵀ e`; and the arm's length,
+/// measured off the same points, by `arm.translation`, which moves the value by its own
+/// rate and through the unknowns' refit ([`ArmLength`]).
 pub(super) fn uncertainty(
     model: &Model,
     p: &Params,
     sensitivity: &Sensitivity,
     scale: &Params,
-) -> (PendulumUncertainty, [[f64; 9]; 9]) {
+    tau_s: &[f64],
+    arm: &ArmLength,
+) -> (PendulumUncertainty, [[f64; 9]; 9], [[f64; 6]; 9]) {
     let mut grad = [[0.0; UNKNOWNS]; UNCERTAIN];
     for j in 0..UNKNOWNS {
         let h = 1e-6 * scale[j];
@@ -209,6 +279,24 @@ pub(super) fn uncertainty(
             kinematics[b][a] = c;
         }
     }
+    let mut translation = [[0.0; 6]; 9];
+    for (a, (row, influence)) in translation.iter_mut().zip(&influence).enumerate() {
+        let through_arm = arm.value_rate[a] - influence.dot(&arm.residual_rate);
+        for (r, t) in row.iter_mut().zip(&arm.translation) {
+            *r += through_arm * t;
+        }
+        let h = influence.as_slice();
+        for (i, &tau) in tau_s.iter().enumerate() {
+            let basis = [1.0, tau, 0.5 * tau * tau];
+            for axis in 0..2 {
+                // The grip's and the head's coordinate along the axis.
+                let moved = h[4 * i + axis] + h[4 * i + 2 + axis];
+                for (k, b) in basis.iter().enumerate() {
+                    row[3 * axis + k] += moved * b;
+                }
+            }
+        }
+    }
     let uncertainty = PendulumUncertainty {
         force_n: se[0],
         moment_of_force_n_m: se[1],
@@ -222,5 +310,5 @@ pub(super) fn uncertainty(
         club_speed_m_s: se[9],
         radius_of_curvature_m: se[10],
     };
-    (uncertainty, kinematics)
+    (uncertainty, kinematics, translation)
 }

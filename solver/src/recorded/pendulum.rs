@@ -126,8 +126,13 @@ pub struct HubMotion {
     pub acceleration_m_s2: [f64; 2],
     /// One standard error of each acceleration component, m/s², from the residuals.
     pub acceleration_se_m_s2: f64,
-    /// The covariance of a velocity component with the same acceleration component, m²/s³.
-    pub velocity_acceleration_covariance: f64,
+    /// The hub's position at the impact frame on its fitted track, m, about the analysis's
+    /// origin (the hub at impact, from a shorter, higher-degree fit): its track is this plus
+    /// `v τ + ½ a τ²`.
+    pub position_m: [f64; 2],
+    /// The covariance of the position, velocity and acceleration of either coordinate at the
+    /// impact frame, from the residuals (m², m²/s, …; the two coordinates independent).
+    pub covariance: [[f64; 3]; 3],
 }
 
 impl HubMotion {
@@ -145,7 +150,8 @@ impl HubMotion {
             velocity_se_m_s: 0.0,
             acceleration_m_s2: [0.0; 2],
             acceleration_se_m_s2: 0.0,
-            velocity_acceleration_covariance: 0.0,
+            position_m: [0.0; 2],
+            covariance: [[0.0; 3]; 3],
         }
     }
 }
@@ -258,7 +264,8 @@ pub fn hub_motion(input: &EstimatorInput<'_>, window_s: f64) -> Option<HubMotion
         velocity_se_m_s: (variance_m2 * unit[1][1]).sqrt(),
         acceleration_m_s2: [d[0][2], d[1][2]],
         acceleration_se_m_s2: (variance_m2 * unit[2][2]).sqrt(),
-        velocity_acceleration_covariance: variance_m2 * unit[1][2],
+        position_m: [d[0][0], d[1][0]],
+        covariance: unit.map(|row| row.map(|u| variance_m2 * u)),
     })
 }
 
@@ -329,22 +336,22 @@ impl PendulumEstimator {
                 ),
             });
         }
-        // The motion about the hub: each point less the hub's fitted track since impact,
-        // v τ + ½ a τ².
+        // The motion about the hub: each point less the hub's fitted track, p + v τ + ½ a τ²
+        // from the impact frame.
         let n = input
             .t_s
             .len()
             .min(input.grip_m.len())
             .min(input.head_m.len());
         let t0 = input.t_s.get(input.impact_index).copied().unwrap_or(0.0);
-        let (v, a) = (hub.velocity_m_s, hub.acceleration_m_s2);
+        let (p0, v, a) = (hub.position_m, hub.velocity_m_s, hub.acceleration_m_s2);
         let about_hub = |points: &[[f64; 2]]| -> Vec<[f64; 2]> {
             points[..n]
                 .iter()
                 .zip(input.t_s)
                 .map(|(p, t)| {
                     let tau = t - t0;
-                    let track = |k: usize| v[k] * tau + 0.5 * a[k] * tau * tau;
+                    let track = |k: usize| p0[k] + v[k] * tau + 0.5 * a[k] * tau * tau;
                     [p[0] - track(0), p[1] - track(1)]
                 })
                 .collect()
@@ -378,33 +385,40 @@ impl PendulumEstimator {
 }
 
 /// The fit's kinematics at impact and their covariance (already in [`COVARIANCE_ORDER`]),
-/// back in the analysis's axes: the hub's displacement, velocity and acceleration at impact
-/// (on its track, `impact_offset_s` after the frame it was measured at) added to the grip's,
-/// and their covariance to the grip's.
+/// back in the analysis's axes: the hub's position, velocity and acceleration at impact (on
+/// its track, `impact_offset_s` after the frame it was measured at) added to the grip's.
+/// The track's error moves the grip's kinematics with it and, through the points the fit
+/// saw about it, the fit's (by the fit's translation response): both, together, enter the
+/// covariance, with the track's own covariance, for each coordinate.
 fn estimate_of(fit: &PendulumFit, hub: &HubMotion, input: &EstimatorInput<'_>) -> ClubEstimate {
     let tau = input.impact_offset_s;
-    let a = hub.acceleration_m_s2;
+    let (p0, a) = (hub.position_m, hub.acceleration_m_s2);
     let v = [0, 1].map(|k| hub.velocity_m_s[k] + a[k] * tau);
-    let moved = [0, 1].map(|k| (hub.velocity_m_s[k] + 0.5 * a[k] * tau) * tau);
-    let mut covariance = fit.kinematics_covariance;
-    // (Ġx, G̈x) and (Ġy, G̈y): the second and third, and the fifth and sixth of the order;
-    // the velocity at impact is `v + a τ`.
-    let (var_v, var_a, cov_va) = (
-        hub.velocity_se_m_s.powi(2),
-        hub.acceleration_se_m_s2.powi(2),
-        hub.velocity_acceleration_covariance,
-    );
-    let hub_block = [
-        [
-            var_v + 2.0 * tau * cov_va + tau * tau * var_a,
-            cov_va + tau * var_a,
-        ],
-        [cov_va + tau * var_a, var_a],
+    let moved = [0, 1].map(|k| p0[k] + (hub.velocity_m_s[k] + 0.5 * a[k] * tau) * tau);
+    // The track's (position, velocity, acceleration) at impact from those at the frame.
+    let shift = [
+        [1.0, tau, 0.5 * tau * tau],
+        [0.0, 1.0, tau],
+        [0.0, 0.0, 1.0],
     ];
-    for start in [1, 4] {
-        for (i, row) in hub_block.iter().enumerate() {
-            for (j, c) in row.iter().enumerate() {
-                covariance[start + i][start + j] += c;
+    let track = product(&product(&shift, &hub.covariance), &transpose(&shift));
+    let mut covariance = fit.kinematics_covariance;
+    for axis in 0..2 {
+        // How the kinematics move per unit error of the track's three along this axis: the
+        // grip's three of the axis (the first to third, or fourth to sixth, of the order)
+        // with it, less the fit's response to the points moved the other way.
+        let response: [[f64; 3]; 9] = std::array::from_fn(|i| {
+            std::array::from_fn(|k| {
+                let with = f64::from(u8::from(i == 3 * axis + k));
+                with - fit.translation_response[i][3 * axis + k]
+            })
+        });
+        for (i, row) in covariance.iter_mut().enumerate() {
+            for (j, c) in row.iter_mut().enumerate() {
+                *c += (0..3)
+                    .flat_map(|k| (0..3).map(move |l| (k, l)))
+                    .map(|(k, l)| response[i][k] * track[k][l] * response[j][l])
+                    .sum::<f64>();
             }
         }
     }
@@ -429,6 +443,15 @@ fn estimate_of(fit: &PendulumFit, hub: &HubMotion, input: &EstimatorInput<'_>) -
         last_frame: input.impact_index + fit.frames_after,
         residual_rms_m: fit.residual_rms_m,
     }
+}
+
+/// `a b` of two 3 × 3 matrices.
+fn product(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
 }
 
 impl ImpactEstimator for PendulumEstimator {
