@@ -66,8 +66,8 @@ pub use impact::{impact, impact_kinematics, ImpactState, LinePosition, Swing, Sw
 pub use model::{Model, ModelParams};
 pub use pendulum_fit::{
     fit_pendulum, Convergence, CoupleModel, InPlaneMotion, PendulumFit, PendulumOptions,
-    PendulumUncertainty, DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES, MAX_PENDULUM_WINDOW_S,
-    MIN_PENDULUM_FRAMES, PENDULUM_KINEMATICS_ORDER,
+    PendulumUncertainty, TrackEvidence, DEFAULT_PENDULUM_WINDOW_S, MAX_PENDULUM_FRAMES,
+    MAX_PENDULUM_WINDOW_S, MIN_PENDULUM_FRAMES, PENDULUM_KINEMATICS_ORDER,
 };
 pub use sensitivity::{sensitivity, Partials, Sensitivity};
 pub use simulate::{

@@ -507,6 +507,7 @@ fn local_quartic(model: &Model, rec: &Recording) -> f64 {
         hub_m: None,
         impact_index: rec.impact_index,
         impact_offset_s: 0.0,
+        hub_prior: None,
         model,
     };
     let estimate = quartic.estimate(&input).expect("21 frames for a quartic");

@@ -95,6 +95,43 @@ fn without_a_hub_marker_the_hub_from_the_hands_keeps_the_standard_errors_honest(
 }
 
 #[test]
+fn through_impact_without_a_hub_marker_the_hubs_drift_is_read_off_the_motion() {
+    // The hub drifting at 0.5 m/s along the plane's x, no hub marker, 1000 Hz through
+    // impact: the pendulum fit refines the hands' circle into a moving hub, whose velocity
+    // the answer gives within its standard error, and the values at impact stay honest
+    // (about a hub held fixed they missed by about its error every time).
+    let opts = InverseOptions {
+        impact_t_s: Some(0.0),
+        ..InverseOptions::default()
+    };
+    let swing = |seed| SyntheticSwing {
+        hub: SyntheticHub::None,
+        hub_velocity_m_s: [0.5, 0.0],
+        ..SyntheticSwing::study(Capture {
+            rate_hz: 1000.0,
+            after_s: 0.05,
+            noise_m: 2e-4,
+            seed,
+        })
+    };
+    for seed in 0..5 {
+        let rec = swing(seed).record().unwrap();
+        let a = analyze(&rec.recording, &opts).unwrap();
+        let hub = a.hub_motion.expect("the hub's motion");
+        let se = hub.velocity_se_m_s;
+        assert!(se > 0.0 && se < 0.05, "seed {seed}: ± {se} m/s");
+        for (v, truth) in hub.velocity_m_s.iter().zip([0.5, 0.0]) {
+            assert!(
+                (v - truth).abs() <= 3.0 * se,
+                "seed {seed}: the hub at {:?} ± {se} m/s",
+                hub.velocity_m_s
+            );
+        }
+    }
+    assert_honest("no hub marker, through impact, drifting", coverage(swing));
+}
+
+#[test]
 fn a_hub_drifting_at_half_a_metre_per_second_keeps_the_standard_errors_honest() {
     let c = coverage(|seed| SyntheticSwing {
         hub_velocity_m_s: [0.5, 0.0],

@@ -112,7 +112,7 @@ use crate::model::Model;
 use frames::{initial_guess, measured_model, Frames, Start};
 use minimiser::minimize;
 use model::{kinematics_rate, ImpactValues, Problem};
-use uncertainty::{autocorrelation, uncertainty, ArmLength, Noise, Sensitivity};
+use uncertainty::{autocorrelation, track_evidence, uncertainty, ArmLength, Noise, Sensitivity};
 
 /// Default [`PendulumOptions::window_s`]: `0.03` s on each side of impact that the recording
 /// has (30 frames at 1000 Hz cut at impact), chosen by the accuracy study
@@ -375,6 +375,9 @@ pub struct PendulumFit {
     /// along y (to first order): for a caller whose frame of reference, a moving hub's
     /// track say, carries errors of its own, so that they can be carried into the values.
     pub translation_response: [[f64; 6]; 9],
+    /// What the residuals say about the hub's track, for a caller whose hub is itself an
+    /// estimate ([`TrackEvidence`]); `None` where it is not finite.
+    pub track_evidence: Option<TrackEvidence>,
     /// The rate of change in time of the same kinematics at the impact frame along the fitted
     /// motion, in [`PENDULUM_KINEMATICS_ORDER`] (`[Ġx, G̈x, G⃛x, …, φ̇, φ̈, φ⃛]`), per s: how the
     /// values at impact move with the impact's time, for a caller whose impact time is
@@ -402,6 +405,23 @@ pub struct PendulumFit {
     pub evaluations: usize,
     /// How the fit ended.
     pub convergence: Convergence,
+}
+
+/// What a fit's residuals say about the hub's track, its position and velocity at impact
+/// `s = (x, ẋ, y, ẏ)` (relative to the track the points were given about): moved by `s`,
+/// with the fit's unknowns refitted, the sum of squared residuals changes by
+/// `2 gᵀ s + sᵀ N s` to second order. With the residuals' noise variance `σ²`, the track
+/// the residuals call for is `−N⁻¹ g` and its covariance `σ² N⁻¹`, where `N` is invertible
+/// (a cut recording may leave the velocity all but undetermined: a caller adds what else it
+/// knows of the hub, as a prior).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackEvidence {
+    /// `N`, m² per unit of `s` squared.
+    pub normal: [[f64; 4]; 4],
+    /// `g`, m² per unit of `s`.
+    pub gradient: [f64; 4],
+    /// `σ²`, the residuals' noise variance per coordinate, m².
+    pub variance_m2: f64,
 }
 
 /// Fits the constant-couple double pendulum (§3) to the frames of `motion` within
@@ -497,6 +517,13 @@ pub fn fit_pendulum(
         .ok_or_else(|| not_converged("the fitted motion is not finite"))?;
     let (uncertainty, kinematics_covariance, translation_response) =
         uncertainty(&model, &p, &sensitivity, &start.scale, &frames.tau_s, &arm);
+    let track_evidence = track_evidence(
+        &sensitivity,
+        &fitted.residuals,
+        &frames.tau_s,
+        &arm,
+        noise.pooled_m().powi(2),
+    );
     let fit = PendulumFit {
         t_s: frames.t_impact_s,
         arm_length_m: model.params().arm_length_m,
@@ -530,6 +557,7 @@ pub fn fit_pendulum(
         uncertainty,
         kinematics_covariance,
         translation_response,
+        track_evidence,
         kinematics_rate: kinematics_rate(&model, &p, frames.min_interval_s()),
         residual_rms_m: noise.rms_m,
         grip_residual_rms_m: noise.grip_rms_m,

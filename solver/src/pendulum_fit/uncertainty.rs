@@ -3,7 +3,7 @@
 
 use super::defined;
 use super::model::{ImpactValues, Params, Problem, Square, U9, UNKNOWNS};
-use super::PendulumUncertainty;
+use super::{PendulumUncertainty, TrackEvidence};
 use crate::model::{Model, ModelParams};
 use nalgebra::{DMatrix, DVector, Dyn, OMatrix};
 
@@ -233,6 +233,55 @@ impl ArmLength {
             translation,
         })
     }
+}
+
+/// What the residuals say about the track of a hub that is itself an estimate, its
+/// position and velocity free beside the fit's unknowns (a uniformly moving hub changes no
+/// dynamics): a track moved by `s = (x, ẋ, y, ẏ)` at impact moves the points about it by
+/// `−s` and the arm's length with them, so the residuals by `T s`; with the unknowns
+/// refitted, only `T⊥`, the part of `T` they cannot take up, is left, and the sum of squared
+/// residuals changes by `2 gᵀ s + sᵀ N s` with `g = T⊥ᵀ r` and `N = T⊥ᵀ T⊥` (from the
+/// fitted unknowns, where the residuals are orthogonal to the Jacobian's columns).
+pub(super) fn track_evidence(
+    sensitivity: &Sensitivity,
+    residuals: &DVector<f64>,
+    tau_s: &[f64],
+    arm: &ArmLength,
+    variance_m2: f64,
+) -> Option<TrackEvidence> {
+    // Position and velocity along x, then along y: columns 0, 1, 3, 4 of the six.
+    const FREE: [usize; 4] = [0, 1, 3, 4];
+    let rows = residuals.len();
+    let mut t = DMatrix::<f64>::zeros(rows, FREE.len());
+    for (j, &c) in FREE.iter().enumerate() {
+        let (axis, power) = (c / 3, (c % 3) as i32);
+        for (i, tau) in tau_s.iter().enumerate() {
+            let b = tau.powi(power);
+            t[(4 * i + axis, j)] = b;
+            t[(4 * i + 2 + axis, j)] = b;
+        }
+        let through_arm = arm.translation[c];
+        for i in 0..rows {
+            t[(i, j)] -= arm.residual_rate[i] * through_arm;
+        }
+    }
+    let u = &sensitivity.u;
+    let perp = &t - u * (u.transpose() * &t);
+    let normal = perp.transpose() * &perp;
+    let gradient = perp.transpose() * residuals;
+    let evidence = TrackEvidence {
+        normal: std::array::from_fn(|i| std::array::from_fn(|j| normal[(i, j)])),
+        gradient: std::array::from_fn(|i| gradient[i]),
+        variance_m2,
+    };
+    let finite = evidence
+        .normal
+        .iter()
+        .flatten()
+        .chain(&evidence.gradient)
+        .chain([&variance_m2])
+        .all(|x| x.is_finite());
+    finite.then_some(evidence)
 }
 
 /// One standard error of each value, by the delta method: `sqrt(gᵀ Σ g)` with `g` the

@@ -59,6 +59,11 @@ pub struct EstimatorInput<'a> {
     pub head_m: &'a [[f64; 2]],
     /// Hub per frame (constant for a fixed hub), m; `None` without a hub.
     pub hub_m: Option<&'a [[f64; 2]]>,
+    /// Where the hub is itself an estimate (the centre of the hands' circle, `hub_m`
+    /// constant), not a marker's track: what is known of it beside the motion. The pendulum
+    /// fit then refines it from the motion, its position and velocity free beside the
+    /// fit's unknowns under this prior, and carries its error into the values.
+    pub hub_prior: Option<HubPrior>,
     /// The impact frame, an index into the slices.
     pub impact_index: usize,
     /// Where the impact lies after the impact frame, s, at least 0 and less than the interval
@@ -67,6 +72,17 @@ pub struct EstimatorInput<'a> {
     pub impact_offset_s: f64,
     /// The club's (and the arm's) inertial parameters; the lengths come from the recording.
     pub model: &'a Model,
+}
+
+/// What is known of an estimated hub beside the motion the pendulum fit refines it from: it
+/// is the centre of the grip's circle over the frames of the fit's window before impact
+/// (about its own track, so that a drifting hub is the centre of the hands' path less its
+/// drift), and its velocity is 0 with a standard deviation of
+/// [`HubPrior::velocity_sd_m_s`] in each coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HubPrior {
+    /// The velocity's standard deviation in each coordinate, m/s.
+    pub velocity_sd_m_s: f64,
 }
 
 /// The order of the variables in [`ClubEstimate::covariance`]:

@@ -107,8 +107,8 @@ pub use club::{club_loads, ClubKinematics, ClubLoads};
 pub use detect::{DetectedBy, CONTACT_DROP, CONTACT_WINDOW_S};
 pub use error::RecordingError;
 pub use estimate::{
-    values_at_impact, Basis, ClubEstimate, EstimatorInput, ImpactEstimator, LocalPolynomial,
-    ShaftFit, Uncertainty, COVARIANCE_ORDER,
+    values_at_impact, Basis, ClubEstimate, EstimatorInput, HubPrior, ImpactEstimator,
+    LocalPolynomial, ShaftFit, Uncertainty, COVARIANCE_ORDER,
 };
 pub use gaps::{FilledGap, GapReport};
 pub use identify::{Agreement, Identification, Identified, ModelComparison};
@@ -132,7 +132,6 @@ pub use validate::{
 use crate::error::Parameter;
 use crate::pendulum_fit::{CoupleModel, PendulumFit};
 use poly::PolyDesign;
-use rayon::prelude::*;
 use smooth::ZeroLag;
 
 /// Degree of the lab-frame fit that places the origin and the provisional axes: `4`.
@@ -505,8 +504,8 @@ pub struct Analysis {
     /// hub) — `Kθ`, the arm's inertia `I1`, `θ`, `θ̇`, `θ̈`, the club's couple `Tα − Mα`
     /// beside the model's `Kα`, the residuals, with standard errors.
     pub pendulum: Option<PendulumFit>,
-    /// With a hub: how it moved over the pendulum's window around impact (model-free; a
-    /// fixed hub does not move).
+    /// With a hub: how it moved over the pendulum's window around impact (a marker's:
+    /// model-free; the hub from the hands: as the pendulum fit refined it, model-based).
     pub hub_motion: Option<HubMotion>,
     /// Which estimator gave the values at impact, which values are model-based and which
     /// model-free, and why the default was not used where it was not.
@@ -565,6 +564,9 @@ struct AtImpact {
     estimator: &'static str,
     basis: Basis,
     pendulum: Option<PendulumFit>,
+    /// The hub's motion the pendulum fit used (a marker's track, or the estimated hub as the
+    /// fit refined it).
+    hub: Option<HubMotion>,
     fallback: Option<EstimatorFallback>,
     misfit_factor: Option<f64>,
 }
@@ -581,6 +583,7 @@ fn estimate_at_impact(
             estimator: e.name(),
             basis: e.basis(),
             pendulum: None,
+            hub: None,
             fallback,
             misfit_factor: None,
         })
@@ -590,6 +593,7 @@ fn estimate_at_impact(
         estimator: opts.pendulum.name(),
         basis: opts.pendulum.basis(),
         pendulum: Some(p.fit),
+        hub: Some(p.hub),
         fallback: None,
         misfit_factor: Some(p.misfit_factor),
     };
@@ -673,6 +677,7 @@ impl InPlane {
             grip_m: &self.grip,
             head_m: &self.head,
             hub_m: self.hub.as_deref(),
+            hub_prior: None,
             impact_index,
             impact_offset_s: 0.0,
             model,
@@ -1070,13 +1075,7 @@ fn run<R: Send>(
             let lift = |v: [f64; 2]| [0, 1, 2].map(|i| v[0] * pre.x_axis[i] + v[1] * pre.y_axis[i]);
             let offset = lift(fit.centre_m);
             let centre_lab = [0, 1, 2].map(|i| pre.origin_m[i] + offset[i]);
-            let directions = fit.principal_errors().map(|(sd, d)| (sd, lift(d)));
-            (
-                fit,
-                centre_lab,
-                directions,
-                (first + a, first + impact_index),
-            )
+            (fit, centre_lab, (first + a, first + impact_index))
         })
     };
     let hub_estimated = paths.hub.is_none()
@@ -1084,7 +1083,7 @@ fn run<R: Send>(
         && opts.impact_estimator == EstimatorChoice::Auto
         && hub_circle.is_some();
     if hub_estimated {
-        paths.hub = hub_circle.map(|(_, lab, _, _)| HubPath::Fixed(lab));
+        paths.hub = hub_circle.map(|(_, lab, _)| HubPath::Fixed(lab));
     }
     let origin = match &paths.hub {
         Some(HubPath::Fixed(p)) => *p,
@@ -1093,7 +1092,7 @@ fn run<R: Send>(
     };
     // The head's velocity from a Cartesian fit sets provisional axes; the local polynomial of
     // the shaft angle in them, less biased at impact, then sets the final y direction.
-    let hands_hub = hub_circle.map(|(fit, lab, _, (first_frame, last_frame))| HandsHub {
+    let hands_hub = hub_circle.map(|(fit, lab, (first_frame, last_frame))| HandsHub {
         first_frame,
         last_frame,
         centre_m: lab,
@@ -1205,6 +1204,10 @@ fn run<R: Send>(
     // values there.
     let impact_time = impact_timing(detected_by, contact, dt);
     let impact_offset_s = impact_time.map_or(0.0, |(offset_s, _)| offset_s);
+    // The hub from the hands, for the pendulum fit to refine.
+    let hub_prior = hub_estimated.then_some(HubPrior {
+        velocity_sd_m_s: pendulum::HUB_VELOCITY_PRIOR_SD_M_S,
+    });
     let at_impact = || -> Result<AtImpactValues, RecordingError> {
         let input = EstimatorInput {
             t_s: &t[..=end],
@@ -1212,6 +1215,7 @@ fn run<R: Send>(
             grip_m: &grip2,
             head_m: &head2,
             hub_m: hub2.as_deref(),
+            hub_prior,
             impact_index,
             impact_offset_s,
             model: &opts.model,
@@ -1219,54 +1223,13 @@ fn run<R: Send>(
         let hub_motion = input
             .hub_m
             .and_then(|_| pendulum::hub_motion(&input, opts.pendulum.window_s));
-        // The fits at once, each on its own core where one is free: the estimate, the fits
-        // about the hub from the hands moved by its errors, and the model-free check. Each is
-        // what it would be on its own; the fits moved and the check are dropped where the
-        // estimate turns out not model-based.
+        // The estimate and the model-free check at once, each on its own core where one is
+        // free; the check is dropped where the estimate turns out not model-based.
         let check_wanted = caller.is_none()
             && opts.impact_estimator == EstimatorChoice::Auto
             && input.hub_m.is_some();
-        let hub_shifts: Vec<[f64; 2]> = match (hub_estimated, hub_circle.as_ref()) {
-            (true, Some((_, _, directions, _))) => directions
-                .iter()
-                .filter_map(|&(sd, lab_direction)| {
-                    let d = axes.project_vector(&lab_direction);
-                    let step = [sd * d[0], sd * d[1]];
-                    (sd > 0.0 && step.iter().all(|x| x.is_finite())).then_some(step)
-                })
-                .collect(),
-            _ => Vec::new(),
-        };
-        let shifted_fit = |step: &[f64; 2]| {
-            let moved = |path: &[[f64; 2]]| -> Vec<[f64; 2]> {
-                path.iter()
-                    .map(|p| [p[0] - step[0], p[1] - step[1]])
-                    .collect()
-            };
-            let (grip_moved, head_moved) = (moved(&grip2), moved(&head2));
-            let shifted = EstimatorInput {
-                grip_m: &grip_moved,
-                head_m: &head_moved,
-                ..input
-            };
-            opts.pendulum.fit(&shifted).ok().map(|other| {
-                let mut k = other.estimate.kinematics;
-                k.grip_m = [k.grip_m[0] + step[0], k.grip_m[1] + step[1]];
-                k
-            })
-        };
-        let ((at, shifted), free) = rayon::join(
-            || {
-                rayon::join(
-                    || estimate_at_impact(&input, opts, caller),
-                    || {
-                        hub_shifts
-                            .par_iter()
-                            .map(shifted_fit)
-                            .collect::<Vec<Option<ClubKinematics>>>()
-                    },
-                )
-            },
+        let (at, free) = rayon::join(
+            || estimate_at_impact(&input, opts, caller),
             || {
                 check_wanted
                     .then(|| opts.estimator.estimate(&input).ok())
@@ -1278,28 +1241,12 @@ fn run<R: Send>(
             estimator,
             basis,
             pendulum,
+            hub,
             fallback,
             misfit_factor,
         } = at?;
+        let hub_motion = hub.or(hub_motion);
         let mut estimate = estimate;
-        if hub_estimated && basis == Basis::ModelBased {
-            // The hub's error carried into the values at impact: the fit again with the hub
-            // one standard error away along each principal direction of its covariance (the
-            // frames moved the other way, the hub staying the origin), the change added to
-            // the covariance.
-            for k in shifted.iter().flatten() {
-                let (a, b) = (
-                    estimate::to_vector(k),
-                    estimate::to_vector(&estimate.kinematics),
-                );
-                let delta: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
-                for (i, row) in estimate.covariance.iter_mut().enumerate() {
-                    for (j, v) in row.iter_mut().enumerate() {
-                        *v += delta[i] * delta[j];
-                    }
-                }
-            }
-        }
         // The check compares values at the same frame, which the impact's time moves alike.
         let (_, frame_uncertainty) = values_at_impact(&estimate, &opts.model, gravity);
         // A detected impact's time: the kinematics' rates of change times its error, added to

@@ -43,15 +43,18 @@
 
 use crate::error::Parameter;
 use crate::pendulum_fit::{
-    fit_pendulum, CoupleModel, InPlaneMotion, PendulumFit, PendulumOptions, MAX_PENDULUM_WINDOW_S,
+    fit_pendulum, CoupleModel, InPlaneMotion, PendulumFit, PendulumOptions, TrackEvidence,
+    MAX_PENDULUM_WINDOW_S,
 };
 
+use super::circle::fit_circle;
 use super::club::ClubKinematics;
 use super::error::RecordingError;
 #[cfg(doc)]
 use super::estimate::COVARIANCE_ORDER;
-use super::estimate::{Basis, ClubEstimate, EstimatorInput, ImpactEstimator};
+use super::estimate::{Basis, ClubEstimate, EstimatorInput, HubPrior, ImpactEstimator};
 use super::poly::PolyDesign;
+use nalgebra::{Matrix2, Matrix4, Matrix6, SMatrix, Vector2, Vector4, Vector6};
 
 /// Default [`PendulumEstimator::window_s`]: `0.045` s on each side of impact that the
 /// recording has. With couples changing linearly in time ([`CoupleModel::Linear`], the
@@ -68,6 +71,25 @@ pub const MISFIT_AUTOCORRELATION_Z: f64 = 2.0;
 /// Largest residual autocorrelation the inflation of the errors takes: `0.95` (a factor of
 /// 39 on the variances).
 const MAX_AUTOCORRELATION: f64 = 0.95;
+
+/// The standard deviation of an estimated hub's velocity in each in-plane coordinate
+/// before the motion is seen, m/s: `1` (the largest drift of the accuracy study; a golfer's
+/// sternum moves slower near impact). It matters only where the frames leave the velocity
+/// undetermined, as a recording cut at impact may; through impact they tell it to a few
+/// cm/s.
+pub const HUB_VELOCITY_PRIOR_SD_M_S: f64 = 1.0;
+
+/// Most refits of an estimated hub ([`EstimatorInput::hub_prior`]): `3` (the first
+/// step takes a hub drifting at 1 m/s most of the way).
+const HUB_PASSES: usize = 5;
+
+/// The step in the drift taken off the grip's points by which the circle's centre is
+/// differenced, m/s: `0.01`.
+const CIRCLE_DRIFT_STEP_M_S: f64 = 0.01;
+
+/// A hub step within this many of its standard errors, in every coordinate, ends the refits:
+/// `0.2`.
+const HUB_STEP_SETTLED: f64 = 0.2;
 
 /// Default [`PendulumEstimator::max_hub_acceleration_m_s2`]: `9.81` m/s², one `g` (see the
 /// module documentation, "A moving hub").
@@ -130,9 +152,10 @@ pub struct HubMotion {
     /// origin (the hub at impact, from a shorter, higher-degree fit): its track is this plus
     /// `v τ + ½ a τ²`.
     pub position_m: [f64; 2],
-    /// The covariance of the position, velocity and acceleration of either coordinate at the
-    /// impact frame, from the residuals (m², m²/s, …; the two coordinates independent).
-    pub covariance: [[f64; 3]; 3],
+    /// The covariance of `(x, ẋ, ẍ, y, ẏ, ÿ)` at the impact frame (m², m²/s, …): a marker's
+    /// from the residuals of its quadratics, the two coordinates independent; an estimated
+    /// hub's from the pendulum fit that refined it.
+    pub covariance: [[f64; 6]; 6],
 }
 
 impl HubMotion {
@@ -151,7 +174,7 @@ impl HubMotion {
             acceleration_m_s2: [0.0; 2],
             acceleration_se_m_s2: 0.0,
             position_m: [0.0; 2],
-            covariance: [[0.0; 3]; 3],
+            covariance: [[0.0; 6]; 6],
         }
     }
 }
@@ -265,7 +288,15 @@ pub fn hub_motion(input: &EstimatorInput<'_>, window_s: f64) -> Option<HubMotion
         acceleration_m_s2: [d[0][2], d[1][2]],
         acceleration_se_m_s2: (variance_m2 * unit[2][2]).sqrt(),
         position_m: [d[0][0], d[1][0]],
-        covariance: unit.map(|row| row.map(|u| variance_m2 * u)),
+        covariance: std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if i / 3 == j / 3 {
+                    variance_m2 * unit[i % 3][j % 3]
+                } else {
+                    0.0
+                }
+            })
+        }),
     })
 }
 
@@ -336,8 +367,70 @@ impl PendulumEstimator {
                 ),
             });
         }
-        // The motion about the hub: each point less the hub's fitted track, p + v τ + ½ a τ²
-        // from the impact frame.
+        let mut hub = hub;
+        let mut fit = self.fit_about(input, &hub)?;
+        if let Some(prior) = input.hub_prior {
+            // The hub refined from the motion under its prior: each pass moves the track to
+            // where the residuals and the prior together put it, until a move is well within
+            // its own error or a refit fails (the last fit then stands).
+            let offset = input.impact_offset_s;
+            let mut posterior = None;
+            for pass in 0..=HUB_PASSES {
+                let Some(evidence) = fit.track_evidence else {
+                    break;
+                };
+                let (step, covariance) =
+                    hub_posterior(&hub, &evidence, &prior, input, self.window_s);
+                let Some(covariance) = covariance else {
+                    break;
+                };
+                posterior = Some(covariance);
+                let settled =
+                    (0..4).all(|i| step[i].abs() <= HUB_STEP_SETTLED * covariance[(i, i)].sqrt());
+                if settled || pass == HUB_PASSES {
+                    break;
+                }
+                // The move, of the track's position and velocity at impact, at its frame.
+                let mut moved = hub;
+                for k in 0..2 {
+                    moved.velocity_m_s[k] += step[2 * k + 1];
+                    moved.position_m[k] += step[2 * k] - step[2 * k + 1] * offset;
+                }
+                match self.fit_about(input, &moved) {
+                    Ok(refit) => (hub, fit) = (moved, refit),
+                    Err(_) => break,
+                }
+            }
+            // The track's covariance at its frame, in the six's order.
+            if let Some(c) = posterior {
+                let six = Matrix6::from_fn(|i, j| match (FOUR_OF_SIX[i], FOUR_OF_SIX[j]) {
+                    (Some(a), Some(b)) => c[(a, b)],
+                    _ => 0.0,
+                });
+                let back = track_shift(-offset);
+                let at_frame = back * six * back.transpose();
+                hub.covariance = std::array::from_fn(|i| std::array::from_fn(|j| at_frame[(i, j)]));
+            }
+            hub.speed_m_s = hub.velocity_m_s[0].hypot(hub.velocity_m_s[1]);
+            hub.velocity_se_m_s = (0.5 * (hub.covariance[1][1] + hub.covariance[4][4])).sqrt();
+        }
+        let factor = misfit_factor(&fit);
+        let fit = inflated(fit, factor);
+        Ok(PendulumEstimate {
+            estimate: estimate_of(&fit, &hub, input),
+            fit,
+            hub,
+            misfit_factor: factor,
+        })
+    }
+
+    /// The pendulum fitted to the motion about the hub's track: each point less
+    /// `p + v τ + ½ a τ²` from the impact frame.
+    fn fit_about(
+        &self,
+        input: &EstimatorInput<'_>,
+        hub: &HubMotion,
+    ) -> Result<PendulumFit, RecordingError> {
         let n = input
             .t_s
             .len()
@@ -363,7 +456,7 @@ impl PendulumEstimator {
             grip_m: &grip,
             head_m: &head,
         };
-        let fit = fit_pendulum(
+        Ok(fit_pendulum(
             input.model,
             &motion,
             input.impact_index,
@@ -372,56 +465,126 @@ impl PendulumEstimator {
                 couples: self.couples,
                 impact_offset_s: input.impact_offset_s,
             },
-        )?;
-        let factor = misfit_factor(&fit);
-        let fit = inflated(fit, factor);
-        Ok(PendulumEstimate {
-            estimate: estimate_of(&fit, &hub, input),
-            fit,
-            hub,
-            misfit_factor: factor,
-        })
+        )?)
     }
+}
+
+/// Where in `(x, ẋ, y, ẏ)` each of `(x, ẋ, ẍ, y, ẏ, ÿ)` is.
+const FOUR_OF_SIX: [Option<usize>; 6] = [Some(0), Some(1), None, Some(2), Some(3), None];
+
+/// The move of an estimated hub's track, `(x, ẋ, y, ẏ)` at impact, to where the fit's
+/// residuals and the prior together put it (the least-squares combination of the two, the
+/// residuals weighed by their noise), and the covariance of the track there; `None` for the
+/// covariance where the two together do not determine it, or the grip's circle about the
+/// track cannot be fitted.
+fn hub_posterior(
+    hub: &HubMotion,
+    evidence: &TrackEvidence,
+    prior: &HubPrior,
+    input: &EstimatorInput<'_>,
+    window_s: f64,
+) -> (Vector4<f64>, Option<Matrix4<f64>>) {
+    let none = (Vector4::zeros(), None);
+    // The grip's circle over the window's frames before impact, about a track's drift: the
+    // hub's position at the impact frame, with its covariance.
+    let (first, _) = window(input.t_s, input.impact_index, window_s);
+    let t0 = input.t_s[input.impact_index];
+    let circle_about = |v: [f64; 2]| {
+        let points: Vec<[f64; 2]> = (first..=input.impact_index)
+            .map(|i| {
+                let tau = input.t_s[i] - t0;
+                let g = input.grip_m[i];
+                [0, 1].map(|k| g[k] - v[k] * tau)
+            })
+            .collect();
+        fit_circle(&points)
+    };
+    let v = hub.velocity_m_s;
+    let Some(circle) = circle_about(v) else {
+        return none;
+    };
+    // How the circle's centre moves with the drift taken off, per m/s of each coordinate.
+    let mut centre_rate = Matrix2::zeros();
+    for k in 0..2 {
+        let mut moved = v;
+        moved[k] += CIRCLE_DRIFT_STEP_M_S;
+        let Some(other) = circle_about(moved) else {
+            return none;
+        };
+        for i in 0..2 {
+            centre_rate[(i, k)] = (other.centre_m[i] - circle.centre_m[i]) / CIRCLE_DRIFT_STEP_M_S;
+        }
+    }
+    let c = circle.centre_covariance_m2;
+    let Some(position_precision) = Matrix2::new(c[0][0], c[0][1], c[1][0], c[1][1]).try_inverse()
+    else {
+        return none;
+    };
+    // The prior's residuals, the track's position less the circle's centre (the same at the
+    // frame and at impact, the two moving alike) and its velocity, and how they move with
+    // the track's (x, ẋ, y, ẏ).
+    let miss = Vector2::new(
+        hub.position_m[0] - circle.centre_m[0],
+        hub.position_m[1] - circle.centre_m[1],
+    );
+    let mut along = SMatrix::<f64, 2, 4>::zeros();
+    for i in 0..2 {
+        along[(i, 2 * i)] = 1.0;
+        for k in 0..2 {
+            along[(i, 2 * k + 1)] = -centre_rate[(i, k)];
+        }
+    }
+    let velocity_precision = prior.velocity_sd_m_s.powi(-2);
+    let precision = along.transpose() * position_precision * along
+        + Matrix4::from_diagonal(&Vector4::new(0.0, 1.0, 0.0, 1.0)) * velocity_precision;
+    let pull = along.transpose() * position_precision * miss
+        + Vector4::new(0.0, v[0], 0.0, v[1]) * velocity_precision;
+    let normal = Matrix4::from_fn(|i, j| evidence.normal[i][j]) / evidence.variance_m2;
+    let gradient = Vector4::from_column_slice(&evidence.gradient) / evidence.variance_m2;
+    let total = normal + precision;
+    let Some(covariance) = total.try_inverse() else {
+        return none;
+    };
+    let step = -(covariance * (gradient + pull));
+    let finite = step.iter().chain(covariance.iter()).all(|x| x.is_finite());
+    (step, finite.then_some(covariance))
+}
+
+/// `(x, ẋ, ẍ, y, ẏ, ÿ)` of a track `tau_s` later, from those now: each coordinate's
+/// position gains `ẋ τ + ½ ẍ τ²`, its velocity `ẍ τ`.
+fn track_shift(tau_s: f64) -> Matrix6<f64> {
+    Matrix6::from_fn(|i, j| match (i / 3 == j / 3, j as i64 - i as i64) {
+        (true, 0) => 1.0,
+        (true, 1) => tau_s,
+        (true, 2) => 0.5 * tau_s * tau_s,
+        _ => 0.0,
+    })
 }
 
 /// The fit's kinematics at impact and their covariance (already in [`COVARIANCE_ORDER`]),
 /// back in the analysis's axes: the hub's position, velocity and acceleration at impact (on
 /// its track, `impact_offset_s` after the frame it was measured at) added to the grip's.
 /// The track's error moves the grip's kinematics with it and, through the points the fit
-/// saw about it, the fit's (by the fit's translation response): both, together, enter the
-/// covariance, with the track's own covariance, for each coordinate.
+/// saw about it, the fit's (by the fit's translation response): both together enter the
+/// covariance, with the track's own covariance.
 fn estimate_of(fit: &PendulumFit, hub: &HubMotion, input: &EstimatorInput<'_>) -> ClubEstimate {
-    let tau = input.impact_offset_s;
-    let (p0, a) = (hub.position_m, hub.acceleration_m_s2);
-    let v = [0, 1].map(|k| hub.velocity_m_s[k] + a[k] * tau);
-    let moved = [0, 1].map(|k| p0[k] + (hub.velocity_m_s[k] + 0.5 * a[k] * tau) * tau);
-    // The track's (position, velocity, acceleration) at impact from those at the frame.
-    let shift = [
-        [1.0, tau, 0.5 * tau * tau],
-        [0.0, 1.0, tau],
-        [0.0, 0.0, 1.0],
-    ];
-    let track = product(&product(&shift, &hub.covariance), &transpose(&shift));
-    let mut covariance = fit.kinematics_covariance;
-    for axis in 0..2 {
-        // How the kinematics move per unit error of the track's three along this axis: the
-        // grip's three of the axis (the first to third, or fourth to sixth, of the order)
-        // with it, less the fit's response to the points moved the other way.
-        let response: [[f64; 3]; 9] = std::array::from_fn(|i| {
-            std::array::from_fn(|k| {
-                let with = f64::from(u8::from(i == 3 * axis + k));
-                with - fit.translation_response[i][3 * axis + k]
-            })
-        });
-        for (i, row) in covariance.iter_mut().enumerate() {
-            for (j, c) in row.iter_mut().enumerate() {
-                *c += (0..3)
-                    .flat_map(|k| (0..3).map(move |l| (k, l)))
-                    .map(|(k, l)| response[i][k] * track[k][l] * response[j][l])
-                    .sum::<f64>();
-            }
-        }
-    }
+    let shift = track_shift(input.impact_offset_s);
+    let (p, v, a) = (hub.position_m, hub.velocity_m_s, hub.acceleration_m_s2);
+    let at_impact = shift * Vector6::new(p[0], v[0], a[0], p[1], v[1], a[1]);
+    let track = shift * Matrix6::from_fn(|i, j| hub.covariance[i][j]) * shift.transpose();
+    // How the kinematics move per unit error of the track's six: the grip's six (the first
+    // six of the order, in the track's) with it, less the fit's response to the points
+    // moved the other way.
+    let response = SMatrix::<f64, 9, 6>::from_fn(|i, c| {
+        f64::from(u8::from(i == c)) - fit.translation_response[i][c]
+    });
+    let added = response * track * response.transpose();
+    let covariance: [[f64; 9]; 9] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| fit.kinematics_covariance[i][j] + added[(i, j)])
+    });
+    let moved = [at_impact[0], at_impact[3]];
+    let v = [at_impact[1], at_impact[4]];
+    let a = [at_impact[2], at_impact[5]];
     ClubEstimate {
         kinematics: ClubKinematics {
             grip_m: [fit.grip_m[0] + moved[0], fit.grip_m[1] + moved[1]],
@@ -443,15 +606,6 @@ fn estimate_of(fit: &PendulumFit, hub: &HubMotion, input: &EstimatorInput<'_>) -
         last_frame: input.impact_index + fit.frames_after,
         residual_rms_m: fit.residual_rms_m,
     }
-}
-
-/// `a b` of two 3 × 3 matrices.
-fn product(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-}
-
-fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
 }
 
 impl ImpactEstimator for PendulumEstimator {
@@ -488,6 +642,7 @@ mod tests {
             hub_m: Some(hub),
             impact_index: t_s.len() - 1,
             impact_offset_s: 0.0,
+            hub_prior: None,
             model,
         }
     }
