@@ -814,7 +814,8 @@ fn departures(n: u64) {
     println!(
         "What `POST /inverse` answers by default (`analyze`, the impact given): with a hub \
          marker the pendulum fit about its track, without one the pendulum fit about the hub \
-         estimated from the hands (the grip's circle), in both cases with the couples linear \
+         estimated from the hands (the grip's circle, refined by the fit into a hub that may \
+         drift uniformly), in both cases with the couples linear \
          in time over 45 ms either side of impact the recording has. Swings off the model: \
          both couples changing linearly in time by ±20 % of their values at impact over the \
          30 ms before it (`couple_change`), or the hub (and with it the arms and club) \

@@ -13,10 +13,11 @@ use crate::schema::ImpactState;
 /// The analysis of a recorded swing.
 ///
 /// Which values rest on what (`provenance` lists the blocks): `frames`, `plane`, `axes`,
-/// `club`, `filter`, `gaps` and `hub_motion` are **model-free** (the recording and rigid-body
-/// mechanics alone); `impact` and `identified` are model-free from the `local_polynomial`
-/// estimator and **model-based** from the `pendulum_fit` (the default with a hub);
-/// `pendulum`, `model` and `agreement` are model-based always.
+/// `club`, `filter`, `gaps` and, with a hub marker, `hub_motion` are **model-free** (the
+/// recording and rigid-body mechanics alone); `impact` and `identified` are model-free from
+/// the `local_polynomial` estimator and **model-based** from the `pendulum_fit` (the
+/// default); `pendulum`, `model` and `agreement` are model-based always, and so is
+/// `hub_motion` for the hub from the hands.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[schema(example = crate::schema::examples::inverse_response)]
 pub struct InverseResponse {
@@ -640,9 +641,10 @@ impl PendulumReport {
     }
 }
 
-/// How the hub moved over the frames within 30 ms of impact: a least-squares quadratic in
-/// time through each of its in-plane coordinates, at the impact frame (model-free; a fixed
-/// hub does not move).
+/// How the hub moved over the pendulum fit's window around impact, at the impact frame: with
+/// a hub marker, a least-squares quadratic in time through each of its in-plane coordinates
+/// (model-free); for the hub from the hands, the uniform motion the pendulum fit read off
+/// the grip and head together with the hands' circle (model-based; its acceleration 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
 pub struct HubMotion {
     /// The window's first frame, numbered as `frames[].frame`.
@@ -927,6 +929,8 @@ fn provenance(
         "impact" => p.impact,
         "identified" => p.identified,
         "pendulum" | "model" | "agreement" => recorded::Basis::ModelBased,
+        // The hub from the hands, as the pendulum fit refined it.
+        "hub_motion" if p.hands_hub.is_some_and(|h| h.used) => recorded::Basis::ModelBased,
         _ => recorded::Basis::ModelFree,
     };
     let blocks = [
