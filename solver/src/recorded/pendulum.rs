@@ -488,14 +488,17 @@ fn hub_posterior(
     // The grip's circle over the window's frames before impact, about a track's drift: the
     // hub's position at the impact frame, with its covariance.
     let (first, _) = window(input.t_s, input.impact_index, window_s);
-    let t0 = input.t_s[input.impact_index];
+    let last = input.impact_index;
+    let (Some(times), Some(grip)) = (input.t_s.get(first..=last), input.grip_m.get(first..=last))
+    else {
+        return none;
+    };
+    let t0 = times[times.len() - 1];
     let circle_about = |v: [f64; 2]| {
-        let points: Vec<[f64; 2]> = (first..=input.impact_index)
-            .map(|i| {
-                let tau = input.t_s[i] - t0;
-                let g = input.grip_m[i];
-                [0, 1].map(|k| g[k] - v[k] * tau)
-            })
+        let points: Vec<[f64; 2]> = times
+            .iter()
+            .zip(grip)
+            .map(|(t, g)| [0, 1].map(|k| g[k] - v[k] * (t - t0)))
             .collect();
         fit_circle(&points)
     };
