@@ -419,7 +419,8 @@ export function createRecordedSection({ submit, takeIntoSwing, takeIntoFit, take
     const se = Math.hypot(...h.centre_se_m);
     if (p.hub === "hands") {
       return `No sternum marker: the hub was estimated from the hands, the centre of the arc they trace in ${frames} ` +
-        `(to ±${length(se)}), and its uncertainty is carried into the values at impact.`;
+        `(to ±${length(se)}), refined by the pendulum fit, which lets it drift, and its uncertainty is carried into ` +
+        `the values at impact.`;
     }
     if (h.marker_distance_m !== undefined && h.marker_distance_m !== null) {
       return `The sternum marker is ${length(h.marker_distance_m)} from the hub the hands circle in ${frames} ` +
