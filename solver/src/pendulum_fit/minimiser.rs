@@ -28,7 +28,19 @@ pub(super) struct Minimum<'a> {
 /// They square the condition number, which the column scaling and the prior on `β` keep far
 /// from the rounding error (noise-free, the fit comes within 1e-7 of the values).
 pub(super) fn minimize(problem: Problem<'_>, tolerance: f64) -> Result<Minimum<'_>> {
+    minimize_from(problem, tolerance, None)
+}
+
+/// [`minimize`], given the Jacobian at the problem's current unknowns where the caller has
+/// it (a later pass of the fit starts where the one before ended, whose last Jacobian it
+/// holds: only the prior's row differs, and the caller sets it), saving its computation.
+pub(super) fn minimize_from(
+    problem: Problem<'_>,
+    tolerance: f64,
+    jacobian: Option<OMatrix<f64, Dyn, U9>>,
+) -> Result<Minimum<'_>> {
     let mut lm = Marquardt::start(problem)?;
+    lm.given = jacobian;
     let (jacobian, convergence) = loop {
         if lm.cost == 0.0 {
             break (None, Convergence::ExactFit);
@@ -67,6 +79,8 @@ struct Marquardt<'a> {
     /// The damping relative to `diag`, and its factor at the next rejection (Nielsen's).
     damping: f64,
     growth: f64,
+    /// The Jacobian at the current unknowns, where the caller gave it.
+    given: Option<OMatrix<f64, Dyn, U9>>,
 }
 
 /// The problem linearised at the current unknowns.
@@ -110,6 +124,7 @@ impl<'a> Marquardt<'a> {
             diag: Params::zeros(),
             damping: INITIAL_DAMPING,
             growth: 2.0,
+            given: None,
         };
         if cost.is_nan() || cost >= BLOWN_UP_M {
             return Err(lm.non_finite());
@@ -131,7 +146,10 @@ impl<'a> Marquardt<'a> {
     /// The Jacobian and the normal equations at the current unknowns, with the scaling's
     /// diagonal updated.
     fn linearise(&mut self) -> Result<Linear> {
-        let jac = self.problem.jacobian().ok_or_else(|| self.non_finite())?;
+        let jac = match self.given.take() {
+            Some(jac) => jac,
+            None => self.problem.jacobian().ok_or_else(|| self.non_finite())?,
+        };
         let normal: Square = jac.transpose() * &jac;
         let gradient: Params = jac.transpose() * &self.residuals;
         for j in 0..UNKNOWNS {

@@ -110,7 +110,7 @@ mod uncertainty;
 use crate::error::{Result, SolverError};
 use crate::model::Model;
 use frames::{initial_guess, measured_model, Frames, Start};
-use minimiser::minimize;
+use minimiser::{minimize, minimize_from};
 use model::{kinematics_rate, ImpactValues, Problem};
 use uncertainty::{autocorrelation, track_evidence, uncertainty, ArmLength, Noise, Sensitivity};
 
@@ -487,9 +487,15 @@ pub fn fit_pendulum(
             ..start
         };
         let done = fitted.evaluations;
-        fitted = minimize(
+        // The pass before ended here: its Jacobian holds but for the prior's weight.
+        let jacobian = fitted.jacobian.take().map(|mut jac| {
+            jac[(4 * frames.len(), 6)] = prior_m;
+            jac
+        });
+        fitted = minimize_from(
             Problem::new(&model, &frames, &restart, (prior_m, opts.couples)),
             TOLERANCE,
+            jacobian,
         )?;
         fitted.evaluations += done;
     }
