@@ -97,7 +97,8 @@ impl Frames {
                 Parameter::ImpactTime,
                 offset,
                 format!(
-                    "the impact's offset from its frame must be at least 0 and less than the                      {next} s to the next frame"
+                    "the impact's offset from its frame must be at least 0 and less than the \
+                     {next} s to the next frame"
                 ),
             );
         }

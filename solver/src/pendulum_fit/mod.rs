@@ -519,8 +519,9 @@ pub fn fit_pendulum(
     let convergence = fitted.convergence;
     let evaluations = fitted.evaluations;
     let values = ImpactValues::at(&model, &p);
-    let arm = ArmLength::of(&model, &fitted.problem)
-        .ok_or_else(|| not_converged("the fitted motion is not finite"))?;
+    let arm = ArmLength::of(&model, &fitted.problem).ok_or_else(|| {
+        not_converged("the measured arm length is at the edge of what the model takes")
+    })?;
     let (uncertainty, kinematics_covariance, translation_response) =
         uncertainty(&model, &p, &sensitivity, &start.scale, &frames.tau_s, &arm);
     let track_evidence = track_evidence(

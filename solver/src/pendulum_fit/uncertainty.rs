@@ -175,6 +175,18 @@ impl ImpactValues {
     }
 }
 
+/// A translation's three shapes at time `tau_s` from impact, `1`, `τ`, `½ τ²`: its position,
+/// velocity and acceleration at impact each move every point by this much per unit.
+fn translation_basis(tau_s: f64) -> [f64; 3] {
+    [1.0, tau_s, 0.5 * tau_s * tau_s]
+}
+
+/// The rows of frame `i`'s grip and head coordinates along `axis` (0: x, 1: y) among the
+/// residuals: a translation moves both alike.
+fn rows_along(i: usize, axis: usize) -> [usize; 2] {
+    [4 * i + axis, 4 * i + 2 + axis]
+}
+
 /// The arm's length `R1 = mean |G|`, measured off the window's grip points rather than
 /// fitted: how it moves the residuals at the fitted unknowns (per m), how it moves the
 /// kinematics at impact at those unknowns (per m, in [`super::PENDULUM_KINEMATICS_ORDER`]),
@@ -222,7 +234,7 @@ impl ArmLength {
             let distance = g[0].hypot(g[1]);
             for axis in 0..2 {
                 let direction = g[axis] / distance;
-                for (k, b) in [1.0, tau, 0.5 * tau * tau].iter().enumerate() {
+                for (k, b) in translation_basis(tau).iter().enumerate() {
                     translation[3 * axis + k] += direction * b / frames.len() as f64;
                 }
             }
@@ -254,11 +266,11 @@ pub(super) fn track_evidence(
     let rows = residuals.len();
     let mut t = DMatrix::<f64>::zeros(rows, FREE.len());
     for (j, &c) in FREE.iter().enumerate() {
-        let (axis, power) = (c / 3, (c % 3) as i32);
-        for (i, tau) in tau_s.iter().enumerate() {
-            let b = tau.powi(power);
-            t[(4 * i + axis, j)] = b;
-            t[(4 * i + 2 + axis, j)] = b;
+        let (axis, shape) = (c / 3, c % 3);
+        for (i, &tau) in tau_s.iter().enumerate() {
+            for row in rows_along(i, axis) {
+                t[(row, j)] = translation_basis(tau)[shape];
+            }
         }
         let through_arm = arm.translation[c];
         for i in 0..rows {
@@ -336,11 +348,9 @@ pub(super) fn uncertainty(
         }
         let h = influence.as_slice();
         for (i, &tau) in tau_s.iter().enumerate() {
-            let basis = [1.0, tau, 0.5 * tau * tau];
             for axis in 0..2 {
-                // The grip's and the head's coordinate along the axis.
-                let moved = h[4 * i + axis] + h[4 * i + 2 + axis];
-                for (k, b) in basis.iter().enumerate() {
+                let moved: f64 = rows_along(i, axis).iter().map(|&r| h[r]).sum();
+                for (k, b) in translation_basis(tau).iter().enumerate() {
                     row[3 * axis + k] += moved * b;
                 }
             }

@@ -1253,7 +1253,7 @@ fn run<R: Send>(
         // their covariance. The pendulum fit gives the rates along its motion (the hub's
         // track, a quadratic, adds no jerk); another estimator's are its estimates at the
         // neighbouring frames differenced.
-        let timing = impact_time.and_then(|(offset_s, se_t)| {
+        let timing = impact_time.and_then(|(_, se_t)| {
             let k = &estimate.kinematics;
             let rates = match pendulum.as_ref() {
                 Some(fit) => Some([
@@ -1299,9 +1299,9 @@ fn run<R: Send>(
             };
             rates
                 .filter(|r: &[f64; 9]| r.iter().all(|x| x.is_finite()))
-                .map(|r| (offset_s, se_t, r))
+                .map(|r| (se_t, r))
         });
-        if let Some((_, se_t, r)) = timing {
+        if let Some((se_t, r)) = timing {
             for (i, row) in estimate.covariance.iter_mut().enumerate() {
                 for (j, v) in row.iter_mut().enumerate() {
                     *v += se_t * se_t * r[i] * r[j];
@@ -1434,7 +1434,7 @@ fn run<R: Send>(
                 hands_hub,
                 misfit_factor,
                 model_free_check,
-                impact_time_se_s: timing.map(|(_, se_t, _)| se_t),
+                impact_time_se_s: timing.map(|(se_t, _)| se_t),
             },
         })
     };

@@ -79,7 +79,7 @@ const MAX_AUTOCORRELATION: f64 = 0.95;
 /// cm/s.
 pub const HUB_VELOCITY_PRIOR_SD_M_S: f64 = 1.0;
 
-/// Most refits of an estimated hub ([`EstimatorInput::hub_prior`]): `3` (the first
+/// Most refits of an estimated hub ([`EstimatorInput::hub_prior`]): `5` (the first
 /// step takes a hub drifting at 1 m/s most of the way).
 const HUB_PASSES: usize = 5;
 
@@ -379,9 +379,9 @@ impl PendulumEstimator {
                 let Some(evidence) = fit.track_evidence else {
                     break;
                 };
-                let (step, covariance) =
-                    hub_posterior(&hub, &evidence, &prior, input, self.window_s);
-                let Some(covariance) = covariance else {
+                let Some((step, covariance)) =
+                    hub_posterior(&hub, &evidence, &prior, input, self.window_s)
+                else {
                     break;
                 };
                 posterior = Some(covariance);
@@ -474,25 +474,22 @@ const FOUR_OF_SIX: [Option<usize>; 6] = [Some(0), Some(1), None, Some(2), Some(3
 
 /// The move of an estimated hub's track, `(x, ẋ, y, ẏ)` at impact, to where the fit's
 /// residuals and the prior together put it (the least-squares combination of the two, the
-/// residuals weighed by their noise), and the covariance of the track there; `None` for the
-/// covariance where the two together do not determine it, or the grip's circle about the
-/// track cannot be fitted.
+/// residuals weighed by their noise), and the covariance of the track there; `None` where
+/// the two together do not determine it, or the grip's circle about the track cannot be
+/// fitted.
 fn hub_posterior(
     hub: &HubMotion,
     evidence: &TrackEvidence,
     prior: &HubPrior,
     input: &EstimatorInput<'_>,
     window_s: f64,
-) -> (Vector4<f64>, Option<Matrix4<f64>>) {
-    let none = (Vector4::zeros(), None);
+) -> Option<(Vector4<f64>, Matrix4<f64>)> {
     // The grip's circle over the window's frames before impact, about a track's drift: the
     // hub's position at the impact frame, with its covariance.
     let (first, _) = window(input.t_s, input.impact_index, window_s);
     let last = input.impact_index;
-    let (Some(times), Some(grip)) = (input.t_s.get(first..=last), input.grip_m.get(first..=last))
-    else {
-        return none;
-    };
+    let times = input.t_s.get(first..=last)?;
+    let grip = input.grip_m.get(first..=last)?;
     let t0 = times[times.len() - 1];
     let circle_about = |v: [f64; 2]| {
         let points: Vec<[f64; 2]> = times
@@ -503,26 +500,19 @@ fn hub_posterior(
         fit_circle(&points)
     };
     let v = hub.velocity_m_s;
-    let Some(circle) = circle_about(v) else {
-        return none;
-    };
+    let circle = circle_about(v)?;
     // How the circle's centre moves with the drift taken off, per m/s of each coordinate.
     let mut centre_rate = Matrix2::zeros();
     for k in 0..2 {
         let mut moved = v;
         moved[k] += CIRCLE_DRIFT_STEP_M_S;
-        let Some(other) = circle_about(moved) else {
-            return none;
-        };
+        let other = circle_about(moved)?;
         for i in 0..2 {
             centre_rate[(i, k)] = (other.centre_m[i] - circle.centre_m[i]) / CIRCLE_DRIFT_STEP_M_S;
         }
     }
     let c = circle.centre_covariance_m2;
-    let Some(position_precision) = Matrix2::new(c[0][0], c[0][1], c[1][0], c[1][1]).try_inverse()
-    else {
-        return none;
-    };
+    let position_precision = Matrix2::new(c[0][0], c[0][1], c[1][0], c[1][1]).try_inverse()?;
     // The prior's residuals, the track's position less the circle's centre (the same at the
     // frame and at impact, the two moving alike) and its velocity, and how they move with
     // the track's (x, ẋ, y, ẏ).
@@ -545,12 +535,10 @@ fn hub_posterior(
     let normal = Matrix4::from_fn(|i, j| evidence.normal[i][j]) / evidence.variance_m2;
     let gradient = Vector4::from_column_slice(&evidence.gradient) / evidence.variance_m2;
     let total = normal + precision;
-    let Some(covariance) = total.try_inverse() else {
-        return none;
-    };
+    let covariance = total.try_inverse()?;
     let step = -(covariance * (gradient + pull));
     let finite = step.iter().chain(covariance.iter()).all(|x| x.is_finite());
-    (step, finite.then_some(covariance))
+    finite.then_some((step, covariance))
 }
 
 /// `(x, ẋ, ẍ, y, ẏ, ÿ)` of a track `tau_s` later, from those now: each coordinate's
